@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.22)
+project(mgdriver VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Single-point driver for the Mie-Gruneisen elastic-plastic material (NairnMPM MGEOSMaterial)")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings are errors in CI (CI=true in the environment) or on request.
+set(_mgd_werror_default OFF)
+if(DEFINED ENV{CI})
+  set(_mgd_werror_default ON)
+endif()
+option(MGD_WERROR "Treat compiler warnings as errors" ${_mgd_werror_default})
+option(MGD_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode arkode nvecserial)
+find_package(CLI11 REQUIRED)
+
+set(MGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(MGD_WERROR)
+  list(APPEND MGD_WARNINGS -Werror)
+endif()
+
+# ---------------------------------------------------------------- the physics library
+add_library(mgd
+  src/eos/mie_gruneisen.cpp
+  src/hardening/hardening.cpp
+  src/material/material.cpp
+  src/material/mgeos.cpp
+  src/path/path.cpp
+  src/thermo/thermal.cpp
+  src/integrate/incremental.cpp
+  src/integrate/driver.cpp
+  src/io/diagnostics.cpp
+  src/io/lexer.cpp
+  src/io/material_parser.cpp
+  src/io/path_parser.cpp
+  src/io/csv.cpp
+  src/io/provenance.cpp
+  src/check.cpp
+)
+add_library(mgdriver::mgd ALIAS mgd)
+target_include_directories(mgd PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mgd PUBLIC Eigen3::Eigen)
+target_compile_options(mgd PRIVATE ${MGD_WARNINGS})
+target_compile_definitions(mgd PRIVATE MGD_VERSION="${PROJECT_VERSION}")
+set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)
+
+# ---------------------------------------------------------------- the thin executable
+add_executable(mgdriver src/cli/main.cpp)
+target_link_libraries(mgdriver PRIVATE mgd CLI11::CLI11)
+target_compile_options(mgdriver PRIVATE ${MGD_WARNINGS})
+target_compile_definitions(mgdriver PRIVATE MGD_VERSION="${PROJECT_VERSION}")
+
+# ---------------------------------------------------------------- install + package config
+install(TARGETS mgd EXPORT mgdriverTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS mgdriver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/mgd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT mgdriverTargets NAMESPACE mgdriver::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mgdriver)
+configure_package_config_file(cmake/mgdriverConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mgdriverConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mgdriver)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mgdriverConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mgdriverConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mgdriverConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mgdriver)
+
+# ---------------------------------------------------------------- tests
+if(MGD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

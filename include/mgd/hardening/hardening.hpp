@@ -1,0 +1,75 @@
+// Hardening laws (SPEC §3.5, notes/nairnmpm-implementation.md §3): the flow stress
+// sigma_y(alpha, alphaRate, T, p) of J2 plasticity with isotropic hardening, one value type per law,
+// held in one variant so a material names its law in one line and the hot path dispatches statically.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "mgd/hardening/johnson_cook.hpp"
+#include "mgd/hardening/linear.hpp"
+#include "mgd/hardening/nonlinear.hpp"
+
+namespace mgd {
+
+/// No hardening line: the material never yields.
+struct ElasticOnly {
+  static constexpr std::string_view name = "none";
+  double flowStress(const FlowArgs&) const;
+  FlowSlopes slopes(const FlowArgs&) const { return {}; }
+  double initialYield() const;
+  static const std::vector<PropertyDef<ElasticOnly>>& properties();
+  bool rateDependent() const { return false; }
+  bool temperatureDependent() const { return false; }
+  std::string validate() const { return {}; }
+};
+
+using HardeningLaw = std::variant<ElasticOnly, LinearHardening, NonlinearHardening,
+                                  Nonlinear2Hardening, JohnsonCookHardening>;
+
+/// NairnMPM's law table: name and number (notes §3).
+struct HardeningName {
+  std::string_view name;
+  int number;
+  bool available;  ///< false for the laws this build does not provide yet
+};
+const std::vector<HardeningName>& hardeningNames();
+
+/// Build the default law for a name or number (case-insensitive); returns false if unknown.
+bool makeHardening(std::string_view nameOrNumber, HardeningLaw& out);
+
+/// The law's display name ("Linear", "JohnsonCook", ...).
+std::string_view hardeningName(const HardeningLaw& law);
+
+inline double flowStress(const HardeningLaw& law, const FlowArgs& a) {
+  return std::visit([&](const auto& l) { return l.flowStress(a); }, law);
+}
+inline FlowSlopes flowSlopes(const HardeningLaw& law, const FlowArgs& a) {
+  return std::visit([&](const auto& l) { return l.slopes(a); }, law);
+}
+inline double initialYield(const HardeningLaw& law) {
+  return std::visit([](const auto& l) { return l.initialYield(); }, law);
+}
+inline bool isElasticOnly(const HardeningLaw& law) {
+  return std::holds_alternative<ElasticOnly>(law);
+}
+inline bool isTemperatureDependent(const HardeningLaw& law) {
+  return std::visit([](const auto& l) { return l.temperatureDependent(); }, law);
+}
+inline bool isRateDependent(const HardeningLaw& law) {
+  return std::visit([](const auto& l) { return l.rateDependent(); }, law);
+}
+
+/// Set one property by (case-insensitive) name; value already in the input units.
+/// Returns false if the law has no such property.
+bool setHardeningProperty(HardeningLaw& law, std::string_view key, double inputValue);
+
+/// The property names the law accepts (for suggestions and documentation).
+std::vector<std::string> hardeningPropertyNames(const HardeningLaw& law);
+
+/// Empty string if the law's parameters are admissible, else a message.
+std::string validateHardening(const HardeningLaw& law);
+
+}  // namespace mgd

@@ -1,0 +1,40 @@
+// Johnson-Cook hardening (NairnMPM law 3; SPEC §3.5, notes §3.4):
+//   sigma_y = (A + B alpha^n) R Theta,
+//   R = 1 + C ln(alphaRate/ep0) for alphaRate > ep0, else 1          (SPEC convention)
+//   R floored at 0.5 below ep0 exp(-0.5/C), not clipped at 1           (NairnMPM convention, nairnCompat)
+//   Theta = 1 - T*^m, T* = (T - Tref)/(Tm - Tref); Theta = 1 for T* <= 0, sigma_y = 0 for T* >= 1 (melt).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mgd/hardening/flow.hpp"
+
+namespace mgd {
+
+struct JohnsonCookHardening {
+  static constexpr std::string_view name = "JohnsonCook";
+  double A = 1e50;     ///< Ajc, Pa
+  double B = 0.0;      ///< Bjc, Pa
+  double n = 1.0;      ///< njc
+  double C = 0.0;      ///< Cjc
+  double ep0 = 1.0;    ///< ep0jc, 1/s
+  double Tm = 1000.0;  ///< Tmjc, K (absolute melt temperature)
+  double m = 1.0;      ///< mjc
+  // Set when the material is bound to a path (not input keywords):
+  double Tref = 298.0;         ///< reference (stress-free) temperature = the path's initial T
+  bool nairnRateFloor = false; ///< NairnMPM's rate convention (floor 0.5, no clip at 1)
+
+  double homologousTemperature(double T) const { return (T - Tref) / (Tm - Tref); }
+  double rateFactor(double alphaRate) const;
+  double thermalFactor(double T) const;
+  double flowStress(const FlowArgs& a) const;
+  FlowSlopes slopes(const FlowArgs& a) const;
+  double initialYield() const { return A; }
+  static const std::vector<PropertyDef<JohnsonCookHardening>>& properties();
+  bool rateDependent() const { return C != 0.0; }
+  bool temperatureDependent() const { return true; }
+  std::string validate() const;
+};
+
+}  // namespace mgd

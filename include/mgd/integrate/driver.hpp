@@ -1,0 +1,18 @@
+// The driver: binds a scene's material to its path and runs the chosen integrator.
+#pragma once
+
+#include "mgd/integrate/integrator.hpp"
+#include "mgd/io/scene.hpp"
+
+namespace mgd {
+
+struct RunReport {
+  RunResult result;
+  RunOptions options;
+  double wallSeconds = 0.0;
+};
+
+/// Run a scene; throws InputError (no file line) for an unknown integrator name.
+RunReport runScene(const Scene& scene, const RunOptions& options);
+
+}  // namespace mgd

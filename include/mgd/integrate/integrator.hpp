@@ -1,0 +1,65 @@
+// Integrators behind one interface (SPEC §5): each drives a bound material along a path and returns
+// the output rows, its statistics and, on failure, where and why it stopped.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mgd/material/mgeos.hpp"
+#include "mgd/path/path.hpp"
+
+namespace mgd {
+
+struct RunOptions {
+  std::string integrator = "incremental";
+  std::optional<long> steps;   ///< incremental: total step count (overrides the path's Steps)
+  double rtol = 1e-6;          ///< error-controlled integrators
+  double atol = 1e-9;
+};
+
+/// Default incremental step count for a whole path when neither the path nor the CLI sets one.
+inline constexpr long kDefaultSteps = 10000;
+
+struct IntegratorStats {
+  long steps = 0;          ///< accepted steps
+  long rhsEvals = 0;       ///< right-hand-side (or constitutive update) evaluations
+  long jacEvals = 0;
+  long errTestFails = 0;
+  long convFails = 0;
+  long events = 0;
+  long plasticSteps = 0;   ///< steps that needed the return map
+};
+
+struct OutputRow {
+  PointState state;
+  std::size_t segment = 0;  ///< 0-based index of the segment the row ends
+};
+
+struct RunResult {
+  bool ok = true;
+  std::string failure;                  ///< time, segment and state where the run stopped
+  std::vector<OutputRow> rows;
+  IntegratorStats stats;
+  std::string integrator;
+  std::vector<std::string> notes;       ///< facts about the result a user must know (provenance)
+  long stepsUsed = 0;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string_view name() const = 0;
+  virtual RunResult run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const = 0;
+};
+
+/// The integrator of that name, or nullptr.
+std::unique_ptr<Integrator> makeIntegrator(std::string_view name);
+std::vector<std::string> integratorNames();
+
+/// Output times of a path (sorted, within [0, duration]).
+std::vector<double> outputTimes(const PathSpec& path, const std::vector<double>& stepTimes);
+
+}  // namespace mgd

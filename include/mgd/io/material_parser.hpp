@@ -1,0 +1,27 @@
+// Reader of NairnMPM material blocks (SPEC §2):
+//   Material "id","display name","MGEOSMaterial"      (or HEMGEOSMaterial)
+//     C0 3933 ... hardening "JohnsonCook" ... Ajc 90 ...
+//   Done
+// Keywords are case-insensitive; values in NairnMPM's legacy units, stored in SI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mgd/io/lexer.hpp"
+#include "mgd/material/material.hpp"
+
+namespace mgd {
+
+/// Parse the block whose Material line is cmds[i]; on return i indexes the command after Done.
+/// Throws InputError for every invalid input; appends warnings (aliases, ignored keywords).
+MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i,
+                                std::vector<Warning>& warnings);
+
+/// Every keyword a material block accepts (for suggestions and documentation).
+std::vector<std::string> materialKeywords();
+
+/// One-line help of each material keyword: {keyword, help}.
+std::vector<std::pair<std::string, std::string>> materialKeywordHelp();
+
+}  // namespace mgd

@@ -1,0 +1,23 @@
+// Provenance of a run (SPEC §6): version, input file and hash, integrator and its settings,
+// statistics and notes, written as a JSON sidecar next to the CSV.
+#pragma once
+
+#include <string>
+
+#include "mgd/integrate/driver.hpp"
+
+namespace mgd {
+
+/// 64-bit FNV-1a hash of bytes, as 16 hex digits.
+std::string fnv1a64Hex(const std::string& bytes);
+
+/// mgdriver's version string.
+std::string_view mgdriverVersion();
+
+/// The JSON document.
+std::string provenanceJson(const Scene& scene, const RunReport& report, const std::string& csvPath);
+
+/// Where the sidecar of a CSV goes: "out.csv" -> "out.provenance.json".
+std::string provenancePathFor(const std::string& csvPath);
+
+}  // namespace mgd

@@ -1,0 +1,61 @@
+// MGEOSMaterial (SPEC §3.1-3.5, the seed): Mie-Grueneisen pressure, objective hypoelastic J2
+// plasticity on the Cauchy deviator (Jaumann rate, Hughes-Winget rotation), energy and temperature
+// laws, and NairnMPM's explicit per-step update (SPEC §5 `incremental`).  With nairnCompat the update
+// follows NairnMPM's own conventions instead (Kirchhoff-based deviator and yield, Delta F strain
+// increments, the JC rate floor; notes/nairnmpm-implementation.md §2.2-2.3).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "mgd/material/material.hpp"
+#include "mgd/material/state.hpp"
+#include "mgd/thermo/thermal.hpp"
+
+namespace mgd {
+
+/// Outcome of one constitutive update (no exceptions on the hot path).
+struct StepStatus {
+  enum class Code { Ok, NonPositiveJ, CompressionLimit, ReturnMapFailed, NegativeTemperature };
+  Code code = Code::Ok;
+  std::string message;
+  bool ok() const { return code == Code::Ok; }
+};
+
+/// Result of the radial return: the plastic strain increment and how it was found.
+struct ReturnMapResult {
+  double dAlpha = 0.0;
+  int iterations = 0;
+  bool converged = true;
+};
+
+/// Solve g(x) = seqTrial - 3G x - sigma_y(alpha_n + x, x/dt) = 0 for x = Delta alpha on
+/// [0, seqTrial/(3G)] (safeguarded Newton with bisection; closed form for linear hardening).
+ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G, const FlowArgs& atStart,
+                             double dt);
+
+/// A material bound to a path: the reference temperature is known, so the law is complete.
+class MGEOSModel {
+ public:
+  MGEOSModel(const MaterialSpec& spec, double Tref);
+
+  const MaterialSpec& spec() const { return spec_; }
+  const MieGruneisen& eos() const { return spec_.eos; }
+  const HardeningLaw& hardening() const { return law_; }
+  double Tref() const { return Tref_; }
+
+  /// Initial state at rest: F = I, sigma = 0, U = 0, T = Tref.
+  PointState initialState() const;
+
+  /// One explicit step from state n to the prescribed F at t + dt (SPEC §5 incremental).
+  StepStatus incrementalStep(const PointState& n, const Mat3& Fnext, double dt, const ThermalStep& th,
+                             PointState& out) const;
+
+ private:
+  MaterialSpec spec_;
+  HardeningLaw law_;
+  double Tref_;
+  double etaMax_;
+};
+
+}  // namespace mgd

@@ -1,0 +1,126 @@
+// mgdriver command line (SPEC §7): run, check.  Exit codes: 0 success, 1 the run failed,
+// 2 bad input or usage.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "mgd/check.hpp"
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/csv.hpp"
+#include "mgd/io/provenance.hpp"
+#include "mgd/io/scene.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+void printWarnings(const mgd::Scene& s) {
+  for (const auto& w : s.warnings) std::cerr << mgd::formatLoc(w.loc) << "warning: " << w.message << "\n";
+}
+
+std::string defaultOutput(const std::string& pathFile) {
+  return std::filesystem::path(pathFile).stem().string() + ".csv";
+}
+
+std::string partialPathFor(const std::string& out) {
+  const std::string ext = ".csv";
+  if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0)
+    return out.substr(0, out.size() - ext.size()) + ".partial.csv";
+  return out + ".partial.csv";
+}
+
+void printSummary(const mgd::RunReport& rep, const std::string& out) {
+  const auto& r = rep.result;
+  const mgd::PointState& s = r.rows.back().state;
+  const mgd::Mat3 sig = s.sigma();
+  std::printf("mgdriver %s: %s, %ld steps, %zu rows -> %s (%.3g s)\n", std::string(mgd::mgdriverVersion()).c_str(),
+              r.integrator.c_str(), r.stepsUsed, r.rows.size(), out.c_str(), rep.wallSeconds);
+  std::printf("final: t = %.6g s, J = %.6g, sxx = %.6g MPa, syy = %.6g MPa, p = %.6g MPa, seq = %.6g MPa,\n"
+              "       U = %.6g J/kg, T = %.6g K, alpha = %.6g\n",
+              s.t, s.J(), sig(0, 0) * 1e-6, sig(1, 1) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.U, s.T,
+              s.alpha);
+}
+
+int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt) {
+  const mgd::Scene scene = mgd::loadScene(pathFile);
+  printWarnings(scene);
+  if (out.empty()) out = defaultOutput(pathFile);
+  const mgd::RunReport rep = mgd::runScene(scene, opt);
+  const std::string prov = mgd::provenancePathFor(out);
+  if (!rep.result.ok) {
+    const std::string partial = partialPathFor(out);
+    mgd::writeFileAtomically(partial, mgd::renderCsv(rep.result.rows));
+    mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial));
+    std::cerr << "mgdriver: run failed: " << rep.result.failure << "\n"
+              << "mgdriver: the " << rep.result.rows.size() << " rows computed until then are in '" << partial
+              << "'; '" << out << "' was not written\n";
+    return kExitFailed;
+  }
+  mgd::writeFileAtomically(out, mgd::renderCsv(rep.result.rows));
+  mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out));
+  printSummary(rep, out);
+  return kExitOk;
+}
+
+int cmdCheck(const std::string& pathFile) {
+  const mgd::Scene scene = mgd::loadScene(pathFile);
+  std::cout << mgd::checkReport(scene);
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mgdriver: single-point driver for the Mie-Gruneisen elastic-plastic material (MGEOSMaterial)"};
+  app.set_version_flag("--version", std::string(mgd::mgdriverVersion()));
+  app.require_subcommand(1);
+
+  std::string pathFile, out;
+  mgd::RunOptions opt;
+  long steps = 0;
+  auto* run = app.add_subcommand("run", "Drive the material of PATHFILE along its path and write the CSV history");
+  run->add_option("PATHFILE", pathFile, "path file (material blocks + one Path block)")->required();
+  run->add_option("-o,--output", out, "output CSV (default: PATHFILE's name with .csv, in the current folder)");
+  run->add_option("--integrator", opt.integrator, "integrator: incremental")->capture_default_str();
+  run->add_option("--steps", steps, "incremental: total step count (default: the path's Steps, else 10000)")
+      ->check(CLI::Range(1L, 1000000000L));
+  run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  run->add_option("--atol", opt.atol, "absolute tolerance of error-controlled integrators")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+
+  auto* check = app.add_subcommand("check", "Validate PATHFILE and print K0, CTE, eta_max, wave speeds, HEL");
+  std::string checkFile;
+  check->add_option("PATHFILE", checkFile, "path file to validate")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  try {
+    if (steps > 0) opt.steps = steps;
+    if (*run) return cmdRun(pathFile, out, opt);
+    if (*check) return cmdCheck(checkFile);
+  } catch (const mgd::InputError& e) {
+    std::cerr << "mgdriver: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "mgdriver: " << e.what() << "\n";
+    return kExitFailed;
+  }
+  return kExitBadInput;
+}

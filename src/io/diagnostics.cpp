@@ -1,0 +1,65 @@
+#include "mgd/io/diagnostics.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace mgd {
+
+namespace {
+std::string compose(const SourceLoc& loc, const std::string& keyword, const std::string& message) {
+  std::string s = formatLoc(loc) + "error: ";
+  if (!keyword.empty()) s += "'" + keyword + "': ";
+  return s + message;
+}
+
+char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+InputError::InputError(SourceLoc loc, std::string keyword, std::string message)
+    : std::runtime_error(compose(loc, keyword, message)),
+      loc_(std::move(loc)),
+      keyword_(std::move(keyword)),
+      detail_(std::move(message)) {}
+
+std::string formatLoc(const SourceLoc& loc) {
+  if (loc.file.empty()) return {};
+  if (loc.line <= 0) return loc.file + ": ";
+  return loc.file + ":" + std::to_string(loc.line) + ": ";
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return lower(x) == lower(y); });
+}
+
+std::string nearestWord(std::string_view word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t bestD = std::string::npos;
+  for (const auto& c : candidates) {
+    const std::size_t d = editDistance(word, c);
+    if (d < bestD) bestD = d, best = c;
+  }
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
+  return bestD <= limit && bestD < word.size() ? best : std::string{};
+}
+
+std::string suggestion(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string near = nearestWord(word, candidates);
+  return near.empty() ? std::string{} : " (did you mean '" + near + "'?)";
+}
+
+}  // namespace mgd

@@ -1,0 +1,251 @@
+#include "mgd/io/material_parser.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <functional>
+
+#include "mgd/units.hpp"
+
+namespace mgd {
+
+namespace {
+
+std::string lowerCase(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// A scalar property of the material itself (not of its hardening law).
+struct MaterialProperty {
+  std::string_view name;
+  std::string_view help;
+  std::function<void(MaterialSpec&, double)> set;
+};
+
+const std::vector<MaterialProperty>& materialProperties() {
+  static const std::vector<MaterialProperty> props = {
+      {"C0", "bulk sound speed, m/s (default 4004); K0 = rho C0^2",
+       [](MaterialSpec& m, double v) { m.eos.C0 = v; }},
+      {"gamma0", "Grueneisen gamma0 (default 1.64)", [](MaterialSpec& m, double v) { m.eos.gamma0 = v; }},
+      {"S1", "Us-up slope S1 (default 1.35)", [](MaterialSpec& m, double v) { m.eos.S1 = v; }},
+      {"S2", "S2 (default 0)", [](MaterialSpec& m, double v) { m.eos.S2 = v; }},
+      {"S3", "S3 (default 0)", [](MaterialSpec& m, double v) { m.eos.S3 = v; }},
+      {"rho", "density, g/cm^3 (required)", [](MaterialSpec& m, double v) { m.eos.rho0 = v * units::g_per_cm3; }},
+      {"G", "shear modulus, MPa (required; 0 = strengthless)", [](MaterialSpec& m, double v) { m.G = v * units::MPa; }},
+      {"Cv", "heat capacity, J/(kg K) (required)", [](MaterialSpec& m, double v) { m.Cv = v; }},
+      {"kCond", "thermal conductivity, W/(m K): stored, unused at a single point",
+       [](MaterialSpec& m, double v) { m.kCond = v; }},
+      {"TaylorQuinney", "Taylor-Quinney fraction beta in [0,1]: dissipation = beta sigma_eq alphaDot",
+       [](MaterialSpec& m, double v) { m.taylorQuinney = v; }},
+      {"nairnCompat", "1 = reproduce NairnMPM's own MGEOS conventions (README), 0 = SPEC (default)",
+       [](MaterialSpec& m, double v) { m.nairnCompat = v != 0.0; }},
+      {"Kmax", "HEMGEOSMaterial: cap on K/K0 in compression", [](MaterialSpec& m, double v) { m.Kmax = v; }},
+      {"UJOption", "HEMGEOSMaterial: tension volumetric energy option 0, 1 or 2",
+       [](MaterialSpec& m, double v) { m.UJOption = static_cast<int>(v); }},
+  };
+  return props;
+}
+
+/// Accepted for compatibility, with a warning saying what happens to them.
+struct IgnoredKeyword {
+  std::string_view name;
+  std::string_view why;
+};
+const std::vector<IgnoredKeyword>& ignoredKeywords() {
+  static const std::vector<IgnoredKeyword> ign = {
+      {"E", "only G of the isotropic elastic properties is used (SPEC §2)"},
+      {"nu", "only G of the isotropic elastic properties is used (SPEC §2)"},
+      {"alpha", "thermal expansion comes from gamma0 and Cv, not alpha (SPEC §2)"},
+      {"ArtificialVisc", "artificial viscosity is an MPM grid regularisation; a single point has none"},
+      {"avA1", "artificial viscosity is an MPM grid regularisation; a single point has none"},
+      {"avA2", "artificial viscosity is an MPM grid regularisation; a single point has none"},
+  };
+  return ign;
+}
+
+std::vector<std::string> allLawPropertyNames() {
+  std::vector<std::string> names;
+  for (const auto& h : hardeningNames()) {
+    HardeningLaw law;
+    if (makeHardening(h.name, law))
+      for (auto& n : hardeningPropertyNames(law)) names.push_back(n);
+  }
+  return names;
+}
+
+std::string lawOwning(const std::string& key) {
+  for (const auto& h : hardeningNames()) {
+    HardeningLaw law;
+    if (!makeHardening(h.name, law)) continue;
+    for (auto& n : hardeningPropertyNames(law))
+      if (iequals(n, key)) return std::string(h.name);
+  }
+  return {};
+}
+
+double singleNumber(const Command& c) {
+  if (c.args.size() != 1)
+    throw InputError(c.loc, c.keyword, "expected exactly one value, got " + std::to_string(c.args.size()));
+  return parseNumber(c.args[0], c, "the value");
+}
+
+void requireSet(const MaterialSpec& m, const char* lowerKey, const char* display, const char* why) {
+  if (!m.wasSet(lowerKey))
+    throw InputError(m.loc, display, std::string("missing required property in material '") + m.id + "': " + why);
+}
+
+void validate(const MaterialSpec& m) {
+  requireSet(m, "rho", "rho", "the density (g/cm^3)");
+  requireSet(m, "g", "G", "the shear modulus (MPa; 0 for a strengthless material)");
+  requireSet(m, "cv", "Cv", "the heat capacity (J/(kg K)); thermal expansion is wrong without it");
+  auto fail = [&](const char* lowerKey, const char* display, const std::string& msg) {
+    throw InputError(m.locOf(lowerKey), display, msg);
+  };
+  if (!(m.eos.rho0 > 0.0)) fail("rho", "rho", "must be > 0");
+  if (!(m.eos.C0 > 0.0)) fail("c0", "C0", "must be > 0");
+  if (!(m.Cv > 0.0)) fail("cv", "Cv", "must be > 0");
+  if (m.G < 0.0) fail("g", "G", "must be >= 0");
+  if (m.kCond < 0.0) fail("kcond", "kCond", "must be >= 0");
+  if (m.eos.gamma0 < 0.0) fail("gamma0", "gamma0", "must be >= 0");
+  if (m.taylorQuinney && (*m.taylorQuinney < 0.0 || *m.taylorQuinney > 1.0))
+    fail("taylorquinney", "TaylorQuinney", "must be in [0, 1]");
+  if (m.type == MaterialType::MGEOS && (m.wasSet("kmax") || m.wasSet("ujoption")))
+    fail(m.wasSet("kmax") ? "kmax" : "ujoption", m.wasSet("kmax") ? "Kmax" : "UJOption",
+         "applies to HEMGEOSMaterial only");
+  if (m.UJOption < 0 || m.UJOption > 2) fail("ujoption", "UJOption", "must be 0, 1 or 2");
+  if (!(m.eos.etaMax() > 0.0)) fail("s1", "S1", "the S coefficients leave no compression range");
+  if (auto msg = validateHardening(m.hardening); !msg.empty()) {
+    // Name the line of the offending property when the message starts with its keyword.
+    const std::string key = msg.substr(0, msg.find(' '));
+    fail(lowerCase(key).c_str(), key.c_str(),
+         msg.substr(msg.find(' ') + 1) + " (" + std::string(hardeningName(m.hardening)) + " hardening)");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> materialKeywords() {
+  std::vector<std::string> k = {"hardening", "Done", "S0", "Cp"};
+  for (const auto& p : materialProperties()) k.emplace_back(p.name);
+  for (const auto& p : ignoredKeywords()) k.emplace_back(p.name);
+  for (auto& n : allLawPropertyNames()) k.push_back(n);
+  return k;
+}
+
+std::vector<std::pair<std::string, std::string>> materialKeywordHelp() {
+  std::vector<std::pair<std::string, std::string>> h;
+  for (const auto& p : materialProperties()) h.emplace_back(p.name, p.help);
+  h.emplace_back("S0", "deprecated alias of S1 (the seed page's misprint), with a warning");
+  h.emplace_back("Cp", "alias of Cv");
+  h.emplace_back("hardening", "NAME or number: Linear 1, Nonlinear 2, JohnsonCook 3, Nonlinear2 6; before its properties");
+  for (const auto& p : ignoredKeywords()) h.emplace_back(p.name, "accepted and ignored: " + std::string(p.why));
+  return h;
+}
+
+MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i, std::vector<Warning>& warnings) {
+  const Command& head = cmds[i];
+  MaterialSpec m;
+  m.loc = head.loc;
+  if (head.args.size() != 3)
+    throw InputError(head.loc, head.keyword,
+                     "expected three arguments: \"id\",\"display name\",\"MGEOSMaterial\" or \"HEMGEOSMaterial\"");
+  m.id = head.args[0].text;
+  m.displayName = head.args[1].text;
+  const std::string& type = head.args[2].text;
+  if (iequals(type, "MGEOSMaterial")) m.type = MaterialType::MGEOS;
+  else if (iequals(type, "HEMGEOSMaterial")) m.type = MaterialType::HEMGEOS;
+  else
+    throw InputError(head.loc, head.keyword,
+                     "unknown material type '" + type + "'; expected MGEOSMaterial or HEMGEOSMaterial" +
+                         suggestion(type, {"MGEOSMaterial", "HEMGEOSMaterial"}));
+  if (m.id.empty()) throw InputError(head.loc, head.keyword, "the material id must not be empty");
+  if (m.type == MaterialType::HEMGEOS)
+    throw InputError(head.loc, head.keyword, "HEMGEOSMaterial is not available in this version; use MGEOSMaterial");
+
+  bool hardeningSeen = false;
+  for (++i; i < cmds.size(); ++i) {
+    const Command& c = cmds[i];
+    const std::string key = lowerCase(c.keyword);
+    if (key == "done") {
+      validate(m);
+      ++i;
+      return m;
+    }
+    if (key == "material" || key == "path")
+      throw InputError(c.loc, c.keyword,
+                       "material '" + m.id + "' (line " + std::to_string(m.loc.line) + ") has no 'Done' before this line");
+    auto markSet = [&](const std::string& k) {
+      if (auto it = m.setAt.find(k); it != m.setAt.end())
+        throw InputError(c.loc, c.keyword, "is repeated (already set on line " + std::to_string(it->second.line) + ")");
+      m.setAt[k] = c.loc;
+    };
+    if (key == "hardening") {
+      if (c.args.size() != 1)
+        throw InputError(c.loc, c.keyword, "expected one law name or number, e.g. hardening \"JohnsonCook\"");
+      markSet("hardening");
+      std::vector<std::string> names;
+      for (const auto& h : hardeningNames()) names.emplace_back(h.name);
+      const std::string& law = c.args[0].text;
+      bool known = false;
+      for (const auto& h : hardeningNames())
+        if (iequals(h.name, law) || law == std::to_string(h.number)) {
+          known = true;
+          if (!h.available)
+            throw InputError(c.loc, c.keyword,
+                             "the " + std::string(h.name) + " law is not available in this version of mgdriver");
+        }
+      if (!known || !makeHardening(law, m.hardening))
+        throw InputError(c.loc, c.keyword,
+                         "unknown hardening law '" + law +
+                             "'; expected Linear (1), Nonlinear (2), JohnsonCook (3) or Nonlinear2 (6)" +
+                             suggestion(law, names));
+      hardeningSeen = true;
+      continue;
+    }
+    // Material properties (S0 is the page's misprint for S1; Cp an alias of Cv).
+    std::string canonical = key == "s0" ? "s1" : key == "cp" ? "cv" : key;
+    if (key == "s0")
+      warnings.push_back({c.loc, "'S0' is a deprecated alias of S1 (the seed page's table misprint); use S1"});
+    bool handled = false;
+    for (const auto& p : materialProperties()) {
+      if (lowerCase(std::string(p.name)) != canonical) continue;
+      const double v = singleNumber(c);
+      markSet(canonical);
+      p.set(m, v);
+      handled = true;
+      break;
+    }
+    if (handled) continue;
+    for (const auto& ig : ignoredKeywords()) {
+      if (!iequals(ig.name, key)) continue;
+      if (key != "artificialvisc") singleNumber(c);
+      markSet(key);
+      warnings.push_back({c.loc, "'" + c.keyword + "' is ignored: " + std::string(ig.why)});
+      handled = true;
+      break;
+    }
+    if (handled) continue;
+    // Hardening-law properties.
+    const std::string owner = lawOwning(c.keyword);
+    if (!owner.empty()) {
+      if (!hardeningSeen)
+        throw InputError(c.loc, c.keyword,
+                         "hardening property before the hardening line; put 'hardening \"" + owner +
+                             "\"' (or the law it belongs to) before it");
+      const double v = singleNumber(c);
+      if (!setHardeningProperty(m.hardening, c.keyword, v)) {
+        auto names = hardeningPropertyNames(m.hardening);
+        throw InputError(c.loc, c.keyword,
+                         "is not a property of " + std::string(hardeningName(m.hardening)) +
+                             " hardening (it belongs to " + owner + ")" + suggestion(c.keyword, names));
+      }
+      markSet(key);
+      continue;
+    }
+    throw InputError(c.loc, c.keyword,
+                     "unknown material property" + suggestion(c.keyword, materialKeywords()));
+  }
+  throw InputError(head.loc, head.keyword, "material '" + m.id + "' has no closing 'Done'");
+}
+
+}  // namespace mgd

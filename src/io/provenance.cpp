@@ -1,0 +1,91 @@
+#include "mgd/io/provenance.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <sstream>
+
+#ifndef MGD_VERSION
+#define MGD_VERSION "unknown"
+#endif
+
+namespace mgd {
+
+namespace {
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+}  // namespace
+
+std::string fnv1a64Hex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string_view mgdriverVersion() { return MGD_VERSION; }
+
+std::string provenancePathFor(const std::string& csvPath) {
+  const std::string ext = ".csv";
+  if (csvPath.size() > ext.size() && csvPath.compare(csvPath.size() - ext.size(), ext.size(), ext) == 0)
+    return csvPath.substr(0, csvPath.size() - ext.size()) + ".provenance.json";
+  return csvPath + ".provenance.json";
+}
+
+std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::string& csvPath) {
+  const RunResult& r = rep.result;
+  std::ostringstream o;
+  o.precision(17);
+  o << "{\n";
+  o << "  \"mgdriver_version\": " << jsonString(std::string(mgdriverVersion())) << ",\n";
+  o << "  \"input_file\": " << jsonString(scene.file) << ",\n";
+  o << "  \"input_fnv1a64\": " << jsonString(fnv1a64Hex(scene.text)) << ",\n";
+  o << "  \"output_csv\": " << jsonString(csvPath) << ",\n";
+  o << "  \"material\": " << jsonString(scene.material().id) << ",\n";
+  o << "  \"material_type\": " << jsonString(std::string(materialTypeName(scene.material().type))) << ",\n";
+  o << "  \"hardening\": " << jsonString(std::string(hardeningName(scene.material().hardening))) << ",\n";
+  o << "  \"conventions\": " << jsonString(scene.material().nairnCompat ? "nairnCompat" : "SPEC") << ",\n";
+  o << "  \"integrator\": " << jsonString(r.integrator) << ",\n";
+  o << "  \"steps\": " << r.stepsUsed << ",\n";
+  o << "  \"rtol\": " << rep.options.rtol << ",\n";
+  o << "  \"atol\": " << rep.options.atol << ",\n";
+  o << "  \"status\": " << jsonString(r.ok ? "ok" : "failed") << ",\n";
+  if (!r.ok) o << "  \"failure\": " << jsonString(r.failure) << ",\n";
+  o << "  \"rows\": " << r.rows.size() << ",\n";
+  o << "  \"wall_s\": " << rep.wallSeconds << ",\n";
+  o << "  \"stats\": {\"steps\": " << r.stats.steps << ", \"rhs_evals\": " << r.stats.rhsEvals
+    << ", \"jac_evals\": " << r.stats.jacEvals << ", \"err_test_fails\": " << r.stats.errTestFails
+    << ", \"conv_fails\": " << r.stats.convFails << ", \"events\": " << r.stats.events
+    << ", \"plastic_steps\": " << r.stats.plasticSteps << "},\n";
+  o << "  \"notes\": [";
+  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << jsonString(r.notes[i]);
+  o << "],\n";
+  o << "  \"warnings\": [";
+  for (std::size_t i = 0; i < scene.warnings.size(); ++i)
+    o << (i ? ", " : "") << jsonString(formatLoc(scene.warnings[i].loc) + scene.warnings[i].message);
+  o << "]\n}\n";
+  return o.str();
+}
+
+}  // namespace mgd

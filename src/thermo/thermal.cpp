@@ -1,0 +1,23 @@
+#include "mgd/thermo/thermal.hpp"
+
+#include "mgd/io/diagnostics.hpp"
+
+namespace mgd {
+
+std::string_view thermalModeName(ThermalMode m) {
+  switch (m) {
+    case ThermalMode::Adiabatic: return "adiabatic";
+    case ThermalMode::Isothermal: return "isothermal";
+    case ThermalMode::PrescribedTemperature: return "temperature";
+    case ThermalMode::PrescribedHeating: return "heating";
+  }
+  return "?";
+}
+
+std::optional<ThermalMode> parseThermalMode(std::string_view w) {
+  if (iequals(w, "adiabatic")) return ThermalMode::Adiabatic;
+  if (iequals(w, "isothermal")) return ThermalMode::Isothermal;
+  return std::nullopt;
+}
+
+}  // namespace mgd
