@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Command-line contract (SPEC §7): exit codes 0/1/2, --help on every subcommand, errors naming file
+# and line, outputs written aside (an existing output survives a failed or rejected run).
+# Usage: test_cli.sh MGDRIVER SOURCE_DIR
+set -u
+MGD=$1
+SRC=$2
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+pass=0
+fail=0
+check() {  # check NAME EXPECTED_CODE ACTUAL_CODE [grep-pattern file]
+  local name=$1 want=$2 got=$3
+  if [ "$want" != "$got" ]; then
+    echo "FAIL: $name: exit code $got, expected $want"; fail=$((fail + 1)); return
+  fi
+  if [ $# -ge 5 ] && ! grep -q -- "$4" "$5"; then
+    echo "FAIL: $name: output lacks '$4':"; cat "$5"; fail=$((fail + 1)); return
+  fi
+  pass=$((pass + 1))
+}
+
+"$MGD" --help >out.txt 2>&1; check "top-level --help" 0 $? "run" out.txt
+"$MGD" run --help >out.txt 2>&1; check "run --help" 0 $? "PATHFILE" out.txt
+"$MGD" check --help >out.txt 2>&1; check "check --help" 0 $? "PATHFILE" out.txt
+"$MGD" >out.txt 2>&1; check "no subcommand" 2 $?
+"$MGD" frobnicate >out.txt 2>&1; check "unknown subcommand" 2 $?
+"$MGD" run >out.txt 2>&1; check "run without PATHFILE" 2 $? "PATHFILE" out.txt
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --steps -5 >out.txt 2>&1; check "negative --steps" 2 $?
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --integrator nope >out.txt 2>&1
+check "unknown integrator" 2 $? "unknown integrator" out.txt
+"$MGD" run missing.path >out.txt 2>&1; check "missing file" 2 $? "missing.path" out.txt
+
+# A good run writes the CSV and its provenance, prints a summary.
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" -o good.csv >out.txt 2>&1; check "good run" 0 $? "final:" out.txt
+head -1 good.csv | grep -q '^t_s,F11,F12,F13,F21,F22,F23,F31,F32,F33,J,sxx_MPa,syy_MPa,szz_MPa,syz_MPa,sxz_MPa,sxy_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,phi_J_kg'
+check "CSV header" 0 $?
+[ "$(wc -l <good.csv)" = 202 ]; check "201 rows + header" 0 $?
+grep -q '"integrator": "incremental"' good.provenance.json; check "provenance sidecar" 0 $?
+ls ./*.tmp-* >/dev/null 2>&1; check "no temporary left" 2 $?
+"$MGD" check "$SRC/paths/copper_uniaxial_strain_1e3.path" >out.txt 2>&1; check "check" 0 $? "HEL" out.txt
+
+# Bad input: exit 2, message with file:line, existing output untouched.
+echo "precious" >keep.csv
+sed 's/^  Cjc 0.025/  Cjcc 0.025/' "$SRC/paths/copper_uniaxial_strain_1e3.path" >bad.path
+"$MGD" run bad.path -o keep.csv >out.txt 2>&1; check "misspelled keyword" 2 $? "bad.path:15: error: 'Cjcc'.*did you mean 'Cjc'" out.txt
+[ "$(cat keep.csv)" = precious ]; check "output untouched after bad input" 0 $?
+
+# A run that fails (explicit step drives T negative): exit 1, partial rows aside, output untouched.
+cat >fail.path <<'P'
+Material "cu","Copper","MGEOSMaterial"
+  C0 3933
+  S1 1.5
+  gamma0 1.99
+  rho 8.96
+  G 0
+  Cv 385
+Done
+Path
+  Output every
+  Ramp 1e-3 F11 1.2
+  Ramp 1e-3 F11 3
+Done
+P
+"$MGD" run fail.path -o keep.csv --steps 3 >out.txt 2>&1; check "failed run" 1 $? "segment 2 (Ramp, line 12)" out.txt
+[ "$(cat keep.csv)" = precious ]; check "output untouched after failed run" 0 $?
+[ -s keep.partial.csv ]; check "partial file written" 0 $?
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" = 0 ]
