@@ -38,6 +38,8 @@ add_library(mgd
   src/path/path.cpp
   src/thermo/thermal.cpp
   src/integrate/incremental.cpp
+  src/integrate/mixed_control.cpp
+  src/integrate/shock.cpp
   src/integrate/driver.cpp
   src/io/diagnostics.cpp
   src/io/lexer.cpp

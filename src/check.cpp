@@ -35,7 +35,7 @@ std::string checkReport(const Scene& scene) {
   out += line("HEL, MG pressure: p(eta_HEL)+2Y/3", d.helMG * 1e-6, "MPa");
   char buf[200];
   std::snprintf(buf, sizeof buf, "path: %zu segment(s), %.6g s, T0 = %.6g K, %s\n", p.segments.size(), p.duration(),
-                p.T0, std::string(thermalModeName(p.thermal)).c_str());
+                p.T0, std::string(thermalModeName(p.thermal.mode)).c_str());
   out += buf;
   for (const auto& w : scene.warnings) out += "warning: " + formatLoc(w.loc) + w.message + "\n";
   return out;

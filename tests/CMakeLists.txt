@@ -4,6 +4,7 @@ add_executable(mgd_tests
   unit/test_eos.cpp
   unit/test_hardening.cpp
   unit/test_return_map.cpp
+  unit/test_parser.cpp
   verification/test_material_point.cpp
   verification/test_incremental_order.cpp
 )

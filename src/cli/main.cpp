@@ -55,14 +55,14 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   const std::string prov = mgd::provenancePathFor(out);
   if (!rep.result.ok) {
     const std::string partial = partialPathFor(out);
-    mgd::writeFileAtomically(partial, mgd::renderCsv(rep.result.rows));
+    mgd::writeFileAtomically(partial, mgd::renderCsv(rep.result.rows, scene.path.hasShocks()));
     mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial));
     std::cerr << "mgdriver: run failed: " << rep.result.failure << "\n"
               << "mgdriver: the " << rep.result.rows.size() << " rows computed until then are in '" << partial
               << "'; '" << out << "' was not written\n";
     return kExitFailed;
   }
-  mgd::writeFileAtomically(out, mgd::renderCsv(rep.result.rows));
+  mgd::writeFileAtomically(out, mgd::renderCsv(rep.result.rows, scene.path.hasShocks()));
   mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out));
   printSummary(rep, out);
   return kExitOk;

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "mgd/integrate/mixed_control.hpp"
+#include "mgd/integrate/shock.hpp"
+
 namespace mgd {
 
 namespace {
@@ -13,29 +16,32 @@ constexpr double kTimeMerge = 1e-12;
 
 std::string segmentLabel(const PathSpec& path, std::size_t k) {
   const Segment& s = path.segments[k];
-  return "segment " + std::to_string(k + 1) + " (" + s.kind + ", line " + std::to_string(s.loc.line) + ")";
+  return "segment " + std::to_string(k + 1) + " (" + s.keyword + ", line " + std::to_string(s.loc.line) + ")";
 }
 
 }  // namespace
 
-std::vector<double> outputTimes(const PathSpec& path, const std::vector<double>& stepTimes) {
+std::vector<double> outputTimes(const PathSpec& path) {
   const double D = path.duration();
   std::vector<double> t;
-  switch (path.output.mode) {
-    case OutputControl::Mode::EveryStep:
-      t.push_back(0.0);
-      t.insert(t.end(), stepTimes.begin(), stepTimes.end());
-      break;
-    case OutputControl::Mode::Rows:
-      for (long i = 0; i < path.output.rows; ++i)
-        t.push_back(D * static_cast<double>(i) / static_cast<double>(path.output.rows - 1));
-      break;
-    case OutputControl::Mode::Times:
-      t = path.output.times;
-      break;
-  }
+  if (path.output.mode == OutputControl::Mode::Rows)
+    for (long i = 0; i < path.output.rows; ++i)
+      t.push_back(D * static_cast<double>(i) / static_cast<double>(path.output.rows - 1));
+  else if (path.output.mode == OutputControl::Mode::Times)
+    t = path.output.times;
   for (auto& x : t) x = std::clamp(x, 0.0, D);
   return t;
+}
+
+std::vector<long> stepsPerSegment(const PathSpec& path, long N) {
+  const double D = path.duration();
+  std::vector<long> n;
+  for (const auto& s : path.segments) {
+    long nk = std::max<long>(1, std::lround(static_cast<double>(N) * s.duration / D));
+    if (s.kind == SegmentKind::Shock) nk = std::max(nk, kShockMinSteps);
+    n.push_back(nk);
+  }
+  return n;
 }
 
 RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
@@ -44,63 +50,93 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
   res.notes.push_back(
       "incremental: p is computed from U at the start of each step (NairnMPM), so p and U of a row agree to first "
       "order in the step; the CSV holds the stress the algorithm holds");
-  const Trajectory traj(path);
-  const double D = traj.duration();
+  const double D = path.duration();
   const long N = opt.steps.value_or(path.steps.value_or(kDefaultSteps));
-
-  // Step end times: uniform within each segment, plus the requested output times.
-  std::vector<double> uniform;
-  std::vector<std::size_t> segOf;
-  for (std::size_t k = 0; k < traj.size(); ++k) {
-    const double t0 = traj.startTime(k), t1 = traj.endTime(k);
-    const long nk = std::max<long>(1, std::lround(static_cast<double>(N) * (t1 - t0) / D));
-    for (long j = 1; j <= nk; ++j) uniform.push_back(j == nk ? t1 : t0 + (t1 - t0) * static_cast<double>(j) / static_cast<double>(nk));
-  }
-  std::vector<double> outT = outputTimes(path, uniform);
-  std::vector<double> grid = uniform;
-  grid.insert(grid.end(), outT.begin(), outT.end());
-  std::sort(grid.begin(), grid.end());
-  std::vector<double> steps;
-  for (double t : grid)
-    if (t > kTimeMerge * D && (steps.empty() || t - steps.back() > kTimeMerge * D)) steps.push_back(t);
-  // Segment ends are exact: snap each merged time to the nearest segment end when it is one.
-  for (auto& t : steps)
-    for (std::size_t k = 0; k < traj.size(); ++k)
-      if (std::abs(t - traj.endTime(k)) <= kTimeMerge * D) t = traj.endTime(k);
-
-  auto isOutput = [&](double t, std::size_t& next) {
+  const std::vector<long> nSeg = stepsPerSegment(path, N);
+  const bool every = path.output.mode == OutputControl::Mode::EveryStep;
+  const std::vector<double> outT = outputTimes(path);
+  std::size_t nextOut = 0;
+  auto takeOutputsUpTo = [&](double t) {
     bool hit = false;
-    while (next < outT.size() && outT[next] <= t + kTimeMerge * D) {
+    while (nextOut < outT.size() && outT[nextOut] <= t + kTimeMerge * D) {
       hit = true;
-      ++next;
+      ++nextOut;
     }
     return hit;
   };
 
   PointState state = model.initialState();
-  std::size_t nextOut = 0;
-  if (isOutput(0.0, nextOut)) res.rows.push_back({state, 0});
-  std::size_t k = 0;
-  PointState next;
-  for (double t1 : steps) {
-    while (k + 1 < traj.size() && t1 > traj.endTime(k) + kTimeMerge * D) ++k;
-    const double dt = t1 - state.t;
-    ThermalStep th;
-    th.mode = traj.thermal(k);
-    const StepStatus st = model.incrementalStep(state, traj.F(k, t1), dt, th, next);
-    ++res.stats.rhsEvals;
-    if (!st.ok()) {
+  double up = 0.0;  // particle velocity carried from shock to shock
+  if (every || takeOutputsUpTo(0.0)) res.rows.push_back({state, 0});
+  double tSegStart = 0.0;
+  const RigidRotation noRotation;
+  const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
+
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    const Segment& seg = path.segments[k];
+    const double tSegEnd = tSegStart + seg.duration;
+    auto fail = [&](double t, const std::string& why) {
       std::ostringstream o;
-      o << segmentLabel(path, k) << ", step ending at t = " << t1 << " s: " << st.message;
+      o << segmentLabel(path, k) << ", step ending at t = " << t << " s: " << why;
       res.ok = false;
       res.failure = o.str();
+      res.stepsUsed = res.stats.steps;
       return res;
+    };
+    const Mat3 R0 = rot.R(tSegStart);
+    const Mat3 Fbase0 = R0.transpose() * state.F;
+    const Mat3 sigBase0 = R0.transpose() * state.sigma() * R0;
+    const SegmentPlan plan(path, k, Fbase0, sigBase0, state.T, tSegStart);
+
+    if (seg.kind == SegmentKind::Shock) {
+      ShockResult sr = shockJump(model, plan, rot, state, up, nSeg[k], res.stats);
+      if (!sr.ok) return fail(tSegEnd, sr.message);
+      state = sr.state;
+      state.t = tSegEnd;
+      up = sr.up;
+      res.rows.push_back({state, k, true, sr.Us, sr.up});
+      takeOutputsUpTo(tSegEnd);  // rows inside the rise time are not output: the shock row stands for them
+      tSegStart = tSegEnd;
+      continue;
     }
-    if (next.alpha > state.alpha) ++res.stats.plasticSteps;
-    state = next;
-    state.t = t1;
-    ++res.stats.steps;
-    if (isOutput(t1, nextOut)) res.rows.push_back({state, k});
+
+    // Step ends: uniform in the segment, plus the requested output times inside it.
+    std::vector<double> ends;
+    for (long j = 1; j <= nSeg[k]; ++j)
+      ends.push_back(j == nSeg[k] ? tSegEnd
+                                  : tSegStart + seg.duration * static_cast<double>(j) / static_cast<double>(nSeg[k]));
+    for (std::size_t o = nextOut; o < outT.size() && outT[o] < tSegEnd; ++o)
+      if (outT[o] > tSegStart) ends.push_back(outT[o]);
+    std::sort(ends.begin(), ends.end());
+    std::vector<double> merged;
+    for (double t : ends)
+      if (t > tSegStart + kTimeMerge * D && (merged.empty() || t - merged.back() > kTimeMerge * D)) merged.push_back(t);
+    if (merged.empty() || merged.back() != tSegEnd) {
+      if (!merged.empty() && tSegEnd - merged.back() <= kTimeMerge * D) merged.back() = tSegEnd;
+      else merged.push_back(tSegEnd);
+    }
+
+    MixedControlSolver mixed(model, plan, rot);
+    PointState next;
+    for (double t1 : merged) {
+      const double dt = t1 - state.t;
+      const ThermalStep th = plan.thermalStep(state.t, t1, state.T);
+      StepStatus st;
+      if (plan.freeComponents().empty()) {
+        const Mat3 F1 = rot.R(t1) * plan.Fprescribed(t1);
+        st = model.incrementalStep(state, F1, dt, th, next);
+        ++res.stats.rhsEvals;
+      } else {
+        st = mixed.step(state, t1, th, next, res.stats);
+      }
+      if (!st.ok()) return fail(t1, st.message);
+      if (next.alpha > state.alpha) ++res.stats.plasticSteps;
+      state = next;
+      state.t = t1;
+      ++res.stats.steps;
+      if (every ? true : takeOutputsUpTo(t1)) res.rows.push_back({state, k});
+    }
+    tSegStart = tSegEnd;
   }
   res.stepsUsed = res.stats.steps;
   return res;

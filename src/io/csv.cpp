@@ -14,12 +14,16 @@
 
 namespace mgd {
 
-const std::vector<std::string>& csvColumns() {
-  static const std::vector<std::string> cols = {
+std::vector<std::string> csvColumns(bool shockColumns) {
+  std::vector<std::string> cols = {
       "t_s",     "F11",     "F12",     "F13",     "F21",     "F22",    "F23",    "F31",
       "F32",     "F33",     "J",       "sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa",
       "sxy_MPa", "p_MPa",   "seq_MPa", "U_J_kg",  "T_K",     "alpha",  "phi_J_kg", "eta",
       "q_J_kg",  "segment"};
+  if (shockColumns) {
+    cols.emplace_back("Us_m_s");
+    cols.emplace_back("up_m_s");
+  }
   return cols;
 }
 
@@ -37,9 +41,9 @@ std::vector<double> csvValues(const OutputRow& row) {
           static_cast<double>(row.segment + 1)};
 }
 
-std::string renderCsv(const std::vector<OutputRow>& rows) {
+std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns) {
   std::string out;
-  const auto& cols = csvColumns();
+  const auto cols = csvColumns(shockColumns);
   for (std::size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
   out += '\n';
   char buf[32];
@@ -50,6 +54,14 @@ std::string renderCsv(const std::vector<OutputRow>& rows) {
       std::snprintf(buf, sizeof buf, "%.17g", x);
       if (c) out += ',';
       out += buf;
+    }
+    if (shockColumns && r.shock) {
+      std::snprintf(buf, sizeof buf, ",%.17g", r.Us);
+      out += buf;
+      std::snprintf(buf, sizeof buf, ",%.17g", r.up);
+      out += buf;
+    } else if (shockColumns) {
+      out += ",,";
     }
     out += '\n';
   }
@@ -118,7 +130,11 @@ CsvTable parseCsv(const std::string& text, const std::string& fileName) {
       const char* b = cells[c].c_str();
       char* e = nullptr;
       const double v = std::strtod(b, &e);
-      if (cells[c].empty() || *e != '\0')
+      if (cells[c].empty()) {
+        row.push_back(std::nan(""));
+        continue;
+      }
+      if (*e != '\0')
         throw InputError({fileName, lineNo}, t.columns[c], "expected a number, got '" + cells[c] + "'");
       row.push_back(v);
     }

@@ -29,14 +29,15 @@ std::vector<Command> lexCommands(const std::string& text, const std::string& fil
       if (c == '"') {
         const std::size_t close = line.find('"', i + 1);
         if (close == std::string::npos)
-          throw InputError(loc, "", "unterminated quoted string (expected a closing \")");
+          throw InputError(loc, toks.empty() ? std::string{} : toks.front().text,
+                           "unterminated quoted string (expected a closing \")");
         toks.push_back({line.substr(i + 1, close - i - 1), true});
         i = close + 1;
         continue;
       }
       std::size_t j = i;
       while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != ',' && line[j] != '#' &&
-             line[j] != '"')
+             line[j] != '"' && line[j] != '\f' && line[j] != '\v')
         ++j;
       toks.push_back({line.substr(i, j - i), false});
       i = j;
@@ -71,7 +72,8 @@ double parseNumber(const Token& tok, const Command& cmd, const std::string& what
   const bool plain = s.find_first_not_of("0123456789+-.eE") == std::string::npos;
   if (!consumed || !plain || s.empty())
     throw InputError(cmd.loc, cmd.keyword, "expected a number for " + what + ", got '" + s + "'");
-  if (!std::isfinite(v) || errno == ERANGE)
+  // ERANGE on underflow (e.g. 1e-310) still gives a finite, usable value; overflow gives inf.
+  if (!std::isfinite(v) || (errno == ERANGE && std::abs(v) > 1.0))
     throw InputError(cmd.loc, cmd.keyword, what + " = '" + s + "' is not a finite number");
   return v;
 }

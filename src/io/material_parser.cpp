@@ -41,7 +41,7 @@ const std::vector<MaterialProperty>& materialProperties() {
        [](MaterialSpec& m, double v) { m.nairnCompat = v != 0.0; }},
       {"Kmax", "HEMGEOSMaterial: cap on K/K0 in compression", [](MaterialSpec& m, double v) { m.Kmax = v; }},
       {"UJOption", "HEMGEOSMaterial: tension volumetric energy option 0, 1 or 2",
-       [](MaterialSpec& m, double v) { m.UJOption = static_cast<int>(v); }},
+       [](MaterialSpec& m, double v) { m.UJOption = (v == 0.0 || v == 1.0 || v == 2.0) ? static_cast<int>(v) : -1; }},
   };
   return props;
 }
@@ -113,7 +113,8 @@ void validate(const MaterialSpec& m) {
     fail(m.wasSet("kmax") ? "kmax" : "ujoption", m.wasSet("kmax") ? "Kmax" : "UJOption",
          "applies to HEMGEOSMaterial only");
   if (m.UJOption < 0 || m.UJOption > 2) fail("ujoption", "UJOption", "must be 0, 1 or 2");
-  if (!(m.eos.etaMax() > 0.0)) fail("s1", "S1", "the S coefficients leave no compression range");
+  if (const auto* lin = std::get_if<LinearHardening>(&m.hardening); lin && m.wasSet("ep") && lin->Ep < 0.0)
+    fail("ep", "Ep", "must be >= 0 (use Khard < 0 with yieldMin for softening)");
   if (auto msg = validateHardening(m.hardening); !msg.empty()) {
     // Name the line of the offending property when the message starts with its keyword.
     const std::string key = msg.substr(0, msg.find(' '));

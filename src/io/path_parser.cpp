@@ -1,10 +1,14 @@
+#include "mgd/io/csv.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/material_parser.hpp"
 #include "mgd/io/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
+
+#include "mgd/units.hpp"
 
 namespace mgd {
 
@@ -17,8 +21,16 @@ const std::vector<std::pair<std::string, std::string>>& pathHelp() {
       {"Thermal", "Thermal adiabatic|isothermal: thermal mode of every segment (default adiabatic)"},
       {"Steps", "Steps N: incremental step count for the whole path (default 10000; --steps overrides)"},
       {"Output", "Output every | Output rows N | Output times t1 t2 ...: which states become CSV rows"},
-      {"Ramp", "Ramp DURATION F11 v [F12 v ...] [thermal MODE]: F components linear in time to targets"},
-      {"Hold", "Hold DURATION [thermal MODE]: F fixed for a time"},
+      {"Rotation", "Rotation RATE [axis x|y|z]: superpose a rigid rotation at RATE rad/s on the whole path"},
+      {"Ramp", "Ramp DURATION {Fij v | sij v} [thermal MODE [v]]: F components linear in time to targets; "
+               "a Cauchy stress target sij (MPa) frees the matching F component (mixed control)"},
+      {"Hold", "Hold DURATION {sij v} [thermal MODE [v]]: F fixed for a time (stress targets free components)"},
+      {"Velgrad", "Velgrad DURATION Lij v ... [thermal MODE [v]]: constant velocity gradient L (1/s)"},
+      {"Shock", "Shock eta V | up V | stress V [rise T]: Rankine-Hugoniot jump in uniaxial strain along x to a "
+                "compression eta, particle velocity up (m/s) or longitudinal stress (MPa), over rise time T (s)"},
+      {"Table", "Table FILE.csv [thermal MODE [v]]: F(t) (and T(t)) from a CSV with columns t_s, Fij..., T_K"},
+      {"Repeat", "Repeat N ... End: the segments in between, N times"},
+      {"End", "End: closes a Repeat"},
       {"Done", "Done: ends the path block"},
   };
   return h;
@@ -30,55 +42,211 @@ std::vector<std::string> keywordsOf(const std::vector<std::pair<std::string, std
   return k;
 }
 
-int parseFComponent(const std::string& w) {
-  if (w.size() == 3 && (w[0] == 'F' || w[0] == 'f') && w[1] >= '1' && w[1] <= '3' && w[2] >= '1' && w[2] <= '3')
+/// Default shock rise time, s: rate-dependent hardening needs a finite strain rate (SPEC §3.6).
+constexpr double kDefaultShockRise = 1e-9;
+
+/// "F11".."F33" for row-major index 0..8.
+std::string fComponentName(int comp) {
+  std::string n(3, 'F');
+  n[1] = static_cast<char>('1' + comp / 3);
+  n[2] = static_cast<char>('1' + comp % 3);
+  return n;
+}
+
+int parseFComponent(const std::string& w, char letter) {
+  if (w.size() == 3 && std::tolower(static_cast<unsigned char>(w[0])) == letter && w[1] >= '1' && w[1] <= '3' &&
+      w[2] >= '1' && w[2] <= '3')
     return 3 * (w[1] - '1') + (w[2] - '1');
   return -1;
 }
 
-ThermalMode thermalArg(const Command& c, const Token& t) {
-  auto m = parseThermalMode(t.text);
-  if (!m)
-    throw InputError(c.loc, c.keyword,
-                     "unknown thermal mode '" + t.text + "'; expected adiabatic or isothermal" +
-                         suggestion(t.text, {"adiabatic", "isothermal"}));
-  return *m;
+int parseStressComponent(const std::string& w) {
+  for (std::size_t j = 0; j < kStressNames.size(); ++j)
+    if (iequals(w, kStressNames[j])) return static_cast<int>(j);
+  return -1;
 }
 
-Segment parseSegment(const Command& c) {
+/// "thermal MODE [value]" starting at args[a] == "thermal"; returns the index of the last consumed arg.
+std::size_t parseThermalClause(const Command& c, std::size_t a, ThermalSpec& out, bool segmentLevel,
+                               bool* heatIsRate = nullptr) {
+  if (a + 1 >= c.args.size()) throw InputError(c.loc, c.keyword, "'thermal' needs a mode");
+  const Token& t = c.args[++a];
+  auto m = parseThermalMode(t.text);
+  const std::vector<std::string> modes = segmentLevel
+      ? std::vector<std::string>{"adiabatic", "isothermal", "temperature", "heating", "heatrate"}
+      : std::vector<std::string>{"adiabatic", "isothermal"};
+  const bool allowed = m && (segmentLevel || *m == ThermalMode::Adiabatic || *m == ThermalMode::Isothermal);
+  if (!allowed)
+    throw InputError(c.loc, c.keyword,
+                     "unknown thermal mode '" + t.text + "'; expected " +
+                         (segmentLevel ? "adiabatic, isothermal, temperature T, heating Q (J/kg) or heatrate W (W/kg)"
+                                       : "adiabatic or isothermal (temperature and heating are per segment)") +
+                         suggestion(t.text, modes));
+  out.mode = *m;
+  if (*m == ThermalMode::PrescribedTemperature || *m == ThermalMode::PrescribedHeating) {
+    if (a + 1 >= c.args.size()) throw InputError(c.loc, c.keyword, "'thermal " + t.text + "' needs a value");
+    const double v = parseNumber(c.args[++a], c, "the " + t.text + " value");
+    if (*m == ThermalMode::PrescribedTemperature) {
+      if (!(v > 0.0)) throw InputError(c.loc, c.keyword, "the prescribed temperature must be > 0 K");
+      out.Tend = v;
+    } else {
+      out.heat = v;
+      if (heatIsRate) *heatIsRate = iequals(t.text, "heatrate");
+    }
+  }
+  return a;
+}
+
+Segment parseSegment(const Command& c, const std::string& baseDir) {
   Segment s;
   s.loc = c.loc;
-  s.kind = iequals(c.keyword, "Hold") ? "Hold" : "Ramp";
-  if (c.args.empty())
-    throw InputError(c.loc, c.keyword, "expected a duration in seconds first, e.g. '" + s.kind + " 1e-4" +
-                                           (s.kind == "Ramp" ? " F11 0.9'" : "'"));
-  s.duration = parseNumber(c.args[0], c, "the duration (s)");
-  if (!(s.duration > 0.0)) throw InputError(c.loc, c.keyword, "the duration must be > 0 s");
-  for (std::size_t a = 1; a < c.args.size(); ++a) {
+  s.keyword = c.keyword;
+  const std::string kw = c.keyword;
+  if (iequals(kw, "Hold")) s.kind = SegmentKind::Hold;
+  else if (iequals(kw, "Velgrad")) s.kind = SegmentKind::Velgrad;
+  else if (iequals(kw, "Shock")) s.kind = SegmentKind::Shock;
+  else if (iequals(kw, "Table")) s.kind = SegmentKind::Table;
+  else s.kind = SegmentKind::Ramp;
+
+  std::size_t a = 0;
+  if (s.kind == SegmentKind::Shock) {
+    if (c.args.size() < 2)
+      throw InputError(c.loc, kw, "expected a target: 'Shock eta 0.1', 'Shock up 500' (m/s) or 'Shock stress 20000' (MPa)");
+    const std::string& by = c.args[0].text;
+    const double v = parseNumber(c.args[1], c, "the shock target");
+    if (iequals(by, "eta")) {
+      s.shockBy = ShockTarget::Eta;
+      if (!(v > 0.0 && v < 1.0)) throw InputError(c.loc, kw, "the target eta must be in (0, 1)");
+    } else if (iequals(by, "up")) {
+      s.shockBy = ShockTarget::ParticleVelocity;
+      if (!(v > 0.0)) throw InputError(c.loc, kw, "the target particle velocity must be > 0 m/s");
+    } else if (iequals(by, "stress")) {
+      s.shockBy = ShockTarget::LongitudinalStress;
+      if (!(v > 0.0)) throw InputError(c.loc, kw, "the target longitudinal stress must be > 0 MPa (compression)");
+    } else {
+      throw InputError(c.loc, kw, "unknown shock target '" + by + "'; expected eta, up or stress" +
+                                      suggestion(by, {"eta", "up", "stress"}));
+    }
+    s.shockValue = s.shockBy == ShockTarget::LongitudinalStress ? v * units::MPa : v;
+    s.duration = kDefaultShockRise;
+    for (a = 2; a < c.args.size(); ++a) {
+      if (iequals(c.args[a].text, "rise") && a + 1 >= c.args.size()) {
+        throw InputError(c.loc, kw, "'rise' needs a value (s)");
+      } else if (iequals(c.args[a].text, "rise")) {
+        s.duration = parseNumber(c.args[++a], c, "the rise time (s)");
+        if (!(s.duration > 0.0)) throw InputError(c.loc, kw, "the rise time must be > 0 s");
+      } else {
+        throw InputError(c.loc, kw, "unexpected '" + c.args[a].text + "'; expected 'rise T'" +
+                                        suggestion(c.args[a].text, {"rise"}));
+      }
+    }
+    return s;
+  }
+
+  if (s.kind == SegmentKind::Table) {
+    if (c.args.empty()) throw InputError(c.loc, kw, "expected a CSV file name: 'Table history.csv'");
+    s.tableFile = c.args[0].text;
+    const std::string full = (!s.tableFile.empty() && s.tableFile[0] == '/') || baseDir.empty()
+                                 ? s.tableFile : baseDir + "/" + s.tableFile;
+    const CsvTable t = parseCsv(readTextFile(full), full);
+    const int it = t.columnIndex("t_s");
+    if (it < 0) throw InputError({full, 1}, "t_s", "the table needs a time column 't_s'");
+    if (t.rows.size() < 2) throw InputError({full, 0}, "", "the table needs at least two rows");
+    const int iT = t.columnIndex("T_K");
+    bool anyF = false;
+    for (int comp = 0; comp < 9; ++comp) {
+      const std::string name = fComponentName(comp);
+      s.tableHasF[static_cast<std::size_t>(comp)] = t.columnIndex(name) >= 0;
+      anyF = anyF || s.tableHasF[static_cast<std::size_t>(comp)];
+    }
+    if (!anyF && iT < 0) throw InputError({full, 1}, "", "the table has no F11..F33 or T_K column");
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      const double tr = t.rows[r][static_cast<std::size_t>(it)];
+      if (r == 0 && tr != 0.0) throw InputError({full, 2}, "t_s", "the first time must be 0 (times are relative to the segment start)");
+      if (r > 0 && !(tr > s.tableTime.back()))
+        throw InputError({full, static_cast<int>(r) + 2}, "t_s", "times must be increasing");
+      s.tableTime.push_back(tr);
+      std::array<double, 9> F{};
+      for (int comp = 0; comp < 9; ++comp) {
+        const std::string name = fComponentName(comp);
+        const int ic = t.columnIndex(name);
+        F[static_cast<std::size_t>(comp)] = ic >= 0 ? t.rows[r][static_cast<std::size_t>(ic)] : 0.0;
+      }
+      s.tableF.push_back(F);
+      if (iT >= 0) {
+        const double T = t.rows[r][static_cast<std::size_t>(iT)];
+        if (!(T > 0.0)) throw InputError({full, static_cast<int>(r) + 2}, "T_K", "temperatures must be > 0 K");
+        s.tableTemperature.push_back(T);
+      }
+    }
+    s.duration = s.tableTime.back();
+    a = 1;
+  } else {
+    if (c.args.empty())
+      throw InputError(c.loc, kw, "expected a duration in seconds first, e.g. '" + kw + " 1e-4" +
+                                      (s.kind == SegmentKind::Ramp ? " F11 0.9'" : "'"));
+    s.duration = parseNumber(c.args[0], c, "the duration (s)");
+    if (!(s.duration > 0.0)) throw InputError(c.loc, kw, "the duration must be > 0 s");
+    a = 1;
+  }
+  bool anyTarget = false;
+  std::vector<int> givenL;
+  for (; a < c.args.size(); ++a) {
     const std::string& w = c.args[a].text;
     if (iequals(w, "thermal")) {
-      if (a + 1 >= c.args.size()) throw InputError(c.loc, c.keyword, "'thermal' needs a mode (adiabatic or isothermal)");
-      s.thermal = thermalArg(c, c.args[++a]);
+      if (s.thermal) throw InputError(c.loc, kw, "'thermal' is given twice");
+      ThermalSpec th;
+      bool rate = false;
+      a = parseThermalClause(c, a, th, true, &rate);
+      if (rate) th.heat *= s.duration;  // W/kg -> J/kg over the segment
+      s.thermal = th;
       continue;
     }
-    const int comp = parseFComponent(w);
-    if (comp < 0 || s.kind == "Hold") {
+    const int fc = s.kind == SegmentKind::Ramp ? parseFComponent(w, 'f') : -1;
+    const int lc = s.kind == SegmentKind::Velgrad ? parseFComponent(w, 'l') : -1;
+    const int sc = (s.kind == SegmentKind::Ramp || s.kind == SegmentKind::Hold) ? parseStressComponent(w) : -1;
+    if (fc < 0 && lc < 0 && sc < 0) {
       std::vector<std::string> opts = {"thermal"};
-      if (s.kind == "Ramp")
+      std::string expected;
+      if (s.kind == SegmentKind::Ramp) {
         for (const char* f : {"F11", "F12", "F13", "F21", "F22", "F23", "F31", "F32", "F33"}) opts.emplace_back(f);
-      throw InputError(c.loc, c.keyword,
-                       "unexpected '" + w + "'; expected " +
-                           (s.kind == "Ramp" ? "an F component (F11..F33) followed by its target, or 'thermal MODE'"
-                                             : "only 'thermal MODE' after the duration") +
-                           suggestion(w, opts));
+        expected = "an F component (F11..F33) or a stress component (sxx syy szz syz sxz sxy) with its target, or 'thermal MODE'";
+      } else if (s.kind == SegmentKind::Velgrad) {
+        for (const char* f : {"L11", "L12", "L13", "L21", "L22", "L23", "L31", "L32", "L33"}) opts.emplace_back(f);
+        expected = "a velocity-gradient component (L11..L33) with its value (1/s), or 'thermal MODE'";
+      } else if (s.kind == SegmentKind::Hold) {
+        expected = "a stress component (sxx ... sxy) with its target, or 'thermal MODE'";
+      } else {
+        expected = "'thermal MODE' after the file name";
+      }
+      if (s.kind == SegmentKind::Ramp || s.kind == SegmentKind::Hold)
+        for (const char* n : kStressNames) opts.emplace_back(n);
+      throw InputError(c.loc, kw, "unexpected '" + w + "'; expected " + expected + suggestion(w, opts));
     }
-    if (a + 1 >= c.args.size()) throw InputError(c.loc, c.keyword, "'" + w + "' needs a target value");
-    auto& slot = s.Ftarget[static_cast<std::size_t>(comp)];
-    if (slot) throw InputError(c.loc, c.keyword, "'" + w + "' is given twice");
-    slot = parseNumber(c.args[++a], c, w);
+    if (a + 1 >= c.args.size()) throw InputError(c.loc, kw, "'" + w + "' needs a value");
+    const double v = parseNumber(c.args[++a], c, w);
+    if (fc >= 0) {
+      auto& slot = s.Ftarget[static_cast<std::size_t>(fc)];
+      if (slot) throw InputError(c.loc, kw, "'" + w + "' is given twice");
+      slot = v;
+    } else if (lc >= 0) {
+      if (std::find(givenL.begin(), givenL.end(), lc) != givenL.end())
+        throw InputError(c.loc, kw, "'" + w + "' is given twice");
+      givenL.push_back(lc);
+      s.L(lc / 3, lc % 3) = v;
+    } else {
+      auto& slot = s.stressTarget[static_cast<std::size_t>(sc)];
+      if (slot) throw InputError(c.loc, kw, "'" + w + "' is given twice");
+      slot = v * units::MPa;
+    }
+    anyTarget = true;
   }
-  if (s.kind == "Ramp" && std::none_of(s.Ftarget.begin(), s.Ftarget.end(), [](auto& v) { return v.has_value(); }))
-    throw InputError(c.loc, c.keyword, "a Ramp needs at least one F component target (use Hold to keep F fixed)");
+  for (std::size_t j = 0; j < 6; ++j)
+    if (s.stressTarget[j] && s.Ftarget[static_cast<std::size_t>(kStressComponentF[j])])
+      throw InputError(c.loc, kw,
+                       std::string("'") + kStressNames[j] + "' and the F component it frees are both prescribed");
+  if (s.kind == SegmentKind::Ramp && !anyTarget)
+    throw InputError(c.loc, kw, "a Ramp needs at least one F or stress target (use Hold to keep F fixed)");
   return s;
 }
 
@@ -111,7 +279,52 @@ void parseOutput(const Command& c, OutputControl& out) {
   }
 }
 
-PathSpec parsePathBlock(const std::vector<Command>& cmds, std::size_t& i) {
+bool isSegmentKeyword(const std::string& k) {
+  for (const char* s : {"Ramp", "Hold", "Velgrad", "Shock", "Table"})
+    if (iequals(k, s)) return true;
+  return false;
+}
+
+/// Segments up to 'End' (inside a Repeat, depth > 0) or 'Done' (depth 0).
+void parseSegments(const std::vector<Command>& cmds, std::size_t& i, const Command& head, int depth,
+                   const std::string& baseDir, std::vector<Segment>& out) {
+  for (; i < cmds.size(); ++i) {
+    const Command& c = cmds[i];
+    if (iequals(c.keyword, "Done")) {
+      if (depth > 0) throw InputError(c.loc, c.keyword, "the Repeat on line " + std::to_string(head.loc.line) + " has no 'End'");
+      return;
+    }
+    if (iequals(c.keyword, "End")) {
+      if (depth == 0) throw InputError(c.loc, c.keyword, "'End' without a Repeat");
+      return;
+    }
+    if (isSegmentKeyword(c.keyword)) {
+      out.push_back(parseSegment(c, baseDir));
+      continue;
+    }
+    if (iequals(c.keyword, "Repeat")) {
+      if (c.args.size() != 1) throw InputError(c.loc, c.keyword, "expected 'Repeat N'");
+      const long n = parseCount(c.args[0], c, "the repeat count");
+      std::vector<Segment> body;
+      ++i;
+      parseSegments(cmds, i, c, depth + 1, baseDir, body);
+      if (i >= cmds.size()) throw InputError(c.loc, c.keyword, "the Repeat has no 'End'");
+      if (body.empty()) throw InputError(c.loc, c.keyword, "the Repeat holds no segments");
+      if (static_cast<double>(n) * static_cast<double>(body.size()) > 1e6)
+        throw InputError(c.loc, c.keyword, "the repeat expands to more than 1e6 segments");
+      for (long r = 0; r < n; ++r) out.insert(out.end(), body.begin(), body.end());
+      continue;
+    }
+    if (iequals(c.keyword, "Temperature") || iequals(c.keyword, "Thermal") || iequals(c.keyword, "Steps") ||
+        iequals(c.keyword, "Output") || iequals(c.keyword, "Rotation"))
+      throw InputError(c.loc, c.keyword, "path settings must come before the first segment");
+    if (iequals(c.keyword, "Material") || iequals(c.keyword, "Path"))
+      throw InputError(c.loc, c.keyword, "the path (line " + std::to_string(head.loc.line) + ") has no 'Done' before this line");
+    throw InputError(c.loc, c.keyword, "unknown path keyword" + suggestion(c.keyword, keywordsOf(pathHelp())));
+  }
+}
+
+PathSpec parsePathBlock(const std::vector<Command>& cmds, std::size_t& i, const std::string& baseDir) {
   const Command& head = cmds[i];
   PathSpec p;
   p.loc = head.loc;
@@ -125,19 +338,9 @@ PathSpec parsePathBlock(const std::vector<Command>& cmds, std::size_t& i) {
   };
   for (++i; i < cmds.size(); ++i) {
     const Command& c = cmds[i];
-    if (iequals(c.keyword, "Done")) {
-      ++i;
-      if (p.segments.empty()) throw InputError(head.loc, head.keyword, "the path has no segments (Ramp, Hold)");
-      return p;
-    }
-    if (iequals(c.keyword, "Ramp") || iequals(c.keyword, "Hold")) {
-      p.segments.push_back(parseSegment(c));
-      continue;
-    }
-    if (!p.segments.empty() &&
-        (iequals(c.keyword, "Temperature") || iequals(c.keyword, "Thermal") || iequals(c.keyword, "Steps") ||
-         iequals(c.keyword, "Output")))
-      throw InputError(c.loc, c.keyword, "path settings must come before the first segment");
+    if (iequals(c.keyword, "Done") || isSegmentKeyword(c.keyword) || iequals(c.keyword, "Repeat") ||
+        iequals(c.keyword, "End"))
+      break;
     if (iequals(c.keyword, "Temperature")) {
       once(c);
       if (c.args.size() != 1) throw InputError(c.loc, c.keyword, "expected one temperature in K");
@@ -147,7 +350,9 @@ PathSpec parsePathBlock(const std::vector<Command>& cmds, std::size_t& i) {
     } else if (iequals(c.keyword, "Thermal")) {
       once(c);
       if (c.args.size() != 1) throw InputError(c.loc, c.keyword, "expected one mode: adiabatic or isothermal");
-      p.thermal = thermalArg(c, c.args[0]);
+      Command tc = c;
+      tc.args.insert(tc.args.begin(), Token{"thermal", false});
+      parseThermalClause(tc, 0, p.thermal, false);
     } else if (iequals(c.keyword, "Steps")) {
       once(c);
       if (c.args.size() != 1) throw InputError(c.loc, c.keyword, "expected one step count");
@@ -155,13 +360,57 @@ PathSpec parsePathBlock(const std::vector<Command>& cmds, std::size_t& i) {
     } else if (iequals(c.keyword, "Output")) {
       once(c);
       parseOutput(c, p.output);
+    } else if (iequals(c.keyword, "Rotation")) {
+      once(c);
+      if (c.args.empty()) throw InputError(c.loc, c.keyword, "expected 'Rotation RATE [axis x|y|z]' (rad/s)");
+      RigidRotation r;
+      r.rate = parseNumber(c.args[0], c, "the rotation rate (rad/s)");
+      if (c.args.size() == 3 && iequals(c.args[1].text, "axis")) {
+        const std::string& ax = c.args[2].text;
+        if (iequals(ax, "x")) r.axis = 0;
+        else if (iequals(ax, "y")) r.axis = 1;
+        else if (iequals(ax, "z")) r.axis = 2;
+        else throw InputError(c.loc, c.keyword, "the axis must be x, y or z");
+      } else if (c.args.size() != 1) {
+        throw InputError(c.loc, c.keyword, "expected 'Rotation RATE [axis x|y|z]'");
+      }
+      p.rotation = r;
     } else if (iequals(c.keyword, "Material") || iequals(c.keyword, "Path")) {
       throw InputError(c.loc, c.keyword, "the path (line " + std::to_string(head.loc.line) + ") has no 'Done' before this line");
     } else {
       throw InputError(c.loc, c.keyword, "unknown path keyword" + suggestion(c.keyword, keywordsOf(pathHelp())));
     }
   }
-  throw InputError(head.loc, head.keyword, "the path has no closing 'Done'");
+  parseSegments(cmds, i, head, 0, baseDir, p.segments);
+  if (i >= cmds.size()) throw InputError(head.loc, head.keyword, "the path has no closing 'Done'");
+  ++i;
+  if (p.segments.empty()) throw InputError(head.loc, head.keyword, "the path has no segments (Ramp, Hold, ...)");
+  return p;
+}
+
+/// The least value of det F(w) on w in [0, 1] for F(w) = FA + w (FB - FA): det is a cubic in w, so
+/// its minimum is at an end or at a root of its derivative (exact, unlike sampling).
+double minDetLinear(const Mat3& FA, const Mat3& FB) {
+  auto det = [&](double w) { return (FA + w * (FB - FA)).determinant(); };
+  // Cubic coefficients from values at w = 0, 1/3, 2/3, 1 (exact for a cubic up to round-off).
+  const double f0 = det(0.0), f1 = det(1.0 / 3.0), f2 = det(2.0 / 3.0), f3 = det(1.0);
+  const double c3 = 4.5 * (f3 - 3.0 * f2 + 3.0 * f1 - f0);
+  const double c2 = 9.0 * (f2 - 2.0 * f1 + f0) / 2.0 - c3;
+  const double c1 = f3 - f0 - c2 - c3;
+  double least = std::min(f0, f3);
+  // derivative 3 c3 w^2 + 2 c2 w + c1 = 0
+  const double A = 3.0 * c3, B = 2.0 * c2, C = c1;
+  // Stable roots of A w^2 + B w + C (A may vanish to round-off when det F is only quadratic in w).
+  std::vector<double> roots;
+  const double disc = B * B - 4.0 * A * C;
+  if (disc >= 0.0) {
+    const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+    if (q != 0.0) roots.push_back(C / q);
+    if (A != 0.0) roots.push_back(q / A);
+  }
+  for (double w : roots)
+    if (w > 0.0 && w < 1.0) least = std::min(least, det(w));
+  return least;
 }
 
 /// Checks that need both the material and the path.
@@ -179,27 +428,62 @@ void validateScene(const Scene& s) {
     o << "output time " << p.output.times.back() << " s is after the end of the path (" << p.duration() << " s)";
     throw InputError(p.output.loc, "Output", o.str());
   }
-  // det F > 0 and the compression limit along every segment (F is linear in t: sample it).
+  // det F > 0 and the compression limit along every segment whose F is known before the run: all
+  // segments up to the first stress-controlled one or a shock to a velocity or stress target (after
+  // those, F depends on the material's response and the run checks it).
   const double etaMax = m.eos.etaMax();
-  const Trajectory traj(p);
-  for (std::size_t k = 0; k < traj.size(); ++k) {
-    constexpr int kSamples = 64;
-    for (int j = 1; j <= kSamples; ++j) {
-      const double w = static_cast<double>(j) / kSamples;
-      const Mat3 F = (1.0 - w) * traj.Fstart(k) + w * traj.Fend(k);
-      const double J = F.determinant();
-      std::ostringstream o;
-      o.precision(6);
-      if (!(J > 0.0)) {
-        o << "det F = " << J << " <= 0 along this segment (F must stay invertible)";
-        throw InputError(p.segments[k].loc, p.segments[k].kind, o.str());
+  Mat3 F = Mat3::Identity();
+  double t = 0.0;
+  for (std::size_t k = 0; k < p.segments.size(); ++k) {
+    const Segment& seg = p.segments[k];
+    std::ostringstream o;
+    o.precision(6);
+    if (seg.kind == SegmentKind::Shock) {
+      if (seg.shockBy != ShockTarget::Eta) break;
+      if (seg.shockValue >= etaMax) {
+        o << "the shock target eta = " << seg.shockValue << " is beyond the compression limit eta_max = " << etaMax
+          << " of material '" << m.id << "'";
+        throw InputError(seg.loc, seg.keyword, o.str());
       }
+      if (1.0 - seg.shockValue >= F.determinant()) {
+        o << "a shock must compress: eta = " << seg.shockValue << " is not beyond the current eta = " << 1.0 - F.determinant();
+        throw InputError(seg.loc, seg.keyword, o.str());
+      }
+      F(0, 0) *= (1.0 - seg.shockValue) / F.determinant();
+      t += seg.duration;
+      continue;
+    }
+    const SegmentPlan plan(p, k, F, Mat3::Zero(), p.T0, t);
+    if (!plan.freeComponents().empty()) break;
+    if (seg.kind == SegmentKind::Table) {
+      const Mat3 F0 = plan.Fprescribed(t);
+      if ((F0 - F).cwiseAbs().maxCoeff() > 1e-9) {
+        o << "the table's first row F differs from the F where the previous segment ends (max difference "
+          << (F0 - F).cwiseAbs().maxCoeff() << ")";
+        throw InputError(seg.loc, seg.keyword, o.str());
+      }
+    }
+    // Least det F along the segment: exact for linear pieces (Ramp, each Table interval); a Velgrad
+    // segment has det F = det F0 exp(tr L t), monotone, so its ends decide.
+    std::vector<double> knots = {0.0, seg.duration};
+    if (seg.kind == SegmentKind::Table) knots = seg.tableTime;
+    for (std::size_t j = 1; j < knots.size(); ++j) {
+      const Mat3 Fa = plan.Fprescribed(t + knots[j - 1]), Fb = plan.Fprescribed(t + knots[j]);
+      const double J = seg.kind == SegmentKind::Velgrad ? std::min(Fa.determinant(), Fb.determinant())
+                                                        : minDetLinear(Fa, Fb);
+      // J falls continuously, so the compression limit (J = 1 - eta_max > 0) comes before det F = 0.
       if (1.0 - J >= etaMax) {
         o << "the prescribed F compresses to eta = " << 1.0 - J << ", beyond the compression limit eta_max = "
           << etaMax << " of material '" << m.id << "' (1 - S1 eta - S2 eta^2 - S3 eta^3 = 0)";
-        throw InputError(p.segments[k].loc, p.segments[k].kind, o.str());
+        throw InputError(seg.loc, seg.keyword, o.str());
+      }
+      if (!(J > 0.0)) {
+        o << "det F = " << J << " <= 0 along this segment (F must stay invertible)";
+        throw InputError(seg.loc, seg.keyword, o.str());
       }
     }
+    F = plan.Fprescribed(t + seg.duration);
+    t += seg.duration;
   }
 }
 
@@ -215,6 +499,8 @@ std::vector<std::pair<std::string, std::string>> pathKeywordHelp() { return path
 
 Scene parseScene(const std::string& text, const std::string& fileName) {
   Scene s;
+  const auto slash = fileName.find_last_of('/');
+  const std::string baseDir = slash == std::string::npos ? std::string{} : fileName.substr(0, slash);
   s.file = fileName;
   s.text = text;
   const std::vector<Command> cmds = lexCommands(text, fileName);
@@ -230,7 +516,7 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
       s.materials.push_back(std::move(m));
     } else if (iequals(c.keyword, "Path")) {
       if (havePath) throw InputError(c.loc, c.keyword, "a path file holds one path; this is the second");
-      s.path = parsePathBlock(cmds, i);
+      s.path = parsePathBlock(cmds, i, baseDir);
       havePath = true;
     } else {
       std::vector<std::string> blockWords = keywordsOf(pathHelp());

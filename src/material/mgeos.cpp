@@ -178,7 +178,10 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   const double Cv = spec_.Cv;
   const double dTthermoelastic = -eos.gamma0 * n.T * (J1 - Jn);
   double dQ = 0.0;
-  switch (th.mode) {
+  if (th.Uend) {
+    dQ = *th.Uend - (n.U + dWork);
+    out.T = n.T + dTthermoelastic + (dPhi + dQ) / Cv;
+  } else switch (th.mode) {
     case ThermalMode::Adiabatic: out.T = n.T + dTthermoelastic + dPhi / Cv; break;
     case ThermalMode::Isothermal:
       out.T = n.T;

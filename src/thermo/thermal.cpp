@@ -17,6 +17,8 @@ std::string_view thermalModeName(ThermalMode m) {
 std::optional<ThermalMode> parseThermalMode(std::string_view w) {
   if (iequals(w, "adiabatic")) return ThermalMode::Adiabatic;
   if (iequals(w, "isothermal")) return ThermalMode::Isothermal;
+  if (iequals(w, "temperature")) return ThermalMode::PrescribedTemperature;
+  if (iequals(w, "heating") || iequals(w, "heatrate")) return ThermalMode::PrescribedHeating;
   return std::nullopt;
 }
 

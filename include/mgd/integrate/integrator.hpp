@@ -36,6 +36,9 @@ struct IntegratorStats {
 struct OutputRow {
   PointState state;
   std::size_t segment = 0;  ///< 0-based index of the segment the row ends
+  bool shock = false;       ///< the end state of a shock segment: Us and up are set
+  double Us = 0.0;          ///< shock velocity relative to the lab (material ahead at up0), m/s
+  double up = 0.0;          ///< particle velocity behind the shock, m/s
 };
 
 struct RunResult {
@@ -59,7 +62,10 @@ class Integrator {
 std::unique_ptr<Integrator> makeIntegrator(std::string_view name);
 std::vector<std::string> integratorNames();
 
-/// Output times of a path (sorted, within [0, duration]).
-std::vector<double> outputTimes(const PathSpec& path, const std::vector<double>& stepTimes);
+/// Output times of a path other than "every step" (sorted, within [0, duration]).
+std::vector<double> outputTimes(const PathSpec& path);
+
+/// Step counts of the incremental scheme per segment: N shared by duration, at least one each.
+std::vector<long> stepsPerSegment(const PathSpec& path, long N);
 
 }  // namespace mgd

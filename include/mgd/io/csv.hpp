@@ -9,14 +9,15 @@
 
 namespace mgd {
 
-/// The column names, in order: SPEC §6's required columns, then eta, q_J_kg, segment.
-const std::vector<std::string>& csvColumns();
+/// The column names, in order: SPEC §6's required columns, then eta, q_J_kg, segment; paths with
+/// shocks add Us_m_s and up_m_s (set on shock rows, empty elsewhere).
+std::vector<std::string> csvColumns(bool shockColumns = false);
 
-/// Values of one row in the order of csvColumns().
+/// Values of one row in the order of csvColumns() (without the shock columns).
 std::vector<double> csvValues(const OutputRow& row);
 
 /// Render the whole table.
-std::string renderCsv(const std::vector<OutputRow>& rows);
+std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns = false);
 
 /// Write text to path through a temporary file in the same folder and an atomic rename.
 /// Throws std::runtime_error naming the path on failure.
@@ -29,7 +30,8 @@ struct CsvTable {
   int columnIndex(const std::string& name) const;  ///< -1 if absent
 };
 
-/// Parse CSV text with a header row and numeric cells; throws InputError (file, line) on bad input.
+/// Parse CSV text with a header row and numeric cells (an empty cell reads as NaN: "no value");
+/// throws InputError (file, line) on bad input.
 CsvTable parseCsv(const std::string& text, const std::string& fileName);
 
 }  // namespace mgd

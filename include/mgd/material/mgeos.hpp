@@ -16,7 +16,7 @@ namespace mgd {
 
 /// Outcome of one constitutive update (no exceptions on the hot path).
 struct StepStatus {
-  enum class Code { Ok, NonPositiveJ, CompressionLimit, ReturnMapFailed, NegativeTemperature };
+  enum class Code { Ok, NonPositiveJ, CompressionLimit, ReturnMapFailed, NegativeTemperature, StressSolveFailed, ShockFailed };
   Code code = Code::Ok;
   std::string message;
   bool ok() const { return code == Code::Ok; }

@@ -1,6 +1,8 @@
 // A deformation path (SPEC §4): the material it drives, the initial (= reference) temperature, the
-// thermal mode, a list of segments, and what to output.  A segment prescribes F(t) linearly in time
-// from the state where the previous one ended.
+// thermal mode, an optional superposed rigid rotation, a list of segments and what to output.
+// Each segment starts from the state where the previous one ended; its plan (SegmentPlan) says
+// which F components are prescribed as functions of time, which are solved for so that Cauchy
+// stress components follow their targets (mixed control), and how heat is supplied.
 #pragma once
 
 #include <array>
@@ -14,14 +16,39 @@
 
 namespace mgd {
 
-/// Ramp of any of the 9 F components (row-major F11..F33) to target values over a duration; the
-/// components not named keep their value (a Hold is a Ramp with no targets).
+/// Voigt order of the stress components a path may prescribe: sxx syy szz syz sxz sxy.  The F
+/// component each one replaces: F11, F22, F33, F23, F13, F12.
+inline constexpr std::array<int, 6> kStressComponentF = {0, 4, 8, 5, 2, 1};
+inline constexpr std::array<const char*, 6> kStressNames = {"sxx", "syy", "szz", "syz", "sxz", "sxy"};
+
+/// Thermal control of a segment (SPEC §3.4).
+struct ThermalSpec {
+  ThermalMode mode = ThermalMode::Adiabatic;
+  double Tend = 0.0;      ///< PrescribedTemperature: T at the end of the segment (linear in time), K
+  double heat = 0.0;      ///< PrescribedHeating: total heat over the segment, J/kg
+};
+
+enum class SegmentKind { Ramp, Hold, Velgrad, Shock, Table };
+
+enum class ShockTarget { Eta, ParticleVelocity, LongitudinalStress };
+
 struct Segment {
   SourceLoc loc;
-  std::string kind = "Ramp";                   ///< "Ramp" or "Hold", as written
-  double duration = 0.0;                       ///< s
-  std::array<std::optional<double>, 9> Ftarget;
-  std::optional<ThermalMode> thermal;          ///< per-segment override
+  SegmentKind kind = SegmentKind::Ramp;
+  std::string keyword = "Ramp";                 ///< as written, for messages
+  double duration = 0.0;                        ///< s (a shock's rise time)
+  std::array<std::optional<double>, 9> Ftarget; ///< Ramp: F components to reach (row-major)
+  std::array<std::optional<double>, 6> stressTarget;  ///< Ramp/Hold: Cauchy components to reach, Pa
+  Mat3 L = Mat3::Zero();                        ///< Velgrad: constant velocity gradient, 1/s
+  ShockTarget shockBy = ShockTarget::Eta;       ///< Shock: what the target is
+  double shockValue = 0.0;                      ///< eta, up (m/s) or sigma_L (Pa)
+  // Table: F(t) (and T(t)) piecewise linear between rows; times relative to the segment start.
+  std::vector<double> tableTime;
+  std::vector<std::array<double, 9>> tableF;
+  std::array<bool, 9> tableHasF{};
+  std::vector<double> tableTemperature;        ///< empty: no T column
+  std::string tableFile;
+  std::optional<ThermalSpec> thermal;           ///< per-segment override
 };
 
 struct OutputControl {
@@ -32,37 +59,63 @@ struct OutputControl {
   SourceLoc loc;
 };
 
+/// Superposed rigid rotation R(t) = rotation by rate*t about a coordinate axis: F_lab = R F.
+struct RigidRotation {
+  double rate = 0.0;  ///< rad/s
+  int axis = 2;       ///< 0 x, 1 y, 2 z
+  Mat3 R(double t) const;
+  Mat3 Rdot(double t) const;
+};
+
 struct PathSpec {
   SourceLoc loc;                ///< the Path line
   std::string materialId;
   double T0 = 298.0;            ///< initial and reference temperature, K
   SourceLoc T0loc;
-  ThermalMode thermal = ThermalMode::Adiabatic;
+  ThermalSpec thermal;          ///< default thermal mode of every segment
   std::optional<long> steps;    ///< incremental step count for the whole path
+  std::optional<RigidRotation> rotation;
   OutputControl output;
   std::vector<Segment> segments;
 
   double duration() const;
+  bool hasShocks() const;
+  bool hasStressControl() const;
 };
 
-/// F(t) of a path, piecewise linear in time: segment k runs over [start[k], start[k+1]].
-class Trajectory {
+/// What a segment prescribes, once its start state is known.
+class SegmentPlan {
  public:
-  explicit Trajectory(const PathSpec& path);
-  std::size_t size() const { return segEnd_.size(); }
-  double startTime(std::size_t k) const { return k == 0 ? 0.0 : segEnd_[k - 1]; }
-  double endTime(std::size_t k) const { return segEnd_[k]; }
-  const Mat3& Fstart(std::size_t k) const { return Fstart_[k]; }
-  const Mat3& Fend(std::size_t k) const { return Fend_[k]; }
-  /// F at time t within segment k (t clamped to the segment).
-  Mat3 F(std::size_t k, double t) const;
-  ThermalMode thermal(std::size_t k) const { return thermal_[k]; }
-  double duration() const { return segEnd_.empty() ? 0.0 : segEnd_.back(); }
+  SegmentPlan(const PathSpec& path, std::size_t index, const Mat3& Fstart, const Mat3& sigmaStart, double Tstart,
+              double tStart);
+
+  const Segment& segment() const { return *seg_; }
+  double tStart() const { return t0_; }
+  double tEnd() const { return t0_ + seg_->duration; }
+  /// F in the path's own (unrotated) frame at time t: prescribed components exact, free ones as at start.
+  Mat3 Fprescribed(double t) const;
+  /// dF/dt of the prescribed components at time t (0 for the free ones).
+  Mat3 FdotPrescribed(double t) const;
+  /// Free (stress-controlled) F components, row-major indices, and their stress targets at time t.
+  const std::vector<int>& freeComponents() const { return freeF_; }
+  const std::vector<int>& controlledStress() const { return stressIdx_; }
+  double stressTarget(std::size_t j, double t) const;
+  /// Thermal control over [ta, tb].
+  ThermalStep thermalStep(double ta, double tb, double Ta) const;
+  ThermalMode thermalMode() const { return thermal_.mode; }
+  /// Prescribed temperature at time t (PrescribedTemperature only).
+  double temperatureAt(double t) const;
 
  private:
-  std::vector<double> segEnd_;
-  std::vector<Mat3> Fstart_, Fend_;
-  std::vector<ThermalMode> thermal_;
+  const Segment* seg_;
+  double t0_;
+  Mat3 F0_;
+  Mat3 Ftarget_;
+  std::vector<int> freeF_;
+  std::vector<int> stressIdx_;
+  std::array<double, 6> sigma0_{};
+  ThermalSpec thermal_;
+  double T0_;
 };
 
 }  // namespace mgd

@@ -18,6 +18,9 @@ struct ThermalStep {
   ThermalMode mode = ThermalMode::Adiabatic;
   double Tend = 0.0;  ///< PrescribedTemperature: T at the end of the step, K
   double heat = 0.0;  ///< PrescribedHeating: heat supplied during the step, J/kg (initial mass)
+  /// If set, overrides the mode: heat is whatever brings U to this value at the end of the step
+  /// (the Rayleigh-line energy of a shock, SPEC §3.6); T rises by (dissipation + heat)/Cv.
+  std::optional<double> Uend;
 };
 
 }  // namespace mgd

@@ -1,0 +1,103 @@
+#include "mgd/integrate/mixed_control.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace mgd {
+
+namespace {
+/// Convergence of the stress solve: |residual| <= kStressTolAbs + kStressTolRel * |sigma|max.
+/// 1e-8 MPa is above the round-off of K0 * eps_machine for any realistic K0 (1e11 Pa * 1e-16).
+constexpr double kStressTolAbs = 1e-2;   // Pa
+constexpr double kStressTolRel = 1e-13;
+constexpr int kMaxIterations = 60;
+constexpr double kFdStep = 1e-8;         // relative perturbation of F components for the Jacobian
+
+double voigt(const Mat3& s, int j) {
+  const int f = kStressComponentF[static_cast<std::size_t>(j)];
+  return s(f / 3, f % 3);
+}
+}  // namespace
+
+MixedControlSolver::MixedControlSolver(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
+    : model_(model), plan_(plan), rot_(rotation), lastIncrement_(plan.freeComponents().size(), 0.0) {}
+
+StepStatus MixedControlSolver::step(const PointState& n, double t1, const ThermalStep& th, PointState& out,
+                                    IntegratorStats& stats) {
+  const auto& freeF = plan_.freeComponents();
+  const auto& sIdx = plan_.controlledStress();
+  const std::size_t m = freeF.size();
+  const double dt = t1 - n.t;
+  const Mat3 R1 = rot_.R(t1);
+  const Mat3 Fbase_n = rot_.R(n.t).transpose() * n.F;
+  const Mat3 Fpres = plan_.Fprescribed(t1);
+
+  Eigen::VectorXd x(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
+  for (std::size_t j = 0; j < m; ++j) {
+    x[static_cast<Eigen::Index>(j)] = Fbase_n(freeF[j] / 3, freeF[j] % 3) + lastIncrement_[j];
+    target[static_cast<Eigen::Index>(j)] = plan_.stressTarget(j, t1);
+  }
+  StepStatus last;
+  auto residual = [&](const Eigen::VectorXd& xv, PointState& s, Eigen::VectorXd& r) {
+    Mat3 Fb = Fpres;
+    for (std::size_t j = 0; j < m; ++j) Fb(freeF[j] / 3, freeF[j] % 3) = xv[static_cast<Eigen::Index>(j)];
+    last = model_.incrementalStep(n, R1 * Fb, dt, th, s);
+    ++stats.rhsEvals;
+    if (!last.ok()) return false;
+    const Mat3 sig = R1.transpose() * s.sigma() * R1;
+    r.resize(static_cast<Eigen::Index>(m));
+    for (std::size_t j = 0; j < m; ++j) r[static_cast<Eigen::Index>(j)] = voigt(sig, sIdx[j]) - target[static_cast<Eigen::Index>(j)];
+    return true;
+  };
+  auto tolerance = [&](const PointState& s) { return kStressTolAbs + kStressTolRel * s.sigma().cwiseAbs().maxCoeff(); };
+
+  Eigen::VectorXd r;
+  if (!residual(x, out, r)) return last;
+  for (int it = 0; it < kMaxIterations; ++it) {
+    if (r.cwiseAbs().maxCoeff() <= tolerance(out)) {
+      for (std::size_t j = 0; j < m; ++j)
+        lastIncrement_[j] = x[static_cast<Eigen::Index>(j)] - Fbase_n(freeF[j] / 3, freeF[j] % 3);
+      return {};
+    }
+    Eigen::MatrixXd Jac(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+    PointState tmp;
+    Eigen::VectorXd rp;
+    for (std::size_t j = 0; j < m; ++j) {
+      Eigen::VectorXd xp = x;
+      const double h = kFdStep * std::max(1.0, std::abs(x[static_cast<Eigen::Index>(j)]));
+      xp[static_cast<Eigen::Index>(j)] += h;
+      if (!residual(xp, tmp, rp)) return last;
+      Jac.col(static_cast<Eigen::Index>(j)) = (rp - r) / h;
+    }
+    ++stats.jacEvals;
+    const Eigen::VectorXd dx = Jac.fullPivLu().solve(-r);
+    if (!dx.allFinite()) break;
+    // Backtracking: accept the first step that reduces the residual norm.
+    double lambda = 1.0;
+    bool accepted = false;
+    for (int b = 0; b < 30; ++b, lambda *= 0.5) {
+      Eigen::VectorXd xn = x + lambda * dx;
+      PointState sn;
+      Eigen::VectorXd rn;
+      if (residual(xn, sn, rn) && rn.norm() < r.norm()) {
+        x = xn;
+        r = rn;
+        out = sn;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;
+  }
+  ++stats.convFails;
+  std::ostringstream o;
+  o.precision(6);
+  o << "mixed-control stress solve did not converge (";
+  for (std::size_t j = 0; j < m; ++j)
+    o << (j ? ", " : "") << kStressNames[static_cast<std::size_t>(sIdx[j])] << " residual " << r[static_cast<Eigen::Index>(j)] * 1e-6 << " MPa";
+  o << "); the prescribed stresses may be unreachable with the prescribed F components";
+  return {StepStatus::Code::StressSolveFailed, o.str()};
+}
+
+}  // namespace mgd
