@@ -83,6 +83,12 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
       res.stepsUsed = res.stats.steps;
       return res;
     };
+    if (seg.kind == SegmentKind::Reset) {
+      state = model.initialState();
+      state.t = tSegStart;
+      state.F = rot.R(tSegStart);
+      up = 0.0;
+    }
     const Mat3 R0 = rot.R(tSegStart);
     const Mat3 Fbase0 = R0.transpose() * state.F;
     const Mat3 sigBase0 = R0.transpose() * state.sigma() * R0;

@@ -50,10 +50,33 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
     return -(R1.transpose() * s.sigma() * R1)(0, 0);
   };
 
-  // Solve sigma_L1 = sigma_L(end state) for a given J1 (secant from an elastic estimate).
+  // The same path without added heat (adiabatic ramp): its end stress starts the iteration.  The
+  // Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0.
+  auto adiabaticRamp = [&](double J1, std::string& why) -> double {
+    PointState s = s0, next;
+    for (long j = 1; j <= M; ++j) {
+      const double w = static_cast<double>(j) / static_cast<double>(M);
+      const double tb = t0 + w * (t1 - t0);
+      Mat3 Fb = Fb0;
+      Fb(0, 0) = Fb0(0, 0) * (J0 - w * (J0 - J1)) / J0;
+      const StepStatus st = model.incrementalStep(s, rot.R(tb) * Fb, tb - s.t, ThermalStep{}, next);
+      ++stats.rhsEvals;
+      if (!st.ok()) {
+        why = st.message;
+        return std::nan("");
+      }
+      s = next;
+      s.t = tb;
+    }
+    const Mat3 R1 = rot.R(t1);
+    return -(R1.transpose() * s.sigma() * R1)(0, 0);
+  };
+
+  // Solve sigma_L1 = sigma_L(end state) for a given J1: one fixed-point step from the adiabatic-ramp
+  // stress (the map is increasing: more Rayleigh energy, more pressure), then secant steps.
   auto jump = [&](double J1, PointState& end, double& sigL1, std::string& why) -> bool {
-    const double G = model.spec().G;
-    double xa = sigL0 + (model.eos().K0() + 4.0 * G / 3.0) * (J0 - J1);
+    double xa = adiabaticRamp(J1, why);
+    if (!std::isfinite(xa)) return false;
     double ga = rayleigh(J1, xa, end, why) - xa;
     if (!std::isfinite(ga)) return false;
     double xb = xa + ga;

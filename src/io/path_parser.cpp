@@ -29,6 +29,7 @@ const std::vector<std::pair<std::string, std::string>>& pathHelp() {
       {"Shock", "Shock eta V | up V | stress V [rise T]: Rankine-Hugoniot jump in uniaxial strain along x to a "
                 "compression eta, particle velocity up (m/s) or longitudinal stress (MPa), over rise time T (s)"},
       {"Table", "Table FILE.csv [thermal MODE [v]]: F(t) (and T(t)) from a CSV with columns t_s, Fij..., T_K"},
+      {"Reset", "Reset DURATION: a fresh sample (F = I, at rest, at the path temperature) replaces the point and holds"},
       {"Repeat", "Repeat N ... End: the segments in between, N times"},
       {"End", "End: closes a Repeat"},
       {"Done", "Done: ends the path block"},
@@ -103,6 +104,7 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
   s.keyword = c.keyword;
   const std::string kw = c.keyword;
   if (iequals(kw, "Hold")) s.kind = SegmentKind::Hold;
+  else if (iequals(kw, "Reset")) s.kind = SegmentKind::Reset;
   else if (iequals(kw, "Velgrad")) s.kind = SegmentKind::Velgrad;
   else if (iequals(kw, "Shock")) s.kind = SegmentKind::Shock;
   else if (iequals(kw, "Table")) s.kind = SegmentKind::Table;
@@ -193,7 +195,7 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
   std::vector<int> givenL;
   for (; a < c.args.size(); ++a) {
     const std::string& w = c.args[a].text;
-    if (iequals(w, "thermal")) {
+    if (iequals(w, "thermal") && s.kind != SegmentKind::Reset) {
       if (s.thermal) throw InputError(c.loc, kw, "'thermal' is given twice");
       ThermalSpec th;
       bool rate = false;
@@ -216,8 +218,10 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
         expected = "a velocity-gradient component (L11..L33) with its value (1/s), or 'thermal MODE'";
       } else if (s.kind == SegmentKind::Hold) {
         expected = "a stress component (sxx ... sxy) with its target, or 'thermal MODE'";
-      } else {
+      } else if (s.kind == SegmentKind::Table) {
         expected = "'thermal MODE' after the file name";
+      } else {
+        expected = "nothing after the duration";
       }
       if (s.kind == SegmentKind::Ramp || s.kind == SegmentKind::Hold)
         for (const char* n : kStressNames) opts.emplace_back(n);
@@ -280,7 +284,7 @@ void parseOutput(const Command& c, OutputControl& out) {
 }
 
 bool isSegmentKeyword(const std::string& k) {
-  for (const char* s : {"Ramp", "Hold", "Velgrad", "Shock", "Table"})
+  for (const char* s : {"Ramp", "Hold", "Velgrad", "Shock", "Table", "Reset"})
     if (iequals(k, s)) return true;
   return false;
 }
@@ -434,16 +438,21 @@ void validateScene(const Scene& s) {
   const double etaMax = m.eos.etaMax();
   Mat3 F = Mat3::Identity();
   double t = 0.0;
+  bool known = true;  // F at the segment start is known (until stress control or a non-eta shock; Reset restores it)
   for (std::size_t k = 0; k < p.segments.size(); ++k) {
     const Segment& seg = p.segments[k];
     std::ostringstream o;
     o.precision(6);
     if (seg.kind == SegmentKind::Shock) {
-      if (seg.shockBy != ShockTarget::Eta) break;
-      if (seg.shockValue >= etaMax) {
+      if (seg.shockValue >= etaMax && seg.shockBy == ShockTarget::Eta) {
         o << "the shock target eta = " << seg.shockValue << " is beyond the compression limit eta_max = " << etaMax
           << " of material '" << m.id << "'";
         throw InputError(seg.loc, seg.keyword, o.str());
+      }
+      if (seg.shockBy != ShockTarget::Eta || !known) {
+        known = false;
+        t += seg.duration;
+        continue;
       }
       if (1.0 - seg.shockValue >= F.determinant()) {
         o << "a shock must compress: eta = " << seg.shockValue << " is not beyond the current eta = " << 1.0 - F.determinant();
@@ -453,8 +462,16 @@ void validateScene(const Scene& s) {
       t += seg.duration;
       continue;
     }
+    if (seg.kind == SegmentKind::Reset) {
+      F = Mat3::Identity();
+      known = true;
+    }
     const SegmentPlan plan(p, k, F, Mat3::Zero(), p.T0, t);
-    if (!plan.freeComponents().empty()) break;
+    if (!plan.freeComponents().empty()) known = false;
+    if (!known) {
+      t += seg.duration;
+      continue;
+    }
     if (seg.kind == SegmentKind::Table) {
       const Mat3 F0 = plan.Fprescribed(t);
       if ((F0 - F).cwiseAbs().maxCoeff() > 1e-9) {

@@ -81,6 +81,7 @@ Mat3 SegmentPlan::Fprescribed(double t) const {
   const double tau = std::clamp(t - t0_, 0.0, d);
   switch (seg_->kind) {
     case SegmentKind::Hold:
+    case SegmentKind::Reset:
       return F0_;
     case SegmentKind::Velgrad: {
       // F(t) = exp(L tau) F0: scaling and squaring of the Taylor series, accurate to round-off.
@@ -118,7 +119,8 @@ Mat3 SegmentPlan::Fprescribed(double t) const {
 Mat3 SegmentPlan::FdotPrescribed(double t) const {
   const double d = seg_->duration;
   switch (seg_->kind) {
-    case SegmentKind::Hold: return Mat3::Zero();
+    case SegmentKind::Hold:
+    case SegmentKind::Reset: return Mat3::Zero();
     case SegmentKind::Velgrad: return seg_->L * Fprescribed(t);
     case SegmentKind::Table: {
       Mat3 Fd = Mat3::Zero();

@@ -28,7 +28,8 @@ struct ThermalSpec {
   double heat = 0.0;      ///< PrescribedHeating: total heat over the segment, J/kg
 };
 
-enum class SegmentKind { Ramp, Hold, Velgrad, Shock, Table };
+/// Reset: a fresh, undeformed sample at rest at the path temperature replaces the point, then holds.
+enum class SegmentKind { Ramp, Hold, Velgrad, Shock, Table, Reset };
 
 enum class ShockTarget { Eta, ParticleVelocity, LongitudinalStress };
 
