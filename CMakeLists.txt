@@ -40,20 +40,24 @@ add_library(mgd
   src/integrate/incremental.cpp
   src/integrate/mixed_control.cpp
   src/integrate/shock.cpp
+  src/integrate/ode_system.cpp
+  src/integrate/sundials.cpp
   src/integrate/driver.cpp
   src/io/diagnostics.cpp
   src/io/lexer.cpp
   src/io/material_parser.cpp
   src/io/path_parser.cpp
   src/io/csv.cpp
+  src/io/compare.cpp
   src/io/provenance.cpp
+  src/io/plot.cpp
   src/check.cpp
 )
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mgd PUBLIC Eigen3::Eigen)
+target_link_libraries(mgd PUBLIC Eigen3::Eigen PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_options(mgd PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)

@@ -5,6 +5,8 @@ add_executable(mgd_tests
   unit/test_hardening.cpp
   unit/test_return_map.cpp
   unit/test_parser.cpp
+  unit/test_plot.cpp
+  unit/test_compare.cpp
   verification/test_material_point.cpp
   verification/test_incremental_order.cpp
 )

@@ -10,6 +10,7 @@
 
 #include "mgd/check.hpp"
 #include "mgd/integrate/driver.hpp"
+#include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/provenance.hpp"
 #include "mgd/io/scene.hpp"
@@ -68,6 +69,37 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   return kExitOk;
 }
 
+int cmdCompare(const std::string& a, const std::string& b, const mgd::CompareOptions& opt, const std::string& junit) {
+  const mgd::CompareResult r = mgd::compareFiles(a, b, opt);
+  std::cout << mgd::compareReport(r);
+  if (!junit.empty()) mgd::writeCompareJUnit(junit, r);
+  return r.pass ? kExitOk : kExitFailed;
+}
+
+/// --tol NAME=RTOL[:ATOL] -> per-column tolerance.
+void parseColumnTolerances(const std::vector<std::string>& specs, mgd::CompareOptions& opt) {
+  for (const auto& spec : specs) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw mgd::InputError({}, "--tol", "expected NAME=RTOL[:ATOL], got '" + spec + "'");
+    const std::string name = spec.substr(0, eq), val = spec.substr(eq + 1);
+    const auto colon = val.find(':');
+    mgd::ColumnTolerance t{opt.rtol, opt.atol};
+    try {
+      std::size_t used = 0;
+      t.rtol = std::stod(val.substr(0, colon), &used);
+      if (used != (colon == std::string::npos ? val.size() : colon)) throw std::invalid_argument("trailing");
+      if (colon != std::string::npos) {
+        t.atol = std::stod(val.substr(colon + 1), &used);
+        if (used != val.size() - colon - 1) throw std::invalid_argument("trailing");
+      }
+    } catch (const std::exception&) {
+      throw mgd::InputError({}, "--tol", "expected NAME=RTOL[:ATOL] with numbers, got '" + spec + "'");
+    }
+    opt.perColumn[name] = t;
+  }
+}
+
 int cmdCheck(const std::string& pathFile) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   std::cout << mgd::checkReport(scene);
@@ -99,6 +131,21 @@ int main(int argc, char** argv) {
   std::string checkFile;
   check->add_option("PATHFILE", checkFile, "path file to validate")->required();
 
+  auto* compare = app.add_subcommand(
+      "compare", "Compare the columns of A.csv with reference B.csv (matched by name, A interpolated onto B's times)");
+  std::string fileA, fileB, junit;
+  mgd::CompareOptions cmpOpt;
+  std::vector<std::string> tolSpecs;
+  compare->add_option("A", fileA, "CSV to check")->required();
+  compare->add_option("B", fileB, "reference CSV")->required();
+  compare->add_option("--rtol", cmpOpt.rtol, "relative tolerance: |a - b| <= atol + rtol |b|")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  compare->add_option("--atol", cmpOpt.atol, "absolute tolerance")->check(CLI::NonNegativeNumber)->capture_default_str();
+  compare->add_option("--columns", cmpOpt.columns, "columns to compare (default: all in both files)")->delimiter(',');
+  compare->add_option("--tol", tolSpecs, "per-column tolerance NAME=RTOL[:ATOL] (repeatable)");
+  compare->add_option("--key", cmpOpt.key, "independent variable to interpolate in")->capture_default_str();
+  compare->add_option("--junit", junit, "also write a JUnit XML report to FILE");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -115,6 +162,10 @@ int main(int argc, char** argv) {
     if (steps > 0) opt.steps = steps;
     if (*run) return cmdRun(pathFile, out, opt);
     if (*check) return cmdCheck(checkFile);
+    if (*compare) {
+      parseColumnTolerances(tolSpecs, cmpOpt);
+      return cmdCompare(fileA, fileB, cmpOpt, junit);
+    }
   } catch (const mgd::InputError& e) {
     std::cerr << "mgdriver: " << e.what() << "\n";
     return kExitBadInput;

@@ -153,6 +153,11 @@ FlowSlopes JohnsonCookHardening::slopes(const FlowArgs& a) const {
     else
       d.dAlpha = n < 1.0 ? std::numeric_limits<double>::infinity() : (n == 1.0 ? B * R * Theta : 0.0);
   }
+  const double Tstar = homologousTemperature(a.T);
+  if (Tstar > 0.0 && Tstar < 1.0) {
+    const double hard0 = A + (a.alpha > 0.0 ? B * std::pow(a.alpha, n) : 0.0);
+    d.dT = -hard0 * R * m * std::pow(Tstar, m - 1.0) / (Tm - Tref);
+  }
   const double ratio = a.alphaRate / ep0;
   const bool logActive = nairnRateFloor ? (C != 0.0 && ratio > std::exp(-0.5 / C)) : ratio > 1.0;
   if (C != 0.0 && logActive && a.alphaRate > 0.0) {
@@ -160,6 +165,18 @@ FlowSlopes JohnsonCookHardening::slopes(const FlowArgs& a) const {
     d.dRate = hard * Theta * C / a.alphaRate;
   }
   return d;
+}
+
+double JohnsonCookHardening::rateForStress(double seq, const FlowArgs& a) const {
+  FlowArgs s = a;
+  s.alphaRate = 0.0;
+  const double sigmaStatic = flowStress(s);
+  if (C == 0.0) return 0.0;
+  // The exponent is capped: beyond exp(kMaxRateExponent) the flow is instantaneous on any time scale
+  // of a path (and near melt, sigma_static -> 0, the uncapped rate overflows).
+  constexpr double kMaxRateExponent = 60.0;
+  if (!(sigmaStatic > 0.0)) return ep0 * std::exp(kMaxRateExponent);
+  return ep0 * std::exp(std::min((seq / sigmaStatic - 1.0) / C, kMaxRateExponent));
 }
 
 const std::vector<PropertyDef<JohnsonCookHardening>>& JohnsonCookHardening::properties() {

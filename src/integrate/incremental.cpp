@@ -6,6 +6,7 @@
 
 #include "mgd/integrate/mixed_control.hpp"
 #include "mgd/integrate/shock.hpp"
+#include "mgd/integrate/sundials.hpp"
 
 namespace mgd {
 
@@ -95,7 +96,7 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
     const SegmentPlan plan(path, k, Fbase0, sigBase0, state.T, tSegStart);
 
     if (seg.kind == SegmentKind::Shock) {
-      ShockResult sr = shockJump(model, plan, rot, state, up, nSeg[k], res.stats);
+      ShockResult sr = shockJump(model, plan, rot, state, up, incrementalRise(model, plan, rot, state, nSeg[k], res.stats));
       if (!sr.ok) return fail(tSegEnd, sr.message);
       state = sr.state;
       state.t = tSegEnd;
@@ -150,9 +151,16 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
 
 std::unique_ptr<Integrator> makeIntegrator(std::string_view name) {
   if (name == "incremental") return std::make_unique<IncrementalIntegrator>();
+  if (name == "cvode-bdf") return std::make_unique<SundialsIntegrator>(OdeMethod::CvodeBdf);
+  if (name == "cvode-adams") return std::make_unique<SundialsIntegrator>(OdeMethod::CvodeAdams);
+  if (name == "arkode-erk") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeErk);
+  if (name == "arkode-dirk") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeDirk);
+  if (name == "arkode-imex") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeImex);
   return nullptr;
 }
 
-std::vector<std::string> integratorNames() { return {"incremental"}; }
+std::vector<std::string> integratorNames() {
+  return {"incremental", "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex"};
+}
 
 }  // namespace mgd

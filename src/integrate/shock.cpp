@@ -1,18 +1,62 @@
 #include "mgd/integrate/shock.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace mgd {
 
 namespace {
-constexpr double kJumpTolRel = 1e-13;  ///< secant tolerance on sigma_L1, relative
+/// Secant tolerance on sigma_L1 (relative).  The rise's deviator carries the integrator's error, so
+/// the iteration may stall above it; it then accepts its best iterate if within kJumpAcceptRel.  The
+/// Rankine-Hugoniot conditions hold to round-off either way: the end state is closed exactly (below).
+constexpr double kJumpTolRel = 1e-12;
+constexpr double kJumpAcceptRel = 1e-7;
+/// Tolerance on the target (relative).  With an error-controlled rise the measured velocity or stress
+/// carries the integrator's error, so the search also stops when the bracket stops shrinking and
+/// accepts a result within kTargetAcceptRel.
 constexpr double kTargetTolRel = 1e-12;
+constexpr double kTargetAcceptRel = 1e-8;
 constexpr int kMaxIterations = 80;
 }  // namespace
 
+RiseRunner incrementalRise(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rot,
+                           const PointState& s0, long M, IntegratorStats& stats) {
+  return [&model, &plan, &rot, s0, M, &stats](double J1, const std::optional<RayleighLine>& line, PointState& end,
+                                               std::string& why) {
+    const double rho0 = model.eos().rho0;
+    const double t0 = plan.tStart(), t1 = plan.tEnd();
+    const Mat3 Fb0 = rot.R(t0).transpose() * s0.F;
+    const double J0 = Fb0.determinant();
+    PointState s = s0, next;
+    for (long j = 1; j <= M; ++j) {
+      const double w = static_cast<double>(j) / static_cast<double>(M);
+      const double tb = t0 + w * (t1 - t0);
+      const double Jb = J0 - w * (J0 - J1);
+      Mat3 Fb = Fb0;
+      Fb(0, 0) = Fb0(0, 0) * Jb / J0;  // uniaxial strain along x: J is linear in F11
+      ThermalStep th;
+      if (line) {  // U on the Rayleigh line: U - U0 = integral of sigma_R d(-J) / rho0
+        const double c = J0 - Jb;
+        th.Uend = s0.U + (line->sigL0 * c + 0.5 * (line->sigL1 - line->sigL0) * c * c / (J0 - J1)) / rho0;
+      }
+      const StepStatus st = model.incrementalStep(s, rot.R(tb) * Fb, tb - s.t, th, next);
+      ++stats.rhsEvals;
+      if (!st.ok()) {
+        why = st.message;
+        return false;
+      }
+      s = next;
+      s.t = tb;
+    }
+    s.p = model.eos().pressure(s.J(), s.U);  // the jump's end state is an equilibrium state: p = p(J1, U1)
+    end = s;
+    return true;
+  };
+}
+
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rot, const PointState& s0,
-                      double up0, long M, IntegratorStats& stats) {
+                      double up0, const RiseRunner& rise) {
   const Segment& seg = plan.segment();
   const double rho0 = model.eos().rho0;
   const double t0 = plan.tStart(), t1 = plan.tEnd();
@@ -20,80 +64,56 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
   const double J0 = Fb0.determinant();
   const Mat3 sigB0 = rot.R(t0).transpose() * s0.sigma() * rot.R(t0);
   const double sigL0 = -sigB0(0, 0);
+  const Mat3 R1 = rot.R(t1);
+  auto longitudinal = [&](const PointState& s) { return -(R1.transpose() * s.sigma() * R1)(0, 0); };
 
   ShockResult out;
-  // Run the Rayleigh-line path to J1 assuming the end stress sigL1; returns the material's sigma_L there.
-  auto rayleigh = [&](double J1, double sigL1, PointState& end, std::string& why) -> double {
-    PointState s = s0, next;
-    const double dJ = J0 - J1;
-    for (long j = 1; j <= M; ++j) {
-      const double w = static_cast<double>(j) / static_cast<double>(M);
-      const double tb = t0 + w * (t1 - t0);
-      const double Jb = J0 - w * dJ;
-      Mat3 Fb = Fb0;
-      Fb(0, 0) = Fb0(0, 0) * Jb / J0;  // uniaxial strain along x: J is linear in F11
-      ThermalStep th;
-      const double c = J0 - Jb;        // U on the Rayleigh line sigma_R(J), linear in J
-      th.Uend = s0.U + (sigL0 * c + 0.5 * (sigL1 - sigL0) * c * c / dJ) / rho0;
-      const StepStatus st = model.incrementalStep(s, rot.R(tb) * Fb, tb - s.t, th, next);
-      ++stats.rhsEvals;
-      if (!st.ok()) {
-        why = st.message;
-        return std::nan("");
-      }
-      s = next;
-      s.t = tb;
-    }
-    s.p = model.eos().pressure(s.J(), s.U);  // the jump's end state is an equilibrium state: p = p(J1, U1)
-    end = s;
-    const Mat3 R1 = rot.R(t1);
-    return -(R1.transpose() * s.sigma() * R1)(0, 0);
-  };
-
-  // The same path without added heat (adiabatic ramp): its end stress starts the iteration.  The
-  // Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0.
-  auto adiabaticRamp = [&](double J1, std::string& why) -> double {
-    PointState s = s0, next;
-    for (long j = 1; j <= M; ++j) {
-      const double w = static_cast<double>(j) / static_cast<double>(M);
-      const double tb = t0 + w * (t1 - t0);
-      Mat3 Fb = Fb0;
-      Fb(0, 0) = Fb0(0, 0) * (J0 - w * (J0 - J1)) / J0;
-      const StepStatus st = model.incrementalStep(s, rot.R(tb) * Fb, tb - s.t, ThermalStep{}, next);
-      ++stats.rhsEvals;
-      if (!st.ok()) {
-        why = st.message;
-        return std::nan("");
-      }
-      s = next;
-      s.t = tb;
-    }
-    const Mat3 R1 = rot.R(t1);
-    return -(R1.transpose() * s.sigma() * R1)(0, 0);
-  };
-
-  // Solve sigma_L1 = sigma_L(end state) for a given J1: one fixed-point step from the adiabatic-ramp
-  // stress (the map is increasing: more Rayleigh energy, more pressure), then secant steps.
+  // Solve sigma_L1 = sigma_L(end state) for a given J1: start from the adiabatic ramp's end stress
+  // (the Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0),
+  // one fixed-point step (the map is increasing: more Rayleigh energy, more pressure), then secant.
   auto jump = [&](double J1, PointState& end, double& sigL1, std::string& why) -> bool {
-    double xa = adiabaticRamp(J1, why);
-    if (!std::isfinite(xa)) return false;
-    double ga = rayleigh(J1, xa, end, why) - xa;
-    if (!std::isfinite(ga)) return false;
+    if (!rise(J1, std::nullopt, end, why)) return false;
+    double xa = longitudinal(end);
+    if (!rise(J1, RayleighLine{J0, J1, sigL0, xa}, end, why)) return false;
+    double ga = longitudinal(end) - xa;
     double xb = xa + ga;
+    double best = xa, bestG = ga;
+    PointState bestEnd = end;
     for (int it = 0; it < kMaxIterations; ++it) {
-      const double gb = rayleigh(J1, xb, end, why) - xb;
-      if (!std::isfinite(gb)) return false;
-      if (std::abs(gb) <= kJumpTolRel * std::abs(xb) + 1e-6) {
-        sigL1 = xb;
-        return true;
+      if (!rise(J1, RayleighLine{J0, J1, sigL0, xb}, end, why)) return false;
+      const double gb = longitudinal(end) - xb;
+      if (std::abs(gb) < std::abs(bestG)) {
+        best = xb;
+        bestG = gb;
+        bestEnd = end;
       }
-      const double xn = gb == ga ? xb + gb : xb - gb * (xb - xa) / (gb - ga);
+      if (std::abs(gb) <= kJumpTolRel * std::abs(xb) + 1e-6) break;
+      if (gb == ga) break;
+      if (it >= 3 && std::abs(gb) > 0.5 * std::abs(bestG) && std::abs(bestG) <= kJumpAcceptRel * std::abs(best))
+        break;  // stalled at the rise's noise level
+      const double xn = xb - gb * (xb - xa) / (gb - ga);
       xa = xb;
       ga = gb;
       xb = xn;
     }
-    why = "the Rayleigh-line iteration for the shocked stress did not converge";
-    return false;
+    if (!(std::abs(bestG) <= kJumpAcceptRel * std::abs(best) + 1e-6)) {
+      why = "the Rayleigh-line iteration for the shocked stress did not converge";
+      return false;
+    }
+    // Close the jump exactly: with the rise's deviator s and J1, the energy condition
+    // U1 = U0 + (sigL0 + sigL1)(J0 - J1)/(2 rho0) and sigL1 = -s_xx + p(J1, U1) are linear in U1.
+    const MieGruneisen& e = model.eos();
+    end = bestEnd;
+    const Mat3 sB = R1.transpose() * end.s * R1;
+    const double dJ = J0 - J1;
+    const double U1 = (s0.U + 0.5 * (sigL0 - sB(0, 0) + e.coldPressure(J1)) * dJ / rho0) /
+                      (1.0 - 0.5 * e.gamma0 * dJ);
+    end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
+    end.q += U1 - end.U;
+    end.U = U1;
+    end.p = e.pressure(J1, U1);
+    sigL1 = longitudinal(end);
+    return true;
   };
 
   auto finish = [&](double J1, const PointState& end, double sigL1) {
@@ -131,21 +151,66 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
   if (!(seg.shockValue > current))
     return failed("the target must exceed the current " +
                   std::string(seg.shockBy == ShockTarget::LongitudinalStress ? "longitudinal stress" : "particle velocity"));
-  double Jhi = J0 * (1.0 - 1e-9), Jlo = std::max(1.0 - 0.999 * etaMax, 1e-3);
-  if (!(Jlo < Jhi)) return failed("no compression range left before the compression limit");
-  double fhi = measure(Jhi, end, sigL1), flo = measure(Jlo, end, sigL1);
-  if (!std::isfinite(fhi) || !std::isfinite(flo)) return failed(why);
-  if (flo < 0.0) {
+  // Bracket J1 around the hydrodynamic estimate (Us = C0 + S1 up relative to the state ahead, or
+  // P_H(eta) = target - sigma_L0), widening geometrically; extreme compressions are never visited.
+  const double Jmin = std::max(1.0 - 0.999 * etaMax, 1e-3);
+  if (!(Jmin < J0)) return failed("no compression range left before the compression limit");
+  const MieGruneisen& e = model.eos();
+  double etaRel = 0.0;
+  if (seg.shockBy == ShockTarget::ParticleVelocity) {
+    const double dup = seg.shockValue - up0;
+    etaRel = dup / (e.C0 + e.S1 * dup);
+  } else {
+    double lo = 0.0, hi = std::min(0.999 * etaMax, 0.999);
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (e.hugoniotPressure(mid) < seg.shockValue - sigL0 ? lo : hi) = mid;
+    }
+    etaRel = 0.5 * (lo + hi);
+  }
+  double Jest = std::clamp(J0 * (1.0 - etaRel), Jmin, J0 * (1.0 - 1e-9));
+  double fest = measure(Jest, end, sigL1);
+  if (!std::isfinite(fest)) return failed(why);
+  double Jhi = J0, fhi = -std::abs(seg.shockValue - current), Jlo = Jmin, flo = 0.0;  // f(J0) < 0: no jump
+  (fest > 0.0 ? Jlo : Jhi) = Jest;
+  (fest > 0.0 ? flo : fhi) = fest;
+  double width = 0.1 * (J0 - Jest) + 1e-9;
+  for (int it = 0; (fest > 0.0 ? fhi >= 0.0 : flo <= 0.0) && it < 60; ++it, width *= 2.0) {
+    if (fest > 0.0) {  // too strong: try less compression
+      const double J = std::min(J0 * (1.0 - 1e-12), Jest + width);
+      const double f = measure(J, end, sigL1);
+      if (!std::isfinite(f)) return failed(why);
+      if (f > 0.0) { Jlo = J; flo = f; } else { Jhi = J; fhi = f; break; }
+    } else {           // too weak: more compression, not beyond the limit
+      const double J = std::max(Jmin, Jest - width);
+      const double f = measure(J, end, sigL1);
+      if (!std::isfinite(f)) return failed(why);
+      if (f < 0.0) { Jhi = J; fhi = f; } else { Jlo = J; flo = f; break; }
+      if (J == Jmin) break;
+    }
+  }
+  if (flo <= 0.0) {
     std::ostringstream o;
-    o << "the target is beyond what the material reaches before the compression limit (eta = " << 1.0 - Jlo << ")";
+    o << "the target is beyond what the material reaches before the compression limit (eta = " << 1.0 - Jmin << ")";
     return failed(o.str());
   }
   int side = 0;
+  double bestJ = 0.0, bestF = std::numeric_limits<double>::infinity(), bestSig = 0.0;
+  PointState bestEnd;
+  int stalled = 0;
   for (int it = 0; it < 200; ++it) {
     const double J = (Jlo * fhi - Jhi * flo) / (fhi - flo);
     const double f = measure(J, end, sigL1);
     if (!std::isfinite(f)) return failed(why);
+    if (std::abs(f) < std::abs(bestF)) {
+      bestJ = J, bestF = f, bestSig = sigL1, bestEnd = end;
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
     if (std::abs(f) <= kTargetTolRel * std::abs(seg.shockValue) || Jhi - Jlo <= 1e-15) return finish(J, end, sigL1);
+    if (stalled >= 4 && std::abs(bestF) <= kTargetAcceptRel * std::abs(seg.shockValue))
+      return finish(bestJ, bestEnd, bestSig);
     if (f > 0.0) {  // too strong: J too small
       Jlo = J;
       flo = f;
@@ -158,6 +223,7 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
       side = 1;
     }
   }
+  if (std::abs(bestF) <= kTargetAcceptRel * std::abs(seg.shockValue)) return finish(bestJ, bestEnd, bestSig);
   return failed("the search for the shocked volume did not converge");
 }
 

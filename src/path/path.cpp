@@ -63,7 +63,11 @@ bool PathSpec::hasStressControl() const {
 
 SegmentPlan::SegmentPlan(const PathSpec& path, std::size_t index, const Mat3& Fstart, const Mat3& sigmaStart,
                          double Tstart, double tStart)
-    : seg_(&path.segments[index]), t0_(tStart), F0_(Fstart), Ftarget_(Fstart), thermal_(seg_->thermal.value_or(path.thermal)),
+    : SegmentPlan(path.segments[index], path.thermal, Fstart, sigmaStart, Tstart, tStart) {}
+
+SegmentPlan::SegmentPlan(const Segment& segment, const ThermalSpec& pathThermal, const Mat3& Fstart,
+                         const Mat3& sigmaStart, double Tstart, double tStart)
+    : seg_(&segment), t0_(tStart), F0_(Fstart), Ftarget_(Fstart), thermal_(seg_->thermal.value_or(pathThermal)),
       T0_(Tstart) {
   for (int c = 0; c < 9; ++c)
     if (seg_->Ftarget[static_cast<std::size_t>(c)]) Ftarget_(c / 3, c % 3) = *seg_->Ftarget[static_cast<std::size_t>(c)];
@@ -160,10 +164,27 @@ double SegmentPlan::temperatureAt(double t) const {
   return (1.0 - w) * T0_ + w * thermal_.Tend;
 }
 
+double SegmentPlan::temperatureRate(double t) const {
+  const double d = seg_->duration;
+  if (seg_->kind == SegmentKind::Table && !seg_->tableTemperature.empty()) {
+    const auto& ts = seg_->tableTime;
+    const double tau = std::clamp(t - t0_, 0.0, d);
+    auto it = std::upper_bound(ts.begin(), ts.end(), tau);
+    const std::size_t j =
+        std::min<std::size_t>(std::max<std::size_t>(static_cast<std::size_t>(it - ts.begin()), 1), ts.size() - 1);
+    return (seg_->tableTemperature[j] - seg_->tableTemperature[j - 1]) / (ts[j] - ts[j - 1]);
+  }
+  return d > 0.0 ? (thermal_.Tend - T0_) / d : 0.0;
+}
+
+ThermalMode SegmentPlan::effectiveThermalMode() const {
+  if (seg_->kind == SegmentKind::Table && !seg_->tableTemperature.empty()) return ThermalMode::PrescribedTemperature;
+  return thermal_.mode;
+}
+
 ThermalStep SegmentPlan::thermalStep(double ta, double tb, double) const {
   ThermalStep th;
-  th.mode = thermal_.mode;
-  if (seg_->kind == SegmentKind::Table && !seg_->tableTemperature.empty()) th.mode = ThermalMode::PrescribedTemperature;
+  th.mode = effectiveThermalMode();
   if (th.mode == ThermalMode::PrescribedTemperature) th.Tend = temperatureAt(tb);
   if (th.mode == ThermalMode::PrescribedHeating) th.heat = thermal_.heat * (tb - ta) / seg_->duration;
   return th;

@@ -16,10 +16,11 @@ struct FlowArgs {
   double J = 1.0;
 };
 
-/// Partial derivatives of sigma_y (Pa) with respect to alpha and alphaRate (Pa s).
+/// Partial derivatives of sigma_y (Pa) with respect to alpha, alphaRate (Pa s) and T (Pa/K).
 struct FlowSlopes {
   double dAlpha = 0.0;
   double dRate = 0.0;
+  double dT = 0.0;
 };
 
 /// One input keyword of a law: its name, the factor from input units to SI, and its member.

@@ -36,6 +36,8 @@ struct Nonlinear2Hardening {
   double flowStress(const FlowArgs& a) const;
   FlowSlopes slopes(const FlowArgs& a) const;  ///< dAlpha is +inf at alpha = 0 when nhard < 1
   double initialYield() const { return yield; }
+  double xiExponent() const { return (Khard != 0.0 && nhard < 1.0) ? nhard : 0.0; }
+  double dFlowStress_dXi(const FlowArgs&) const { return yield * Khard; }
   static const std::vector<PropertyDef<Nonlinear2Hardening>>& properties();
   bool rateDependent() const { return false; }
   bool temperatureDependent() const { return false; }

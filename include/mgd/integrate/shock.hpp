@@ -5,12 +5,15 @@
 //   energy:             U1 - U0 = (sigma_L0 + sigma_L1)(J0 - J1) / (2 rho0)
 // with U_L the Lagrangian shock speed (from rest: U_L = Us and J1 = 1 - up/Us).  The material is
 // driven along F11 over the rise time while heat keeps U on the Rayleigh line, so the end state
-// lies on the Rayleigh line by construction; sigma_L1 is found by a secant iteration.
+// lies on the Rayleigh line by construction; sigma_L1 is found by a secant iteration.  The rise
+// itself is integrated by the run's integrator (a RiseRunner).
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <string>
 
-#include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/ode_system.hpp"
 
 namespace mgd {
 
@@ -25,7 +28,16 @@ struct ShockResult {
   double up = 0.0;  ///< particle velocity behind the shock, m/s
 };
 
+/// Drive the point in uniaxial strain along x from `ahead` to J1 over the rise time: adiabatically
+/// without a Rayleigh line, else with U on it.  The end state must have p = p(J1, U1).
+using RiseRunner =
+    std::function<bool(double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why)>;
+
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
-                      const PointState& ahead, double upAhead, long subSteps, IntegratorStats& stats);
+                      const PointState& ahead, double upAhead, const RiseRunner& rise);
+
+/// The rise integrated with `subSteps` incremental steps.
+RiseRunner incrementalRise(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
+                           const PointState& ahead, long subSteps, IntegratorStats& stats);
 
 }  // namespace mgd

@@ -89,6 +89,9 @@ class SegmentPlan {
  public:
   SegmentPlan(const PathSpec& path, std::size_t index, const Mat3& Fstart, const Mat3& sigmaStart, double Tstart,
               double tStart);
+  /// A plan for a segment that is not in a path (it must outlive the plan).
+  SegmentPlan(const Segment& segment, const ThermalSpec& pathThermal, const Mat3& Fstart, const Mat3& sigmaStart,
+              double Tstart, double tStart);
 
   const Segment& segment() const { return *seg_; }
   double tStart() const { return t0_; }
@@ -104,8 +107,13 @@ class SegmentPlan {
   /// Thermal control over [ta, tb].
   ThermalStep thermalStep(double ta, double tb, double Ta) const;
   ThermalMode thermalMode() const { return thermal_.mode; }
-  /// Prescribed temperature at time t (PrescribedTemperature only).
+  /// Prescribed temperature at time t (PrescribedTemperature only) and its rate.
   double temperatureAt(double t) const;
+  double temperatureRate(double t) const;
+  /// PrescribedHeating: heat supply rate, W/kg.
+  double heatRate() const { return seg_->duration > 0.0 ? thermal_.heat / seg_->duration : 0.0; }
+  /// The thermal mode in force (a Table with a T column prescribes the temperature).
+  ThermalMode effectiveThermalMode() const;
 
  private:
   const Segment* seg_;

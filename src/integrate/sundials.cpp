@@ -1,0 +1,420 @@
+#include "mgd/integrate/sundials.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "mgd/integrate/ode_system.hpp"
+#include "mgd/integrate/shock.hpp"
+
+namespace mgd {
+
+namespace {
+
+constexpr double kTimeMerge = 1e-12;       ///< relative: times this close are the same time
+constexpr long kMaxSolverSteps = 5000000;  ///< per segment and mode: a hang becomes a clear failure
+constexpr long kMaxEvents = 100000;        ///< per segment
+constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
+
+// ------------------------------------------------------------------ callbacks
+int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
+  return static_cast<OdeSystem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
+}
+// IMEX split: explicit part = the rates without plastic flow, implicit part = the rest.
+int rhsExplicitPart(realtype t, N_Vector y, N_Vector yd, void* ud) {
+  auto* sys = static_cast<OdeSystem*>(ud);
+  sys->setRateless(true);
+  const int r = sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
+  sys->setRateless(false);
+  return r;
+}
+int rhsImplicitPart(realtype t, N_Vector y, N_Vector yd, void* ud) {
+  auto* sys = static_cast<OdeSystem*>(ud);
+  const int n = sys->size();
+  std::vector<double> ex(static_cast<std::size_t>(n));
+  sys->setRateless(true);
+  int r = sys->rhs(t, N_VGetArrayPointer(y), ex.data());
+  sys->setRateless(false);
+  if (r != 0) return r;
+  double* d = N_VGetArrayPointer(yd);
+  r = sys->rhs(t, N_VGetArrayPointer(y), d);
+  for (int i = 0; i < n; ++i) d[i] -= ex[static_cast<std::size_t>(i)];
+  return r;
+}
+int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
+  static_cast<OdeSystem*>(ud)->roots(t, N_VGetArrayPointer(y), g);
+  return 0;
+}
+// Silence SUNDIALS' own stderr messages: failures are reported by mgdriver with context.
+void quietCvode(int, const char*, const char*, char*, void*) {}
+void quietArkode(int, const char*, const char*, char*, void*) {}
+
+/// One SUNDIALS solver instance for one segment (the system's size is fixed within it).
+class OdeSolver {
+ public:
+  OdeSolver(OdeMethod method, OdeSystem& sys, double t0, const std::vector<double>& y0, double rtol, double atol)
+      : method_(method), sys_(sys), n_(sys.size()) {
+    SUNContext_Create(nullptr, &ctx_);
+    y_ = N_VNew_Serial(n_, ctx_);
+    abstol_ = N_VNew_Serial(n_, ctx_);
+    std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y_));
+    const auto sc = sys.scales();
+    for (int i = 0; i < n_; ++i) N_VGetArrayPointer(abstol_)[i] = atol * sc[static_cast<std::size_t>(i)];
+    const bool implicit = method != OdeMethod::ArkodeErk;
+    if (implicit) {
+      A_ = SUNDenseMatrix(n_, n_, ctx_);
+      LS_ = SUNLinSol_Dense(y_, A_, ctx_);
+    }
+    switch (method) {
+      case OdeMethod::CvodeBdf:
+      case OdeMethod::CvodeAdams:
+        mem_ = CVodeCreate(method == OdeMethod::CvodeBdf ? CV_BDF : CV_ADAMS, ctx_);
+        CVodeSetErrHandlerFn(mem_, quietCvode, nullptr);
+        CVodeInit(mem_, rhsFull, t0, y_);
+        CVodeSVtolerances(mem_, rtol, abstol_);
+        CVodeSetUserData(mem_, &sys_);
+        CVodeSetLinearSolver(mem_, LS_, A_);
+        CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
+        if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
+        break;
+      case OdeMethod::ArkodeErk:
+        mem_ = ERKStepCreate(rhsFull, t0, y_, ctx_);
+        ERKStepSetErrHandlerFn(mem_, quietArkode, nullptr);
+        ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5);
+        ERKStepSVtolerances(mem_, rtol, abstol_);
+        ERKStepSetUserData(mem_, &sys_);
+        ERKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
+        break;
+      case OdeMethod::ArkodeDirk:
+      case OdeMethod::ArkodeImex:
+        if (method == OdeMethod::ArkodeDirk) mem_ = ARKStepCreate(nullptr, rhsFull, t0, y_, ctx_);
+        else mem_ = ARKStepCreate(rhsExplicitPart, rhsImplicitPart, t0, y_, ctx_);
+        ARKStepSetErrHandlerFn(mem_, quietArkode, nullptr);
+        ARKStepSVtolerances(mem_, rtol, abstol_);
+        ARKStepSetUserData(mem_, &sys_);
+        ARKStepSetLinearSolver(mem_, LS_, A_);
+        ARKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
+        if (method == OdeMethod::ArkodeDirk) ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ERK_NONE);
+        else ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ARK548L2SA_ERK_8_4_5);
+        break;
+    }
+    setRoots();
+  }
+  ~OdeSolver() {
+    if (mem_) {
+      if (isCvode()) CVodeFree(&mem_);
+      else if (method_ == OdeMethod::ArkodeErk) ERKStepFree(&mem_);
+      else ARKStepFree(&mem_);
+    }
+    if (LS_) SUNLinSolFree(LS_);
+    if (A_) SUNMatDestroy(A_);
+    N_VDestroy(abstol_);
+    N_VDestroy(y_);
+    SUNContext_Free(&ctx_);
+  }
+  OdeSolver(const OdeSolver&) = delete;
+  OdeSolver& operator=(const OdeSolver&) = delete;
+
+  double* y() { return N_VGetArrayPointer(y_); }
+
+  void setStopTime(double t) {
+    if (isCvode()) CVodeSetStopTime(mem_, t);
+    else if (method_ == OdeMethod::ArkodeErk) ERKStepSetStopTime(mem_, t);
+    else ARKStepSetStopTime(mem_, t);
+  }
+
+  /// Restart at (t, y()) after an event changed the mode (and maybe y).
+  void reinit(double t) {
+    collect();
+    if (isCvode()) CVodeReInit(mem_, t, y_);
+    else if (method_ == OdeMethod::ArkodeErk) ERKStepReInit(mem_, rhsFull, t, y_);
+    else if (method_ == OdeMethod::ArkodeDirk) ARKStepReInit(mem_, nullptr, rhsFull, t, y_);
+    else ARKStepReInit(mem_, rhsExplicitPart, rhsImplicitPart, t, y_);
+    setRoots();
+  }
+
+  /// Advance toward tout (or one internal step); returns the SUNDIALS flag, t reached in t.
+  int evolve(double tout, double& t, bool oneStep) {
+    if (isCvode()) return CVode(mem_, tout, y_, &t, oneStep ? CV_ONE_STEP : CV_NORMAL);
+    if (method_ == OdeMethod::ArkodeErk) return ERKStepEvolve(mem_, tout, y_, &t, oneStep ? ARK_ONE_STEP : ARK_NORMAL);
+    return ARKStepEvolve(mem_, tout, y_, &t, oneStep ? ARK_ONE_STEP : ARK_NORMAL);
+  }
+  static bool isRoot(int flag) { return flag == CV_ROOT_RETURN; }  // == ARK_ROOT_RETURN (2)
+  static bool isFailure(int flag) { return flag < 0; }
+
+  std::vector<int> rootsFound() {
+    std::vector<int> info(static_cast<std::size_t>(sys_.rootCount()), 0);
+    if (info.empty()) return info;
+    if (isCvode()) CVodeGetRootInfo(mem_, info.data());
+    else if (method_ == OdeMethod::ArkodeErk) ERKStepGetRootInfo(mem_, info.data());
+    else ARKStepGetRootInfo(mem_, info.data());
+    return info;
+  }
+
+  std::string flagName(int flag) const {
+    if (isCvode()) {
+      char* s = CVodeGetReturnFlagName(flag);
+      std::string r = s ? s : "?";
+      free(s);
+      return r;
+    }
+    char* s = ARKStepGetReturnFlagName(flag);
+    std::string r = s ? s : "?";
+    free(s);
+    return r;
+  }
+
+  /// Add this solver's counters (since creation or the last reinit) to stats.
+  void collect(IntegratorStats* into = nullptr) {
+    long nst = 0, nfe = 0, nfi = 0, nje = 0, netf = 0, ncf = 0;
+    if (isCvode()) {
+      CVodeGetNumSteps(mem_, &nst);
+      CVodeGetNumRhsEvals(mem_, &nfe);
+      CVodeGetNumJacEvals(mem_, &nje);
+      CVodeGetNumErrTestFails(mem_, &netf);
+      CVodeGetNumNonlinSolvConvFails(mem_, &ncf);
+    } else if (method_ == OdeMethod::ArkodeErk) {
+      ERKStepGetNumSteps(mem_, &nst);
+      ERKStepGetNumRhsEvals(mem_, &nfe);
+      ERKStepGetNumErrTestFails(mem_, &netf);
+    } else {
+      ARKStepGetNumSteps(mem_, &nst);
+      ARKStepGetNumRhsEvals(mem_, &nfe, &nfi);
+      ARKStepGetNumJacEvals(mem_, &nje);
+      ARKStepGetNumErrTestFails(mem_, &netf);
+      ARKStepGetNumNonlinSolvConvFails(mem_, &ncf);
+    }
+    pending_.steps += nst;
+    pending_.rhsEvals += nfe + nfi;
+    pending_.jacEvals += nje;
+    pending_.errTestFails += netf;
+    pending_.convFails += ncf;
+    if (into) {
+      into->steps += pending_.steps;
+      into->rhsEvals += pending_.rhsEvals;
+      into->jacEvals += pending_.jacEvals;
+      into->errTestFails += pending_.errTestFails;
+      into->convFails += pending_.convFails;
+      pending_ = {};
+    }
+  }
+
+ private:
+  bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
+  void setRoots() {
+    const int nr = sys_.rootCount();
+    auto dir = sys_.rootDirections();
+    if (isCvode()) {
+      CVodeRootInit(mem_, nr, rootFn);
+      if (nr) CVodeSetRootDirection(mem_, dir.data());
+    } else if (method_ == OdeMethod::ArkodeErk) {
+      ERKStepRootInit(mem_, nr, rootFn);
+      if (nr) ERKStepSetRootDirection(mem_, dir.data());
+    } else {
+      ARKStepRootInit(mem_, nr, rootFn);
+      if (nr) ARKStepSetRootDirection(mem_, dir.data());
+    }
+  }
+
+  OdeMethod method_;
+  OdeSystem& sys_;
+  int n_;
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr, abstol_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver LS_ = nullptr;
+  void* mem_ = nullptr;
+  IntegratorStats pending_;
+};
+
+/// Integrate one segment's system from `start` to the plan's end; calls emit(state) at each time in
+/// `outT` within (tStart, tEnd] (every internal step if `every`), and at the end returns the state.
+struct SegmentOutcome {
+  bool ok = true;
+  std::string message;
+  PointState end;
+};
+
+template <class Emit>
+SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& start, double tStart, double tEnd,
+                                const std::vector<double>& outT, bool every, double D, const RunOptions& opt,
+                                IntegratorStats& stats, Emit&& emit) {
+  SegmentOutcome out;
+  std::vector<double> y(static_cast<std::size_t>(sys.size()));
+  sys.pack(start, tStart, y.data());
+  if (sys.selectMode(tStart, y.data())) ++stats.events;
+  OdeSolver solver(method, sys, tStart, y, opt.rtol, opt.atol);
+  solver.setStopTime(tEnd);
+  std::size_t next = 0;
+  while (next < outT.size() && outT[next] <= tStart + kTimeMerge * D) ++next;
+  double t = tStart;
+  long events = 0;
+  auto fail = [&](const std::string& why) {
+    solver.collect(&stats);
+    out.ok = false;
+    std::ostringstream o;
+    o << "t = " << t << " s: " << why << "; state: " << plasticModeName(sys.mode()) << ", T = " << solver.y()[OdeSystem::kT]
+      << " K, alpha = " << sys.unpack(solver.y(), t).alpha << ", J = " << sys.unpack(solver.y(), t).J();
+    out.message = o.str();
+    return out;
+  };
+  while (t < tEnd - kTimeMerge * D) {
+    const double tout = (!every && next < outT.size() && outT[next] < tEnd) ? outT[next] : tEnd;
+    double tr = t;
+    const int flag = solver.evolve(tout, tr, every);
+    if (OdeSolver::isFailure(flag)) {
+      t = tr;
+      return fail("the integrator failed (" + solver.flagName(flag) + ")");
+    }
+    t = tr;
+    if (OdeSolver::isRoot(flag)) {
+      ++stats.events;
+      if (++events > kMaxEvents) return fail("more than " + std::to_string(kMaxEvents) + " events in one segment");
+      const auto info = solver.rootsFound();
+      for (std::size_t i = 0; i < info.size(); ++i)
+        if (info[i] != 0 && sys.rootIsFailure(static_cast<int>(i))) return fail(sys.rootFailureMessage(static_cast<int>(i)));
+      if (sys.selectMode(t, solver.y())) solver.reinit(t);
+      if (every) emit(sys.unpack(solver.y(), t));
+      continue;
+    }
+    if (every) {
+      if (t < tEnd - kTimeMerge * D) emit(sys.unpack(solver.y(), t));
+      continue;
+    }
+    if (std::abs(t - tout) <= kTimeMerge * D && tout < tEnd) {
+      emit(sys.unpack(solver.y(), t));
+      ++next;
+    }
+  }
+  solver.collect(&stats);
+  out.end = sys.unpack(solver.y(), tEnd);
+  out.end.t = tEnd;
+  return out;
+}
+
+std::string segmentLabel(const PathSpec& path, std::size_t k) {
+  const Segment& s = path.segments[k];
+  return "segment " + std::to_string(k + 1) + " (" + s.keyword + ", line " + std::to_string(s.loc.line) + ")";
+}
+
+}  // namespace
+
+std::string_view SundialsIntegrator::name() const {
+  switch (method_) {
+    case OdeMethod::CvodeBdf: return "cvode-bdf";
+    case OdeMethod::CvodeAdams: return "cvode-adams";
+    case OdeMethod::ArkodeErk: return "arkode-erk";
+    case OdeMethod::ArkodeDirk: return "arkode-dirk";
+    case OdeMethod::ArkodeImex: return "arkode-imex";
+  }
+  return "?";
+}
+
+RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
+  RunResult res;
+  res.integrator = std::string(name());
+  if (model.spec().nairnCompat) {
+    res.ok = false;
+    res.failure = "nairnCompat reproduces NairnMPM's discrete update: use --integrator incremental";
+    return res;
+  }
+  res.notes.push_back(std::string(name()) + ": rtol " + std::to_string(opt.rtol) + ", atol " + std::to_string(opt.atol) +
+                      " (absolute tolerances scaled by K0 for stresses, C0^2 for energies, Tref for T, 1 for strains)");
+  const double D = path.duration();
+  const bool every = path.output.mode == OutputControl::Mode::EveryStep;
+  const std::vector<double> outT = outputTimes(path);
+  const RigidRotation noRotation;
+  const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
+
+  PointState state = model.initialState();
+  double up = 0.0;
+  std::size_t next = 0;
+  auto takeOutputsUpTo = [&](double t) {
+    bool hit = false;
+    while (next < outT.size() && outT[next] <= t + kTimeMerge * D) {
+      hit = true;
+      ++next;
+    }
+    return hit;
+  };
+  if (every || takeOutputsUpTo(0.0)) res.rows.push_back({state, 0});
+  double tSegStart = 0.0;
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    const Segment& seg = path.segments[k];
+    const double tSegEnd = tSegStart + seg.duration;
+    if (seg.kind == SegmentKind::Reset) {
+      state = model.initialState();
+      state.t = tSegStart;
+      state.F = rot.R(tSegStart);
+      up = 0.0;
+    }
+    const Mat3 R0 = rot.R(tSegStart);
+    const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
+    if (seg.kind == SegmentKind::Shock) {
+      // The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
+      const Mat3 Fb0 = R0.transpose() * state.F;
+      const PointState ahead = state;
+      std::vector<std::unique_ptr<Segment>> keep;
+      RiseRunner rise = [&](double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
+        auto ramp = std::make_unique<Segment>();
+        ramp->kind = SegmentKind::Ramp;
+        ramp->keyword = "Shock";
+        ramp->duration = seg.duration;
+        ramp->Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
+        ramp->thermal = ThermalSpec{};
+        const SegmentPlan risePlan(*ramp, path.thermal, Fb0, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
+        OdeSystem sys(model, risePlan, rot);
+        if (line) sys.setRayleigh(*line);
+        // The shock solver iterates on the rise's end state: integrate it 100x tighter than the path
+        // so the iteration converges well below the requested accuracy.
+        RunOptions riseOpt = opt;
+        riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);
+        riseOpt.atol = std::max(opt.atol * kRiseTolFactor, 1e-15);
+        const SegmentOutcome o = integrateSegment(method_, sys, ahead, tSegStart, tSegEnd, {}, false, D, riseOpt,
+                                                  res.stats, [](const PointState&) {});
+        if (!o.ok) why = o.message;
+        end = o.end;
+        return o.ok;
+      };
+      const ShockResult sr = shockJump(model, plan, rot, state, up, rise);
+      if (!sr.ok) {
+        res.ok = false;
+        res.failure = segmentLabel(path, k) + ": " + sr.message;
+        return res;
+      }
+      state = sr.state;
+      state.t = tSegEnd;
+      up = sr.up;
+      res.rows.push_back({state, k, true, sr.Us, sr.up});
+      takeOutputsUpTo(tSegEnd);
+      tSegStart = tSegEnd;
+      continue;
+    }
+    OdeSystem sys(model, plan, rot);
+    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats,
+                                              [&](const PointState& s) { res.rows.push_back({s, k}); });
+    if (!o.ok) {
+      res.ok = false;
+      res.failure = segmentLabel(path, k) + ", " + o.message;
+      res.stepsUsed = res.stats.steps;
+      return res;
+    }
+    state = o.end;
+    while (next < outT.size() && outT[next] < tSegEnd - kTimeMerge * D) ++next;
+    if (every || takeOutputsUpTo(tSegEnd)) res.rows.push_back({state, k});
+    tSegStart = tSegEnd;
+  }
+  res.stepsUsed = res.stats.steps;
+  return res;
+}
+
+}  // namespace mgd
