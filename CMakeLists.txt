@@ -43,6 +43,7 @@ add_library(mgd
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
   src/integrate/driver.cpp
+  src/integrate/physics_plan.cpp
   src/io/diagnostics.cpp
   src/io/lexer.cpp
   src/io/material_parser.cpp
@@ -52,6 +53,7 @@ add_library(mgd
   src/io/provenance.cpp
   src/io/plot.cpp
   src/check.cpp
+  src/bench.cpp
 )
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
@@ -66,7 +68,7 @@ set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mg
 add_executable(mgdriver src/cli/main.cpp)
 target_link_libraries(mgdriver PRIVATE mgd CLI11::CLI11)
 target_compile_options(mgdriver PRIVATE ${MGD_WARNINGS})
-target_compile_definitions(mgdriver PRIVATE MGD_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(mgdriver PRIVATE MGD_VERSION="${PROJECT_VERSION}" MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---------------------------------------------------------------- install + package config
 install(TARGETS mgd EXPORT mgdriverTargets

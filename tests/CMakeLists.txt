@@ -9,6 +9,7 @@ add_executable(mgd_tests
   unit/test_compare.cpp
   verification/test_material_point.cpp
   verification/test_incremental_order.cpp
+  verification/test_sundials.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})

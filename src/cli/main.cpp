@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "mgd/bench.hpp"
 #include "mgd/check.hpp"
 #include "mgd/integrate/driver.hpp"
 #include "mgd/io/compare.hpp"
@@ -36,6 +37,16 @@ std::string partialPathFor(const std::string& out) {
   return out + ".partial.csv";
 }
 
+void printStats(const mgd::RunReport& rep) {
+  const auto& st = rep.result.stats;
+  std::fprintf(stderr,
+               "stats (%s): steps %ld, rhs evals %ld, jacobian evals %ld, error-test failures %ld, "
+               "convergence failures %ld, events %ld, plastic steps %ld\n",
+               rep.result.integrator.c_str(), st.steps, st.rhsEvals, st.jacEvals, st.errTestFails, st.convFails,
+               st.events, st.plasticSteps);
+  for (const auto& n : rep.result.notes) std::fprintf(stderr, "  %s\n", n.c_str());
+}
+
 void printSummary(const mgd::RunReport& rep, const std::string& out) {
   const auto& r = rep.result;
   const mgd::PointState& s = r.rows.back().state;
@@ -48,22 +59,23 @@ void printSummary(const mgd::RunReport& rep, const std::string& out) {
               s.alpha);
 }
 
-int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt) {
+int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt, bool stats) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   printWarnings(scene);
   if (out.empty()) out = defaultOutput(pathFile);
   const mgd::RunReport rep = mgd::runScene(scene, opt);
+  if (stats) printStats(rep);
   const std::string prov = mgd::provenancePathFor(out);
   if (!rep.result.ok) {
     const std::string partial = partialPathFor(out);
-    mgd::writeFileAtomically(partial, mgd::renderCsv(rep.result.rows, scene.path.hasShocks()));
+    mgd::writeFileAtomically(partial, mgd::renderCsv(rep.result.rows, scene.path.hasShocks(), rep.physics.columns));
     mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial));
     std::cerr << "mgdriver: run failed: " << rep.result.failure << "\n"
               << "mgdriver: the " << rep.result.rows.size() << " rows computed until then are in '" << partial
               << "'; '" << out << "' was not written\n";
     return kExitFailed;
   }
-  mgd::writeFileAtomically(out, mgd::renderCsv(rep.result.rows, scene.path.hasShocks()));
+  mgd::writeFileAtomically(out, mgd::renderCsv(rep.result.rows, scene.path.hasShocks(), rep.physics.columns));
   mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out));
   printSummary(rep, out);
   return kExitOk;
@@ -119,7 +131,15 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Drive the material of PATHFILE along its path and write the CSV history");
   run->add_option("PATHFILE", pathFile, "path file (material blocks + one Path block)")->required();
   run->add_option("-o,--output", out, "output CSV (default: PATHFILE's name with .csv, in the current folder)");
-  run->add_option("--integrator", opt.integrator, "integrator: incremental")->capture_default_str();
+  bool stats = false;
+  run->add_option("--integrator", opt.integrator,
+                  "integrator: cvode-bdf, cvode-adams, arkode-erk, arkode-dirk, arkode-imex (SUNDIALS, error "
+                  "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
+      ->capture_default_str();
+  run->add_flag("--stats", stats, "print integrator statistics and the physics decisions on stderr");
+  run->add_flag("--no-skip", opt.noSkip, "integrate every part of the physics (no skipping of unneeded parts)");
+  run->add_option("--columns", opt.columns, "output columns (default: all), e.g. --columns sxx_MPa,p_MPa,T_K")
+      ->delimiter(',');
   run->add_option("--steps", steps, "incremental: total step count (default: the path's Steps, else 10000)")
       ->check(CLI::Range(1L, 1000000000L));
   run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators")
@@ -146,6 +166,13 @@ int main(int argc, char** argv) {
   compare->add_option("--key", cmpOpt.key, "independent variable to interpolate in")->capture_default_str();
   compare->add_option("--junit", junit, "also write a JUnit XML report to FILE");
 
+  auto* bench = app.add_subcommand("bench", "Work-precision report of every integrator on the bench scenes");
+  mgd::BenchOptions benchOpt;
+  bench->add_option("-o,--output", benchOpt.output, "bench CSV")->capture_default_str();
+  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator (about a minute)");
+  bench->add_option("--paths", benchOpt.pathsDir, "folder of the shipped scenes (default: ./paths, else the source tree's)");
+  bench->add_option("--plots", benchOpt.plotDir, "folder for the work-precision SVGs (default: next to the CSV)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -160,8 +187,16 @@ int main(int argc, char** argv) {
   }
   try {
     if (steps > 0) opt.steps = steps;
-    if (*run) return cmdRun(pathFile, out, opt);
+    if (*run) return cmdRun(pathFile, out, opt, stats);
     if (*check) return cmdCheck(checkFile);
+    if (*bench) {
+      if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
+        benchOpt.pathsDir = std::string(MGD_SOURCE_DIR) + "/paths";
+      std::string log;
+      const int rc = mgd::runBench(benchOpt, log);
+      std::cout << log;
+      return rc == 0 ? kExitOk : kExitFailed;
+    }
     if (*compare) {
       parseColumnTolerances(tolSpecs, cmpOpt);
       return cmdCompare(fileA, fileB, cmpOpt, junit);

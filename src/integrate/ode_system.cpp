@@ -246,6 +246,7 @@ void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) 
         break;
     }
   }
+  if (!model_.temperatureActive()) Tdot = 0.0;
   r.phidot = phidot;
   r.qdot = qdot;
   r.Udot = work + qdot;
@@ -258,40 +259,52 @@ void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) 
   r.sigmaDotBase = Rd.transpose() * sig * R + R.transpose() * sigdot * R + R.transpose() * sig * Rd;
 }
 
-int OdeSystem::rhs(double t, const double* y, double* ydot) const {
+Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const {
+  // sigma'_controlled is affine in the free F rates v: build it from m + 1 evaluations and solve.
   const std::size_t m = plan_.freeComponents().size();
   Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
-  Rates r;
-  if (m > 0) {
-    // sigma'_controlled is affine in the free F rates v: build it from m + 1 evaluations and solve.
-    const auto& sIdx = plan_.controlledStress();
-    Kinematics k0 = kinematics(t, y, v);
-    if (!(k0.J > 0.0)) return 1;
-    rates(t, y, k0, r);
-    Eigen::VectorXd b(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
-    const Mat3 R = rot_.R(t);
-    const Mat3 sigBase = R.transpose() * (fromVoigt(y + kS) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
-    const double d = plan_.tEnd() - plan_.tStart();
-    const double tau = std::max(kControlRelaxation * d, 1e-300);
-    for (std::size_t j = 0; j < m; ++j) {
-      b[static_cast<Eigen::Index>(j)] = voigtOf(r.sigmaDotBase, sIdx[j]);
-      const double rate = d > 0.0 ? (plan_.stressTarget(j, plan_.tEnd()) - plan_.stressTarget(j, plan_.tStart())) / d : 0.0;
-      target[static_cast<Eigen::Index>(j)] = rate + (plan_.stressTarget(j, t) - voigtOf(sigBase, sIdx[j])) / tau;
-    }
-    Eigen::MatrixXd A(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-    for (std::size_t j = 0; j < m; ++j) {
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
-      e[static_cast<Eigen::Index>(j)] = 1.0;
-      const Kinematics kj = kinematics(t, y, e);
-      Rates rj;
-      rates(t, y, kj, rj);
-      for (std::size_t i = 0; i < m; ++i)
-        A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-            voigtOf(rj.sigmaDotBase, sIdx[i]) - b[static_cast<Eigen::Index>(i)];
-    }
-    v = A.fullPivLu().solve(target - b);
-    if (!v.allFinite()) return 1;
+  ok = true;
+  if (m == 0) return v;
+  const auto& sIdx = plan_.controlledStress();
+  const Kinematics k0 = kinematics(t, y, v);
+  if (!(k0.J > 0.0)) {
+    ok = false;
+    return v;
   }
+  Rates r;
+  rates(t, y, k0, r);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
+  const Mat3 R = rot_.R(t);
+  const Mat3 sigBase = R.transpose() * (fromVoigt(y + kS) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
+  const double d = plan_.tEnd() - plan_.tStart();
+  const double tau = std::max(kControlRelaxation * d, 1e-300);
+  for (std::size_t j = 0; j < m; ++j) {
+    b[static_cast<Eigen::Index>(j)] = voigtOf(r.sigmaDotBase, sIdx[j]);
+    const double rate = d > 0.0 ? (plan_.stressTarget(j, plan_.tEnd()) - plan_.stressTarget(j, plan_.tStart())) / d : 0.0;
+    target[static_cast<Eigen::Index>(j)] = rate + (plan_.stressTarget(j, t) - voigtOf(sigBase, sIdx[j])) / tau;
+  }
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  for (std::size_t j = 0; j < m; ++j) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
+    e[static_cast<Eigen::Index>(j)] = 1.0;
+    const Kinematics kj = kinematics(t, y, e);
+    Rates rj;
+    rates(t, y, kj, rj);
+    for (std::size_t i = 0; i < m; ++i)
+      A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          voigtOf(rj.sigmaDotBase, sIdx[i]) - b[static_cast<Eigen::Index>(i)];
+  }
+  v = A.fullPivLu().solve(target - b);
+  ok = v.allFinite();
+  return v;
+}
+
+int OdeSystem::rhs(double t, const double* y, double* ydot) const {
+  const std::size_t m = plan_.freeComponents().size();
+  bool ok = true;
+  const Eigen::VectorXd v = freeRates(t, y, ok);
+  if (!ok) return 1;
+  Rates r;
   const Kinematics k = kinematics(t, y, v);
   if (!(k.J > 0.0)) return 1;
   rates(t, y, k, r);
@@ -313,7 +326,12 @@ bool OdeSystem::selectMode(double t, double* y) {
   const double alpha = alphaOf(y);
   const HardeningLaw& law = model_.hardening();
   const MaterialSpec& m = model_.spec();
-  const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan_.freeComponents().size())));
+  // Loading is judged on the elastic predictor: the free (stress-controlled) F rates of an elastic step.
+  mode_ = PlasticMode::Elastic;
+  bool ok = true;
+  const Eigen::VectorXd vElastic = freeRates(t, y, ok);
+  mode_ = old;
+  const Kinematics k = kinematics(t, y, ok ? vElastic : Eigen::VectorXd::Zero(vElastic.size()));
   PlasticMode next = PlasticMode::Elastic;
   const auto* jc = std::get_if<JohnsonCookHardening>(&law);
   if (jc && y[kT] >= meltT_ && m.G > 0.0) {
@@ -321,7 +339,12 @@ bool OdeSystem::selectMode(double t, double* y) {
   } else if (!isElasticOnly(law) && m.G > 0.0) {
     const double seq = vonMises(fromVoigt(y + kS));
     const double sy = flowStress(law, FlowArgs{alpha, 0.0, y[kT], model_.eos().pressure(k.J, y[kU]), k.J});
-    if (seq >= sy * (1.0 - kSurfaceTol)) {
+    if (rateDependent_ && seq > sy * (1.0 + kSurfaceTol)) {
+      // Outside the static surface a rate-dependent law flows at its overstress rate, whatever the
+      // loading direction (unloading from a shocked or fast-loaded state keeps flowing until seq
+      // falls to sigma_y; the Viscoplastic event then hands over).
+      next = PlasticMode::Viscoplastic;
+    } else if (seq >= sy * (1.0 - kSurfaceTol)) {
       // Evaluate the consistency rate in the form RateIndependent uses (xi = alpha^n when n < 1: at
       // alpha = 0 the plastic rate is 0 but xi grows, so loading is judged on xi').
       mode_ = PlasticMode::RateIndependent;
@@ -380,7 +403,9 @@ std::string OdeSystem::rootFailureMessage(int i) const {
 }
 
 void OdeSystem::roots(double t, const double* y, double* g) const {
-  const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan_.freeComponents().size())));
+  bool ok = true;
+  const Eigen::VectorXd v = freeRates(t, y, ok);
+  const Kinematics k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
   g[0] = std::isfinite(etaMax_) ? kEtaLimitFraction * etaMax_ - (1.0 - k.J) : 1.0;
   g[1] = y[kT];
   int i = 2;
@@ -410,6 +435,17 @@ void OdeSystem::roots(double t, const double* y, double* g) const {
       return;
   }
   if (jc && model_.spec().G > 0.0) g[i++] = T - meltT_;
+}
+
+std::vector<int> OdeSystem::activeComponents() const {
+  std::vector<int> a;
+  for (int i = 0; i < size(); ++i) {
+    const bool deviatoric = (i >= kS && i < kS + 6) || i == kA || i == kPhi || (i >= kEp && i < kEp + 6);
+    if (deviatoric && !model_.deviatoricActive()) continue;
+    if (i == kT && !model_.temperatureActive()) continue;
+    a.push_back(i);
+  }
+  return a;
 }
 
 std::vector<double> OdeSystem::scales() const {

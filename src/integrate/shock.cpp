@@ -71,11 +71,28 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
   // Solve sigma_L1 = sigma_L(end state) for a given J1: start from the adiabatic ramp's end stress
   // (the Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0),
   // one fixed-point step (the map is increasing: more Rayleigh energy, more pressure), then secant.
+  // Solutions found so far (J1, sigma_L1): the search for J1 calls jump() repeatedly, and from the
+  // second call on the first guess is extrapolated from them, saving most of the rise integrations.
+  std::vector<std::pair<double, double>> solved;
   auto jump = [&](double J1, PointState& end, double& sigL1, std::string& why) -> bool {
-    if (!rise(J1, std::nullopt, end, why)) return false;
-    double xa = longitudinal(end);
-    if (!rise(J1, RayleighLine{J0, J1, sigL0, xa}, end, why)) return false;
-    double ga = longitudinal(end) - xa;
+    double xa = 0.0, ga = 0.0;
+    bool started = false;
+    if (!solved.empty()) {
+      const auto& [Ja, sa] = solved.back();
+      xa = solved.size() == 1 ? sigL0 + (sa - sigL0) * (J0 - J1) / (J0 - Ja)
+                              : sa + (sa - solved[solved.size() - 2].second) / (Ja - solved[solved.size() - 2].first) * (J1 - Ja);
+      std::string ignored;
+      if (xa > sigL0 && rise(J1, RayleighLine{J0, J1, sigL0, xa}, end, ignored)) {
+        ga = longitudinal(end) - xa;
+        started = true;
+      }
+    }
+    if (!started) {
+      if (!rise(J1, std::nullopt, end, why)) return false;
+      xa = longitudinal(end);
+      if (!rise(J1, RayleighLine{J0, J1, sigL0, xa}, end, why)) return false;
+      ga = longitudinal(end) - xa;
+    }
     double xb = xa + ga;
     double best = xa, bestG = ga;
     PointState bestEnd = end;
@@ -113,6 +130,7 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
     end.U = U1;
     end.p = e.pressure(J1, U1);
     sigL1 = longitudinal(end);
+    solved.emplace_back(J1, sigL1);
     return true;
   };
 

@@ -9,6 +9,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -25,33 +26,57 @@ constexpr long kMaxSolverSteps = 5000000;  ///< per segment and mode: a hang bec
 constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
 
-// ------------------------------------------------------------------ callbacks
+// ------------------------------------------------------------------ the integrated problem
+/// The system restricted to its active components: the integrator's vector z holds those, the
+/// others keep the values they had when the segment started (PhysicsPlan skips).
+struct Problem {
+  OdeSystem& sys;
+  std::vector<int> active;
+  mutable std::vector<double> y, yd;
+  Problem(OdeSystem& s, const std::vector<double>& y0) : sys(s), active(s.activeComponents()), y(y0), yd(y0.size(), 0.0) {}
+  int n() const { return static_cast<int>(active.size()); }
+  void expand(const double* z) const {
+    for (std::size_t i = 0; i < active.size(); ++i) y[static_cast<std::size_t>(active[i])] = z[i];
+  }
+  void compress(const std::vector<double>& full, double* z) const {
+    for (std::size_t i = 0; i < active.size(); ++i) z[i] = full[static_cast<std::size_t>(active[i])];
+  }
+  int rhs(double t, const double* z, double* zd) const {
+    expand(z);
+    const int r = sys.rhs(t, y.data(), yd.data());
+    compress(yd, zd);
+    return r;
+  }
+};
+
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
-  return static_cast<OdeSystem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
+  return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
 // IMEX split: explicit part = the rates without plastic flow, implicit part = the rest.
 int rhsExplicitPart(realtype t, N_Vector y, N_Vector yd, void* ud) {
-  auto* sys = static_cast<OdeSystem*>(ud);
-  sys->setRateless(true);
-  const int r = sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
-  sys->setRateless(false);
+  auto* pb = static_cast<Problem*>(ud);
+  pb->sys.setRateless(true);
+  const int r = pb->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
+  pb->sys.setRateless(false);
   return r;
 }
 int rhsImplicitPart(realtype t, N_Vector y, N_Vector yd, void* ud) {
-  auto* sys = static_cast<OdeSystem*>(ud);
-  const int n = sys->size();
+  auto* pb = static_cast<Problem*>(ud);
+  const int n = pb->n();
   std::vector<double> ex(static_cast<std::size_t>(n));
-  sys->setRateless(true);
-  int r = sys->rhs(t, N_VGetArrayPointer(y), ex.data());
-  sys->setRateless(false);
+  pb->sys.setRateless(true);
+  int r = pb->rhs(t, N_VGetArrayPointer(y), ex.data());
+  pb->sys.setRateless(false);
   if (r != 0) return r;
   double* d = N_VGetArrayPointer(yd);
-  r = sys->rhs(t, N_VGetArrayPointer(y), d);
+  r = pb->rhs(t, N_VGetArrayPointer(y), d);
   for (int i = 0; i < n; ++i) d[i] -= ex[static_cast<std::size_t>(i)];
   return r;
 }
 int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
-  static_cast<OdeSystem*>(ud)->roots(t, N_VGetArrayPointer(y), g);
+  auto* pb = static_cast<Problem*>(ud);
+  pb->expand(N_VGetArrayPointer(y));
+  pb->sys.roots(t, pb->y.data(), g);
   return 0;
 }
 // Silence SUNDIALS' own stderr messages: failures are reported by mgdriver with context.
@@ -61,14 +86,15 @@ void quietArkode(int, const char*, const char*, char*, void*) {}
 /// One SUNDIALS solver instance for one segment (the system's size is fixed within it).
 class OdeSolver {
  public:
-  OdeSolver(OdeMethod method, OdeSystem& sys, double t0, const std::vector<double>& y0, double rtol, double atol)
-      : method_(method), sys_(sys), n_(sys.size()) {
+  OdeSolver(OdeMethod method, Problem& pb, double t0, double rtol, double atol)
+      : method_(method), sys_(pb.sys), pb_(pb), n_(pb.n()) {
     SUNContext_Create(nullptr, &ctx_);
     y_ = N_VNew_Serial(n_, ctx_);
     abstol_ = N_VNew_Serial(n_, ctx_);
-    std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y_));
-    const auto sc = sys.scales();
-    for (int i = 0; i < n_; ++i) N_VGetArrayPointer(abstol_)[i] = atol * sc[static_cast<std::size_t>(i)];
+    pb.compress(pb.y, N_VGetArrayPointer(y_));
+    const auto sc = pb.sys.scales();
+    for (int i = 0; i < n_; ++i)
+      N_VGetArrayPointer(abstol_)[i] = atol * sc[static_cast<std::size_t>(pb.active[static_cast<std::size_t>(i)])];
     const bool implicit = method != OdeMethod::ArkodeErk;
     if (implicit) {
       A_ = SUNDenseMatrix(n_, n_, ctx_);
@@ -81,7 +107,7 @@ class OdeSolver {
         CVodeSetErrHandlerFn(mem_, quietCvode, nullptr);
         CVodeInit(mem_, rhsFull, t0, y_);
         CVodeSVtolerances(mem_, rtol, abstol_);
-        CVodeSetUserData(mem_, &sys_);
+        CVodeSetUserData(mem_, &pb_);
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
@@ -91,7 +117,7 @@ class OdeSolver {
         ERKStepSetErrHandlerFn(mem_, quietArkode, nullptr);
         ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5);
         ERKStepSVtolerances(mem_, rtol, abstol_);
-        ERKStepSetUserData(mem_, &sys_);
+        ERKStepSetUserData(mem_, &pb_);
         ERKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
         break;
       case OdeMethod::ArkodeDirk:
@@ -100,7 +126,7 @@ class OdeSolver {
         else mem_ = ARKStepCreate(rhsExplicitPart, rhsImplicitPart, t0, y_, ctx_);
         ARKStepSetErrHandlerFn(mem_, quietArkode, nullptr);
         ARKStepSVtolerances(mem_, rtol, abstol_);
-        ARKStepSetUserData(mem_, &sys_);
+        ARKStepSetUserData(mem_, &pb_);
         ARKStepSetLinearSolver(mem_, LS_, A_);
         ARKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::ArkodeDirk) ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ERK_NONE);
@@ -124,7 +150,13 @@ class OdeSolver {
   OdeSolver(const OdeSolver&) = delete;
   OdeSolver& operator=(const OdeSolver&) = delete;
 
-  double* y() { return N_VGetArrayPointer(y_); }
+  /// The full state (all components) after the last evolve.
+  double* y() {
+    pb_.expand(N_VGetArrayPointer(y_));
+    return pb_.y.data();
+  }
+  /// Copy a modified full state back into the integrator's vector.
+  void store() { pb_.compress(pb_.y, N_VGetArrayPointer(y_)); }
 
   void setStopTime(double t) {
     if (isCvode()) CVodeSetStopTime(mem_, t);
@@ -227,6 +259,7 @@ class OdeSolver {
 
   OdeMethod method_;
   OdeSystem& sys_;
+  Problem& pb_;
   int n_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr;
@@ -252,7 +285,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
   if (sys.selectMode(tStart, y.data())) ++stats.events;
-  OdeSolver solver(method, sys, tStart, y, opt.rtol, opt.atol);
+  Problem pb(sys, y);
+  OdeSolver solver(method, pb, tStart, opt.rtol, opt.atol);
   solver.setStopTime(tEnd);
   std::size_t next = 0;
   while (next < outT.size() && outT[next] <= tStart + kTimeMerge * D) ++next;
@@ -282,7 +316,10 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       const auto info = solver.rootsFound();
       for (std::size_t i = 0; i < info.size(); ++i)
         if (info[i] != 0 && sys.rootIsFailure(static_cast<int>(i))) return fail(sys.rootFailureMessage(static_cast<int>(i)));
-      if (sys.selectMode(t, solver.y())) solver.reinit(t);
+      if (sys.selectMode(t, solver.y())) {
+        solver.store();
+        solver.reinit(t);
+      }
       if (every) emit(sys.unpack(solver.y(), t));
       continue;
     }
@@ -327,8 +364,14 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
     res.failure = "nairnCompat reproduces NairnMPM's discrete update: use --integrator incremental";
     return res;
   }
-  res.notes.push_back(std::string(name()) + ": rtol " + std::to_string(opt.rtol) + ", atol " + std::to_string(opt.atol) +
-                      " (absolute tolerances scaled by K0 for stresses, C0^2 for energies, Tref for T, 1 for strains)");
+  {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "%s: rtol %g, atol %g (absolute tolerances scaled by K0 for stresses, C0^2 for energies, Tref for T, "
+                  "1 for strains)",
+                  std::string(name()).c_str(), opt.rtol, opt.atol);
+    res.notes.push_back(note);
+  }
   const double D = path.duration();
   const bool every = path.output.mode == OutputControl::Mode::EveryStep;
   const std::vector<double> outT = outputTimes(path);

@@ -41,27 +41,37 @@ std::vector<double> csvValues(const OutputRow& row) {
           static_cast<double>(row.segment + 1)};
 }
 
-std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns) {
+std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns, const std::vector<std::string>& columns) {
+  const auto all = csvColumns(shockColumns);
+  std::vector<bool> keep(all.size(), columns.empty());
+  for (std::size_t c = 0; c < all.size(); ++c)
+    for (const auto& w : columns)
+      if (w == all[c]) keep[c] = true;
   std::string out;
-  const auto cols = csvColumns(shockColumns);
-  for (std::size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
+  bool first = true;
+  for (std::size_t c = 0; c < all.size(); ++c)
+    if (keep[c]) {
+      out += (first ? "" : ",") + all[c];
+      first = false;
+    }
   out += '\n';
   char buf[32];
   for (const auto& r : rows) {
-    const auto v = csvValues(r);
-    for (std::size_t c = 0; c < v.size(); ++c) {
-      const double x = v[c] == 0.0 ? 0.0 : v[c];  // no "-0"
-      std::snprintf(buf, sizeof buf, "%.17g", x);
-      if (c) out += ',';
+    auto v = csvValues(r);
+    const std::size_t nBase = v.size();
+    first = true;
+    for (std::size_t c = 0; c < all.size(); ++c) {
+      if (!keep[c]) continue;
+      if (!first) out += ',';
+      first = false;
+      if (c >= nBase) {  // Us_m_s, up_m_s: set on shock rows only
+        if (!r.shock) continue;
+        std::snprintf(buf, sizeof buf, "%.17g", c == nBase ? r.Us : r.up);
+      } else {
+        const double x = v[c] == 0.0 ? 0.0 : v[c];  // no "-0"
+        std::snprintf(buf, sizeof buf, "%.17g", x);
+      }
       out += buf;
-    }
-    if (shockColumns && r.shock) {
-      std::snprintf(buf, sizeof buf, ",%.17g", r.Us);
-      out += buf;
-      std::snprintf(buf, sizeof buf, ",%.17g", r.up);
-      out += buf;
-    } else if (shockColumns) {
-      out += ",,";
     }
     out += '\n';
   }

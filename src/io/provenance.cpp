@@ -78,6 +78,13 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
     << ", \"jac_evals\": " << r.stats.jacEvals << ", \"err_test_fails\": " << r.stats.errTestFails
     << ", \"conv_fails\": " << r.stats.convFails << ", \"events\": " << r.stats.events
     << ", \"plastic_steps\": " << r.stats.plasticSteps << "},\n";
+  o << "  \"columns\": [";
+  for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonString(rep.physics.columns[i]);
+  o << "],\n";
+  o << "  \"no_skip\": " << (rep.options.noSkip ? "true" : "false") << ",\n";
+  o << "  \"physics\": [";
+  for (std::size_t i = 0; i < rep.physics.decisions.size(); ++i) o << (i ? ", " : "") << jsonString(rep.physics.decisions[i]);
+  o << "],\n";
   o << "  \"notes\": [";
   for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << jsonString(r.notes[i]);
   o << "],\n";

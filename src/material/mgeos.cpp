@@ -138,7 +138,9 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   double dAlpha = 0.0;
   Mat3 devEnd = trial;
   Mat3 flowDir = Mat3::Zero();
-  if (G > 0.0 && seqTrial > flowStress(law_, atStart)) {
+  if (!deviatoricActive_) {
+    devEnd = Mat3::Zero();
+  } else if (G > 0.0 && seqTrial > flowStress(law_, atStart)) {
     const ReturnMapResult rr = radialReturn(law_, seqTrial, G, atStart, dt);
     if (!rr.converged)
       return {StepStatus::Code::ReturnMapFailed,
@@ -196,6 +198,7 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
       out.T = n.T + dTthermoelastic + (dPhi + dQ) / Cv;
       break;
   }
+  if (!temperatureActive_) out.T = n.T;
   out.U = n.U + dWork + dQ;
   out.q = n.q + dQ;
   out.phi = n.phi + dPhi;

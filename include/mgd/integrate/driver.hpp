@@ -2,6 +2,7 @@
 #pragma once
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/physics_plan.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace mgd {
@@ -9,6 +10,7 @@ namespace mgd {
 struct RunReport {
   RunResult result;
   RunOptions options;
+  PhysicsPlan physics;
   double wallSeconds = 0.0;
 };
 

@@ -18,6 +18,8 @@ struct RunOptions {
   std::optional<long> steps;   ///< incremental: total step count (overrides the path's Steps)
   double rtol = 1e-6;          ///< error-controlled integrators
   double atol = 1e-9;
+  bool noSkip = false;         ///< integrate every part of the physics (SPEC §5 skip rules off)
+  std::vector<std::string> columns;  ///< output columns (empty: all)
 };
 
 /// Default incremental step count for a whole path when neither the path nor the CLI sets one.

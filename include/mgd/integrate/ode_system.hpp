@@ -66,6 +66,9 @@ class OdeSystem {
   bool rootIsFailure(int i) const;
   std::string rootFailureMessage(int i) const;
 
+  /// The components the integrator carries (the others keep their values: PhysicsPlan skips).
+  std::vector<int> activeComponents() const;
+
   /// Natural scale of each component, for absolute tolerances (atol_i = atol * scale_i).
   std::vector<double> scales() const;
 
@@ -82,6 +85,9 @@ class OdeSystem {
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
   void rates(double t, const double* y, const Kinematics& k, Rates& r) const;
   double alphaOf(const double* y) const;
+  /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
+  /// their targets, for the current mode.
+  Eigen::VectorXd freeRates(double t, const double* y, bool& ok) const;
   double consistencyRate(double t, const double* y, const Kinematics& k, double& xiRate) const;
 
   const MGEOSModel& model_;

@@ -16,8 +16,9 @@ std::vector<std::string> csvColumns(bool shockColumns = false);
 /// Values of one row in the order of csvColumns() (without the shock columns).
 std::vector<double> csvValues(const OutputRow& row);
 
-/// Render the whole table.
-std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns = false);
+/// Render the whole table (all columns, or only `columns`, in the order of csvColumns()).
+std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns = false,
+                      const std::vector<std::string>& columns = {});
 
 /// Write text to path through a temporary file in the same folder and an atomic rename.
 /// Throws std::runtime_error naming the path on failure.

@@ -47,6 +47,14 @@ class MGEOSModel {
   /// Initial state at rest: F = I, sigma = 0, U = 0, T = Tref.
   PointState initialState() const;
 
+  /// Parts of the physics to skip (PhysicsPlan): no T integration, no deviatoric response.
+  void setActive(bool temperature, bool deviatoric) {
+    temperatureActive_ = temperature;
+    deviatoricActive_ = deviatoric;
+  }
+  bool temperatureActive() const { return temperatureActive_; }
+  bool deviatoricActive() const { return deviatoricActive_; }
+
   /// One explicit step from state n to the prescribed F at t + dt (SPEC §5 incremental).
   StepStatus incrementalStep(const PointState& n, const Mat3& Fnext, double dt, const ThermalStep& th,
                              PointState& out) const;
@@ -56,6 +64,8 @@ class MGEOSModel {
   HardeningLaw law_;
   double Tref_;
   double etaMax_;
+  bool temperatureActive_ = true;
+  bool deviatoricActive_ = true;
 };
 
 }  // namespace mgd
