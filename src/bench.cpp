@@ -126,12 +126,13 @@ int runBench(const BenchOptions& bo, std::string& log) {
   std::vector<double> rtolLadder;
   if (bo.quick) rtolLadder = {1e-4, 1e-6, 1e-8};
   else
-    for (int e = 2; e <= 12; ++e) rtolLadder.push_back(std::pow(10.0, -e));
+    for (int e = 2; e <= 11; ++e) rtolLadder.push_back(std::pow(10.0, -e));  // 1e-12 is the reference
   bool targetOk = true;
 
   for (const auto& def : benchScenes()) {
     const std::string file = bo.pathsDir + "/" + def.name + ".path";
     const Scene scene = loadScene(file);
+    std::fprintf(stderr, "bench: %s ...\n", def.name.c_str());
     // Reference.
     Table ref;
     std::string refNote;
@@ -185,10 +186,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
         record(integ, fmt("%.0e", rt), o);
       }
     // Skipping: default integrator and tolerance with and without the skip rules.
-    RunOptions dflt;
-    dflt.integrator = "cvode-bdf";
-    dflt.rtol = 1e-8;
-    dflt.atol = 1e-9;
+    const RunOptions dflt;  // the default integrator and tolerances
     RunOptions noskip = dflt;
     noskip.noSkip = true;
     const Timed ts = timedRun(scene, dflt, bo.repeats), tn = timedRun(scene, noskip, bo.repeats);

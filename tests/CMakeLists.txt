@@ -18,3 +18,30 @@ gtest_discover_tests(mgd_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line contract: exit codes, help, atomic outputs.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+
+# Regression: every shipped scene against its reference (reference/README.md says where each comes
+# from).  Tolerances: |a - b| <= atol + rtol |b| per column, set above the default integrator's error
+# (about 1e-6 of each column's scale) and far below any physical change.
+set(MGD_RUN_SCENE bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_scene.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+set(MGD_STRESS_TOL --tol sxx_MPa=1e-5:0.05 --tol syy_MPa=1e-5:0.05 --tol szz_MPa=1e-5:0.05 --tol p_MPa=1e-5:0.05
+                   --tol seq_MPa=1e-5:0.05)
+set(MGD_STATE_TOL --tol U_J_kg=1e-5:1 --tol T_K=1e-6:1e-3 --tol alpha=1e-5:1e-6 --tol J=1e-7:1e-8)
+set(MGD_ALL_COLUMNS --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J)
+foreach(scene copper_uniaxial_strain_1e3 copper_uniaxial_strain_1e5 pmma_uniaxial_strain_1e3 copper_isentrope_ramp
+              copper_cyclic_tension_compression copper_simple_shear_rotation copper_shock_release copper_hugoniot)
+  add_test(NAME regression.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} reference/converged/${scene}.csv
+           ${MGD_ALL_COLUMNS} ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
+endforeach()
+add_test(NAME regression.pmma_uniaxial_stress_1e3 COMMAND ${MGD_RUN_SCENE} pmma_uniaxial_stress_1e3
+         reference/converged/pmma_uniaxial_stress_1e3.csv --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J
+         ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
+# Closed forms (reference/generate_closed_form.py, notes/reference-data.md §5c).
+add_test(NAME regression.copper_thermal_cycle_free COMMAND ${MGD_RUN_SCENE} copper_thermal_cycle_free
+         reference/closed_form/copper_thermal_cycle_free.csv --columns T_K,J,F11,U_J_kg,p_MPa
+         --tol J=1e-9:1e-10 --tol F11=1e-9:1e-10 --tol U_J_kg=1e-6:0.5 --tol T_K=1e-9:1e-9 --tol p_MPa=0:1e-3)
+add_test(NAME regression.copper_heating_energy COMMAND ${MGD_RUN_SCENE} copper_heating_energy
+         reference/closed_form/copper_heating_energy.csv --columns J,F11,T_K,U_J_kg,q_J_kg
+         --tol J=1e-9:1e-10 --tol F11=1e-9:1e-10 --tol T_K=1e-7:1e-5 --tol U_J_kg=1e-7:1e-3 --tol q_J_kg=1e-7:1e-3)
+add_test(NAME regression.copper_thermal_constrained COMMAND ${MGD_RUN_SCENE} copper_thermal_constrained
+         reference/closed_form/copper_thermal_constrained.csv --columns T_K,U_J_kg,p_MPa,sxx_MPa,syy_MPa,szz_MPa
+         --rtol 1e-7 --atol 1e-6)

@@ -13,6 +13,7 @@
 #include "mgd/integrate/driver.hpp"
 #include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
+#include "mgd/io/plot.hpp"
 #include "mgd/io/provenance.hpp"
 #include "mgd/io/scene.hpp"
 
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
   run->add_option("PATHFILE", pathFile, "path file (material blocks + one Path block)")->required();
   run->add_option("-o,--output", out, "output CSV (default: PATHFILE's name with .csv, in the current folder)");
   bool stats = false;
-  run->add_option("--integrator", opt.integrator,
+  auto* integOpt = run->add_option("--integrator", opt.integrator,
                   "integrator: cvode-bdf, cvode-adams, arkode-erk, arkode-dirk, arkode-imex (SUNDIALS, error "
                   "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
       ->capture_default_str();
@@ -140,7 +141,8 @@ int main(int argc, char** argv) {
   run->add_flag("--no-skip", opt.noSkip, "integrate every part of the physics (no skipping of unneeded parts)");
   run->add_option("--columns", opt.columns, "output columns (default: all), e.g. --columns sxx_MPa,p_MPa,T_K")
       ->delimiter(',');
-  run->add_option("--steps", steps, "incremental: total step count (default: the path's Steps, else 10000)")
+  run->add_option("--steps", steps, "incremental: total step count (default: the path's Steps, else 10000); implies "
+                                     "--integrator incremental")
       ->check(CLI::Range(1L, 1000000000L));
   run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators")
       ->check(CLI::PositiveNumber)->capture_default_str();
@@ -173,6 +175,15 @@ int main(int argc, char** argv) {
   bench->add_option("--paths", benchOpt.pathsDir, "folder of the shipped scenes (default: ./paths, else the source tree's)");
   bench->add_option("--plots", benchOpt.plotDir, "folder for the work-precision SVGs (default: next to the CSV)");
 
+  auto* plot = app.add_subcommand("plot", "Draw a run's columns over its reference into an SVG (needs gnuplot-nox)");
+  std::string plotRun, plotRef, plotOut, plotPreset = "stress-strain";
+  plot->add_option("RUN", plotRun, "run CSV")->required();
+  plot->add_option("REFERENCE", plotRef, "reference CSV (optional; e.g. reference/converged/SCENE.csv)");
+  plot->add_option("--preset", plotPreset, "stress-strain, p-J, T-t or Us-up (Us-up draws the Marsh 1980 points "
+                                           "given as REFERENCE reference/hugoniot/copper_marsh1980.csv)")
+      ->capture_default_str();
+  plot->add_option("-o,--output", plotOut, "output .svg or .png (default: RUN with the preset's name and .svg)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -187,6 +198,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (steps > 0) opt.steps = steps;
+    opt.integratorGiven = integOpt->count() > 0;
+    if (steps > 0 && !opt.integratorGiven) {  // --steps means the fixed-step scheme
+      opt.integrator = "incremental";
+      opt.integratorGiven = true;
+    }
     if (*run) return cmdRun(pathFile, out, opt, stats);
     if (*check) return cmdCheck(checkFile);
     if (*bench) {
@@ -196,6 +212,23 @@ int main(int argc, char** argv) {
       const int rc = mgd::runBench(benchOpt, log);
       std::cout << log;
       return rc == 0 ? kExitOk : kExitFailed;
+    }
+    if (*plot) {
+      if (plotOut.empty()) {
+        const std::string stem = plotRun.size() > 4 && plotRun.substr(plotRun.size() - 4) == ".csv"
+                                     ? plotRun.substr(0, plotRun.size() - 4) : plotRun;
+        plotOut = stem + "." + plotPreset + ".svg";
+      }
+      try {
+        const mgd::PlotSpec spec = mgd::presetPlot(plotPreset, plotRun, plotRef, plotOut);
+        const std::string warnings = mgd::renderPlot(spec);
+        if (!warnings.empty()) std::cerr << warnings;
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "mgdriver: " << e.what() << "\n";
+        return kExitBadInput;
+      }
+      std::cout << "wrote " << plotOut << "\n";
+      return kExitOk;
     }
     if (*compare) {
       parseColumnTolerances(tolSpecs, cmpOpt);

@@ -4,7 +4,18 @@
 
 namespace mgd {
 
-RunReport runScene(const Scene& scene, const RunOptions& options) {
+RunReport runScene(const Scene& scene, const RunOptions& given) {
+  RunOptions options = given;
+  std::string compatNote;
+  if (scene.material().nairnCompat && options.integrator != "incremental") {
+    // NairnMPM's conventions are those of its discrete update: only `incremental` reproduces them.
+    if (options.integratorGiven)
+      throw InputError(scene.material().locOf("nairncompat"), "nairnCompat",
+                       "reproduces NairnMPM's discrete update and runs with --integrator incremental only (got '" +
+                           options.integrator + "')");
+    options.integrator = "incremental";
+    compatNote = "nairnCompat: integrator incremental (NairnMPM's own discrete update)";
+  }
   auto integ = makeIntegrator(options.integrator);
   if (!integ)
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
@@ -17,6 +28,7 @@ RunReport runScene(const Scene& scene, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   rep.result = integ->run(model, scene.path, options);
   for (const auto& d : rep.physics.decisions) rep.result.notes.push_back(d);
+  if (!compatNote.empty()) rep.result.notes.push_back(compatNote);
   rep.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

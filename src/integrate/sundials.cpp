@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "mgd/integrate/ode_system.hpp"
@@ -131,6 +132,7 @@ class OdeSolver {
         ARKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::ArkodeDirk) ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ERK_NONE);
         else ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ARK548L2SA_ERK_8_4_5);
+        setArkodeOptions();
         break;
     }
     setRoots();
@@ -159,6 +161,7 @@ class OdeSolver {
   void store() { pb_.compress(pb_.y, N_VGetArrayPointer(y_)); }
 
   void setStopTime(double t) {
+    tStop_ = t;
     if (isCvode()) CVodeSetStopTime(mem_, t);
     else if (method_ == OdeMethod::ArkodeErk) ERKStepSetStopTime(mem_, t);
     else ARKStepSetStopTime(mem_, t);
@@ -171,6 +174,10 @@ class OdeSolver {
     else if (method_ == OdeMethod::ArkodeErk) ERKStepReInit(mem_, rhsFull, t, y_);
     else if (method_ == OdeMethod::ArkodeDirk) ARKStepReInit(mem_, nullptr, rhsFull, t, y_);
     else ARKStepReInit(mem_, rhsExplicitPart, rhsImplicitPart, t, y_);
+    // SUNDIALS 6.4: ERKStepReInit/ARKStepReInit clear the stop time (CVodeReInit keeps it): set it again,
+    // or the step after an event runs past the segment end.
+    if (tStop_) setStopTime(*tStop_);
+    setArkodeOptions();
     setRoots();
   }
 
@@ -242,6 +249,13 @@ class OdeSolver {
 
  private:
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
+  /// No rescaling of the Newton correction by the gamma ratio when the matrix is reused: with an
+  /// implicit part that vanishes (elastic IMEX stages) the rescaled first iterate was accepted as
+  /// converged, 6 % off (found by tests/verification/test_sundials.cpp).
+  void setArkodeOptions() {
+    if (method_ == OdeMethod::ArkodeDirk || method_ == OdeMethod::ArkodeImex)
+      ARKStepSetLinearSolutionScaling(mem_, SUNFALSE);
+  }
   void setRoots() {
     const int nr = sys_.rootCount();
     auto dir = sys_.rootDirections();
@@ -267,6 +281,7 @@ class OdeSolver {
   SUNLinearSolver LS_ = nullptr;
   void* mem_ = nullptr;
   IntegratorStats pending_;
+  std::optional<double> tStop_;
 };
 
 /// Integrate one segment's system from `start` to the plan's end; calls emit(state) at each time in

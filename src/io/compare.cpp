@@ -114,6 +114,7 @@ ColumnResult compareColumn(const std::string& name, const Series& a, const Serie
     }
     r.maxAbsError = std::max(r.maxAbsError, err);
     r.maxRelError = std::max(r.maxRelError, rel);
+    r.maxAbsReference = std::max(r.maxAbsReference, std::abs(bv));
     if (!haveWorst || ratio > r.worstRatio) {
       haveWorst = true;
       r.worstTime = t;
@@ -226,9 +227,9 @@ std::string compareReport(const CompareResult& result) {
   char buf[160];
   for (const auto& c : result.columns) {
     if (!c.pass) ++failed;
-    std::snprintf(buf, sizeof buf, "%s  %-*s  n=%-6zu max abs %-9s max rel %-9s", c.pass ? "PASS" : "FAIL",
+    std::snprintf(buf, sizeof buf, "%s  %-*s  n=%-6zu max abs %-9s max rel %-9s scaled %-9s", c.pass ? "PASS" : "FAIL",
                   static_cast<int>(width), c.name.c_str(), c.points, err3(c.maxAbsError).c_str(),
-                  err3(c.maxRelError).c_str());
+                  err3(c.maxRelError).c_str(), err3(c.scaledError()).c_str());
     out += buf;
     if (c.points > 0)
       out += " worst t=" + num(c.worstTime) + " (a=" + num(c.worstA) + ", b=" + num(c.worstB) +

@@ -37,7 +37,7 @@ check "unknown integrator" 2 $? "unknown integrator" out.txt
 head -1 good.csv | grep -q '^t_s,F11,F12,F13,F21,F22,F23,F31,F32,F33,J,sxx_MPa,syy_MPa,szz_MPa,syz_MPa,sxz_MPa,sxy_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,phi_J_kg'
 check "CSV header" 0 $?
 [ "$(wc -l <good.csv)" = 202 ]; check "201 rows + header" 0 $?
-grep -q '"integrator": "incremental"' good.provenance.json; check "provenance sidecar" 0 $?
+grep -q '"integrator": "cvode-bdf"' good.provenance.json; check "provenance sidecar (default integrator)" 0 $?
 ls ./*.tmp-* >/dev/null 2>&1; check "no temporary left" 2 $?
 "$MGD" check "$SRC/paths/copper_uniaxial_strain_1e3.path" >out.txt 2>&1; check "check" 0 $? "HEL" out.txt
 

@@ -19,6 +19,7 @@ TEST(IncrementalOrder, FirstOrderOnTheIsentrope) {
   std::vector<double> err;
   for (long n : {200L, 400L, 800L, 1600L, 3200L}) {
     mgd::RunOptions opt;
+    opt.integrator = "incremental";
     opt.steps = n;
     const auto rep = mgd::runScene(scene, opt);
     ASSERT_TRUE(rep.result.ok);

@@ -20,6 +20,7 @@ std::string copper(const std::string& G, const std::string& hardening) {
 mgd::RunResult run(const std::string& text, long steps) {
   const mgd::Scene scene = mgd::parseScene(text, "test.path");
   mgd::RunOptions opt;
+  opt.integrator = "incremental";
   opt.steps = steps;
   auto rep = mgd::runScene(scene, opt);
   EXPECT_TRUE(rep.result.ok) << rep.result.failure;

@@ -13,12 +13,19 @@
 
 namespace mgd {
 
+/// The default integrator and tolerances: the fastest at 1e-6 accuracy on the shipped scenes in the
+/// work-precision bench (README "Integrators"); at these tolerances its error is below 3e-8 there.
+inline constexpr const char* kDefaultIntegrator = "cvode-bdf";
+inline constexpr double kDefaultRtol = 1e-10;
+inline constexpr double kDefaultAtol = 1e-11;
+
 struct RunOptions {
-  std::string integrator = "incremental";
+  std::string integrator = kDefaultIntegrator;
   std::optional<long> steps;   ///< incremental: total step count (overrides the path's Steps)
-  double rtol = 1e-6;          ///< error-controlled integrators
-  double atol = 1e-9;
+  double rtol = kDefaultRtol;  ///< error-controlled integrators
+  double atol = kDefaultAtol;  ///< absolute, in units of each state's natural scale (README)
   bool noSkip = false;         ///< integrate every part of the physics (SPEC §5 skip rules off)
+  bool integratorGiven = false;  ///< the user chose the integrator (else nairnCompat picks incremental)
   std::vector<std::string> columns;  ///< output columns (empty: all)
 };
 

@@ -39,6 +39,9 @@ struct ColumnResult {
   std::size_t uncovered = 0;    ///< reference points outside A's time range (each one a failure)
   double maxAbsError = 0;       ///< max |a - b|
   double maxRelError = 0;       ///< max |a - b| / max(|b|, DBL_MIN)
+  double maxAbsReference = 0;   ///< max |b|
+  /// max |a - b| / max |b| (the bench's error measure; 0 when the reference is identically 0 and a = b)
+  double scaledError() const { return maxAbsReference > 0 ? maxAbsError / maxAbsReference : maxAbsError; }
   double worstTime = 0, worstA = 0, worstB = 0;  ///< the point with the largest error/tolerance
   double worstRatio = 0;        ///< its |a - b| / (atol + rtol |b|); <= 1 passes
   std::optional<double> firstFailTime;  ///< earliest failing reference time (tolerance or coverage)
