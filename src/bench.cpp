@@ -179,6 +179,9 @@ int runBench(const BenchOptions& bo, std::string& log) {
     }
     for (const auto& integ : sundials)
       for (double rt : rtolLadder) {
+        // --quick: the implicit ARKODE methods take seconds per shock run (a Newton solve per stage
+        // through every rise); the full bench has them.
+        if (bo.quick && def.name == "copper_shock_release" && (integ == "arkode-dirk" || integ == "arkode-imex")) continue;
         RunOptions o;
         o.integrator = integ;
         o.rtol = rt;
@@ -227,7 +230,8 @@ int runBench(const BenchOptions& bo, std::string& log) {
       bestByIntegrator[integ] += b;
     }
     L << "  " << def.name << ": SUNDIALS " << bestSunName << " " << fmt("%.3g", bestSun * 1e3) << " ms; incremental "
-      << (std::isfinite(bestInc) ? fmt("%.3g", bestInc * 1e3) + " ms" : std::string("cannot reach it within 1e6 steps"));
+      << (std::isfinite(bestInc) ? fmt("%.3g", bestInc * 1e3) + " ms"
+                              : "cannot reach it within " + std::to_string(stepsLadder.back()) + " steps");
     if (std::isfinite(bestInc) && std::isfinite(bestSun)) L << "; ratio " << fmt("%.3g", bestInc / bestSun);
     L << "\n";
     if (def.name.find("copper_uniaxial") != std::string::npos && std::isfinite(bestInc) &&

@@ -9,6 +9,7 @@ add_executable(mgd_tests
   unit/test_compare.cpp
   verification/test_material_point.cpp
   verification/test_incremental_order.cpp
+  regression/test_hugoniot.cpp
   verification/test_sundials.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
@@ -45,3 +46,9 @@ add_test(NAME regression.copper_heating_energy COMMAND ${MGD_RUN_SCENE} copper_h
 add_test(NAME regression.copper_thermal_constrained COMMAND ${MGD_RUN_SCENE} copper_thermal_constrained
          reference/closed_form/copper_thermal_constrained.csv --columns T_K,U_J_kg,p_MPa,sxx_MPa,syy_MPa,szz_MPa
          --rtol 1e-7 --atol 1e-6)
+
+# The work-precision bench in its quick form (about 20 s here): it fails if a reference is not agreed
+# by two integrators or if the speed target on the copper scenes is missed.
+add_test(NAME bench.quick COMMAND $<TARGET_FILE:mgdriver> bench --quick --paths ${PROJECT_SOURCE_DIR}/paths
+         -o ${CMAKE_CURRENT_BINARY_DIR}/bench-quick.csv)
+set_tests_properties(bench.quick PROPERTIES TIMEOUT 300 LABELS bench)

@@ -103,7 +103,7 @@ int CsvTable::columnIndex(const std::string& name) const {
   return -1;
 }
 
-CsvTable parseCsv(const std::string& text, const std::string& fileName) {
+CsvTable parseCsv(const std::string& text, const std::string& fileName, bool textCellsAsMissing) {
   CsvTable t;
   std::istringstream in(text);
   std::string line;
@@ -141,6 +141,10 @@ CsvTable parseCsv(const std::string& text, const std::string& fileName) {
       char* e = nullptr;
       const double v = std::strtod(b, &e);
       if (cells[c].empty()) {
+        row.push_back(std::nan(""));
+        continue;
+      }
+      if (*e != '\0' && textCellsAsMissing) {
         row.push_back(std::nan(""));
         continue;
       }

@@ -32,7 +32,8 @@ struct CsvTable {
 };
 
 /// Parse CSV text with a header row and numeric cells (an empty cell reads as NaN: "no value");
-/// throws InputError (file, line) on bad input.
-CsvTable parseCsv(const std::string& text, const std::string& fileName);
+/// throws InputError (file, line) on bad input.  textCellsAsMissing: a non-numeric cell (a label
+/// column of a data file) also reads as NaN instead of being an error.
+CsvTable parseCsv(const std::string& text, const std::string& fileName, bool textCellsAsMissing = false);
 
 }  // namespace mgd
