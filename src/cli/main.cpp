@@ -183,6 +183,9 @@ int main(int argc, char** argv) {
                                            "given as REFERENCE reference/hugoniot/copper_marsh1980.csv)")
       ->capture_default_str();
   plot->add_option("-o,--output", plotOut, "output .svg or .png (default: RUN with the preset's name and .svg)");
+  std::string plotX, plotY;
+  plot->add_option("--x", plotX, "x column (with --y: any two columns instead of a preset)");
+  plot->add_option("--y", plotY, "y column");
 
   try {
     app.parse(argc, argv);
@@ -217,10 +220,32 @@ int main(int argc, char** argv) {
       if (plotOut.empty()) {
         const std::string stem = plotRun.size() > 4 && plotRun.substr(plotRun.size() - 4) == ".csv"
                                      ? plotRun.substr(0, plotRun.size() - 4) : plotRun;
-        plotOut = stem + "." + plotPreset + ".svg";
+        plotOut = stem + "." + (plotX.empty() ? plotPreset : plotY + "-" + plotX) + ".svg";
       }
       try {
-        const mgd::PlotSpec spec = mgd::presetPlot(plotPreset, plotRun, plotRef, plotOut);
+        mgd::PlotSpec spec;
+        if (!plotX.empty() || !plotY.empty()) {
+          if (plotX.empty() || plotY.empty()) throw std::invalid_argument("--x and --y go together");
+          spec.output = plotOut;
+          spec.xLabel = plotX;
+          spec.yLabel = plotY;
+          spec.title = plotY + " vs " + plotX;
+          if (!plotRef.empty()) {
+            mgd::PlotSeries r;
+            r.file = plotRef;
+            r.xColumn = plotX;
+            r.yColumn = plotY;
+            r.style = mgd::PlotSeries::Style::Points;
+            spec.series.push_back(r);
+          }
+          mgd::PlotSeries ours;
+          ours.file = plotRun;
+          ours.xColumn = plotX;
+          ours.yColumn = plotY;
+          spec.series.push_back(ours);
+        } else {
+          spec = mgd::presetPlot(plotPreset, plotRun, plotRef, plotOut);
+        }
         const std::string warnings = mgd::renderPlot(spec);
         if (!warnings.empty()) std::cerr << warnings;
       } catch (const std::invalid_argument& e) {
