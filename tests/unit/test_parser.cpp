@@ -309,7 +309,8 @@ TEST(ParserSeed, DefaultsWhenNotGiven) {
 TEST(ParserSeed, JohnsonCookDefaultsForPropertiesNotGiven) {
   const std::string text = SceneText(kMinimalBlock).insertAfter("Cv 900", "  hardening \"JohnsonCook\"").text() +
                            "Path\n  Ramp 1e-4 F11 0.9\nDone\n";
-  const auto* jc = std::get_if<mgd::JohnsonCookHardening>(&parseOk(text).material().hardening);
+  const mgd::Scene scene = parseOk(text);  // keep it alive: jc points into it
+  const auto* jc = std::get_if<mgd::JohnsonCookHardening>(&scene.material().hardening);
   ASSERT_NE(jc, nullptr);
   EXPECT_DOUBLE_EQ(jc->B, 0.0);
   EXPECT_DOUBLE_EQ(jc->n, 1.0);
