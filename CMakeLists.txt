@@ -16,6 +16,7 @@ if(DEFINED ENV{CI})
 endif()
 option(MGD_WERROR "Treat compiler warnings as errors" ${_mgd_werror_default})
 option(MGD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MGD_MPI "Build mgdriver sweep with MPI (members split over ranks; OpenMPI from Debian)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -23,6 +24,7 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode arkode nvecserial)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 set(MGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(MGD_WERROR)
@@ -54,12 +56,13 @@ add_library(mgd
   src/io/plot.cpp
   src/check.cpp
   src/bench.cpp
+  src/sweep.cpp
 )
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mgd PUBLIC Eigen3::Eigen PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
+target_link_libraries(mgd PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_options(mgd PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)
@@ -67,6 +70,11 @@ set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mg
 # ---------------------------------------------------------------- the thin executable
 add_executable(mgdriver src/cli/main.cpp)
 target_link_libraries(mgdriver PRIVATE mgd CLI11::CLI11)
+if(MGD_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(mgdriver PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(mgdriver PRIVATE MGD_WITH_MPI)
+endif()
 target_compile_options(mgdriver PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgdriver PRIVATE MGD_VERSION="${PROJECT_VERSION}" MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

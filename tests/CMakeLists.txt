@@ -10,6 +10,7 @@ add_executable(mgd_tests
   verification/test_material_point.cpp
   verification/test_incremental_order.cpp
   regression/test_hugoniot.cpp
+  unit/test_sweep.cpp
   verification/test_sundials.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
@@ -52,3 +53,4 @@ add_test(NAME regression.copper_thermal_constrained COMMAND ${MGD_RUN_SCENE} cop
 add_test(NAME bench.quick COMMAND $<TARGET_FILE:mgdriver> bench --quick --paths ${PROJECT_SOURCE_DIR}/paths
          -o ${CMAKE_CURRENT_BINARY_DIR}/bench-quick.csv)
 set_tests_properties(bench.quick PROPERTIES TIMEOUT 300 LABELS bench)
+

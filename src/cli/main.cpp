@@ -16,6 +16,11 @@
 #include "mgd/io/plot.hpp"
 #include "mgd/io/provenance.hpp"
 #include "mgd/io/scene.hpp"
+#include "mgd/sweep.hpp"
+
+#ifdef MGD_WITH_MPI
+#include <mpi.h>
+#endif
 
 namespace {
 
@@ -113,6 +118,90 @@ void parseColumnTolerances(const std::vector<std::string>& specs, mgd::CompareOp
   }
 }
 
+struct SweepCli {
+  std::string pathFile, output, eachDir, sample = "grid";
+  std::vector<std::string> params;
+  long count = 0;
+  unsigned long long seed = 1;
+  int jobs = 0;
+};
+
+/// Members are split over MPI ranks round-robin (member i on rank i mod size); rank 0 gathers the
+/// rows and writes the summary, identical to a single-process run's but for wall_s.
+int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
+  int rank = 0, size = 1;
+#ifdef MGD_WITH_MPI
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+#endif
+  const mgd::Scene scene = mgd::loadScene(c.pathFile);
+  if (rank == 0) printWarnings(scene);
+  std::vector<mgd::SweepParam> params;
+  for (const auto& p : c.params) params.push_back(mgd::parseSweepParam(p));
+  const bool lhs = c.sample == "lhs";
+  if (!lhs && c.sample != "grid")
+    throw mgd::InputError({}, "--sample", "expected grid or lhs, got '" + c.sample + "'");
+  if (lhs && c.count < 1) throw mgd::InputError({}, "--count", "--sample lhs needs --count N >= 1");
+  const auto members = mgd::sweepMembers(params, lhs ? mgd::SweepSampling::LatinHypercube : mgd::SweepSampling::Grid,
+                                         c.count, c.seed);
+  if (!members.empty()) {  // bad names fail here once, before any run
+    try {
+      (void)mgd::applySweepMember(scene, params, members.front());
+    } catch (const mgd::InputError& e) {
+      if (e.detail().find("not a property") != std::string::npos || e.detail().find("no segment") != std::string::npos ||
+          e.detail().find("unknown segment") != std::string::npos || e.detail().find("has no target") != std::string::npos ||
+          e.detail().find("is not a Shock") != std::string::npos)
+        throw;
+    }
+  }
+  std::vector<std::size_t> mine;
+  for (std::size_t i = static_cast<std::size_t>(rank); i < members.size(); i += static_cast<std::size_t>(size)) mine.push_back(i);
+  mgd::SweepOptions so;
+  so.run = run;
+  so.jobs = c.jobs;
+  so.eachDir = c.eachDir;
+  so.progress = rank == 0;
+  mgd::SweepSummary sum = mgd::runSweep(scene, params, members, so, mine);
+  long failed = sum.failed;
+#ifdef MGD_WITH_MPI
+  // Gather "index \x1f row \x1e" records of every rank on rank 0.
+  std::string mineText;
+  for (std::size_t i : mine) mineText += std::to_string(i) + '\x1f' + sum.rows[i] + '\x1e';
+  int len = static_cast<int>(mineText.size());
+  std::vector<int> lens(static_cast<std::size_t>(size)), offs(static_cast<std::size_t>(size));
+  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::string all;
+  if (rank == 0) {
+    int total = 0;
+    for (int r = 0; r < size; ++r) offs[static_cast<std::size_t>(r)] = total, total += lens[static_cast<std::size_t>(r)];
+    all.resize(static_cast<std::size_t>(total));
+  }
+  MPI_Gatherv(mineText.data(), len, MPI_CHAR, all.data(), lens.data(), offs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  long failedAll = 0;
+  MPI_Allreduce(&failed, &failedAll, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+  failed = failedAll;
+  if (rank == 0) {
+    std::size_t pos = 0;
+    while (pos < all.size()) {
+      const std::size_t us = all.find('\x1f', pos), rs = all.find('\x1e', us);
+      sum.rows[std::stoul(all.substr(pos, us - pos))] = all.substr(us + 1, rs - us - 1);
+      pos = rs + 1;
+    }
+  }
+#endif
+  if (rank == 0) {
+    std::string text = sum.header + "\n";
+    for (const auto& r : sum.rows) text += r + "\n";
+    mgd::writeFileAtomically(c.output, text);
+    std::printf("sweep: %zu members (%s), %ld failed -> %s\n", members.size(), lhs ? "lhs" : "grid", failed,
+                c.output.c_str());
+    if (failed > 0)
+      for (const auto& r : sum.rows)
+        if (r.find(",failed,") != std::string::npos) std::fprintf(stderr, "failed member: %s\n", r.substr(0, 200).c_str());
+  }
+  return failed > 0 ? kExitFailed : kExitOk;
+}
+
 int cmdCheck(const std::string& pathFile) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   std::cout << mgd::checkReport(scene);
@@ -121,7 +210,20 @@ int cmdCheck(const std::string& pathFile) {
 
 }  // namespace
 
+int runMain(int argc, char** argv);
+
 int main(int argc, char** argv) {
+#ifdef MGD_WITH_MPI
+  MPI_Init(&argc, &argv);
+  const int rc = runMain(argc, argv);
+  MPI_Finalize();
+  return rc;
+#else
+  return runMain(argc, argv);
+#endif
+}
+
+int runMain(int argc, char** argv) {
   CLI::App app{"mgdriver: single-point driver for the Mie-Gruneisen elastic-plastic material (MGEOSMaterial)"};
   app.set_version_flag("--version", std::string(mgd::mgdriverVersion()));
   app.require_subcommand(1);
@@ -187,6 +289,23 @@ int main(int argc, char** argv) {
   plot->add_option("--x", plotX, "x column (with --y: any two columns instead of a preset)");
   plot->add_option("--y", plotY, "y column");
 
+  auto* sweep = app.add_subcommand("sweep", "Parameter study: one path, many parameter sets, one summary row each");
+  SweepCli sw;
+  sweep->add_option("PATHFILE", sw.pathFile, "path file")->required();
+  sweep->add_option("--param", sw.params,
+                    "NAME=START:STOP:COUNT or NAME=v1,v2,... (repeatable); NAME: a material property in input units "
+                    "(S1, gamma0, Ajc, ...), Temperature, or segK.duration / segK.Fij / segK.sij / segK.shock")
+      ->required();
+  sweep->add_option("--sample", sw.sample, "grid (product of the lists) or lhs (seeded Latin hypercube)")->capture_default_str();
+  sweep->add_option("--count", sw.count, "lhs: number of members");
+  sweep->add_option("--seed", sw.seed, "lhs: seed")->capture_default_str();
+  sweep->add_option("--jobs", sw.jobs, "threads (default: all cores)")->check(CLI::Range(1, 4096));
+  sweep->add_option("-o,--output", sw.output, "summary CSV")->required();
+  sweep->add_option("--each", sw.eachDir, "also write every member's CSV into this folder");
+  sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
+  sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
+  sweep->add_option("--atol", opt.atol, "absolute tolerance")->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -208,6 +327,7 @@ int main(int argc, char** argv) {
     }
     if (*run) return cmdRun(pathFile, out, opt, stats);
     if (*check) return cmdCheck(checkFile);
+    if (*sweep) return cmdSweep(sw, opt);
     if (*bench) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
         benchOpt.pathsDir = std::string(MGD_SOURCE_DIR) + "/paths";

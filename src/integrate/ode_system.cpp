@@ -321,8 +321,15 @@ int OdeSystem::rhs(double t, const double* y, double* ydot) const {
   return 0;
 }
 
-bool OdeSystem::selectMode(double t, double* y) {
+bool OdeSystem::selectMode(double t, double* y, int fired) {
   const PlasticMode old = mode_;
+  // Threshold events whose direction decides (root layout: see rootDirections()).
+  if (old == PlasticMode::RateIndependent && (fired == 2 || (fired == 3 && rateDependent_))) {
+    const double alpha = alphaOf(y);
+    mode_ = fired == 2 ? PlasticMode::Elastic : PlasticMode::Viscoplastic;  // unloading / faster than ep0
+    y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
+    return true;
+  }
   const double alpha = alphaOf(y);
   const HardeningLaw& law = model_.hardening();
   const MaterialSpec& m = model_.spec();
@@ -334,7 +341,9 @@ bool OdeSystem::selectMode(double t, double* y) {
   const Kinematics k = kinematics(t, y, ok ? vElastic : Eigen::VectorXd::Zero(vElastic.size()));
   PlasticMode next = PlasticMode::Elastic;
   const auto* jc = std::get_if<JohnsonCookHardening>(&law);
-  if (jc && y[kT] >= meltT_ && m.G > 0.0) {
+  const bool meltFired = jc && old != PlasticMode::Melted && fired == rootCount() - 1;
+  const bool solidifyFired = old == PlasticMode::Melted && fired == 2;
+  if (jc && m.G > 0.0 && (meltFired || (!solidifyFired && y[kT] >= meltT_))) {
     next = PlasticMode::Melted;
   } else if (!isElasticOnly(law) && m.G > 0.0) {
     const double seq = vonMises(fromVoigt(y + kS));
@@ -357,6 +366,8 @@ bool OdeSystem::selectMode(double t, double* y) {
       if (loading) next = (rateDependent_ && c > ep0_) ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
     }
   }
+  // Leaving Viscoplastic because seq fell to the static flow stress: not straight back.
+  if (old == PlasticMode::Viscoplastic && fired == 2 && next == PlasticMode::Viscoplastic) next = PlasticMode::RateIndependent;
   mode_ = next;
   y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
   if (mode_ == PlasticMode::Melted && old != PlasticMode::Melted)

@@ -331,7 +331,10 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       const auto info = solver.rootsFound();
       for (std::size_t i = 0; i < info.size(); ++i)
         if (info[i] != 0 && sys.rootIsFailure(static_cast<int>(i))) return fail(sys.rootFailureMessage(static_cast<int>(i)));
-      if (sys.selectMode(t, solver.y())) {
+      int fired = -1;
+      for (std::size_t i = 0; i < info.size(); ++i)
+        if (info[i] != 0) fired = static_cast<int>(i);
+      if (sys.selectMode(t, solver.y(), fired)) {
         solver.store();
         solver.reinit(t);
       }

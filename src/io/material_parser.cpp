@@ -94,7 +94,9 @@ void requireSet(const MaterialSpec& m, const char* lowerKey, const char* display
     throw InputError(m.loc, display, std::string("missing required property in material '") + m.id + "': " + why);
 }
 
-void validate(const MaterialSpec& m) {
+}  // namespace
+
+void validateMaterial(const MaterialSpec& m) {
   requireSet(m, "rho", "rho", "the density (g/cm^3)");
   requireSet(m, "g", "G", "the shear modulus (MPa; 0 for a strengthless material)");
   requireSet(m, "cv", "Cv", "the heat capacity (J/(kg K)); thermal expansion is wrong without it");
@@ -123,7 +125,22 @@ void validate(const MaterialSpec& m) {
   }
 }
 
-}  // namespace
+
+bool setMaterialProperty(MaterialSpec& m, const std::string& key, double value) {
+  const std::string k = lowerCase(key);
+  const std::string canonical = k == "s0" ? "s1" : k == "cp" ? "cv" : k;
+  for (const auto& p : materialProperties())
+    if (lowerCase(std::string(p.name)) == canonical) {
+      p.set(m, value);
+      m.setAt.emplace(canonical, m.loc);
+      return true;
+    }
+  if (setHardeningProperty(m.hardening, key, value)) {
+    m.setAt.emplace(k, m.loc);
+    return true;
+  }
+  return false;
+}
 
 std::vector<std::string> materialKeywords() {
   std::vector<std::string> k = {"hardening", "Done", "S0", "Cp"};
@@ -168,7 +185,7 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
     const Command& c = cmds[i];
     const std::string key = lowerCase(c.keyword);
     if (key == "done") {
-      validate(m);
+      validateMaterial(m);
       ++i;
       return m;
     }

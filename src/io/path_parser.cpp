@@ -417,6 +417,8 @@ double minDetLinear(const Mat3& FA, const Mat3& FB) {
   return least;
 }
 
+}  // namespace
+
 /// Checks that need both the material and the path.
 void validateScene(const Scene& s) {
   const MaterialSpec& m = s.material();
@@ -504,7 +506,6 @@ void validateScene(const Scene& s) {
   }
 }
 
-}  // namespace
 
 const MaterialSpec& Scene::material() const {
   for (const auto& m : materials)

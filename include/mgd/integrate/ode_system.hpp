@@ -52,8 +52,10 @@ class OdeSystem {
   PointState unpack(const double* y, double t) const;
 
   /// Pick the mode for the state y at t (on entry to a segment and after every event); may change y
-  /// (alpha <-> xi, the melt jump s = 0).  Returns true if the mode changed.
-  bool selectMode(double t, double* y);
+  /// (alpha <-> xi, the melt jump s = 0).  `fired` is the index of the root function that fired (-1 on
+  /// entry): at a threshold event the state sits on the threshold, so the crossing's direction, not a
+  /// re-evaluation to round-off, decides.  Returns true if the mode changed.
+  bool selectMode(double t, double* y, int fired = -1);
 
   /// y' = f(t, y); returns 0, or > 0 for a recoverable failure (the integrator cuts the step).
   int rhs(double t, const double* y, double* ydot) const;

@@ -18,6 +18,14 @@ namespace mgd {
 MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i,
                                 std::vector<Warning>& warnings);
 
+/// Checks of SPEC §2 on a complete material (required properties, ranges, the law's parameters);
+/// throws InputError naming the line of the offending property.
+void validateMaterial(const MaterialSpec& m);
+
+/// Set a material or hardening-law property by its input keyword, value in input units (sweeps);
+/// false if the material has no such property.
+bool setMaterialProperty(MaterialSpec& m, const std::string& key, double inputValue);
+
 /// Every keyword a material block accepts (for suggestions and documentation).
 std::vector<std::string> materialKeywords();
 

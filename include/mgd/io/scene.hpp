@@ -28,6 +28,11 @@ Scene parseScene(const std::string& text, const std::string& fileName);
 /// Read and parse a path file; throws InputError.
 Scene loadScene(const std::string& fileName);
 
+/// The checks that need both the material and the path (run by parseScene; again after a sweep
+/// changes parameters): Tmjc above the reference temperature, output times, det F and the compression
+/// limit along every segment whose F is known in advance.  Throws InputError.
+void validateScene(const Scene& scene);
+
 /// Path keywords with one-line help (documentation and suggestions).
 std::vector<std::pair<std::string, std::string>> pathKeywordHelp();
 

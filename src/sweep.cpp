@@ -1,0 +1,283 @@
+#include "mgd/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/csv.hpp"
+#include "mgd/io/material_parser.hpp"
+#include "mgd/units.hpp"
+
+namespace mgd {
+
+namespace {
+
+double number(const std::string& s, const std::string& spec) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(v))
+    throw InputError({}, "--param", "expected a number, got '" + s + "' in '" + spec + "'");
+  return v;
+}
+
+std::string fmt17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v == 0.0 ? 0.0 : v);
+  return b;
+}
+
+/// "F11".."F33" for row-major index 0..8 (built without operator+ on temporaries: GCC 12's
+/// -Wrestrict false positive, GCC bug 105329).
+std::string fName(int c) {
+  std::string n(3, 'F');
+  n[1] = static_cast<char>('1' + c / 3);
+  n[2] = static_cast<char>('1' + c % 3);
+  return n;
+}
+
+std::string csvQuote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) o += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+}  // namespace
+
+SweepParam parseSweepParam(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+    throw InputError({}, "--param", "expected NAME=START:STOP:COUNT or NAME=v1,v2,..., got '" + spec + "'");
+  SweepParam p;
+  p.name = spec.substr(0, eq);
+  const std::string v = spec.substr(eq + 1);
+  if (v.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::stringstream ss(v);
+    std::string part;
+    while (std::getline(ss, part, ':')) parts.push_back(part);
+    if (parts.size() != 3) throw InputError({}, "--param", "expected START:STOP:COUNT in '" + spec + "'");
+    p.lo = number(parts[0], spec);
+    p.hi = number(parts[1], spec);
+    const double c = number(parts[2], spec);
+    if (c < 1 || c != std::floor(c) || c > 1e7) throw InputError({}, "--param", "COUNT must be a whole number >= 1 in '" + spec + "'");
+    const long n = static_cast<long>(c);
+    for (long i = 0; i < n; ++i)
+      p.values.push_back(n == 1 ? p.lo : p.lo + (p.hi - p.lo) * static_cast<double>(i) / static_cast<double>(n - 1));
+  } else {
+    std::stringstream ss(v);
+    std::string part;
+    while (std::getline(ss, part, ',')) p.values.push_back(number(part, spec));
+    if (p.values.empty()) throw InputError({}, "--param", "no values in '" + spec + "'");
+    p.lo = *std::min_element(p.values.begin(), p.values.end());
+    p.hi = *std::max_element(p.values.begin(), p.values.end());
+  }
+  return p;
+}
+
+std::vector<std::vector<double>> sweepMembers(const std::vector<SweepParam>& params, SweepSampling sampling, long count,
+                                              unsigned long long seed) {
+  std::vector<std::vector<double>> members;
+  if (params.empty()) return {{}};
+  if (sampling == SweepSampling::Grid) {
+    std::vector<std::size_t> idx(params.size(), 0);
+    while (true) {
+      std::vector<double> m;
+      for (std::size_t k = 0; k < params.size(); ++k) m.push_back(params[k].values[idx[k]]);
+      members.push_back(std::move(m));
+      std::size_t k = params.size();
+      while (k > 0) {
+        --k;
+        if (++idx[k] < params[k].values.size()) break;
+        idx[k] = 0;
+        if (k == 0) return members;
+      }
+    }
+  }
+  // Latin hypercube: stratum j of parameter k holds exactly one member; positions within a stratum and
+  // the pairing of strata across parameters come from one seeded generator, so the sample is
+  // reproducible and independent of how the members are later run.
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::size_t N = static_cast<std::size_t>(count);
+  members.assign(N, std::vector<double>(params.size(), 0.0));
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    std::vector<std::size_t> perm(N);
+    for (std::size_t i = 0; i < N; ++i) perm[i] = i;
+    for (std::size_t i = N; i > 1; --i) {  // Fisher-Yates with the seeded generator (portable)
+      const std::size_t j = static_cast<std::size_t>(u(rng) * static_cast<double>(i));
+      std::swap(perm[i - 1], perm[std::min(j, i - 1)]);
+    }
+    for (std::size_t i = 0; i < N; ++i)
+      members[i][k] = params[k].lo + (params[k].hi - params[k].lo) * (static_cast<double>(perm[i]) + u(rng)) / static_cast<double>(N);
+  }
+  return members;
+}
+
+std::vector<std::string> sweepParameterNames(const Scene& scene) {
+  std::vector<std::string> names = materialKeywords();
+  names.push_back("Temperature");
+  for (std::size_t k = 0; k < scene.path.segments.size(); ++k) {
+    const std::string seg = "seg" + std::to_string(k + 1) + ".";
+    names.push_back(seg + "duration");
+    names.push_back(seg + "shock");
+    for (int c = 0; c < 9; ++c) names.push_back(seg + fName(c));
+    for (const char* s : kStressNames) names.push_back(seg + s);
+  }
+  return names;
+}
+
+Scene applySweepMember(const Scene& base, const std::vector<SweepParam>& params, const std::vector<double>& values) {
+  Scene s = base;
+  MaterialSpec* mat = nullptr;
+  for (auto& m : s.materials)
+    if (m.id == s.path.materialId) mat = &m;
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const std::string& name = params[k].name;
+    const double v = values[k];
+    if (iequals(name, "Temperature")) {
+      s.path.T0 = v;
+      if (!(v > 0.0)) throw InputError({}, name, "the temperature must be > 0 K");
+      continue;
+    }
+    if (name.rfind("seg", 0) == 0 && name.find('.') != std::string::npos) {
+      const std::string idx = name.substr(3, name.find('.') - 3), what = name.substr(name.find('.') + 1);
+      std::size_t used = 0;
+      long n = 0;
+      try {
+        n = std::stol(idx, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != idx.size() || n < 1 || static_cast<std::size_t>(n) > s.path.segments.size())
+        throw InputError({}, name, "no segment " + idx + " (the path has " + std::to_string(s.path.segments.size()) + ")");
+      Segment& seg = s.path.segments[static_cast<std::size_t>(n - 1)];
+      if (iequals(what, "duration")) {
+        if (!(v > 0.0)) throw InputError({}, name, "a duration must be > 0 s");
+        seg.duration = v;
+        continue;
+      }
+      if (iequals(what, "shock")) {
+        if (seg.kind != SegmentKind::Shock) throw InputError(seg.loc, name, "segment " + idx + " is not a Shock");
+        seg.shockValue = seg.shockBy == ShockTarget::LongitudinalStress ? v * units::MPa : v;
+        continue;
+      }
+      bool done = false;
+      for (int c = 0; c < 9 && !done; ++c)
+        if (iequals(what, fName(c))) {
+          if (!seg.Ftarget[static_cast<std::size_t>(c)]) throw InputError(seg.loc, name, "segment " + idx + " has no target " + what);
+          seg.Ftarget[static_cast<std::size_t>(c)] = v;
+          done = true;
+        }
+      for (std::size_t j = 0; j < 6 && !done; ++j)
+        if (iequals(what, kStressNames[j])) {
+          if (!seg.stressTarget[j]) throw InputError(seg.loc, name, "segment " + idx + " has no target " + what);
+          seg.stressTarget[j] = v * units::MPa;
+          done = true;
+        }
+      if (!done) throw InputError({}, name, "unknown segment quantity '" + what + "'; expected duration, shock, Fij or sij");
+      continue;
+    }
+    if (!mat || !setMaterialProperty(*mat, name, v))
+      throw InputError({}, name, "not a property of material '" + s.path.materialId + "' nor a path quantity" +
+                                     suggestion(name, sweepParameterNames(s)));
+  }
+  if (mat) validateMaterial(*mat);
+  validateScene(s);
+  return s;
+}
+
+SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
+                      const std::vector<std::vector<double>>& members, const SweepOptions& opt,
+                      const std::vector<std::size_t>& mineIn) {
+  SweepSummary sum;
+  const auto cols = csvColumns(false);
+  const std::size_t nState = 23;  // t_s .. phi_J_kg: the required columns of SPEC §6
+  std::string h = "member";
+  for (const auto& p : params) h += "," + p.name;
+  h += ",status,reason";
+  for (std::size_t c = 0; c < nState; ++c) h += "," + cols[c];
+  h += ",peak_abs_sxx_MPa,peak_p_MPa,peak_T_K,final_alpha,wall_s";
+  sum.header = h;
+  sum.rows.assign(members.size(), std::string());
+  std::vector<std::size_t> mine = mineIn;
+  if (mine.empty())
+    for (std::size_t i = 0; i < members.size(); ++i) mine.push_back(i);
+  if (!opt.eachDir.empty()) std::filesystem::create_directories(opt.eachDir);
+
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<long> failed{0};
+  std::mutex progressMutex;
+  auto worker = [&]() {
+    for (std::size_t w = next++; w < mine.size(); w = next++) {
+      const std::size_t i = mine[w];
+      std::string row = std::to_string(i);
+      for (double v : members[i]) row += "," + fmt17(v);
+      const auto t0 = std::chrono::steady_clock::now();
+      std::string status = "ok", reason;
+      RunResult res;
+      try {
+        const Scene s = applySweepMember(base, params, members[i]);
+        RunReport rep = runScene(s, opt.run);
+        res = std::move(rep.result);
+        if (!res.ok) status = "failed", reason = res.failure;
+        if (!opt.eachDir.empty()) {
+          char name[64];
+          std::snprintf(name, sizeof name, "/member_%06zu%s.csv", i, res.ok ? "" : ".partial");
+          writeFileAtomically(opt.eachDir + name, renderCsv(res.rows, s.path.hasShocks(), rep.physics.columns));
+        }
+      } catch (const std::exception& e) {
+        status = "failed";
+        reason = e.what();
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      row += "," + status + "," + csvQuote(reason);
+      if (!res.rows.empty()) {
+        const auto v = csvValues(res.rows.back());
+        for (std::size_t c = 0; c < nState; ++c) row += "," + fmt17(v[c]);
+        double peakSxx = 0.0, peakP = -1e300, peakT = 0.0;
+        for (const auto& r : res.rows) {
+          peakSxx = std::max(peakSxx, std::abs(r.state.sigma()(0, 0)) * 1e-6);
+          peakP = std::max(peakP, r.state.p * 1e-6);
+          peakT = std::max(peakT, r.state.T);
+        }
+        row += "," + fmt17(peakSxx) + "," + fmt17(peakP) + "," + fmt17(peakT) + "," + fmt17(res.rows.back().state.alpha);
+      } else {
+        for (std::size_t c = 0; c < nState + 4; ++c) row += ",";
+      }
+      char wb[32];
+      std::snprintf(wb, sizeof wb, ",%.6g", wall);
+      row += wb;
+      if (status != "ok") ++failed;
+      sum.rows[i] = std::move(row);
+      const std::size_t d = ++done;
+      if (opt.progress && (d % 10 == 0 || d == mine.size())) {
+        std::lock_guard<std::mutex> lock(progressMutex);
+        std::fprintf(stderr, "\rsweep: %zu/%zu members done", d, mine.size());
+        if (d == mine.size()) std::fprintf(stderr, "\n");
+      }
+    }
+  };
+  int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  sum.failed = failed;
+  return sum;
+}
+
+}  // namespace mgd
