@@ -14,6 +14,7 @@
 #include "mgd/io/csv.hpp"
 #include "mgd/io/plot.hpp"
 #include "mgd/io/scene.hpp"
+#include "mgd/sweep.hpp"
 
 namespace mgd {
 
@@ -113,6 +114,41 @@ std::string fmt(const char* f, double v) {
 }
 
 }  // namespace
+
+int runSweepBench(const BenchOptions& bo, std::string& log) {
+  std::ostringstream L;
+  const Scene scene = loadScene(bo.pathsDir + "/copper_uniaxial_strain_1e3.path");
+  auto members = [&](int n) {  // n x n grid over S1 and Ajc
+    const std::vector<SweepParam> params = {parseSweepParam("S1=1.4:1.6:" + std::to_string(n)),
+                                            parseSweepParam("Ajc=80:100:" + std::to_string(n))};
+    return std::make_pair(params, sweepMembers(params, SweepSampling::Grid, 0, 0));
+  };
+  auto timeSweep = [&](int n, int jobs) {
+    const auto [params, m] = members(n);
+    std::vector<double> walls;
+    for (int r = 0; r < bo.repeats; ++r) {
+      SweepOptions so;
+      so.jobs = jobs;
+      so.progress = false;
+      const auto t0 = std::chrono::steady_clock::now();
+      const SweepSummary sum = runSweep(scene, params, m, so);
+      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (sum.failed) L << "  (" << sum.failed << " members failed)\n";
+    }
+    std::sort(walls.begin(), walls.end());
+    return walls[walls.size() / 2];
+  };
+  const double t1 = timeSweep(20, 1), t2 = timeSweep(20, 2);
+  L << "sweep of 400 members (copper_uniaxial_strain_1e3, S1 x Ajc grid), median of " << bo.repeats << ":\n"
+    << "  --jobs 1: " << fmt("%.3f", t1) << " s, --jobs 2: " << fmt("%.3f", t2) << " s, speed-up " << fmt("%.2f", t1 / t2)
+    << " (target >= 1.6 on 2 cores)\n";
+  const double a = timeSweep(10, 2), b = timeSweep(14, 2), c = t2;  // 100, 196, 400 members
+  L << "  linearity (--jobs 2): 100 members " << fmt("%.3f", a) << " s, 196 members " << fmt("%.3f", b) << " s, 400 members "
+    << fmt("%.3f", c) << " s; per member " << fmt("%.2f", a / 100 * 1e3) << ", " << fmt("%.2f", b / 196 * 1e3) << ", "
+    << fmt("%.2f", c / 400 * 1e3) << " ms\n";
+  log = L.str();
+  return t1 / t2 >= 1.6 ? 0 : 1;
+}
 
 int runBench(const BenchOptions& bo, std::string& log) {
   std::ostringstream L;

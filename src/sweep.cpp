@@ -48,6 +48,12 @@ std::string fName(int c) {
   return n;
 }
 
+/// Append ",text" (again without operator+ on temporaries, for GCC 12's -Wrestrict).
+void cell(std::string& row, const std::string& text) {
+  row += ',';
+  row += text;
+}
+
 std::string csvQuote(const std::string& s) {
   std::string o = "\"";
   for (char c : s) o += (c == '"') ? std::string("\"\"") : std::string(1, c);
@@ -224,7 +230,7 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
     for (std::size_t w = next++; w < mine.size(); w = next++) {
       const std::size_t i = mine[w];
       std::string row = std::to_string(i);
-      for (double v : members[i]) row += "," + fmt17(v);
+      for (double v : members[i]) cell(row, fmt17(v));
       const auto t0 = std::chrono::steady_clock::now();
       std::string status = "ok", reason;
       RunResult res;
@@ -243,17 +249,18 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
         reason = e.what();
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      row += "," + status + "," + csvQuote(reason);
+      cell(row, status);
+      cell(row, csvQuote(reason));
       if (!res.rows.empty()) {
         const auto v = csvValues(res.rows.back());
-        for (std::size_t c = 0; c < nState; ++c) row += "," + fmt17(v[c]);
+        for (std::size_t c = 0; c < nState; ++c) cell(row, fmt17(v[c]));
         double peakSxx = 0.0, peakP = -1e300, peakT = 0.0;
         for (const auto& r : res.rows) {
           peakSxx = std::max(peakSxx, std::abs(r.state.sigma()(0, 0)) * 1e-6);
           peakP = std::max(peakP, r.state.p * 1e-6);
           peakT = std::max(peakT, r.state.T);
         }
-        row += "," + fmt17(peakSxx) + "," + fmt17(peakP) + "," + fmt17(peakT) + "," + fmt17(res.rows.back().state.alpha);
+        for (double x : {peakSxx, peakP, peakT, res.rows.back().state.alpha}) cell(row, fmt17(x));
       } else {
         for (std::size_t c = 0; c < nState + 4; ++c) row += ",";
       }

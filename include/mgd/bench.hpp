@@ -24,6 +24,11 @@ struct BenchRow {
   long steps, rhs_evals;
 };
 
+/// The sweep scaling bench (SPEC §7): a 400-member sweep of the copper uniaxial-strain path with 1 and
+/// 2 threads (median of `repeats`), and 100/200/400 members with 2 threads (linearity).  Returns 0 if
+/// 2 threads are at least 1.6x faster than 1.
+int runSweepBench(const BenchOptions& opt, std::string& log);
+
 /// Runs the bench, writes the CSV (and plots if gnuplot is available), prints the summary on `log`;
 /// returns 0 if the speed target of SPEC §5 / the bench's own checks hold, 1 otherwise.
 int runBench(const BenchOptions& opt, std::string& log);

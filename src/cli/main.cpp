@@ -273,7 +273,9 @@ int runMain(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "Work-precision report of every integrator on the bench scenes");
   mgd::BenchOptions benchOpt;
   bench->add_option("-o,--output", benchOpt.output, "bench CSV")->capture_default_str();
-  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator (about a minute)");
+  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator (about 20 s)");
+  bool sweepBench = false;
+  bench->add_flag("--sweep", sweepBench, "instead: the sweep scaling bench (400 members, 1 vs 2 threads)");
   bench->add_option("--paths", benchOpt.pathsDir, "folder of the shipped scenes (default: ./paths, else the source tree's)");
   bench->add_option("--plots", benchOpt.plotDir, "folder for the work-precision SVGs (default: next to the CSV)");
 
@@ -332,7 +334,7 @@ int runMain(int argc, char** argv) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
         benchOpt.pathsDir = std::string(MGD_SOURCE_DIR) + "/paths";
       std::string log;
-      const int rc = mgd::runBench(benchOpt, log);
+      const int rc = sweepBench ? mgd::runSweepBench(benchOpt, log) : mgd::runBench(benchOpt, log);
       std::cout << log;
       return rc == 0 ? kExitOk : kExitFailed;
     }
