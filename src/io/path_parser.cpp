@@ -150,7 +150,13 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
     s.tableFile = c.args[0].text;
     const std::string full = (!s.tableFile.empty() && s.tableFile[0] == '/') || baseDir.empty()
                                  ? s.tableFile : baseDir + "/" + s.tableFile;
-    const CsvTable t = parseCsv(readTextFile(full), full);
+    std::string tableText;
+    try {
+      tableText = readTextFile(full);
+    } catch (const InputError&) {
+      throw InputError(c.loc, kw, "cannot read the table file '" + s.tableFile + "' (looked for '" + full + "')");
+    }
+    const CsvTable t = parseCsv(tableText, full);
     const int it = t.columnIndex("t_s");
     if (it < 0) throw InputError({full, 1}, "t_s", "the table needs a time column 't_s'");
     if (t.rows.size() < 2) throw InputError({full, 0}, "", "the table needs at least two rows");

@@ -67,5 +67,19 @@ P
 [ "$(cat keep.csv)" = precious ]; check "output untouched after failed run" 0 $?
 [ -s keep.partial.csv ]; check "partial file written" 0 $?
 
+# Tables: unreadable file, non-increasing times, a first row that does not continue F: exit 2, file:line.
+sed -n '/^Material/,/^Done/p' "$SRC/paths/copper_uniaxial_strain_1e3.path" >mat.txt
+printf 't_s,F11\n0,1\n1e-4,0.95\n1e-4,0.9\n' >badtimes.csv
+printf 't_s,F11\n0,0.9\n1e-4,0.95\n' >mismatch.csv
+printf 't_s,F11,T_K\n0,1,298\n1e-4,0.95,310\n' >good.csv
+for t in missing badtimes mismatch good; do
+  { cat mat.txt; printf 'Path\n  Output rows 5\n  Table %s.csv\nDone\n' "$t"; } >"tab_$t.path"
+done
+"$MGD" run tab_missing.path -o keep.csv >out.txt 2>&1; check "table file missing" 2 $? "tab_missing.path:20: error: 'Table': cannot read the table file" out.txt
+"$MGD" run tab_badtimes.path -o keep.csv >out.txt 2>&1; check "table times not increasing" 2 $? "badtimes.csv:4: error: 't_s': times must be increasing" out.txt
+"$MGD" run tab_mismatch.path -o keep.csv >out.txt 2>&1; check "table first row" 2 $? "first row F differs" out.txt
+"$MGD" run tab_good.path -o tab.csv >out.txt 2>&1; check "table runs" 0 $? "final:" out.txt
+[ "$(cat keep.csv)" = precious ]; check "output untouched after table errors" 0 $?
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]
