@@ -54,3 +54,11 @@ add_test(NAME bench.quick COMMAND $<TARGET_FILE:mgdriver> bench --quick --paths 
          -o ${CMAKE_CURRENT_BINARY_DIR}/bench-quick.csv)
 set_tests_properties(bench.quick PROPERTIES TIMEOUT 300 LABELS bench)
 
+# Numerical stress suite (issue "Robustness" item 3): compression-limit approach, shocks, step-count
+# ladders, strain rates 1e-3..1e9 /s, 1e4 cycles, 1000 rotations, melt and back, tension, extreme
+# parameters.  Each case asserts an error bound or a clean failure; `ctest -L stress` runs it alone.
+add_executable(mgd_stress_tests stress/test_stress.cpp)
+target_link_libraries(mgd_stress_tests PRIVATE mgd GTest::gtest_main)
+target_compile_options(mgd_stress_tests PRIVATE ${MGD_WARNINGS})
+target_compile_definitions(mgd_stress_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(mgd_stress_tests PROPERTIES LABELS stress TIMEOUT 60 DISCOVERY_TIMEOUT 60)

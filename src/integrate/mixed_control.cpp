@@ -71,7 +71,7 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
       Jac.col(static_cast<Eigen::Index>(j)) = (rp - r) / h;
     }
     ++stats.jacEvals;
-    const Eigen::VectorXd dx = Jac.fullPivLu().solve(-r);
+    const Eigen::VectorXd dx = Jac.completeOrthogonalDecomposition().solve(-r);  // minimum norm if singular (G = 0)
     if (!dx.allFinite()) break;
     // Backtracking: accept the first step that reduces the residual norm.
     double lambda = 1.0;

@@ -294,7 +294,10 @@ Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const 
       A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           voigtOf(rj.sigmaDotBase, sIdx[i]) - b[static_cast<Eigen::Index>(i)];
   }
-  v = A.fullPivLu().solve(target - b);
+  // Minimum-norm solution: with no shear stiffness (G = 0, melt) only the volume rate is determined
+  // (A has rank 1) and the free components share it equally, smoothly in time; a pivoting LU would put
+  // it all on one component, switching as round-off differences between them change sign.
+  v = A.completeOrthogonalDecomposition().solve(target - b);
   ok = v.allFinite();
   return v;
 }

@@ -23,7 +23,7 @@ namespace mgd {
 namespace {
 
 constexpr double kTimeMerge = 1e-12;       ///< relative: times this close are the same time
-constexpr long kMaxSolverSteps = 5000000;  ///< per segment and mode: a hang becomes a clear failure
+constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
 
@@ -212,6 +212,15 @@ class OdeSolver {
     return r;
   }
 
+  /// Steps taken since creation (across reinits): the per-segment budget.
+  long stepsSoFar() const {
+    long nst = 0;
+    if (isCvode()) CVodeGetNumSteps(mem_, &nst);
+    else if (method_ == OdeMethod::ArkodeErk) ERKStepGetNumSteps(mem_, &nst);
+    else ARKStepGetNumSteps(mem_, &nst);
+    return nst + pending_.steps;
+  }
+
   /// Add this solver's counters (since creation or the last reinit) to stats.
   void collect(IntegratorStats* into = nullptr) {
     long nst = 0, nfe = 0, nfi = 0, nje = 0, netf = 0, ncf = 0;
@@ -325,6 +334,9 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       return fail("the integrator failed (" + solver.flagName(flag) + ")");
     }
     t = tr;
+    if (solver.stepsSoFar() > kMaxSolverSteps)
+      return fail("more than " + std::to_string(kMaxSolverSteps) + " integrator steps in one segment (the problem "
+                  "is too stiff or chattering for this integrator and tolerance)");
     if (OdeSolver::isRoot(flag)) {
       ++stats.events;
       if (++events > kMaxEvents) return fail("more than " + std::to_string(kMaxEvents) + " events in one segment");

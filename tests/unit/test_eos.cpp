@@ -114,6 +114,14 @@ TEST(MieGruneisen, CompressionLimit) {
   e.S1 = 0.0;
   e.S2 = 0.0;
   EXPECT_TRUE(std::isinf(e.etaMax()));
+  // Two roots 1e-4 apart: D = (1 - eta/0.60005)(1 - eta/0.60015) (a sampled scan missed both).
+  e.S1 = 1.0 / 0.60005 + 1.0 / 0.60015;
+  e.S2 = -1.0 / (0.60005 * 0.60015);
+  EXPECT_NEAR(e.etaMax(), 0.60005, 1e-12);
+  // A double root (D touches 0): D = (1 - eta/0.5)^2.
+  e.S1 = 4.0;
+  e.S2 = -4.0;
+  EXPECT_NEAR(e.etaMax(), 0.5, 1e-7);
 }
 
 }  // namespace
