@@ -11,6 +11,7 @@ add_executable(mgd_tests
   verification/test_incremental_order.cpp
   regression/test_hugoniot.cpp
   unit/test_sweep.cpp
+  unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)

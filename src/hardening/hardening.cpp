@@ -243,7 +243,13 @@ std::vector<std::string> hardeningPropertyNames(const HardeningLaw& law) {
 }
 
 std::string validateHardening(const HardeningLaw& law) {
-  return std::visit([](const auto& l) { return l.validate(); }, law);
+  return std::visit(
+      [](const auto& l) -> std::string {
+        for (const auto& d : std::decay_t<decltype(l)>::properties())
+          if (!std::isfinite(l.*(d.member))) return std::string(d.name) + " is too large (not finite in SI units)";
+        return l.validate();
+      },
+      law);
 }
 
 }  // namespace mgd

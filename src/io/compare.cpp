@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <cstdio>
 #include <limits>
 
@@ -179,10 +180,10 @@ CompareResult compareTables(const CsvTable& a, const std::string& nameA, const C
 
   std::vector<std::string> names;
   if (opt.columns.empty()) {
+    const std::set<std::string> inA(a.columns.begin(), a.columns.end());  // O(n log n) for wide headers
+    std::set<std::string> taken;
     for (const auto& c : b.columns)
-      if (c != opt.key && c != "segment" && a.columnIndex(c) >= 0 &&
-          std::find(names.begin(), names.end(), c) == names.end())
-        names.push_back(c);
+      if (c != opt.key && c != "segment" && inA.count(c) && taken.insert(c).second) names.push_back(c);
     if (names.empty())
       throw InputError({nameB, 0}, "", "no columns besides the key column in common with '" + nameA + "'");
   } else {

@@ -47,9 +47,14 @@ bool iequals(std::string_view a, std::string_view b) {
 }
 
 std::string nearestWord(std::string_view word, const std::vector<std::string>& candidates) {
+  // Keywords are short: no suggestion for long words (the edit distance is quadratic in the length).
+  constexpr std::size_t kMaxWord = 64;
+  if (word.size() > kMaxWord) return {};
   std::string best;
   std::size_t bestD = std::string::npos;
+  const std::size_t limit0 = std::max<std::size_t>(2, word.size() / 3);
   for (const auto& c : candidates) {
+    if (c.size() > word.size() + limit0 || word.size() > c.size() + limit0) continue;
     const std::size_t d = editDistance(word, c);
     if (d < bestD) bestD = d, best = c;
   }

@@ -103,6 +103,15 @@ void validateMaterial(const MaterialSpec& m) {
   auto fail = [&](const char* lowerKey, const char* display, const std::string& msg) {
     throw InputError(m.locOf(lowerKey), display, msg);
   };
+  auto finite = [&](double v, const char* lowerKey, const char* display) {
+    if (!std::isfinite(v)) fail(lowerKey, display, "is too large (not finite in SI units)");
+  };
+  finite(m.eos.rho0, "rho", "rho");
+  finite(m.eos.C0, "c0", "C0");
+  finite(m.G, "g", "G");
+  finite(m.Cv, "cv", "Cv");
+  finite(m.eos.K0(), "c0", "C0");
+  finite(m.eos.rho0 * m.eos.gamma0 * m.eos.C0 * m.eos.C0, "gamma0", "gamma0");
   if (!(m.eos.rho0 > 0.0)) fail("rho", "rho", "must be > 0");
   if (!(m.eos.C0 > 0.0)) fail("c0", "C0", "must be > 0");
   if (!(m.Cv > 0.0)) fail("cv", "Cv", "must be > 0");

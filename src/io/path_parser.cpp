@@ -130,6 +130,7 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
                                       suggestion(by, {"eta", "up", "stress"}));
     }
     s.shockValue = s.shockBy == ShockTarget::LongitudinalStress ? v * units::MPa : v;
+    if (!std::isfinite(s.shockValue)) throw InputError(c.loc, kw, "the shock target is too large");
     s.duration = kDefaultShockRise;
     for (a = 2; a < c.args.size(); ++a) {
       if (iequals(c.args[a].text, "rise") && a + 1 >= c.args.size()) {
@@ -169,6 +170,9 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
     }
     if (!anyF && iT < 0) throw InputError({full, 1}, "", "the table has no F11..F33 or T_K column");
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      for (std::size_t cc = 0; cc < t.rows[r].size(); ++cc)
+        if (!std::isfinite(t.rows[r][cc]))
+          throw InputError({full, static_cast<int>(r) + 2}, t.columns[cc], "expected a finite number");
       const double tr = t.rows[r][static_cast<std::size_t>(it)];
       if (r == 0 && tr != 0.0) throw InputError({full, 2}, "t_s", "the first time must be 0 (times are relative to the segment start)");
       if (r > 0 && !(tr > s.tableTime.back()))
@@ -207,6 +211,7 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
       bool rate = false;
       a = parseThermalClause(c, a, th, true, &rate);
       if (rate) th.heat *= s.duration;  // W/kg -> J/kg over the segment
+      if (!std::isfinite(th.heat)) throw InputError(c.loc, kw, "the heat supplied over the segment is too large");
       s.thermal = th;
       continue;
     }
@@ -248,6 +253,7 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
       auto& slot = s.stressTarget[static_cast<std::size_t>(sc)];
       if (slot) throw InputError(c.loc, kw, "'" + w + "' is given twice");
       slot = v * units::MPa;
+      if (!std::isfinite(*slot)) throw InputError(c.loc, kw, "'" + w + "' is too large");
     }
     anyTarget = true;
   }
@@ -289,6 +295,16 @@ void parseOutput(const Command& c, OutputControl& out) {
   }
 }
 
+/// Limits that keep a path file's expansion bounded in memory and time (fuzzing found both).
+constexpr int kMaxRepeatDepth = 100;
+constexpr double kMaxPathSize = 1e6;  ///< segments plus table rows after Repeat expansion
+
+double pathSize(const std::vector<Segment>& segs) {
+  double n = 0.0;
+  for (const auto& s : segs) n += static_cast<double>(std::max<std::size_t>(1, s.tableTime.size()));
+  return n;
+}
+
 bool isSegmentKeyword(const std::string& k) {
   for (const char* s : {"Ramp", "Hold", "Velgrad", "Shock", "Table", "Reset"})
     if (iequals(k, s)) return true;
@@ -298,6 +314,7 @@ bool isSegmentKeyword(const std::string& k) {
 /// Segments up to 'End' (inside a Repeat, depth > 0) or 'Done' (depth 0).
 void parseSegments(const std::vector<Command>& cmds, std::size_t& i, const Command& head, int depth,
                    const std::string& baseDir, std::vector<Segment>& out) {
+  double outSize = pathSize(out);
   for (; i < cmds.size(); ++i) {
     const Command& c = cmds[i];
     if (iequals(c.keyword, "Done")) {
@@ -310,19 +327,26 @@ void parseSegments(const std::vector<Command>& cmds, std::size_t& i, const Comma
     }
     if (isSegmentKeyword(c.keyword)) {
       out.push_back(parseSegment(c, baseDir));
+      outSize += pathSize({out.back()});
+      if (outSize > kMaxPathSize)
+        throw InputError(c.loc, c.keyword, "the path holds more than 1e6 segments and table rows");
       continue;
     }
     if (iequals(c.keyword, "Repeat")) {
       if (c.args.size() != 1) throw InputError(c.loc, c.keyword, "expected 'Repeat N'");
+      if (depth >= kMaxRepeatDepth)
+        throw InputError(c.loc, c.keyword, "Repeat blocks nest deeper than " + std::to_string(kMaxRepeatDepth));
       const long n = parseCount(c.args[0], c, "the repeat count");
       std::vector<Segment> body;
       ++i;
       parseSegments(cmds, i, c, depth + 1, baseDir, body);
       if (i >= cmds.size()) throw InputError(c.loc, c.keyword, "the Repeat has no 'End'");
       if (body.empty()) throw InputError(c.loc, c.keyword, "the Repeat holds no segments");
-      if (static_cast<double>(n) * static_cast<double>(body.size()) > 1e6)
-        throw InputError(c.loc, c.keyword, "the repeat expands to more than 1e6 segments");
+      const double added = static_cast<double>(n) * pathSize(body);
+      if (added + outSize > kMaxPathSize)
+        throw InputError(c.loc, c.keyword, "the path expands to more than 1e6 segments and table rows");
       for (long r = 0; r < n; ++r) out.insert(out.end(), body.begin(), body.end());
+      outSize += added;
       continue;
     }
     if (iequals(c.keyword, "Temperature") || iequals(c.keyword, "Thermal") || iequals(c.keyword, "Steps") ||
@@ -395,6 +419,8 @@ PathSpec parsePathBlock(const std::vector<Command>& cmds, std::size_t& i, const 
   if (i >= cmds.size()) throw InputError(head.loc, head.keyword, "the path has no closing 'Done'");
   ++i;
   if (p.segments.empty()) throw InputError(head.loc, head.keyword, "the path has no segments (Ramp, Hold, ...)");
+  if (!std::isfinite(p.duration()))
+    throw InputError(head.loc, head.keyword, "the segment durations add up to more than a finite time");
   return p;
 }
 

@@ -9,7 +9,7 @@ namespace {
 /// Linear interpolation in a table of times; clamped at both ends.
 template <class Get>
 double interp(const std::vector<double>& ts, double t, Get get) {
-  if (t <= ts.front()) return get(0);
+  if (!(t > ts.front())) return get(0);  // also NaN
   if (t >= ts.back()) return get(ts.size() - 1);
   const auto it = std::upper_bound(ts.begin(), ts.end(), t);
   const std::size_t j = static_cast<std::size_t>(it - ts.begin());
