@@ -986,3 +986,26 @@ TEST(StressParameters, GruneisenZeroAndLarge) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stress target no step can follow (sxx = -1e17 MPa over 1e-4 s with F22, F33 held: the MG pressure is
+// finite for every eta < eta_max, so only such absurd targets are unreachable): every integrator stops
+// with a clean, explained failure naming time, segment and cause, never NaN and never a hang.
+// Measured: incremental "mixed-control stress solve did not converge" at the first step; cvode-bdf
+// "the integrator failed (CV_ERR_FAILURE)" and arkode-erk "(ARK_TOO_MUCH_WORK)" near t = 1e-17 s.
+TEST(StressFailures, UnreachableStressTargetFailsCleanly) {
+  const std::string text = material(seed()) + "Path\n Output rows 11\n Ramp 1e-4 F22 1 sxx -1e17\nDone\n";
+  for (const std::string integ : {"incremental", "cvode-bdf", "arkode-erk"}) {
+    const auto r = runText(text, integ, integ == "incremental" ? std::optional<long>(1000) : std::nullopt);
+    EXPECT_FALSE(r.ok) << integ;
+    EXPECT_NE(r.failure.find("segment 1 (Ramp, line"), std::string::npos) << r.failure;
+    EXPECT_TRUE(r.failure.find("compression limit") != std::string::npos ||
+                r.failure.find("stress solve did not converge") != std::string::npos ||
+                r.failure.find("the integrator failed") != std::string::npos)
+        << integ << ": " << r.failure;
+    for (const auto& row : r.rows) EXPECT_TRUE(std::isfinite(row.state.p) && std::isfinite(row.state.T)) << integ;
+  }
+}
+
+}  // namespace
