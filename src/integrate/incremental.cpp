@@ -12,15 +12,12 @@ namespace mgd {
 
 namespace {
 
-/// Times closer than this fraction of the path duration are the same time.
-constexpr double kTimeMerge = 1e-12;
+}  // namespace
 
 std::string segmentLabel(const PathSpec& path, std::size_t k) {
   const Segment& s = path.segments[k];
   return "segment " + std::to_string(k + 1) + " (" + s.keyword + ", line " + std::to_string(s.loc.line) + ")";
 }
-
-}  // namespace
 
 std::vector<double> outputTimes(const PathSpec& path) {
   const double D = path.duration();
@@ -54,21 +51,13 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
   const double D = path.duration();
   const long N = opt.steps.value_or(path.steps.value_or(kDefaultSteps));
   const std::vector<long> nSeg = stepsPerSegment(path, N);
-  const bool every = path.output.mode == OutputControl::Mode::EveryStep;
-  const std::vector<double> outT = outputTimes(path);
-  std::size_t nextOut = 0;
-  auto takeOutputsUpTo = [&](double t) {
-    bool hit = false;
-    while (nextOut < outT.size() && outT[nextOut] <= t + kTimeMerge * D) {
-      hit = true;
-      ++nextOut;
-    }
-    return hit;
-  };
+  OutputSchedule out(path);
+  const bool every = out.every();
+  const std::vector<double>& outT = out.times();
 
   PointState state = model.initialState();
   double up = 0.0;  // particle velocity carried from shock to shock
-  if (every || takeOutputsUpTo(0.0)) res.rows.push_back({state, 0});
+  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
   double tSegStart = 0.0;
   const RigidRotation noRotation;
   const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
@@ -102,7 +91,7 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
       state.t = tSegEnd;
       up = sr.up;
       res.rows.push_back({state, k, true, sr.Us, sr.up});
-      takeOutputsUpTo(tSegEnd);  // rows inside the rise time are not output: the shock row stands for them
+      out.takeUpTo(tSegEnd);  // rows inside the rise time are not output: the shock row stands for them
       tSegStart = tSegEnd;
       continue;
     }
@@ -112,7 +101,7 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
     for (long j = 1; j <= nSeg[k]; ++j)
       ends.push_back(j == nSeg[k] ? tSegEnd
                                   : tSegStart + seg.duration * static_cast<double>(j) / static_cast<double>(nSeg[k]));
-    for (std::size_t o = nextOut; o < outT.size() && outT[o] < tSegEnd; ++o)
+    for (std::size_t o = out.next(); o < outT.size() && outT[o] < tSegEnd; ++o)
       if (outT[o] > tSegStart) ends.push_back(outT[o]);
     std::sort(ends.begin(), ends.end());
     std::vector<double> merged;
@@ -141,7 +130,7 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
       state = next;
       state.t = t1;
       ++res.stats.steps;
-      if (every ? true : takeOutputsUpTo(t1)) res.rows.push_back({state, k});
+      if (every || out.takeUpTo(t1)) res.rows.push_back({state, k});
     }
     tSegStart = tSegEnd;
   }

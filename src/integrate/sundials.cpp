@@ -22,7 +22,6 @@ namespace mgd {
 
 namespace {
 
-constexpr double kTimeMerge = 1e-12;       ///< relative: times this close are the same time
 constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
@@ -368,10 +367,6 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   return out;
 }
 
-std::string segmentLabel(const PathSpec& path, std::size_t k) {
-  const Segment& s = path.segments[k];
-  return "segment " + std::to_string(k + 1) + " (" + s.keyword + ", line " + std::to_string(s.loc.line) + ")";
-}
 
 }  // namespace
 
@@ -403,23 +398,15 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
     res.notes.push_back(note);
   }
   const double D = path.duration();
-  const bool every = path.output.mode == OutputControl::Mode::EveryStep;
-  const std::vector<double> outT = outputTimes(path);
+  OutputSchedule out(path);
+  const bool every = out.every();
+  const std::vector<double>& outT = out.times();
   const RigidRotation noRotation;
   const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
 
   PointState state = model.initialState();
   double up = 0.0;
-  std::size_t next = 0;
-  auto takeOutputsUpTo = [&](double t) {
-    bool hit = false;
-    while (next < outT.size() && outT[next] <= t + kTimeMerge * D) {
-      hit = true;
-      ++next;
-    }
-    return hit;
-  };
-  if (every || takeOutputsUpTo(0.0)) res.rows.push_back({state, 0});
+  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
   double tSegStart = 0.0;
   for (std::size_t k = 0; k < path.segments.size(); ++k) {
     const Segment& seg = path.segments[k];
@@ -468,7 +455,7 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
       state.t = tSegEnd;
       up = sr.up;
       res.rows.push_back({state, k, true, sr.Us, sr.up});
-      takeOutputsUpTo(tSegEnd);
+      out.takeUpTo(tSegEnd);
       tSegStart = tSegEnd;
       continue;
     }
@@ -482,8 +469,8 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
       return res;
     }
     state = o.end;
-    while (next < outT.size() && outT[next] < tSegEnd - kTimeMerge * D) ++next;
-    if (every || takeOutputsUpTo(tSegEnd)) res.rows.push_back({state, k});
+    out.skipBefore(tSegEnd);  // emitted inside the segment
+    if (every || out.takeUpTo(tSegEnd)) res.rows.push_back({state, k});
     tSegStart = tSegEnd;
   }
   res.stepsUsed = res.stats.steps;

@@ -74,6 +74,42 @@ std::vector<std::string> integratorNames();
 /// Output times of a path other than "every step" (sorted, within [0, duration]).
 std::vector<double> outputTimes(const PathSpec& path);
 
+/// Times closer than this fraction of the path duration are the same time.
+inline constexpr double kTimeMerge = 1e-12;
+
+/// The requested output times of a path, consumed in order as an integrator advances.
+class OutputSchedule {
+ public:
+  explicit OutputSchedule(const PathSpec& path)
+      : times_(outputTimes(path)), every_(path.output.mode == OutputControl::Mode::EveryStep),
+        tol_(kTimeMerge * path.duration()) {}
+  bool every() const { return every_; }
+  const std::vector<double>& times() const { return times_; }
+  std::size_t next() const { return next_; }
+  /// Consume the times up to t (the same time within the merge tolerance); true if any was due.
+  bool takeUpTo(double t) {
+    bool hit = false;
+    while (next_ < times_.size() && times_[next_] <= t + tol_) {
+      hit = true;
+      ++next_;
+    }
+    return hit;
+  }
+  /// Consume the times strictly before t (output already emitted, or inside a skipped interval).
+  void skipBefore(double t) {
+    while (next_ < times_.size() && times_[next_] < t - tol_) ++next_;
+  }
+
+ private:
+  std::vector<double> times_;
+  bool every_;
+  double tol_;
+  std::size_t next_ = 0;
+};
+
+/// "segment K (Keyword, line L)" for failure messages.
+std::string segmentLabel(const PathSpec& path, std::size_t k);
+
 /// Step counts of the incremental scheme per segment: N shared by duration, at least one each.
 std::vector<long> stepsPerSegment(const PathSpec& path, long N);
 
