@@ -24,6 +24,12 @@ check() {  # check NAME EXPECTED_CODE ACTUAL_CODE [grep-pattern file]
 "$MGD" --help >out.txt 2>&1; check "top-level --help" 0 $? "run" out.txt
 "$MGD" run --help >out.txt 2>&1; check "run --help" 0 $? "PATHFILE" out.txt
 "$MGD" check --help >out.txt 2>&1; check "check --help" 0 $? "PATHFILE" out.txt
+"$MGD" compare --help >out.txt 2>&1; check "compare --help" 0 $? "junit" out.txt
+"$MGD" plot --help >out.txt 2>&1; check "plot --help" 0 $? "preset" out.txt
+"$MGD" bench --help >out.txt 2>&1; check "bench --help" 0 $? "quick" out.txt
+"$MGD" sweep --help >out.txt 2>&1; check "sweep --help" 0 $? "param" out.txt
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param Nope=1,2 -o sw.csv >out.txt 2>&1
+check "sweep unknown parameter" 2 $? "did you mean" out.txt
 "$MGD" >out.txt 2>&1; check "no subcommand" 2 $?
 "$MGD" frobnicate >out.txt 2>&1; check "unknown subcommand" 2 $?
 "$MGD" run >out.txt 2>&1; check "run without PATHFILE" 2 $? "PATHFILE" out.txt
