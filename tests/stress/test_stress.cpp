@@ -993,10 +993,12 @@ namespace {
 // finite for every eta < eta_max, so only such absurd targets are unreachable): every integrator stops
 // with a clean, explained failure naming time, segment and cause, never NaN and never a hang.
 // Measured: incremental "mixed-control stress solve did not converge" at the first step; cvode-bdf
-// "the integrator failed (CV_ERR_FAILURE)" and arkode-erk "(ARK_TOO_MUCH_WORK)" near t = 1e-17 s.
+// "the integrator failed (CV_ERR_FAILURE)" near t = 1e-17 s.
 TEST(StressFailures, UnreachableStressTargetFailsCleanly) {
   const std::string text = material(seed()) + "Path\n Output rows 11\n Ramp 1e-4 F22 1 sxx -1e17\nDone\n";
-  for (const std::string integ : {"incremental", "cvode-bdf", "arkode-erk"}) {
+  // (arkode-erk also fails cleanly, "ARK_TOO_MUCH_WORK", but only after its 2e6-step budget: too slow
+  // for this suite under the sanitizers.)
+  for (const std::string integ : {"incremental", "cvode-bdf"}) {
     const auto r = runText(text, integ, integ == "incremental" ? std::optional<long>(1000) : std::nullopt);
     EXPECT_FALSE(r.ok) << integ;
     EXPECT_NE(r.failure.find("segment 1 (Ramp, line"), std::string::npos) << r.failure;
