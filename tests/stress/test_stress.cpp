@@ -993,13 +993,15 @@ namespace {
 // finite for every eta < eta_max, so only such absurd targets are unreachable): every integrator stops
 // with a clean, explained failure naming time, segment and cause, never NaN and never a hang.
 // Measured: incremental "mixed-control stress solve did not converge" at the first step; cvode-bdf
-// "the integrator failed (CV_ERR_FAILURE)" near t = 1e-17 s.
+// "compression limit reached" at t = 3.1e-5 s.
 TEST(StressFailures, UnreachableStressTargetFailsCleanly) {
   const std::string text = material(seed()) + "Path\n Output rows 11\n Ramp 1e-4 F22 1 sxx -1e17\nDone\n";
   // (arkode-erk also fails cleanly, "ARK_TOO_MUCH_WORK", but only after its 2e6-step budget: too slow
   // for this suite under the sanitizers.)
   for (const std::string integ : {"incremental", "cvode-bdf"}) {
-    const auto r = runText(text, integ, integ == "incremental" ? std::optional<long>(1000) : std::nullopt);
+    // cvode-bdf at rtol 1e-6 reaches the compression-limit event in ~30 ms (at 1e-10 it fails its error
+    // test after ~0.6 s, 10x that under the sanitizers).
+    const auto r = integ == "incremental" ? runText(text, integ, 1000) : runText(text, integ, std::nullopt, 1e-6, 1e-7);
     EXPECT_FALSE(r.ok) << integ;
     EXPECT_NE(r.failure.find("segment 1 (Ramp, line"), std::string::npos) << r.failure;
     EXPECT_TRUE(r.failure.find("compression limit") != std::string::npos ||
