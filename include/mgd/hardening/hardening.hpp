@@ -62,6 +62,43 @@ inline bool isRateDependent(const HardeningLaw& law) {
   return std::visit([](const auto& l) { return l.rateDependent(); }, law);
 }
 
+/// Shear-modulus ratio G(p, T, J)/G0 (SCGL and SL, notes §3.5; 1 for the other laws).  It scales the
+/// elastic shear modulus; the laws that have it also carry it in their flow stress.
+inline double shearRatio(const HardeningLaw& law, const FlowArgs& a) {
+  return std::visit([&](const auto& l) -> double {
+    if constexpr (requires { l.shearRatio(a); }) return l.shearRatio(a);
+    else return 1.0;
+  }, law);
+}
+/// d(G/G0)/dp, d(G/G0)/dT, d(G/G0)/dJ in the dP, dT, dJ fields (zero for laws without a ratio).
+inline FlowSlopes shearRatioSlopes(const HardeningLaw& law, const FlowArgs& a) {
+  return std::visit([&](const auto& l) -> FlowSlopes {
+    if constexpr (requires { l.shearRatioSlopes(a); }) return l.shearRatioSlopes(a);
+    else return {};
+  }, law);
+}
+/// Where the law is rate dependent (see RateRange).
+inline RateRange rateRange(const HardeningLaw& law, const FlowArgs& a) {
+  return std::visit([&](const auto& l) -> RateRange {
+    if constexpr (requires { l.rateRange(a); }) return l.rateRange(a);
+    else return {};
+  }, law);
+}
+/// For a rate-dependent law and seq between sigma_y(rate = low) and sigma_y(rate = high): the plastic
+/// rate at which sigma_y(alpha, rate, T, p, J) = seq (0 for rate-independent laws).
+inline double rateForStress(const HardeningLaw& law, double seq, const FlowArgs& a) {
+  return std::visit([&](const auto& l) -> double {
+    if constexpr (requires { l.rateForStress(seq, a); }) return l.rateForStress(seq, a);
+    else return 0.0;
+  }, law);
+}
+/// Bind the path's reference (stress-free) temperature to the laws that use one (JC, SCGL, SL).
+inline void bindReferenceTemperature(HardeningLaw& law, double Tref) {
+  std::visit([&](auto& l) {
+    if constexpr (requires { l.Tref; }) l.Tref = Tref;
+  }, law);
+}
+
 /// Set one property by (case-insensitive) name; value already in the input units.
 /// Returns false if the law has no such property.
 bool setHardeningProperty(HardeningLaw& law, std::string_view key, double inputValue);

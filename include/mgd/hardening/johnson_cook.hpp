@@ -34,6 +34,8 @@ struct JohnsonCookHardening {
   /// The plastic rate at which sigma_y(alpha, rate, T) = seq, for seq above the static flow stress
   /// (SPEC convention: R = 1 + C ln(rate/ep0) above ep0): ep0 exp((seq/sigma_static - 1)/C).
   double rateForStress(double seq, const FlowArgs& a) const;
+  /// Rate dependent above ep0 (SPEC convention; R = 1 below), unbounded above.
+  RateRange rateRange(const FlowArgs&) const { return C != 0.0 ? RateRange{ep0, RateRange{}.high} : RateRange{}; }
   /// n < 1 makes d sigma_y/d alpha infinite at alpha = 0: the continuous integrators then carry
   /// xi = alpha^n; these give n (0 if not needed) and d sigma_y/d xi.
   double xiExponent() const { return (B != 0.0 && n < 1.0) ? n : 0.0; }
