@@ -252,7 +252,7 @@ void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) 
   r.Udot = work + qdot;
   r.Tdot = Tdot;
   // sigma' in the path frame, for mixed control: d/dt (R^T sigma R).
-  const double pdot = eos.dPressure_dJ(k.J) * k.Jdot + eos.dPressure_dU() * r.Udot;
+  const double pdot = eos.dPressure_dJ(k.J) * k.Jdot + eos.dPressure_dU(k.J) * r.Udot;
   const Mat3 sig = s - p * Mat3::Identity();
   const Mat3 sigdot = r.sdot - pdot * Mat3::Identity();
   const Mat3 R = rot_.R(t), Rd = rot_.Rdot(t);

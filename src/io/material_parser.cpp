@@ -124,6 +124,8 @@ void validateMaterial(const MaterialSpec& m) {
     fail(m.wasSet("kmax") ? "kmax" : "ujoption", m.wasSet("kmax") ? "Kmax" : "UJOption",
          "applies to HEMGEOSMaterial only");
   if (m.UJOption < 0 || m.UJOption > 2) fail("ujoption", "UJOption", "must be 0, 1 or 2");
+  finite(m.Kmax, "kmax", "Kmax");
+
   if (const auto* lin = std::get_if<LinearHardening>(&m.hardening); lin && m.wasSet("ep") && lin->Ep < 0.0)
     fail("ep", "Ep", "must be >= 0 (use Khard < 0 with yieldMin for softening)");
   if (auto msg = validateHardening(m.hardening); !msg.empty()) {
@@ -164,7 +166,7 @@ std::vector<std::pair<std::string, std::string>> materialKeywordHelp() {
   for (const auto& p : materialProperties()) h.emplace_back(p.name, p.help);
   h.emplace_back("S0", "deprecated alias of S1 (the seed page's misprint), with a warning");
   h.emplace_back("Cp", "alias of Cv");
-  h.emplace_back("hardening", "NAME or number: Linear 1, Nonlinear 2, JohnsonCook 3, Nonlinear2 6; before its properties");
+  h.emplace_back("hardening", "NAME or number: Linear 1, Nonlinear 2, JohnsonCook 3, SCGL 4, SL 5, Nonlinear2 6; before its properties");
   for (const auto& p : ignoredKeywords()) h.emplace_back(p.name, "accepted and ignored: " + std::string(p.why));
   return h;
 }
@@ -186,8 +188,6 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
                      "unknown material type '" + type + "'; expected MGEOSMaterial or HEMGEOSMaterial" +
                          suggestion(type, {"MGEOSMaterial", "HEMGEOSMaterial"}));
   if (m.id.empty()) throw InputError(head.loc, head.keyword, "the material id must not be empty");
-  if (m.type == MaterialType::HEMGEOS)
-    throw InputError(head.loc, head.keyword, "HEMGEOSMaterial is not available in this version; use MGEOSMaterial");
 
   bool hardeningSeen = false;
   for (++i; i < cmds.size(); ++i) {
@@ -195,6 +195,7 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
     const std::string key = lowerCase(c.keyword);
     if (key == "done") {
       validateMaterial(m);
+      configureEos(m);
       ++i;
       return m;
     }

@@ -5,6 +5,15 @@
 
 namespace mgd {
 
+void configureEos(MaterialSpec& m) {
+  if (m.type != MaterialType::HEMGEOS) return;
+  // Tension branch: UJOption if given; otherwise SPEC §3.1's linear branch, or NairnMPM HEAD's
+  // default option 0 without the energy term under nairnCompat (notes §4.3, §7.11).
+  m.eos.tensionLaw = m.wasSet("ujoption") ? m.UJOption : (m.nairnCompat ? 0 : 1);
+  m.eos.tensionEnergy = !m.nairnCompat;
+  m.eos.capBulkModulus(m.Kmax);
+}
+
 std::string_view materialTypeName(MaterialType t) {
   return t == MaterialType::MGEOS ? "MGEOSMaterial" : "HEMGEOSMaterial";
 }

@@ -1,5 +1,7 @@
 #include "mgd/material/mgeos.hpp"
 
+#include "mgd/material/hyperelastic.hpp"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -82,11 +84,11 @@ ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G,
 }
 
 MGEOSModel::MGEOSModel(const MaterialSpec& spec, double Tref)
-    : spec_(spec), law_(spec.hardening), Tref_(Tref), etaMax_(spec.eos.etaMax()) {
-  if (auto* jc = std::get_if<JohnsonCookHardening>(&law_)) {
-    jc->Tref = Tref;
-    jc->nairnRateFloor = spec.nairnCompat;
-  }
+    : spec_(spec), law_(spec.hardening), Tref_(Tref), etaMax_(0.0) {
+  configureEos(spec_);
+  etaMax_ = spec_.eos.etaMax();
+  bindReferenceTemperature(law_, Tref);
+  if (auto* jc = std::get_if<JohnsonCookHardening>(&law_)) jc->nairnRateFloor = spec.nairnCompat;
 }
 
 PointState MGEOSModel::initialState() const {
@@ -120,45 +122,84 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   // Strain and spin increments.
   //   SPEC: midpoint velocity gradient dL = (F1 - Fn) Fmid^-1, deviatoric strain on the Cauchy deviator.
   //   nairnCompat: Delta F itself is the strain increment and the deviator is Kirchhoff (tau' = J s).
+  const bool hyper = spec_.type == MaterialType::HEMGEOS;
   const bool compat = spec_.nairnCompat;
+  const bool kirchhoffIncrements = compat && !hyper;
   const Mat3 dF = F1 - n.F;
-  const Mat3 dL = compat ? dF : Mat3(dF * (0.5 * (F1 + n.F)).inverse());
+  const Mat3 dL = kirchhoffIncrements ? dF : Mat3(dF * (0.5 * (F1 + n.F)).inverse());
   const Mat3 dD = sym(dL);
   const Mat3 dDdev = dev(dD);
   const Mat3 Q = hughesWinget(skew(dL));
 
-  const double Jscale_n = compat ? Jn : 1.0;  // deviator carried by the update: tau' or s
-  const double Jscale_1 = compat ? J1 : 1.0;
+  const double Jscale_n = kirchhoffIncrements ? Jn : 1.0;  // deviator carried by the update: tau' or s
+  const double Jscale_1 = kirchhoffIncrements ? J1 : 1.0;
   const Mat3 devStart = Jscale_n * n.s;
-  const Mat3 trial = Q * devStart * Q.transpose() + 2.0 * G * dDdev;
+
+  // Yield check at the start-of-step state with no plastic rate (NairnMPM: d alpha = 0); the shear
+  // modulus G(p, T)/G0 of SCGL/SL at the same state.
+  FlowArgs atStart{n.alpha, 0.0, n.T, p1, J1};
+  const double Gn = G * shearRatio(law_, atStart);
+  Mat3 trial, BeTrial;
+  double Greturn = Gn;  // modulus of the radial return: seq = seqTrial - 3 Greturn dAlpha
+  if (hyper) {
+    // Elastic predictor: Be_bar_trial = fbar Be_bar_n fbar^T with the isochoric relative deformation
+    // gradient fbar = (J1/Jn)^(-1/3) F1 Fn^-1 (Simo & Hughes Box 9.1).  s = G dev(Be_bar)/J; the return
+    // scales tau' by the same factor as Be_bar's deviator, with mu_bar = G tr(Be_bar_trial)/3, so on the
+    // Cauchy level Greturn = mu_bar/J1.
+    const Mat3 fbar = std::cbrt(Jn / J1) * (F1 * n.F.inverse());
+    BeTrial = fbar * n.Be * fbar.transpose();
+    trial = hyperelasticDeviator(BeTrial, Gn, J1);
+    Greturn = Gn * BeTrial.trace() / 3.0 / J1;
+    // NairnMPM HEAD solves the Cauchy-level return with the Kirchhoff-level mu_bar (notes §4.3 step 8).
+    if (compat) Greturn *= J1;
+  } else {
+    trial = Q * devStart * Q.transpose() + 2.0 * Gn * dDdev;
+  }
   const double seqTrial = vonMises(trial);
 
-  // Yield check at the start-of-step state with no plastic rate (NairnMPM: d alpha = 0).
-  FlowArgs atStart{n.alpha, 0.0, n.T, p1, J1};
   double dAlpha = 0.0;
   Mat3 devEnd = trial;
   Mat3 flowDir = Mat3::Zero();
   if (!deviatoricActive_) {
     devEnd = Mat3::Zero();
-  } else if (G > 0.0 && seqTrial > flowStress(law_, atStart)) {
-    const ReturnMapResult rr = radialReturn(law_, seqTrial, G, atStart, dt);
+  } else if (Gn > 0.0 && seqTrial > flowStress(law_, atStart)) {
+    const ReturnMapResult rr = radialReturn(law_, seqTrial, Greturn, atStart, dt);
     if (!rr.converged)
       return {StepStatus::Code::ReturnMapFailed,
               "radial return did not converge in " + std::to_string(rr.iterations) + " iterations; " +
                   describe(n)};
     dAlpha = rr.dAlpha;
     flowDir = trial / seqTrial;  // Dp dt = (3/2) dAlpha s/seq
-    devEnd = trial - 3.0 * G * dAlpha * flowDir;
+    devEnd = trial - 3.0 * Greturn * dAlpha * flowDir;
   }
   out.s = devEnd / Jscale_1;
   out.p = p1;
   out.alpha = n.alpha + dAlpha;
   out.alphaRate = dAlpha / dt;
-  out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
+  if (hyper) {
+    if (!(Gn > 0.0) || !deviatoricActive_) {
+      out.Be = Mat3::Identity();  // no shear stiffness: nothing elastic is stored
+    } else if (dAlpha == 0.0) {
+      out.Be = BeTrial;
+    } else if (compat) {
+      // NairnMPM HEAD (notes §4.3 step 8, §7.3): Be = Be_trial - 2 lambda Ie1bar n with lambda solved
+      // on the Cauchy level, i.e. the Be correction lacks the J^(5/3) of the stress correction (the
+      // stress written is on the yield surface, the Be kept is below it).
+      // With Be_bar = Be/J^(2/3): Be_bar = Be_bar_trial - 3 dAlpha (tr Be_bar_trial/3) flowDir / J^(2/3),
+      // not renormalised (NairnMPM does not restore det Be).
+      out.Be = BeTrial - (dAlpha * BeTrial.trace() / std::cbrt(J1 * J1)) * flowDir;
+    } else {
+      // Consistent with the stress: dev(Be_bar) = J s/G exactly, det Be_bar = 1.
+      out.Be = unimodularWithDeviator((J1 / Gn) * devEnd, BeTrial.trace() / 3.0);
+    }
+    out.plasticStrain = henckyPlasticStrain(F1, out.Be);
+  } else {
+    out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
+  }
 
   // Mechanical work per unit initial mass (SPEC §3.2), trapezoidal in the step.
   double dWork = 0.0;
-  if (compat) {
+  if (kirchhoffIncrements) {
     // NairnMPM: -Pbar delV with P = J p/rho0, delV = 1 - Jn/J1; deviatoric 1/2 (tau_n + tau_1):dEps/rho0.
     const double delV = 1.0 - Jn / J1;
     dWork = -0.5 * (Jn * n.p + J1 * p1) / rho0 * delV + 0.5 * ddot(devStart + devEnd, dD) / rho0;
@@ -173,7 +214,7 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     if (spec_.taylorQuinney)
       dPhi = *spec_.taylorQuinney * (J1 / rho0) * vonMises(out.s) * dAlpha;
     else
-      dPhi = (compat ? 1.0 : J1) / rho0 * flowStress(law_, virgin) * dAlpha;
+      dPhi = (kirchhoffIncrements ? 1.0 : J1) / rho0 * flowStress(law_, virgin) * dAlpha;
   }
 
   // Temperature: thermoelastic part -gamma0 T dJ (the page's -J T gamma0 dV/V), then heat (SPEC §3.3-3.4).

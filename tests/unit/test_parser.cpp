@@ -657,12 +657,36 @@ TEST(ParserMaterial, EmptyIdRejected) {
   EXPECT_TRUE(failsWith(text, 1, "Material", {"id must not be empty"}));
 }
 
-TEST(ParserMaterial, HEMGEOSNotAvailable) {
-  const std::string text = copperScene()
+TEST(ParserMaterial, HEMGEOSWithExtras) {
+  // HEMGEOSMaterial with its extras (SPEC §2): UJOption selects the tension branch, Kmax caps K/K0.
+  const std::string base = copperScene()
                                .replace("Material \"copper\",\"Copper\",\"MGEOSMaterial\"",
                                         "Material \"copper\",\"Copper\",\"HEMGEOSMaterial\"")
                                .text();
-  EXPECT_TRUE(failsWith(text, 1, "Material", {"HEMGEOSMaterial is not available"}));
+  const mgd::Scene plain = parseOk(base);
+  const mgd::MaterialSpec& m0 = plain.material();
+  EXPECT_EQ(m0.type, mgd::MaterialType::HEMGEOS);
+  EXPECT_EQ(m0.eos.tensionLaw, 1);  // default: SPEC §3.1's linear branch
+  EXPECT_TRUE(m0.eos.tensionEnergy);
+  EXPECT_EQ(m0.eos.etaMax(), m0.eos.etaSingular());  // no cap: eta_max = 1/S1 = 2/3
+  EXPECT_NEAR(m0.eos.etaMax(), 2.0 / 3.0, 1e-12);
+
+  SceneText t = SceneText{base}.insertAfter("Cv 385", "  Kmax 4\n  UJOption 2");
+  const mgd::Scene capped = parseOk(t.text());
+  const mgd::MaterialSpec& m = capped.material();
+  EXPECT_EQ(m.eos.tensionLaw, 2);
+  EXPECT_EQ(m.Kmax, 4.0);
+  EXPECT_TRUE(std::isinf(m.eos.etaMax()));                     // capped: no compression limit
+  EXPECT_NEAR(m.eos.bulkModulusRatio(m.eos.etaCap), 4.0, 1e-9); // K/K0 reaches Kmax at eta_cap
+  // Beyond the cap K = -J dp/dJ = Kmax K0 exactly, and p is continuous at eta_cap.
+  const double Jc = 1.0 - m.eos.etaCap;
+  EXPECT_NEAR(-0.7 * m.eos.dPressure_dJ(0.7) / m.eos.K0(), 4.0, 1e-12);
+  EXPECT_NEAR(m.eos.coldPressure(Jc * (1 - 1e-12)), m.eos.coldPressure(Jc * (1 + 1e-12)), 1e-6 * m.eos.K0());
+  // UJOption 2 in tension: p = -K0 ln(J)/J.
+  EXPECT_NEAR(m.eos.coldPressure(1.1), -m.eos.K0() * std::log(1.1) / 1.1, 1e-9 * m.eos.K0());
+
+  SceneText bad = SceneText{base}.insertAfter("Cv 385", "  UJOption 3");
+  EXPECT_TRUE(failsWith(bad.text(), 8, "UJOption", {"must be 0, 1 or 2"}));
 }
 
 TEST(ParserMaterial, HEMGEOSPropertyInMGEOS) {

@@ -43,6 +43,10 @@ struct MaterialSpec {
   bool wasSet(const std::string& lowerKeyword) const { return setAt.count(lowerKeyword) != 0; }
 };
 
+/// Set the EOS options that follow from the material type (HEMGEOS: UJOption tension branch, Kmax
+/// cap; NairnMPM HEAD's choices under nairnCompat).  Idempotent; the parser and the model call it.
+void configureEos(MaterialSpec& m);
+
 /// Derived quantities printed by `mgdriver check` (SPEC §7).
 struct DerivedQuantities {
   double K0;            ///< rho0 C0^2, Pa

@@ -16,9 +16,11 @@ struct PointState {
   double T = 298.0;                     ///< temperature, K
   double alpha = 0.0;                   ///< equivalent plastic strain
   double alphaRate = 0.0;               ///< plastic strain rate of the last step, 1/s
-  Mat3 plasticStrain = Mat3::Zero();    ///< accumulated plastic strain tensor (integral of Dp)
+  Mat3 plasticStrain = Mat3::Zero();    ///< plastic strain: integral of Dp (MGEOS), ln V - ln Ve (HEMGEOS)
   double phi = 0.0;                     ///< cumulative dissipated energy, J/kg
   double q = 0.0;                       ///< cumulative heat supplied, J/kg (U = work + q)
+  /// HEMGEOSMaterial: isochoric elastic left Cauchy-Green tensor Be_bar = J^(-2/3) Fe Fe^T (det = 1).
+  Mat3 Be = Mat3::Identity();
 
   double J() const { return F.determinant(); }
   Mat3 sigma() const { return s - p * Mat3::Identity(); }
