@@ -680,7 +680,9 @@ TEST(ParserMaterial, HEMGEOSWithExtras) {
   EXPECT_NEAR(m.eos.bulkModulusRatio(m.eos.etaCap), 4.0, 1e-9); // K/K0 reaches Kmax at eta_cap
   // Beyond the cap K = -J dp/dJ = Kmax K0 exactly, and p is continuous at eta_cap.
   const double Jc = 1.0 - m.eos.etaCap;
-  EXPECT_NEAR(-0.7 * m.eos.dPressure_dJ(0.7) / m.eos.K0(), 4.0, 1e-12);
+  ASSERT_GT(Jc, 0.1);
+  const double Jb = Jc - 0.05;
+  EXPECT_NEAR(-Jb * m.eos.dPressure_dJ(Jb) / m.eos.K0(), 4.0, 1e-12);
   EXPECT_NEAR(m.eos.coldPressure(Jc * (1 - 1e-12)), m.eos.coldPressure(Jc * (1 + 1e-12)), 1e-6 * m.eos.K0());
   // UJOption 2 in tension: p = -K0 ln(J)/J.
   EXPECT_NEAR(m.eos.coldPressure(1.1), -m.eos.K0() * std::log(1.1) / 1.1, 1e-9 * m.eos.K0());
