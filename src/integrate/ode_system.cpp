@@ -1,5 +1,7 @@
 #include "mgd/integrate/ode_system.hpp"
 
+#include "mgd/material/hyperelastic.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,12 +51,6 @@ double lawXiSlope(const Law& l, const FlowArgs& a) {
   if constexpr (requires { l.dFlowStress_dXi(a); }) return l.dFlowStress_dXi(a);
   return 0.0;
 }
-template <class Law>
-double lawRateForStress(const Law& l, double seq, const FlowArgs& a) {
-  if constexpr (requires { l.rateForStress(seq, a); }) return l.rateForStress(seq, a);
-  return 0.0;
-}
-
 }  // namespace
 
 std::string_view plasticModeName(PlasticMode m) {
@@ -62,6 +58,7 @@ std::string_view plasticModeName(PlasticMode m) {
     case PlasticMode::Elastic: return "elastic";
     case PlasticMode::RateIndependent: return "rate-independent plastic";
     case PlasticMode::Viscoplastic: return "viscoplastic";
+    case PlasticMode::RateCapped: return "rate-capped plastic";
     case PlasticMode::Melted: return "melted";
   }
   return "?";
@@ -72,8 +69,9 @@ OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const Rig
   const HardeningLaw& law = model.hardening();
   xiN_ = std::visit([](const auto& l) { return lawXiExponent(l); }, law);
   rateDependent_ = isRateDependent(law);
+  hyper_ = model.spec().type == MaterialType::HEMGEOS;
+  hasCap_ = std::isfinite(rateRange(law, FlowArgs{0.0, 0.0, model.Tref(), 0.0, 1.0}).high);
   if (const auto* jc = std::get_if<JohnsonCookHardening>(&law)) {
-    ep0_ = jc->ep0;
     meltT_ = jc->Tref + (jc->Tm - jc->Tref) * std::pow(1.0 - kMeltTheta, 1.0 / jc->m);
   }
 }
@@ -84,7 +82,7 @@ double OdeSystem::alphaOf(const double* y) const {
 }
 
 void OdeSystem::pack(const PointState& s, double t, double* y) const {
-  toVoigt(s.s, y + kS);
+  toVoigt(hyper_ ? s.Be : s.s, y + kS);
   y[kU] = s.U;
   y[kT] = s.T;
   y[kA] = usesXi() ? std::pow(s.alpha, xiN_) : s.alpha;
@@ -101,15 +99,33 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   s.t = t;
   const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan_.freeComponents().size())));
   s.F = k.F;
-  s.s = fromVoigt(y + kS);
+  s.s = deviatorOf(y, k);
   s.U = y[kU];
   s.T = y[kT];
   s.p = model_.eos().pressure(k.J, s.U);
   s.alpha = alphaOf(y);
   s.phi = y[kPhi];
   s.q = y[kQ];
-  s.plasticStrain = fromVoigt(y + kEp);
+  if (hyper_) {
+    s.Be = fromVoigt(y + kS);
+    s.plasticStrain = henckyPlasticStrain(k.F, s.Be);
+  } else {
+    s.plasticStrain = fromVoigt(y + kEp);
+  }
   return s;
+}
+
+FlowArgs OdeSystem::flowArgs(const double* y, const Kinematics& k, double rate) const {
+  return FlowArgs{alphaOf(y), rate, y[kT], model_.eos().pressure(k.J, y[kU]), k.J};
+}
+
+double OdeSystem::shearModulus(const double* y, const Kinematics& k) const {
+  return model_.spec().G * shearRatio(model_.hardening(), flowArgs(y, k, 0.0));
+}
+
+Mat3 OdeSystem::deviatorOf(const double* y, const Kinematics& k) const {
+  if (!hyper_) return fromVoigt(y + kS);
+  return hyperelasticDeviator(fromVoigt(y + kS), shearModulus(y, k), k.J);
 }
 
 OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eigen::VectorXd& v) const {
@@ -133,69 +149,50 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
 }
 
 double OdeSystem::consistencyRate(double t, const double* y, const Kinematics& k, double& xiRate) const {
-  // seq' = 3G (s:D')/seq - 3G alphaDot (elastic predictor less plastic flow) = sigma_y' =
-  // H alphaDot + dsigma_y/dT (T0' + Ta' alphaDot)  ->  alphaDot = (3G s:D'/seq - sT T0')/(3G + H + sT Ta').
-  const MaterialSpec& m = model_.spec();
-  const double G = m.G, rho0 = model_.eos().rho0, Cv = m.Cv, gamma0 = model_.eos().gamma0;
-  const Mat3 s = fromVoigt(y + kS);
+  // On the surface seq = sigma_y(alpha, flowRate, T, p, J) and d/dt (seq - sigma_y) = 0.  Every rate is
+  // affine in the plastic rate alphaDot (the dissipation is sigma_y(0; flowRate) alphaDot, the
+  // heat of the thermal modes and U' follow linearly), so two evaluations of the rates give the gap
+  // rate g(alphaDot) = g0 + (g1 - g0) alphaDot and its root.  With xi = alpha^n (n < 1) the unknown is
+  // xi' and alphaDot = w xi' with w = alpha^(1-n)/n (0 at alpha = 0: xi' stays finite).
+  const Mat3 s = deviatorOf(y, k);
   const double seq = vonMises(s);
   xiRate = 0.0;
   if (!(seq > 0.0)) return 0.0;
-  const double U = y[kU], T = y[kT];
-  const double alpha = alphaOf(y);
-  const double p = model_.eos().pressure(k.J, U);
-  const FlowArgs fa{alpha, 0.0, T, p, k.J};
-  const FlowSlopes d = flowSlopes(model_.hardening(), fa);
-  const double sD = ddot(s, k.D);
-  // Temperature rate without and per unit of plastic flow.
-  double T0dot = -gamma0 * T * k.Jdot, Tadot = 0.0;
-  const double dissipationPerRate =
-      m.taylorQuinney ? *m.taylorQuinney * (k.J / rho0) * seq
-                      : (k.J / rho0) * flowStress(model_.hardening(), FlowArgs{0.0, 0.0, T, p, k.J});
-  const ThermalMode tm = plan_.effectiveThermalMode();
-  if (hasRayleigh_) {
-    const double work = (k.J / rho0) * (sD - p * k.D.trace());
-    const double UdotR = rayleigh_.sigma(k.J) * (-k.Jdot) / rho0;
-    T0dot += (UdotR - work) / Cv;
-    Tadot = dissipationPerRate / Cv;
-  } else if (tm == ThermalMode::Adiabatic || tm == ThermalMode::PrescribedHeating) {
-    if (tm == ThermalMode::PrescribedHeating) T0dot += plan_.heatRate() / Cv;
-    Tadot = dissipationPerRate / Cv;
-  } else if (tm == ThermalMode::Isothermal) {
-    T0dot = 0.0;
-  } else {
-    T0dot = plan_.temperatureRate(t);
+  const double flowRate = mode_ == PlasticMode::RateCapped ? std::numeric_limits<double>::infinity() : 0.0;
+  const FlowArgs fa = flowArgs(y, k, flowRate);
+  const HardeningLaw& law = model_.hardening();
+  const FlowSlopes d = flowSlopes(law, fa);
+  const bool xi = usesXi();
+  const double Hxi = xi ? std::visit([&](const auto& l) { return lawXiSlope(l, fa); }, law) : 0.0;
+  auto gapRate = [&](double adot, double xiDot) {
+    Rates r;
+    flowRates(t, y, k, adot, xiDot, flowRate, r);
+    const double seqDot = 1.5 * ddot(s, r.sdot) / seq;
+    const double hardening = xi ? Hxi * xiDot : d.dAlpha * adot;
+    return seqDot - (hardening + d.dT * r.Tdot + d.dP * r.pdot + d.dJ * k.Jdot);
+  };
+  const double w = xi ? std::pow(alphaOf(y), 1.0 - xiN_) / xiN_ : 1.0;
+  const double g0 = gapRate(0.0, 0.0);
+  const double g1 = xi ? gapRate(w, 1.0) : gapRate(1.0, 0.0);
+  const double slope = g1 - g0;  // < 0: flow relaxes the stress faster than it hardens
+  if (!(slope < 0.0)) return 0.0;
+  const double unit = -g0 / slope;
+  if (xi) {
+    xiRate = unit;
+    return unit * w;
   }
-  const double numer = 3.0 * G * sD / seq - d.dT * T0dot;
-  const double lin = 3.0 * G + d.dT * Tadot;
-  if (usesXi()) {
-    // xi = alpha^n: H = H_xi n alpha^(n-1), so xi' = numer / (lin alpha^(1-n)/n + H_xi), finite at alpha = 0.
-    const double w = std::pow(alpha, 1.0 - xiN_) / xiN_;
-    const double Hxi = std::visit([&](const auto& l) { return lawXiSlope(l, fa); }, model_.hardening());
-    xiRate = numer / (lin * w + Hxi);
-    return xiRate * w;
-  }
-  return numer / (lin + d.dAlpha);
+  return unit;
 }
 
 void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) const {
-  const MaterialSpec& m = model_.spec();
-  const MieGruneisen& eos = model_.eos();
-  const double G = m.G, rho0 = eos.rho0, Cv = m.Cv, gamma0 = eos.gamma0;
-  const Mat3 s = fromVoigt(y + kS);
-  const double U = y[kU], T = y[kT];
-  const double alpha = alphaOf(y);
-  const double p = eos.pressure(k.J, U);
-  const double seq = vonMises(s);
-  const Mat3 Dd = dev(k.D);
-
-  double adot = 0.0, xiDot = 0.0;
+  double adot = 0.0, xiDot = 0.0, flowRate = 0.0;
   if (!rateless_) {
     switch (mode_) {
       case PlasticMode::Elastic: break;
       case PlasticMode::RateIndependent: {
         adot = consistencyRate(t, y, k, xiDot);
-        const double cap = rateDependent_ ? ep0_ : std::numeric_limits<double>::infinity();
+        const double cap = rateDependent_ ? rateRange(model_.hardening(), flowArgs(y, k, 0.0)).low
+                                          : std::numeric_limits<double>::infinity();
         if ((usesXi() ? xiDot : adot) <= 0.0) adot = xiDot = 0.0;
         else if (adot > cap) {
           xiDot *= cap / adot;
@@ -203,24 +200,68 @@ void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) 
         }
         break;
       }
-      case PlasticMode::Viscoplastic:
-        adot = std::visit([&](const auto& l) { return lawRateForStress(l, seq, FlowArgs{alpha, 0.0, T, p, k.J}); },
-                          model_.hardening());
+      case PlasticMode::RateCapped: {
+        adot = std::max(consistencyRate(t, y, k, xiDot), 0.0);
+        flowRate = std::numeric_limits<double>::infinity();
         break;
-      case PlasticMode::Melted: adot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd)); break;
+      }
+      case PlasticMode::Viscoplastic: {
+        const Mat3 s = deviatorOf(y, k);
+        adot = rateForStress(model_.hardening(), vonMises(s), flowArgs(y, k, 0.0));
+        flowRate = adot;
+        break;
+      }
+      case PlasticMode::Melted: {
+        const Mat3 Dd = dev(k.D);
+        adot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+        break;
+      }
     }
   }
+  flowRates(t, y, k, adot, xiDot, flowRate, r);
+}
+
+void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot,
+                          double flowRate, Rates& r) const {
+  const MaterialSpec& m = model_.spec();
+  const MieGruneisen& eos = model_.eos();
+  const double rho0 = eos.rho0, Cv = m.Cv, gamma0 = eos.gamma0;
+  const HardeningLaw& law = model_.hardening();
+  const double U = y[kU], T = y[kT];
+  const double p = eos.pressure(k.J, U);
+  const FlowArgs fa{alphaOf(y), 0.0, T, p, k.J};
+  const double shear = shearRatio(law, fa);
+  const double G = m.G * shear;
+  const Mat3 Dd = dev(k.D);
+  const Mat3 X = fromVoigt(y + kS);  // s (MGEOS) or Be_bar (HEMGEOS)
+  const Mat3 s = hyper_ ? hyperelasticDeviator(X, G, k.J) : X;
+  const double seq = vonMises(s);
+  const bool melted = mode_ == PlasticMode::Melted;
+
   Mat3 Dp = Mat3::Zero();
-  if (mode_ == PlasticMode::Melted) Dp = Dd;
+  if (melted) Dp = Dd;
   else if (adot > 0.0 && seq > 0.0) Dp = 1.5 * adot * s / seq;
-  r.sdot = mode_ == PlasticMode::Melted ? Mat3(Mat3::Zero()) : Mat3(2.0 * G * (Dd - Dp) + k.W * s - s * k.W);
-  r.epdot = Dp + k.W * fromVoigt(y + kEp) - fromVoigt(y + kEp) * k.W;
+  if (melted) {
+    r.stateDot = Mat3::Zero();
+  } else if (hyper_) {
+    const Mat3 Lbar = k.D + k.W - (k.D.trace() / 3.0) * Mat3::Identity();
+    r.stateDot = Lbar * X + X * Lbar.transpose();
+    if (adot > 0.0 && seq > 0.0) {
+      const Mat3 P = (adot * X.trace() / seq) * s;
+      const Mat3 Xinv = X.inverse();
+      const double c = (Xinv * P).trace() / Xinv.trace();
+      r.stateDot -= P - c * Mat3::Identity();
+    }
+  } else {
+    r.stateDot = 2.0 * G * (Dd - Dp) + k.W * s - s * k.W;
+  }
+  r.epdot = hyper_ ? Mat3(Mat3::Zero()) : Mat3(Dp + k.W * fromVoigt(y + kEp) - fromVoigt(y + kEp) * k.W);
   r.adot = usesXi() ? xiDot : adot;
 
   double phidot = 0.0;
-  if (adot > 0.0 && mode_ != PlasticMode::Melted) {
+  if (adot > 0.0 && !melted) {
     if (m.taylorQuinney) phidot = *m.taylorQuinney * (k.J / rho0) * seq * adot;
-    else phidot = (k.J / rho0) * flowStress(model_.hardening(), FlowArgs{0.0, adot, T, p, k.J}) * adot;
+    else phidot = (k.J / rho0) * flowStress(law, FlowArgs{0.0, flowRate, T, p, k.J}) * adot;
   }
   const double work = (k.J / rho0) * (ddot(s, k.D) - p * k.D.trace());
   double qdot = 0.0;
@@ -251,10 +292,19 @@ void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) 
   r.qdot = qdot;
   r.Udot = work + qdot;
   r.Tdot = Tdot;
+  r.pdot = eos.dPressure_dJ(k.J) * k.Jdot + eos.dPressure_dU(k.J) * r.Udot;
+  if (hyper_) {
+    // s = G0 (G/G0)(p, T, J) dev(Be_bar)/J
+    const FlowSlopes gs = shearRatioSlopes(law, fa);
+    const double shearDot = gs.dP * r.pdot + gs.dT * Tdot + gs.dJ * k.Jdot;
+    const Mat3 devX = dev(X);
+    r.sdot = (m.G / k.J) * (shearDot * devX + shear * dev(r.stateDot)) - (k.Jdot / k.J) * s;
+  } else {
+    r.sdot = r.stateDot;
+  }
   // sigma' in the path frame, for mixed control: d/dt (R^T sigma R).
-  const double pdot = eos.dPressure_dJ(k.J) * k.Jdot + eos.dPressure_dU(k.J) * r.Udot;
   const Mat3 sig = s - p * Mat3::Identity();
-  const Mat3 sigdot = r.sdot - pdot * Mat3::Identity();
+  const Mat3 sigdot = r.sdot - r.pdot * Mat3::Identity();
   const Mat3 R = rot_.R(t), Rd = rot_.Rdot(t);
   r.sigmaDotBase = Rd.transpose() * sig * R + R.transpose() * sigdot * R + R.transpose() * sig * Rd;
 }
@@ -275,7 +325,7 @@ Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const 
   rates(t, y, k0, r);
   Eigen::VectorXd b(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
   const Mat3 R = rot_.R(t);
-  const Mat3 sigBase = R.transpose() * (fromVoigt(y + kS) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
+  const Mat3 sigBase = R.transpose() * (deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
   const double d = plan_.tEnd() - plan_.tStart();
   const double tau = std::max(kControlRelaxation * d, 1e-300);
   for (std::size_t j = 0; j < m; ++j) {
@@ -311,7 +361,7 @@ int OdeSystem::rhs(double t, const double* y, double* ydot) const {
   const Kinematics k = kinematics(t, y, v);
   if (!(k.J > 0.0)) return 1;
   rates(t, y, k, r);
-  toVoigt(r.sdot, ydot + kS);
+  toVoigt(r.stateDot, ydot + kS);
   ydot[kU] = r.Udot;
   ydot[kT] = r.Tdot;
   ydot[kA] = r.adot;
@@ -326,14 +376,20 @@ int OdeSystem::rhs(double t, const double* y, double* ydot) const {
 
 bool OdeSystem::selectMode(double t, double* y, int fired) {
   const PlasticMode old = mode_;
+  const double alpha = alphaOf(y);
+  auto storeAlpha = [&]() { y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha; };
   // Threshold events whose direction decides (root layout: see rootDirections()).
-  if (old == PlasticMode::RateIndependent && (fired == 2 || (fired == 3 && rateDependent_))) {
-    const double alpha = alphaOf(y);
-    mode_ = fired == 2 ? PlasticMode::Elastic : PlasticMode::Viscoplastic;  // unloading / faster than ep0
-    y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
+  if ((old == PlasticMode::RateIndependent && (fired == 2 || (fired == 3 && rateDependent_))) ||
+      (old == PlasticMode::Viscoplastic && fired == 3 && hasCap_) || (old == PlasticMode::RateCapped && fired == 2)) {
+    if (old == PlasticMode::RateIndependent)
+      mode_ = fired == 2 ? PlasticMode::Elastic : PlasticMode::Viscoplastic;  // unloading / faster than low
+    else if (old == PlasticMode::Viscoplastic)
+      mode_ = PlasticMode::RateCapped;  // seq reached the capped surface
+    else
+      mode_ = PlasticMode::Viscoplastic;  // the consistency rate fell below high
+    storeAlpha();
     return true;
   }
-  const double alpha = alphaOf(y);
   const HardeningLaw& law = model_.hardening();
   const MaterialSpec& m = model_.spec();
   // Loading is judged on the elastic predictor: the free (stress-controlled) F rates of an elastic step.
@@ -346,35 +402,49 @@ bool OdeSystem::selectMode(double t, double* y, int fired) {
   const auto* jc = std::get_if<JohnsonCookHardening>(&law);
   const bool meltFired = jc && old != PlasticMode::Melted && fired == rootCount() - 1;
   const bool solidifyFired = old == PlasticMode::Melted && fired == 2;
+  // The consistency rate on the static (or capped) surface, in the form the mode uses (xi = alpha^n
+  // when n < 1: at alpha = 0 the plastic rate is 0 but xi grows, so loading is judged on xi').
+  auto consistencyIn = [&](PlasticMode trialMode, double& c) {
+    mode_ = trialMode;
+    const double a = y[kA];
+    y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
+    double xiRate = 0.0;
+    c = consistencyRate(t, y, k, xiRate);
+    const bool loading = usesXi() ? xiRate > 0.0 : c > 0.0;
+    y[kA] = a;
+    mode_ = old;
+    return loading;
+  };
   if (jc && m.G > 0.0 && (meltFired || (!solidifyFired && y[kT] >= meltT_))) {
     next = PlasticMode::Melted;
   } else if (!isElasticOnly(law) && m.G > 0.0) {
-    const double seq = vonMises(fromVoigt(y + kS));
-    const double sy = flowStress(law, FlowArgs{alpha, 0.0, y[kT], model_.eos().pressure(k.J, y[kU]), k.J});
-    if (rateDependent_ && seq > sy * (1.0 + kSurfaceTol)) {
+    const double seq = vonMises(deviatorOf(y, k));
+    const FlowArgs fa = flowArgs(y, k, 0.0);
+    const double sy = flowStress(law, fa);
+    const RateRange range = rateDependent_ ? rateRange(law, fa) : RateRange{};
+    double c = 0.0;
+    if (hasCap_ && seq >= flowStress(law, flowArgs(y, k, std::numeric_limits<double>::infinity())) * (1.0 - kSurfaceTol) &&
+        consistencyIn(PlasticMode::RateCapped, c) && c > range.high) {
+      next = PlasticMode::RateCapped;  // on the capped surface and loading faster than its rate
+    } else if (rateDependent_ && seq > sy * (1.0 + kSurfaceTol)) {
       // Outside the static surface a rate-dependent law flows at its overstress rate, whatever the
       // loading direction (unloading from a shocked or fast-loaded state keeps flowing until seq
       // falls to sigma_y; the Viscoplastic event then hands over).
       next = PlasticMode::Viscoplastic;
     } else if (seq >= sy * (1.0 - kSurfaceTol)) {
-      // Evaluate the consistency rate in the form RateIndependent uses (xi = alpha^n when n < 1: at
-      // alpha = 0 the plastic rate is 0 but xi grows, so loading is judged on xi').
-      mode_ = PlasticMode::RateIndependent;
-      const double a = y[kA];
-      y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
-      double xiRate = 0.0;
-      const double c = consistencyRate(t, y, k, xiRate);
-      const bool loading = usesXi() ? xiRate > 0.0 : c > 0.0;
-      y[kA] = a;
-      if (loading) next = (rateDependent_ && c > ep0_) ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
+      if (consistencyIn(PlasticMode::RateIndependent, c))
+        next = (rateDependent_ && c > range.low) ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
     }
   }
   // Leaving Viscoplastic because seq fell to the static flow stress: not straight back.
   if (old == PlasticMode::Viscoplastic && fired == 2 && next == PlasticMode::Viscoplastic) next = PlasticMode::RateIndependent;
   mode_ = next;
-  y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
-  if (mode_ == PlasticMode::Melted && old != PlasticMode::Melted)
-    for (int i = 0; i < 6; ++i) y[kS + i] = 0.0;  // melt: the deviator relaxes at once (as incremental)
+  storeAlpha();
+  if (mode_ == PlasticMode::Melted && old != PlasticMode::Melted) {
+    // Melt: the deviator relaxes at once (as incremental): s = 0, or Be_bar = I.
+    const Mat3 relaxed = hyper_ ? Mat3(Mat3::Identity()) : Mat3(Mat3::Zero());
+    toVoigt(relaxed, y + kS);
+  }
   return mode_ != old;
 }
 
@@ -391,10 +461,14 @@ std::vector<int> OdeSystem::rootDirections() const {
       break;
     case PlasticMode::RateIndependent:
       dir.push_back(-1);                     // consistency rate falls through 0: elastic unloading
-      if (rateDependent_) dir.push_back(+1); // consistency rate exceeds ep0: viscoplastic
+      if (rateDependent_) dir.push_back(+1); // consistency rate exceeds RateRange::low: viscoplastic
       break;
     case PlasticMode::Viscoplastic:
-      dir.push_back(-1);  // seq falls to the static flow stress
+      dir.push_back(-1);             // seq falls to the static flow stress
+      if (hasCap_) dir.push_back(+1); // seq reaches the capped flow stress
+      break;
+    case PlasticMode::RateCapped:
+      dir.push_back(-1);  // consistency rate falls below RateRange::high
       break;
     case PlasticMode::Melted:
       dir.push_back(+1);  // Tm - T rises through 0: solid again
@@ -424,26 +498,33 @@ void OdeSystem::roots(double t, const double* y, double* g) const {
   g[1] = y[kT];
   int i = 2;
   const HardeningLaw& law = model_.hardening();
-  const double alpha = alphaOf(y);
   const double T = y[kT];
-  const double p = model_.eos().pressure(k.J, y[kU]);
-  auto seqMinusYield = [&]() {
-    return vonMises(fromVoigt(y + kS)) - flowStress(law, FlowArgs{alpha, 0.0, T, p, k.J});
+  const double inf = std::numeric_limits<double>::infinity();
+  auto seqMinusYield = [&](double rate) {
+    return vonMises(deviatorOf(y, k)) - flowStress(law, flowArgs(y, k, rate));
   };
   const bool plastic = !isElasticOnly(law) && model_.spec().G > 0.0;
   const auto* jc = std::get_if<JohnsonCookHardening>(&law);
   switch (mode_) {
     case PlasticMode::Elastic:
-      if (plastic) g[i++] = seqMinusYield();
+      if (plastic) g[i++] = seqMinusYield(0.0);
       break;
     case PlasticMode::RateIndependent: {
       double xiRate = 0.0;
       const double c = consistencyRate(t, y, k, xiRate);
       g[i++] = usesXi() ? xiRate : c;
-      if (rateDependent_) g[i++] = c - ep0_;
+      if (rateDependent_) g[i++] = c - rateRange(law, flowArgs(y, k, 0.0)).low;
       break;
     }
-    case PlasticMode::Viscoplastic: g[i++] = seqMinusYield(); break;
+    case PlasticMode::Viscoplastic:
+      g[i++] = seqMinusYield(0.0);
+      if (hasCap_) g[i++] = seqMinusYield(inf);
+      break;
+    case PlasticMode::RateCapped: {
+      double xiRate = 0.0;
+      g[i++] = consistencyRate(t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
+      break;
+    }
     case PlasticMode::Melted:
       g[i++] = jc ? meltT_ - T : 1.0;
       return;
@@ -456,6 +537,7 @@ std::vector<int> OdeSystem::activeComponents() const {
   for (int i = 0; i < size(); ++i) {
     const bool deviatoric = (i >= kS && i < kS + 6) || i == kA || i == kPhi || (i >= kEp && i < kEp + 6);
     if (deviatoric && !model_.deviatoricActive()) continue;
+    if (hyper_ && i >= kEp && i < kEp + 6) continue;  // HEMGEOS: computed from Be_bar
     if (i == kT && !model_.temperatureActive()) continue;
     a.push_back(i);
   }
@@ -465,7 +547,7 @@ std::vector<int> OdeSystem::activeComponents() const {
 std::vector<double> OdeSystem::scales() const {
   const MieGruneisen& e = model_.eos();
   std::vector<double> sc(static_cast<std::size_t>(size()), 1.0);
-  for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = e.K0();
+  for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = hyper_ ? 1.0 : e.K0();
   sc[kU] = e.C0 * e.C0;
   sc[kT] = model_.Tref();
   sc[kPhi] = e.C0 * e.C0;

@@ -1,12 +1,17 @@
 // The continuous form of SPEC §3 along one path segment, for the error-controlled integrators:
-//   s' = 2G (D' - Dp) + W s - s W,  Dp = (3/2) alphaDot s/seq                       (§3.5, Jaumann)
+//   MGEOS:   s' = 2G (D' - Dp) + W s - s W,  Dp = (3/2) alphaDot s/seq              (§3.5, Jaumann)
+//   HEMGEOS: Be_bar' = Lbar Be_bar + Be_bar Lbar^T - alphaDot I1 s/seq + c I,  s = G dev(Be_bar)/J
+//            (Lbar = L - tr(L)/3 I; the plastic part is the rate form of Simo's return map, c keeps
+//            det Be_bar = 1: the continuum limit of the incremental update)
+//   G = G0 G(p, T, J)/G0 for SCGL/SL.
 //   U' = (J/rho0) sigma:D + Qdot,   T' = -gamma0 T J' + (PhiDot + Qdot)/Cv          (§3.2, §3.3)
 //   epsP' = Dp + W epsP - epsP W,   Phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot  (or beta seq alphaDot)
 // with p = p(J, U) (§3.1) evaluated at every state, so every output state is consistent.  The plastic
 // rate depends on a discrete mode held constant between events (root functions):
 //   Elastic: alphaDot = 0;  RateIndependent: alphaDot from the consistency condition (seq stays on
 //   sigma_y at rate <= ep0);  Viscoplastic: alphaDot inverts sigma_y(alpha, alphaDot) = seq (JC overstress);
-//   Melted: s = 0 (JC T* >= 1).
+//   RateCapped: alphaDot from the consistency condition on sigma_y(alphaRate = inf) (SL above the
+//   rate at which Y_T reaches Y_P);  Melted: s = 0 (JC T* >= 1).
 // Stress-controlled F components are states whose rates solve the affine condition on sigma'.
 #pragma once
 
@@ -18,7 +23,7 @@
 
 namespace mgd {
 
-enum class PlasticMode { Elastic, RateIndependent, Viscoplastic, Melted };
+enum class PlasticMode { Elastic, RateIndependent, Viscoplastic, RateCapped, Melted };
 std::string_view plasticModeName(PlasticMode m);
 
 /// Energy control of a shock's rise: U' follows the Rayleigh line sigma_R(J), linear in J.
@@ -30,13 +35,13 @@ struct RayleighLine {
 class OdeSystem {
  public:
   // State layout.
-  static constexpr int kS = 0;      ///< 6: Cauchy deviator, Voigt xx yy zz yz xz xy, Pa
+  static constexpr int kS = 0;      ///< 6: Cauchy deviator (MGEOS, Pa) or Be_bar (HEMGEOS), Voigt xx yy zz yz xz xy
   static constexpr int kU = 6;      ///< J/kg
   static constexpr int kT = 7;      ///< K
   static constexpr int kA = 8;      ///< alpha, or xi = alpha^n in RateIndependent mode when n < 1
   static constexpr int kPhi = 9;    ///< J/kg
   static constexpr int kQ = 10;     ///< J/kg
-  static constexpr int kEp = 11;    ///< 6: plastic strain, Voigt
+  static constexpr int kEp = 11;    ///< 6: plastic strain, Voigt (MGEOS; HEMGEOS computes it from Be_bar)
   static constexpr int kFree = 17;  ///< free (stress-controlled) F components of the path frame
 
   OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation);
@@ -44,6 +49,7 @@ class OdeSystem {
   int size() const { return kFree + static_cast<int>(plan_.freeComponents().size()); }
   PlasticMode mode() const { return mode_; }
   bool usesXi() const { return mode_ == PlasticMode::RateIndependent && xiN_ > 0.0; }
+  bool hyperelastic() const { return hyper_; }
   void setRayleigh(const RayleighLine& r) { rayleigh_ = r; hasRayleigh_ = true; }
   void setRateless(bool r) { rateless_ = r; }  ///< IMEX: the part of the RHS without plastic flow
 
@@ -80,12 +86,22 @@ class OdeSystem {
     double J, Jdot;
   };
   struct Rates {
-    Mat3 sdot, epdot;
-    double Udot, Tdot, adot, phidot, qdot;
+    Mat3 stateDot;  ///< rate of the kS block (s' or Be_bar')
+    Mat3 sdot;      ///< rate of the Cauchy deviator
+    Mat3 epdot;
+    double Udot, Tdot, adot, phidot, qdot, pdot;
     Mat3 sigmaDotBase;  ///< for mixed control
   };
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
   void rates(double t, const double* y, const Kinematics& k, Rates& r) const;
+  /// All rates for a given plastic rate alphaDot (xiDot when xi is carried); flowRate is the rate
+  /// at which sigma_y is evaluated (0 in RateIndependent, inf in RateCapped, alphaDot otherwise).
+  void flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot, double flowRate,
+                 Rates& r) const;
+  /// Cauchy deviator of the state (HEMGEOS: from Be_bar) and the current shear modulus.
+  Mat3 deviatorOf(const double* y, const Kinematics& k) const;
+  double shearModulus(const double* y, const Kinematics& k) const;
+  FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
   /// their targets, for the current mode.
@@ -98,7 +114,8 @@ class OdeSystem {
   PlasticMode mode_ = PlasticMode::Elastic;
   double xiN_ = 0.0;          ///< n of the xi = alpha^n substitution (0: none)
   bool rateDependent_ = false;
-  double ep0_ = 0.0;
+  bool hasCap_ = false;       ///< the law has a finite RateRange::high (SL)
+  bool hyper_ = false;        ///< HEMGEOSMaterial
   bool hasRayleigh_ = false;
   RayleighLine rayleigh_;
   bool rateless_ = false;
