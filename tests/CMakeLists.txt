@@ -13,6 +13,7 @@ add_executable(mgd_tests
   unit/test_sweep.cpp
   unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp
+  verification/test_objectivity.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})

@@ -82,7 +82,7 @@ double OdeSystem::alphaOf(const double* y) const {
 }
 
 void OdeSystem::pack(const PointState& s, double t, double* y) const {
-  toVoigt(hyper_ ? s.Be : s.s, y + kS);
+  toVoigt(hyper_ ? Mat3(s.Be - Mat3::Identity()) : s.s, y + kS);
   y[kU] = s.U;
   y[kT] = s.T;
   y[kA] = usesXi() ? std::pow(s.alpha, xiN_) : s.alpha;
@@ -107,7 +107,7 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   s.phi = y[kPhi];
   s.q = y[kQ];
   if (hyper_) {
-    s.Be = fromVoigt(y + kS);
+    s.Be = elasticTensor(y);
     s.plasticStrain = henckyPlasticStrain(k.F, s.Be);
   } else {
     s.plasticStrain = fromVoigt(y + kEp);
@@ -123,9 +123,11 @@ double OdeSystem::shearModulus(const double* y, const Kinematics& k) const {
   return model_.spec().G * shearRatio(model_.hardening(), flowArgs(y, k, 0.0));
 }
 
+Mat3 OdeSystem::elasticTensor(const double* y) const { return fromVoigt(y + kS) + Mat3::Identity(); }
+
 Mat3 OdeSystem::deviatorOf(const double* y, const Kinematics& k) const {
   if (!hyper_) return fromVoigt(y + kS);
-  return hyperelasticDeviator(fromVoigt(y + kS), shearModulus(y, k), k.J);
+  return hyperelasticDeviator(elasticTensor(y), shearModulus(y, k), k.J);
 }
 
 OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eigen::VectorXd& v) const {
@@ -233,7 +235,7 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   const double shear = shearRatio(law, fa);
   const double G = m.G * shear;
   const Mat3 Dd = dev(k.D);
-  const Mat3 X = fromVoigt(y + kS);  // s (MGEOS) or Be_bar (HEMGEOS)
+  const Mat3 X = hyper_ ? elasticTensor(y) : fromVoigt(y + kS);  // s (MGEOS) or Be_bar (HEMGEOS)
   const Mat3 s = hyper_ ? hyperelasticDeviator(X, G, k.J) : X;
   const double seq = vonMises(s);
   const bool melted = mode_ == PlasticMode::Melted;
@@ -442,8 +444,7 @@ bool OdeSystem::selectMode(double t, double* y, int fired) {
   storeAlpha();
   if (mode_ == PlasticMode::Melted && old != PlasticMode::Melted) {
     // Melt: the deviator relaxes at once (as incremental): s = 0, or Be_bar = I.
-    const Mat3 relaxed = hyper_ ? Mat3(Mat3::Identity()) : Mat3(Mat3::Zero());
-    toVoigt(relaxed, y + kS);
+    for (int i = 0; i < 6; ++i) y[kS + i] = 0.0;
   }
   return mode_ != old;
 }
@@ -507,7 +508,9 @@ void OdeSystem::roots(double t, const double* y, double* g) const {
   const auto* jc = std::get_if<JohnsonCookHardening>(&law);
   switch (mode_) {
     case PlasticMode::Elastic:
-      if (plastic) g[i++] = seqMinusYield(0.0);
+      // Yield onset at seq = sigma_y (1 + kSurfaceTol): a state left on the surface by unloading (and
+      // carried around by a rigid spin, where seq - sigma_y is round-off noise) does not re-fire.
+      if (plastic) g[i++] = seqMinusYield(0.0) - kSurfaceTol * flowStress(law, flowArgs(y, k, 0.0));
       break;
     case PlasticMode::RateIndependent: {
       double xiRate = 0.0;

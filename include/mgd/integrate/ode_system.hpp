@@ -35,7 +35,9 @@ struct RayleighLine {
 class OdeSystem {
  public:
   // State layout.
-  static constexpr int kS = 0;      ///< 6: Cauchy deviator (MGEOS, Pa) or Be_bar (HEMGEOS), Voigt xx yy zz yz xz xy
+  /// 6: Cauchy deviator (MGEOS, Pa) or Be_bar - I (HEMGEOS: the relative tolerance then acts on the
+  /// elastic strain, not on the identity), Voigt xx yy zz yz xz xy
+  static constexpr int kS = 0;
   static constexpr int kU = 6;      ///< J/kg
   static constexpr int kT = 7;      ///< K
   static constexpr int kA = 8;      ///< alpha, or xi = alpha^n in RateIndependent mode when n < 1
@@ -100,6 +102,7 @@ class OdeSystem {
                  Rates& r) const;
   /// Cauchy deviator of the state (HEMGEOS: from Be_bar) and the current shear modulus.
   Mat3 deviatorOf(const double* y, const Kinematics& k) const;
+  Mat3 elasticTensor(const double* y) const;  ///< HEMGEOS: Be_bar
   double shearModulus(const double* y, const Kinematics& k) const;
   FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
   double alphaOf(const double* y) const;
