@@ -35,6 +35,7 @@ endif()
 add_library(mgd
   src/eos/mie_gruneisen.cpp
   src/hardening/hardening.cpp
+  src/hardening/steinberg.cpp
   src/material/material.cpp
   src/material/mgeos.cpp
   src/path/path.cpp

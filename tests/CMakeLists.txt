@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(mgd_tests
   unit/test_eos.cpp
   unit/test_hardening.cpp
+  unit/test_steinberg.cpp
   unit/test_return_map.cpp
   unit/test_parser.cpp
   unit/test_plot.cpp

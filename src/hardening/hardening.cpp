@@ -207,7 +207,7 @@ std::string JohnsonCookHardening::validate() const {
 const std::vector<HardeningName>& hardeningNames() {
   static const std::vector<HardeningName> names = {
       {"Linear", 1, true},  {"Nonlinear", 2, true}, {"JohnsonCook", 3, true},
-      {"SCGL", 4, false},   {"SL", 5, false},       {"Nonlinear2", 6, true},
+      {"SCGL", 4, true},    {"SL", 5, true},        {"Nonlinear2", 6, true},
   };
   return names;
 }
@@ -220,6 +220,8 @@ bool makeHardening(std::string_view key, HardeningLaw& out) {
   else if (name == "Nonlinear") out = NonlinearHardening{};
   else if (name == "Nonlinear2") out = Nonlinear2Hardening{};
   else if (name == "JohnsonCook") out = JohnsonCookHardening{};
+  else if (name == "SCGL") out = SCGLHardening{};
+  else if (name == "SL") out = SLHardening{};
   else return false;
   return true;
 }

@@ -522,11 +522,66 @@ TEST(ParserHardening, UnknownLawNumber) {
                         {"unknown hardening law '9'"}));
 }
 
-TEST(ParserHardening, LawNotAvailable) {
-  EXPECT_TRUE(failsWith(copperScene().replace("hardening \"JohnsonCook\"", "  hardening \"SCGL\"").text(), 9,
-                        "hardening", {"SCGL law is not available"}));
-  EXPECT_TRUE(failsWith(copperScene().replace("hardening \"JohnsonCook\"", "  hardening 4").text(), 9,
-                        "hardening", {"SCGL law is not available"}));
+/// The copper scene with the SCGL tungsten-like example of notes §6 in place of its JC lines
+/// (hardening on line 9, yield 10, yieldMax 11, betahard 12, nhard 13, GPpG0 14, GTpG0 15).
+SceneText scglScene(const std::string& law = "SCGL") {
+  return copperScene()
+      .replace("hardening \"JohnsonCook\"", "  hardening " + law)
+      .replace("Ajc 90", "  yield 2200")
+      .replace("Bjc 292", "  yieldMax 4000")
+      .replace("njc .31", "  betahard 7.7")
+      .replace("Cjc 0.025", "  nhard .13")
+      .replace("ep0jc 1", "  GPpG0 1e-5")
+      .replace("Tmjc 1356", "  GTpG0 -2.2e-4")
+      .erase("mjc 1.09");
+}
+
+TEST(ParserHardening, SCGLParsesInSI) {
+  for (const std::string law : {"SCGL", "\"scgl\"", "4"}) {
+    const mgd::Scene s = parseOk(scglScene(law).text());
+    const auto* l = std::get_if<mgd::SCGLHardening>(&s.material().hardening);
+    ASSERT_NE(l, nullptr) << law;
+    EXPECT_DOUBLE_EQ(l->yield, 2200e6);
+    EXPECT_DOUBLE_EQ(l->yieldMax, 4000e6);
+    EXPECT_DOUBLE_EQ(l->betahard, 7.7);
+    EXPECT_DOUBLE_EQ(l->nhard, 0.13);
+    EXPECT_DOUBLE_EQ(l->GPpG0, 1e-11);  // 1/MPa -> 1/Pa
+    EXPECT_DOUBLE_EQ(l->GTpG0, -2.2e-4);
+  }
+}
+
+TEST(ParserHardening, SLParsesInSI) {
+  SceneText t = scglScene("5")
+                    .insertAfter("GTpG0 -2.2e-4", "  C1SL .71e6")
+                    .insertAfter("C1SL .71e6", "  C2SL .012")
+                    .insertAfter("C2SL .012", "  YP 3")
+                    .insertAfter("YP 3", "  Uk .31");
+  const mgd::Scene s = parseOk(t.text());
+  const auto* l = std::get_if<mgd::SLHardening>(&s.material().hardening);
+  ASSERT_NE(l, nullptr);
+  EXPECT_DOUBLE_EQ(l->yieldMax, 4000e6);
+  EXPECT_DOUBLE_EQ(l->C1, 0.71e6);
+  EXPECT_DOUBLE_EQ(l->C2, 0.012e6);          // MPa s -> Pa s, and not written into YP (notes §7.9)
+  EXPECT_DOUBLE_EQ(l->YP, 3e6);
+  EXPECT_DOUBLE_EQ(l->UkOverk, 0.31 / 8.617332478e-5);  // eV -> K
+  EXPECT_EQ(mgd::hardeningName(parseOk(scglScene("\"SL\"").text()).material().hardening), "SL");
+  // An SL keyword under SCGL names the law it belongs to.
+  SceneText u = scglScene().insertAfter("GTpG0 -2.2e-4", "  C2SL .012");
+  EXPECT_TRUE(failsWith(u.text(), u.line("C2SL .012"), "C2SL",
+                        {"is not a property of SCGL hardening", "belongs to SL"}));
+}
+
+TEST(ParserHardening, YieldMaxBelowYield) {
+  // NairnMPM rejects yieldMax < yield (notes §3.5, §7.13); the error names the yieldMax line ...
+  SceneText t = scglScene().replace("yieldMax 4000", "  yieldMax 1000");
+  EXPECT_TRUE(failsWith(t.text(), 11, "yieldMax",
+                        {"less than the yield stress", "1000 MPa", "2200 MPa", "SCGL hardening"}));
+  // ... or the material's line when yieldMax is missing (its default 0 is below any yield).
+  EXPECT_TRUE(failsWith(scglScene().erase("yieldMax 4000").text(), 1, "yieldMax",
+                        {"less than the yield stress", "SCGL hardening"}));
+  EXPECT_TRUE(failsWith(scglScene("SL").erase("yieldMax 4000").text(), 1, "yieldMax", {"SL hardening"}));
+  SceneText v = scglScene("SL").insertAfter("GTpG0 -2.2e-4", "  YP 0");
+  EXPECT_TRUE(failsWith(v.text(), v.line("YP 0"), "YP", {"must be > 0", "SL hardening"}));
 }
 
 TEST(ParserHardening, HardeningLineNeedsOneArgument) {

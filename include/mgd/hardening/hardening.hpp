@@ -11,6 +11,7 @@
 #include "mgd/hardening/johnson_cook.hpp"
 #include "mgd/hardening/linear.hpp"
 #include "mgd/hardening/nonlinear.hpp"
+#include "mgd/hardening/steinberg.hpp"
 
 namespace mgd {
 
@@ -27,7 +28,7 @@ struct ElasticOnly {
 };
 
 using HardeningLaw = std::variant<ElasticOnly, LinearHardening, NonlinearHardening,
-                                  Nonlinear2Hardening, JohnsonCookHardening>;
+                                  Nonlinear2Hardening, JohnsonCookHardening, SCGLHardening, SLHardening>;
 
 /// NairnMPM's law table: name and number (notes §3).
 struct HardeningName {
