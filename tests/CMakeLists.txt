@@ -10,6 +10,7 @@ add_executable(mgd_tests
   verification/test_material_point.cpp
   verification/test_incremental_order.cpp
   regression/test_hugoniot.cpp
+  regression/test_nairnmpm.cpp
   unit/test_sweep.cpp
   unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp

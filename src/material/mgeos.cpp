@@ -35,6 +35,42 @@ bool isLinearWithoutFloor(const HardeningLaw& law, double& H, double& y0) {
   return true;
 }
 
+/// nairnCompat return map: NairnMPM 2015 HardeningLawBase::SolveForLambdaBracketed for the laws
+/// without a closed form (notes §3.1, §7.8), in its variable lambda (Delta alpha = sqrt(2/3) lambda)
+/// with g(lambda) = ||s_trial|| - 2G lambda - sqrt(2/3) K. Bracket [0, ||s_trial||/(2G sqrt(2/3))],
+/// safe Newton started at the midpoint, stop when |step/lambda| < 1e-4 or after 21 iterations. As in
+/// that code the bracket end is moved to the NEW iterate by the sign of g at the OLD one, so after a
+/// Newton step that stops short of the root the bisections close in on that iterate: lambda is then
+/// below the root and the stress stays above the flow stress at the step's rate.
+double nairnLambda(const HardeningLaw& law, double sTrial, double G, const FlowArgs& atStart, double dt) {
+  const double r23 = std::sqrt(2.0 / 3.0);
+  double xl = sTrial / (2.0 * G * r23), xh = 0.0;  // g(xl) < 0, g(xh) > 0
+  double lam = 0.5 * (xl + xh), dxOld = std::abs(xh - xl), dx = dxOld;
+  for (int step = 1;; ++step) {
+    FlowArgs a = atStart;
+    a.alpha += r23 * lam;
+    a.alphaRate = r23 * lam / dt;
+    const FlowSlopes d = flowSlopes(law, a);
+    const double g = sTrial - 2.0 * G * lam - r23 * flowStress(law, a);
+    const double slope = -2.0 * G - (2.0 / 3.0) * (d.dAlpha + d.dRate / dt);
+    if (((lam - xh) * slope - g) * ((lam - xl) * slope - g) >= 0.0 || std::abs(2.0 * g) > std::abs(dxOld * slope)) {
+      dxOld = dx;
+      dx = 0.5 * (xh - xl);
+      lam = xl + dx;
+      if (xl == lam) break;
+    } else {
+      dxOld = dx;
+      dx = g / slope;
+      const double previous = lam;
+      lam -= dx;
+      if (previous == lam) break;
+    }
+    if (step > 20 || std::abs(dx / lam) < 1e-4) break;
+    if (g < 0.0) xl = lam; else xh = lam;
+  }
+  return lam;
+}
+
 }  // namespace
 
 ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G, const FlowArgs& atStart,
@@ -100,8 +136,17 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   const MieGruneisen& eos = spec_.eos;
   const double rho0 = eos.rho0;
   const double G = spec_.G;
-  const double Jn = n.F.determinant();
-  const double J1 = F1.determinant();
+  const bool compat = spec_.nairnCompat;
+  // nairnCompat: the 2015 code rebuilds F_n from its stored strains (notes §2.2 steps 2-3), and in its 3D
+  // runs that F_n is I + (elastic strain) only: the plastic strain is left out. Its archives show it
+  // (README of reference/nairnmpm; test NairnMPM2015Data.*). It then takes F_{n+1} = dF F_n, Delta F =
+  // F_{n+1} - F_n, J = det F_{n+1}, and its elastic strain becomes F_{n+1} - I - (plastic increment).
+  // So F_2015 = F - D with D_{n+1} = dF D_n + d eps_p, carried here in plasticStrain.
+  const Mat3 dFinc = compat ? Mat3(F1 * n.F.inverse()) : Mat3::Identity();  // dF of the step
+  const Mat3 Fn = compat ? Mat3(n.F - n.plasticStrain) : n.F;
+  const Mat3 F1m = compat ? Mat3(dFinc * Fn) : F1;
+  const double Jn = Fn.determinant();
+  const double J1 = F1m.determinant();
   out = n;
   out.t = n.t + dt;
   out.F = F1;
@@ -120,15 +165,13 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   // Strain and spin increments.
   //   SPEC: midpoint velocity gradient dL = (F1 - Fn) Fmid^-1, deviatoric strain on the Cauchy deviator.
   //   nairnCompat: Delta F itself is the strain increment and the deviator is Kirchhoff (tau' = J s).
-  const bool compat = spec_.nairnCompat;
-  const Mat3 dF = F1 - n.F;
+  const Mat3 dF = F1m - Fn;
   const Mat3 dL = compat ? dF : Mat3(dF * (0.5 * (F1 + n.F)).inverse());
   const Mat3 dD = sym(dL);
   const Mat3 dDdev = dev(dD);
   const Mat3 Q = hughesWinget(skew(dL));
 
   const double Jscale_n = compat ? Jn : 1.0;  // deviator carried by the update: tau' or s
-  const double Jscale_1 = compat ? J1 : 1.0;
   const Mat3 devStart = Jscale_n * n.s;
   const Mat3 trial = Q * devStart * Q.transpose() + 2.0 * G * dDdev;
   const double seqTrial = vonMises(trial);
@@ -141,7 +184,12 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   if (!deviatoricActive_) {
     devEnd = Mat3::Zero();
   } else if (G > 0.0 && seqTrial > flowStress(law_, atStart)) {
-    const ReturnMapResult rr = radialReturn(law_, seqTrial, G, atStart, dt);
+    double H = 0.0, y0 = 0.0;
+    ReturnMapResult rr;
+    if (compat && !isLinearWithoutFloor(law_, H, y0))  // Linear: closed form in both codes
+      rr.dAlpha = std::sqrt(2.0 / 3.0) * nairnLambda(law_, std::sqrt(2.0 / 3.0) * seqTrial, G, atStart, dt);
+    else
+      rr = radialReturn(law_, seqTrial, G, atStart, dt);
     if (!rr.converged)
       return {StepStatus::Code::ReturnMapFailed,
               "radial return did not converge in " + std::to_string(rr.iterations) + " iterations; " +
@@ -150,11 +198,16 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     flowDir = trial / seqTrial;  // Dp dt = (3/2) dAlpha s/seq
     devEnd = trial - 3.0 * G * dAlpha * flowDir;
   }
-  out.s = devEnd / Jscale_1;
-  out.p = p1;
   out.alpha = n.alpha + dAlpha;
   out.alphaRate = dAlpha / dt;
-  out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
+  // nairnCompat: plasticStrain holds F - F_2015 (the part the 2015 code's F leaves out), carried by dF.
+  out.plasticStrain = compat ? Mat3(dFinc * n.plasticStrain + 1.5 * dAlpha * flowDir)
+                             : Mat3(Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir);
+  // nairnCompat: that code stores tau'/rho0 and J p/rho0 and archives them times rho0/J with the J of
+  // its F after the step (elastic strain updated), not the J1 its pressure used.
+  const double Jend = compat ? Mat3(F1 - out.plasticStrain).determinant() : 1.0;
+  out.s = compat ? Mat3(devEnd / Jend) : devEnd;
+  out.p = compat ? p1 * J1 / Jend : p1;
 
   // Mechanical work per unit initial mass (SPEC §3.2), trapezoidal in the step.
   double dWork = 0.0;
@@ -172,8 +225,11 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     FlowArgs virgin{0.0, out.alphaRate, n.T, p1, J1};
     if (spec_.taylorQuinney)
       dPhi = *spec_.taylorQuinney * (J1 / rho0) * vonMises(out.s) * dAlpha;
+    else if (compat)  // notes §3.1: lambda (tau_1 : n) - d alpha [K(alpha_1) - K(0)], K at the step's rate
+      dPhi = dAlpha / rho0 *
+             (vonMises(devEnd) - flowStress(law_, {out.alpha, out.alphaRate, n.T, p1, J1}) + flowStress(law_, virgin));
     else
-      dPhi = (compat ? 1.0 : J1) / rho0 * flowStress(law_, virgin) * dAlpha;
+      dPhi = J1 / rho0 * flowStress(law_, virgin) * dAlpha;
   }
 
   // Temperature: thermoelastic part -gamma0 T dJ (the page's -J T gamma0 dV/V), then heat (SPEC §3.3-3.4).

@@ -1,0 +1,252 @@
+// nairnCompat against NairnMPM's own 2015 code (commit 262e8c33, hypoelastic MGSCGLMaterial): the
+// single-point histories of reference/nairnmpm (README there) for seed copper (JohnsonCook) and PMMA
+// (Linear), uniaxial strain F11 = 1 - 1000 t, adiabatic, 298 K, dt = 1e-8 s.
+//
+// Measure: for each of p, seq, T, alpha, max over all archived rows of |ours - 2015| divided by the
+// 2015 column's range (max - min over the run). p, seq and alpha start at 0, so the range is their
+// largest value (for alpha its final value); T starts at 298 K, so its range is the temperature rise:
+// dividing by |T| instead would hide a difference 5x behind the 298 K offset. Rows are matched by
+// time: the 2015 archive's t = step * dt, and our run uses the same dt and writes every step.
+//
+// NairnMPM2015Data.* check, from the 2015 archive alone, the three things nairnCompat reproduces
+// beyond notes §2.2 (src/material/mgeos.cpp, compat branch), so the explanation of each former
+// difference is tested, not asserted.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/csv.hpp"
+#include "mgd/io/lexer.hpp"
+#include "mgd/io/scene.hpp"
+#include "mgd/material/mgeos.hpp"
+
+namespace {
+
+const std::string kSrc = MGD_SOURCE_DIR;
+
+struct Legacy {
+  mgd::CsvTable t;
+  double at(std::size_t row, const char* col) const {
+    const int c = t.columnIndex(col);
+    EXPECT_GE(c, 0) << col;
+    return c < 0 ? NAN : t.rows[row][static_cast<std::size_t>(c)];
+  }
+};
+
+Legacy loadLegacy(const std::string& material) {
+  const std::string f = kSrc + "/reference/nairnmpm/nairnmpm_legacy_262e8c33_" + material +
+                        "_uniaxial_strain_dt1e-8.csv";
+  return {mgd::parseCsv(mgd::readTextFile(f), f, true)};
+}
+
+void replaceOnce(std::string& s, const std::string& from, const std::string& to) {
+  const auto k = s.find(from);
+  ASSERT_NE(k, std::string::npos) << from;
+  s.replace(k, from.size(), to);
+}
+
+/// The shipped path with nairnCompat 1, run to the 2015 archive's last row (step 10001: its MaxTime
+/// is 0.1000005 ms) at its step, 1e-8 s, writing every step.
+mgd::Scene compatScene(const std::string& material) {
+  std::string text = mgd::readTextFile(kSrc + "/paths/" + material + "_uniaxial_strain_1e3.path");
+  replaceOnce(text, "\nDone", "\n  nairnCompat 1\nDone");
+  replaceOnce(text, "Output rows 201", "Output every");
+  replaceOnce(text, "Ramp 1e-4 F11 0.9", "Ramp 1.0001e-4 F11 0.89999");
+  return mgd::parseScene(text, material + " (nairnCompat, 10001 steps)");
+}
+
+struct Agreement {
+  double p = 0, seq = 0, T = 0, alpha = 0;      // max |diff| / range
+  double Thalf = 0;                             // T compared half a step earlier (see below)
+  double pFinal = 0, seqFinal = 0, TFinal = 0, alphaFinal = 0;  // at the last row, / |2015 value|
+  std::size_t rows = 0;
+};
+
+Agreement compare(const std::string& material) {
+  Agreement a;
+  const Legacy leg = loadLegacy(material);
+  mgd::RunOptions opt;
+  opt.integrator = "incremental";
+  opt.steps = 10001;
+  const auto rep = mgd::runScene(compatScene(material), opt);
+  EXPECT_TRUE(rep.result.ok) << rep.result.failure;
+  const auto& rows = rep.result.rows;
+  EXPECT_EQ(rows.size(), 10002u);
+  if (rows.size() != 10002u) return a;
+  const char* cols[4] = {"p_MPa", "seq_MPa", "T_K", "alpha"};
+  double lo[4], hi[4];
+  std::fill(lo, lo + 4, 1e300);
+  std::fill(hi, hi + 4, -1e300);
+  for (std::size_t r = 0; r < leg.t.rows.size(); ++r)
+    for (int c = 0; c < 4; ++c) {
+      lo[c] = std::min(lo[c], leg.at(r, cols[c]));
+      hi[c] = std::max(hi[c], leg.at(r, cols[c]));
+    }
+  auto ours = [](const mgd::PointState& s, int c) {
+    switch (c) {
+      case 0: return s.p * 1e-6;
+      case 1: return mgd::vonMises(s.s) * 1e-6;
+      case 2: return s.T;
+      default: return s.alpha;
+    }
+  };
+  double* worst[4] = {&a.p, &a.seq, &a.T, &a.alpha};
+  double* last[4] = {&a.pFinal, &a.seqFinal, &a.TFinal, &a.alphaFinal};
+  for (std::size_t r = 0; r < leg.t.rows.size(); ++r) {
+    const double step = leg.at(r, "step");
+    const auto k = static_cast<std::size_t>(std::lround(step));
+    EXPECT_LT(k, rows.size());
+    if (k >= rows.size()) continue;
+    const mgd::PointState& s = rows[k].state;
+    EXPECT_NEAR(s.t, leg.at(r, "t_s"), 1e-15);
+    EXPECT_NEAR(s.F(0, 0), leg.at(r, "F11"), 1e-9);  // the 2015 F11 = x_p/x_p0
+    for (int c = 0; c < 4; ++c) {
+      const double d = std::abs(ours(s, c) - leg.at(r, cols[c]));
+      *worst[c] = std::max(*worst[c], d / (hi[c] - lo[c]));
+      if (r + 1 == leg.t.rows.size()) *last[c] = d / std::abs(leg.at(r, cols[c]));
+    }
+    // The 2015 code runs USAVG (MPMMethod 2): two half-step strain updates per step, and the heat of
+    // the second one enters T in the next step's particle update, so its archived T lags by half a
+    // step. Our T half a step earlier (mean of steps k-1 and k):
+    if (k > 0) {
+      const double Thalf = 0.5 * (rows[k - 1].state.T + s.T);
+      a.Thalf = std::max(a.Thalf, std::abs(Thalf - leg.at(r, "T_K")) / (hi[2] - lo[2]));
+    }
+    ++a.rows;
+  }
+  return a;
+}
+
+void report(const std::string& name, const Agreement& a) {
+  std::printf("nairnCompat vs NairnMPM 262e8c33, %s, %zu rows: max |diff|/range  p %.1e  seq %.1e  T %.1e "
+              "(half a step earlier %.1e)  alpha %.1e;  last row |diff|/|value|  p %.1e  seq %.1e  T %.1e  "
+              "alpha %.1e\n",
+              name.c_str(), a.rows, a.p, a.seq, a.T, a.Thalf, a.alpha, a.pFinal, a.seqFinal, a.TFinal,
+              a.alphaFinal);
+}
+
+TEST(NairnMPM2015, CopperJohnsonCookEveryRowWithin1e3) {
+  const Agreement a = compare("copper");
+  report("copper (JohnsonCook)", a);
+  EXPECT_EQ(a.rows, 201u);
+  EXPECT_LE(a.p, 1e-3);
+  EXPECT_LE(a.seq, 1e-3);
+  EXPECT_LE(a.T, 1e-3);
+  EXPECT_LE(a.alpha, 1e-3);
+  EXPECT_LT(a.Thalf, a.T);  // the residual T difference is the half-step archive lag
+}
+
+TEST(NairnMPM2015, PmmaLinearEveryRowWithin1e3) {
+  const Agreement a = compare("pmma");
+  report("PMMA (Linear)", a);
+  EXPECT_EQ(a.rows, 201u);
+  EXPECT_LE(a.p, 1e-3);
+  EXPECT_LE(a.seq, 1e-3);
+  EXPECT_LE(a.T, 1e-3);
+  EXPECT_LE(a.alpha, 1e-3);
+  EXPECT_LT(a.Thalf, a.T);
+}
+
+// 1. The 2015 code's F is I + (elastic strain): its archived stress is its stored tau'/rho0 times
+// rho0/J with J = det(I + eps_e) (tau'_xx = 2G (2/3)(exx - eyy) there), not the J of the motion
+// x_p/x_p0, and its archived p is the MG pressure at that J with e = its work. With the motion's J the
+// EOS misses its p by more than 1e-3 of the range (copper 1.6e-3 at the end, PMMA 1.4e-2).
+TEST(NairnMPM2015Data, ItsJIsTheDeterminantOfIPlusElasticStrain) {
+  struct M {
+    const char* name;
+    double rho0, C0, S1, gamma0, G;
+  };
+  for (const M m : {M{"copper", 8960, 3933, 1.5, 1.99, 48000e6}, M{"pmma", 1180, 2300, 1.82, 1.82, 1075e6}}) {
+    const Legacy leg = loadLegacy(m.name);
+    auto pMG = [&](double J, double e) {
+      const double x = 1 - J;
+      return m.rho0 * (m.C0 * m.C0 * x * (1 - m.gamma0 * x / 2) / std::pow(1 - m.S1 * x, 2) + m.gamma0 * e) * 1e-6;
+    };
+    const std::size_t n = leg.t.rows.size();
+    const double pRange = leg.at(n - 1, "p_MPa");
+    double worstRatio = 0, worstPelastic = 0, worstPmotion = 0, maxJgap = 0;
+    for (std::size_t r = 1; r < n; ++r) {
+      const double exx = leg.at(r, "exx"), eyy = leg.at(r, "eyy"), ezz = leg.at(r, "ezz");
+      const double Je = (1 + exx) * (1 + eyy) * (1 + ezz), Jx = leg.at(r, "F11");
+      const double tauXX = 2 * m.G * (2.0 / 3.0) * (exx - eyy) * 1e-6;
+      const double sXX = leg.at(r, "sxx_MPa") + leg.at(r, "p_MPa");
+      worstRatio = std::max(worstRatio, std::abs(tauXX / sXX / Je - 1));
+      // e of the step's start: the archived work less half this row's work increment is within it.
+      const double e = leg.at(r, "work_J_per_kg"), p = leg.at(r, "p_MPa");
+      worstPelastic = std::max(worstPelastic, std::abs(pMG(Je, e) - p) / pRange);
+      worstPmotion = std::max(worstPmotion, std::abs(pMG(Jx, e) - p) / pRange);
+      maxJgap = std::max(maxJgap, std::abs(Je - Jx));
+    }
+    std::printf("%s: 2015 archive tau'/s vs det(I+eps_e) %.1e; EOS at det(I+eps_e) misses p by %.1e, at "
+                "x_p/x_p0 by %.1e of the range; max |det(I+eps_e) - x_p/x_p0| %.1e\n",
+                m.name, worstRatio, worstPelastic, worstPmotion, maxJgap);
+    EXPECT_LT(worstRatio, 1e-9);
+    EXPECT_LT(worstPelastic, 1e-4);
+    EXPECT_GT(worstPmotion, 1e-3);
+    EXPECT_GT(maxJgap, 1e-4);
+  }
+}
+
+// 2. Its plastic strain is sum(lambda n) with alpha = -pexx (uniaxial strain: n_xx = -sqrt(2/3)),
+// and its strains add up to more compression than the motion: exx + pexx = sum of Delta F_xx is
+// F_xx of an F built with the elastic strain only, drifting from x_p/x_p0 - 1 by about the integral
+// of alpha dF11 (copper -3.4e-3 at the end).
+TEST(NairnMPM2015Data, ItsStrainIncrementsFollowTheElasticOnlyF) {
+  const Legacy leg = loadLegacy("copper");
+  const std::size_t n = leg.t.rows.size();
+  double intAlpha = 0, worstAlpha = 0;
+  for (std::size_t r = 1; r < n; ++r) {
+    worstAlpha = std::max(worstAlpha, std::abs(leg.at(r, "alpha") + leg.at(r, "pexx")));
+    intAlpha += 0.5 * (leg.at(r, "alpha") + leg.at(r - 1, "alpha")) * (leg.at(r, "F11") - leg.at(r - 1, "F11"));
+  }
+  const double drift = leg.at(n - 1, "exx") + leg.at(n - 1, "pexx") - (leg.at(n - 1, "F11") - 1);
+  std::printf("copper 2015 archive: |alpha + pexx| <= %.1e; (exx + pexx) - (F11 - 1) = %.3e, integral of alpha "
+              "dF11 = %.3e\n",
+              worstAlpha, drift, intAlpha);
+  EXPECT_LT(worstAlpha, 1e-15);
+  EXPECT_NEAR(drift, intAlpha, 0.05 * std::abs(intAlpha));
+  EXPECT_LT(drift, -3e-3);
+}
+
+// 3. Its Johnson-Cook return map does not converge: the stress stays above the flow stress at the
+// archived plastic rate. tau_eq = J seq (J = det(I + eps_e)) against K(alpha, d alpha/dt, T) with the
+// rate between archived rows: about 1.5 % above all along (the rate the stress implies is about twice
+// the real one). Its safe Newton moves a bracket end to the new iterate by the sign of g at the old one
+// (notes §3.1), so after a Newton step that stops short of the root the bisections close in on that
+// iterate; nairnCompat does the same (nairnLambda in src/material/mgeos.cpp). PMMA's Linear law has a
+// closed form there, and its tau_eq equals yield + Ep alpha.
+TEST(NairnMPM2015Data, ItsJohnsonCookStressIsAboveTheFlowStressAtItsRate) {
+  const mgd::Scene scene = compatScene("copper");
+  const mgd::MGEOSModel model(scene.material(), 298.0);
+  const Legacy leg = loadLegacy("copper");
+  double lo = 1e300, hi = 0;
+  for (std::size_t r = 40; r < leg.t.rows.size(); ++r) {  // from step 2000, well past the yield knee
+    const double Je = (1 + leg.at(r, "exx")) * (1 + leg.at(r, "eyy")) * (1 + leg.at(r, "ezz"));
+    const double tau = leg.at(r, "seq_MPa") * 1e6 * Je;
+    const double rate = (leg.at(r, "alpha") - leg.at(r - 1, "alpha")) / (leg.at(r, "t_s") - leg.at(r - 1, "t_s"));
+    const mgd::FlowArgs a{leg.at(r, "alpha"), rate, leg.at(r, "T_K"), leg.at(r, "p_MPa") * 1e6, Je};
+    const double excess = tau / mgd::flowStress(model.hardening(), a) - 1;
+    lo = std::min(lo, excess);
+    hi = std::max(hi, excess);
+  }
+  std::printf("copper 2015 archive: tau_eq / K(alpha, rate, T) - 1 in [%.4f, %.4f]\n", lo, hi);
+  EXPECT_GT(lo, 0.010);
+  EXPECT_LT(hi, 0.020);
+
+  const Legacy pm = loadLegacy("pmma");
+  double worst = 0;
+  for (std::size_t r = 60; r < pm.t.rows.size(); ++r) {  // plastic from step ~1860
+    const double Je = (1 + pm.at(r, "exx")) * (1 + pm.at(r, "eyy")) * (1 + pm.at(r, "ezz"));
+    const double tau = pm.at(r, "seq_MPa") * Je;
+    worst = std::max(worst, std::abs(tau / (40 + 1500 * pm.at(r, "alpha")) - 1));
+  }
+  std::printf("PMMA 2015 archive: |tau_eq / (yield + Ep alpha) - 1| <= %.1e\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
+}  // namespace
