@@ -10,12 +10,13 @@ mkdir -p "$out"
 cols=sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J
 for scene in copper_uniaxial_strain_1e3 copper_uniaxial_strain_1e5 pmma_uniaxial_strain_1e3 pmma_uniaxial_stress_1e3 \
              copper_hugoniot copper_shock_release copper_isentrope_ramp copper_cyclic_tension_compression \
-             copper_simple_shear_rotation; do
+             copper_simple_shear_rotation copper_scgl_uniaxial_strain_1e5 tungsten_sl_uniaxial_strain_1e4 \
+             pmma_nonlinear_uniaxial_strain_1e3 pmma_nonlinear2_uniaxial_stress_1e3 copper_hemgeos_uniaxial_strain_1e3; do
   "$MGD" run "paths/$scene.path" --integrator cvode-bdf --rtol 1e-12 --atol 1e-13 -o "$out/$scene.csv" >/dev/null
   rm -f "$out/$scene.provenance.json"
   "$MGD" run "paths/$scene.path" --integrator arkode-dirk --rtol 1e-12 --atol 1e-13 -o "/tmp/$scene.dirk.csv" >/dev/null
   c=$cols
-  [ "$scene" = pmma_uniaxial_stress_1e3 ] && c=sxx_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J  # syy = szz = 0: solver noise
+  case "$scene" in *uniaxial_stress*) c=sxx_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J ;; esac  # syy = szz = 0: solver noise
   worst=$( ("$MGD" compare "/tmp/$scene.dirk.csv" "$out/$scene.csv" --rtol 0 --atol 0 --columns $c 2>/dev/null || true) |
           awk '/scaled/ {for (i = 1; i <= NF; i++) if ($i == "scaled") print $(i + 1)}' | sort -g | tail -1)
   echo "$scene: arkode-dirk vs cvode-bdf at rtol 1e-12: largest max|a - b|/max|b| over columns $worst"

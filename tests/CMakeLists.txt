@@ -16,6 +16,7 @@ add_executable(mgd_tests
   unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp
   verification/test_objectivity.cpp
+  verification/test_laws_integrators.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})
@@ -34,12 +35,17 @@ set(MGD_STRESS_TOL --tol sxx_MPa=1e-5:0.05 --tol syy_MPa=1e-5:0.05 --tol szz_MPa
 set(MGD_STATE_TOL --tol U_J_kg=1e-5:1 --tol T_K=1e-6:1e-3 --tol alpha=1e-5:1e-6 --tol J=1e-7:1e-8)
 set(MGD_ALL_COLUMNS --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J)
 foreach(scene copper_uniaxial_strain_1e3 copper_uniaxial_strain_1e5 pmma_uniaxial_strain_1e3 copper_isentrope_ramp
-              copper_cyclic_tension_compression copper_simple_shear_rotation copper_shock_release copper_hugoniot)
+              copper_cyclic_tension_compression copper_simple_shear_rotation copper_shock_release copper_hugoniot
+              copper_scgl_uniaxial_strain_1e5 tungsten_sl_uniaxial_strain_1e4 pmma_nonlinear_uniaxial_strain_1e3
+              copper_hemgeos_uniaxial_strain_1e3)
   add_test(NAME regression.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} reference/converged/${scene}.csv
            ${MGD_ALL_COLUMNS} ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
 endforeach()
 add_test(NAME regression.pmma_uniaxial_stress_1e3 COMMAND ${MGD_RUN_SCENE} pmma_uniaxial_stress_1e3
          reference/converged/pmma_uniaxial_stress_1e3.csv --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J
+         ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
+add_test(NAME regression.pmma_nonlinear2_uniaxial_stress_1e3 COMMAND ${MGD_RUN_SCENE} pmma_nonlinear2_uniaxial_stress_1e3
+         reference/converged/pmma_nonlinear2_uniaxial_stress_1e3.csv --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J
          ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
 # Closed forms (reference/generate_closed_form.py, notes/reference-data.md §5c).
 add_test(NAME regression.copper_thermal_cycle_free COMMAND ${MGD_RUN_SCENE} copper_thermal_cycle_free

@@ -1,0 +1,82 @@
+// Every hardening law in both integrator families (issue 5 item 1): the shipped scene of each law
+// (Nonlinear, Nonlinear2 under mixed control, SCGL, SL, and JohnsonCook on HEMGEOSMaterial) run with
+// `incremental` at N and 4N steps converges at first order to the error-controlled solution: the
+// error against cvode-bdf at rtol 1e-12 falls 4x (3.5..4.5) as the steps quadruple, and the default
+// integrator agrees with it to 1e-6.  Error measure: max over rows and over the columns sxx, p, seq,
+// T, alpha, U of |a - b| / max|b| (the measure of `mgdriver compare`'s "scaled").
+// Measured (N = 10000 -> 40000): SCGL 4.8e-5 -> 1.2e-5, SL 2.3e-4 -> 5.9e-5, Nonlinear 2.1e-5 ->
+// 5.2e-6, Nonlinear2 1.6e-6 -> 4.0e-7, HEMGEOS + JC 3.6e-5 -> 8.8e-6; default integrator <= 1.5e-7.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/lexer.hpp"
+#include "mgd/io/scene.hpp"
+
+namespace {
+
+mgd::RunResult run(const std::string& scene, const std::string& integrator, long steps = 0, double rtol = mgd::kDefaultRtol,
+                   double atol = mgd::kDefaultAtol) {
+  mgd::RunOptions opt;
+  if (!integrator.empty()) {
+    opt.integrator = integrator;
+    opt.integratorGiven = true;
+  }
+  if (steps > 0) opt.steps = steps;
+  opt.rtol = rtol;
+  opt.atol = atol;
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/paths/" + scene + ".path";
+  return mgd::runScene(mgd::loadScene(file), opt).result;
+}
+
+double scaledError(const mgd::RunResult& a, const mgd::RunResult& b) {
+  using Get = double (*)(const mgd::PointState&);
+  const Get columns[] = {
+      [](const mgd::PointState& s) { return s.sigma()(0, 0); }, [](const mgd::PointState& s) { return s.p; },
+      [](const mgd::PointState& s) { return mgd::vonMises(s.s); }, [](const mgd::PointState& s) { return s.T; },
+      [](const mgd::PointState& s) { return s.alpha; },          [](const mgd::PointState& s) { return s.U; }};
+  EXPECT_EQ(a.rows.size(), b.rows.size());
+  double worst = 0.0;
+  for (Get f : columns) {
+    double scale = 0.0, diff = 0.0;
+    for (std::size_t i = 0; i < std::min(a.rows.size(), b.rows.size()); ++i) {
+      scale = std::max(scale, std::abs(f(b.rows[i].state)));
+      diff = std::max(diff, std::abs(f(a.rows[i].state) - f(b.rows[i].state)));
+    }
+    if (scale > 0.0) worst = std::max(worst, diff / scale);
+  }
+  return worst;
+}
+
+class LawIntegrators : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LawIntegrators, IncrementalConvergesToTheErrorControlledSolution) {
+  const std::string scene = GetParam();
+  const mgd::RunResult ref = run(scene, "cvode-bdf", 0, 1e-12, 1e-13);
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  const mgd::RunResult deflt = run(scene, "");
+  ASSERT_TRUE(deflt.ok) << deflt.failure;
+  const double eDefault = scaledError(deflt, ref);
+  const mgd::RunResult coarse = run(scene, "incremental", 10000);
+  const mgd::RunResult fine = run(scene, "incremental", 40000);
+  ASSERT_TRUE(coarse.ok) << coarse.failure;
+  ASSERT_TRUE(fine.ok) << fine.failure;
+  const double e1 = scaledError(coarse, ref), e4 = scaledError(fine, ref);
+  RecordProperty("error_default", std::to_string(eDefault));
+  RecordProperty("error_incremental_10000", std::to_string(e1));
+  RecordProperty("error_incremental_40000", std::to_string(e4));
+  EXPECT_LT(eDefault, 1e-6);
+  EXPECT_LT(e1, 1e-3);
+  EXPECT_GT(e1 / e4, 3.5) << e1 << " -> " << e4;
+  EXPECT_LT(e1 / e4, 4.5) << e1 << " -> " << e4;
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedScenes, LawIntegrators,
+                         ::testing::Values("copper_scgl_uniaxial_strain_1e5", "tungsten_sl_uniaxial_strain_1e4",
+                                           "pmma_nonlinear_uniaxial_strain_1e3", "pmma_nonlinear2_uniaxial_stress_1e3",
+                                           "copper_hemgeos_uniaxial_strain_1e3"));
+
+}  // namespace
