@@ -29,7 +29,7 @@ namespace {
 
 const std::string kSrc = MGD_SOURCE_DIR;
 
-struct Legacy {
+struct Archive {
   mgd::CsvTable t;
   double at(std::size_t row, const char* col) const {
     const int c = t.columnIndex(col);
@@ -38,7 +38,7 @@ struct Legacy {
   }
 };
 
-Legacy loadLegacy(const std::string& material) {
+Archive loadLegacy(const std::string& material) {
   const std::string f = kSrc + "/reference/nairnmpm/nairnmpm_legacy_262e8c33_" + material +
                         "_uniaxial_strain_dt1e-8.csv";
   return {mgd::parseCsv(mgd::readTextFile(f), f, true)};
@@ -69,7 +69,7 @@ struct Agreement {
 
 Agreement compare(const std::string& material) {
   Agreement a;
-  const Legacy leg = loadLegacy(material);
+  const Archive leg = loadLegacy(material);
   mgd::RunOptions opt;
   opt.integrator = "incremental";
   opt.steps = 10001;
@@ -162,7 +162,7 @@ TEST(NairnMPM2015Data, ItsJIsTheDeterminantOfIPlusElasticStrain) {
     double rho0, C0, S1, gamma0, G;
   };
   for (const M m : {M{"copper", 8960, 3933, 1.5, 1.99, 48000e6}, M{"pmma", 1180, 2300, 1.82, 1.82, 1075e6}}) {
-    const Legacy leg = loadLegacy(m.name);
+    const Archive leg = loadLegacy(m.name);
     auto pMG = [&](double J, double e) {
       const double x = 1 - J;
       return m.rho0 * (m.C0 * m.C0 * x * (1 - m.gamma0 * x / 2) / std::pow(1 - m.S1 * x, 2) + m.gamma0 * e) * 1e-6;
@@ -197,7 +197,7 @@ TEST(NairnMPM2015Data, ItsJIsTheDeterminantOfIPlusElasticStrain) {
 // F_xx of an F built with the elastic strain only, drifting from x_p/x_p0 - 1 by about the integral
 // of alpha dF11 (copper -3.4e-3 at the end).
 TEST(NairnMPM2015Data, ItsStrainIncrementsFollowTheElasticOnlyF) {
-  const Legacy leg = loadLegacy("copper");
+  const Archive leg = loadLegacy("copper");
   const std::size_t n = leg.t.rows.size();
   double intAlpha = 0, worstAlpha = 0;
   for (std::size_t r = 1; r < n; ++r) {
@@ -223,7 +223,7 @@ TEST(NairnMPM2015Data, ItsStrainIncrementsFollowTheElasticOnlyF) {
 TEST(NairnMPM2015Data, ItsJohnsonCookStressIsAboveTheFlowStressAtItsRate) {
   const mgd::Scene scene = compatScene("copper");
   const mgd::MGEOSModel model(scene.material(), 298.0);
-  const Legacy leg = loadLegacy("copper");
+  const Archive leg = loadLegacy("copper");
   double lo = 1e300, hi = 0;
   for (std::size_t r = 40; r < leg.t.rows.size(); ++r) {  // from step 2000, well past the yield knee
     const double Je = (1 + leg.at(r, "exx")) * (1 + leg.at(r, "eyy")) * (1 + leg.at(r, "ezz"));
@@ -238,7 +238,7 @@ TEST(NairnMPM2015Data, ItsJohnsonCookStressIsAboveTheFlowStressAtItsRate) {
   EXPECT_GT(lo, 0.010);
   EXPECT_LT(hi, 0.020);
 
-  const Legacy pm = loadLegacy("pmma");
+  const Archive pm = loadLegacy("pmma");
   double worst = 0;
   for (std::size_t r = 60; r < pm.t.rows.size(); ++r) {  // plastic from step ~1860
     const double Je = (1 + pm.at(r, "exx")) * (1 + pm.at(r, "eyy")) * (1 + pm.at(r, "ezz"));
