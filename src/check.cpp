@@ -26,6 +26,7 @@ std::string checkReport(const Scene& scene) {
   out += line("K0 = rho0 C0^2", d.K0 * 1e-6, "MPa");
   out += line("linear CTE gamma0 Cv/(3 C0^2)", d.cteLinear, "1/K");
   out += line("compression limit eta_max", d.etaMax, "");
+  if (std::isfinite(m.eos.etaCap)) out += line("Kmax cap on K/K0 from eta", m.eos.etaCap, "");
   out += line("bulk wave speed C0", d.bulkWaveSpeed, "m/s");
   out += line("longitudinal wave speed", d.longitudinalWaveSpeed, "m/s");
   out += line("shear wave speed", d.shearWaveSpeed, "m/s");

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -248,5 +249,157 @@ TEST(NairnMPM2015Data, ItsJohnsonCookStressIsAboveTheFlowStressAtItsRate) {
   std::printf("PMMA 2015 archive: |tau_eq / (yield + Ep alpha) - 1| <= %.1e\n", worst);
   EXPECT_LT(worst, 1e-6);
 }
+
+// ---------------------------------------------------------------------------------------------------
+// HEMGEOSMaterial against NairnMPM HEAD (commit 7f47b022, hyperelastic HEMGEOSMaterial): the same
+// path, reference/nairnmpm/nairnmpm_head_*_uniaxial_strain_dt1e-8.csv. Same measure as above. The HEAD
+// archive rows are at steps 0, 50, 100, 151, ..., 9951, 10000 (its `step` column); our run uses its
+// dt = 1e-8 s over 1e-4 s and writes every step.
+
+Archive loadHead(const std::string& material, const std::string& dt = "1e-8") {
+  const std::string f =
+      kSrc + "/reference/nairnmpm/nairnmpm_head_" + material + "_uniaxial_strain_dt" + dt + ".csv";
+  return {mgd::parseCsv(mgd::readTextFile(f), f, true)};
+}
+
+/// The shipped path as HEMGEOSMaterial (nairnCompat 1 or the default consistent update), 10 000 steps
+/// of 1e-8 s, every step written.
+std::vector<mgd::PointState> runHead(const std::string& material, bool compat) {
+  std::string text = mgd::readTextFile(kSrc + "/paths/" + material + "_uniaxial_strain_1e3.path");
+  replaceOnce(text, "\"MGEOSMaterial\"", "\"HEMGEOSMaterial\"");
+  if (compat) replaceOnce(text, "\nDone", "\n  nairnCompat 1\nDone");
+  replaceOnce(text, "Output rows 201", "Output every");
+  mgd::RunOptions opt;
+  opt.integrator = "incremental";
+  opt.steps = 10000;
+  const auto rep = mgd::runScene(mgd::parseScene(text, material + " (HEMGEOS, 10000 steps)"), opt);
+  EXPECT_TRUE(rep.result.ok) << rep.result.failure;
+  std::vector<mgd::PointState> out;
+  for (const auto& r : rep.result.rows) out.push_back(r.state);
+  EXPECT_EQ(out.size(), 10001u);
+  return out;
+}
+
+const char* const kCols[4] = {"p_MPa", "seq_MPa", "T_K", "alpha"};
+
+double column(const mgd::PointState& s, int c) {
+  switch (c) {
+    case 0: return s.p * 1e-6;
+    case 1: return mgd::vonMises(s.s) * 1e-6;
+    case 2: return s.T;
+    default: return s.alpha;
+  }
+}
+
+/// Column c of our run at the fractional step x (linear between the two steps around it).
+double columnAt(const std::vector<mgd::PointState>& run, double x, int c) {
+  x = std::clamp(x, 0.0, static_cast<double>(run.size() - 1));
+  const auto k = std::min(static_cast<std::size_t>(x), run.size() - 2);
+  const double w = x - static_cast<double>(k);
+  return (1 - w) * column(run[k], c) + w * column(run[k + 1], c);
+}
+
+/// Per column range of a reference archive (max - min over its rows).
+std::array<double, 4> ranges(const Archive& ref) {
+  std::array<double, 4> lo, hi, r;
+  lo.fill(1e300);
+  hi.fill(-1e300);
+  for (std::size_t i = 0; i < ref.t.rows.size(); ++i)
+    for (int c = 0; c < 4; ++c) {
+      lo[c] = std::min(lo[c], ref.at(i, kCols[c]));
+      hi[c] = std::max(hi[c], ref.at(i, kCols[c]));
+    }
+  for (int c = 0; c < 4; ++c) r[c] = hi[c] - lo[c];
+  return r;
+}
+
+/// Fractional step of our run at a HEAD row: its step number, or (byF11) where our F11 equals the
+/// row's archived F11 = 1 + exx.
+double matchStep(const std::vector<mgd::PointState>& run, const Archive& ref, std::size_t row, bool byF11) {
+  const double k = ref.at(row, "step");
+  if (!byF11 || k < 1) return k;
+  const auto i = static_cast<std::size_t>(std::lround(k));
+  const double F = ref.at(row, "F11"), Fi = run[i].F(0, 0), Fprev = run[i - 1].F(0, 0);
+  return k - (F - Fi) / (Fprev - Fi);  // our F11 is linear in the step
+}
+
+struct HeadAgreement {
+  std::array<double, 4> byStep{}, byF11{};  // max over rows |ours - HEAD| / HEAD range
+  std::array<double, 4> last{};             // last row, |ours - HEAD| / |HEAD|, by step
+  double maxF11lag = 0;                     // max |HEAD F11 - ours| at the same step
+  std::size_t rows = 0;
+};
+
+HeadAgreement compareHead(const std::vector<mgd::PointState>& run, const Archive& ref) {
+  HeadAgreement a;
+  const auto range = ranges(ref);
+  for (std::size_t r = 0; r < ref.t.rows.size(); ++r) {
+    const auto k = static_cast<std::size_t>(std::lround(ref.at(r, "step")));
+    EXPECT_LT(k, run.size());
+    if (k >= run.size()) continue;
+    EXPECT_NEAR(run[k].t, ref.at(r, "t_s"), 1e-15);
+    a.maxF11lag = std::max(a.maxF11lag, std::abs(ref.at(r, "F11") - run[k].F(0, 0)));
+    for (int c = 0; c < 4; ++c) {
+      const double h = ref.at(r, kCols[c]);
+      a.byStep[c] = std::max(a.byStep[c], std::abs(column(run[k], c) - h) / range[c]);
+      a.byF11[c] = std::max(a.byF11[c], std::abs(columnAt(run, matchStep(run, ref, r, true), c) - h) / range[c]);
+      if (r + 1 == ref.t.rows.size()) a.last[c] = std::abs(column(run[k], c) - h) / std::abs(h);
+    }
+    ++a.rows;
+  }
+  return a;
+}
+
+void reportHead(const std::string& what, const HeadAgreement& a) {
+  std::printf("%s, %zu rows, max |diff|/range (T: of the rise):\n"
+              "  | match   | p       | seq     | T       | alpha   |\n"
+              "  | step    | %.1e | %.1e | %.1e | %.1e |\n"
+              "  | F11     | %.1e | %.1e | %.1e | %.1e |\n"
+              "  last row |diff|/|HEAD|: p %.1e  seq %.1e  T %.1e  alpha %.1e;  max |F11_HEAD - F11_ours| at a "
+              "step %.1e\n",
+              what.c_str(), a.rows, a.byStep[0], a.byStep[1], a.byStep[2], a.byStep[3], a.byF11[0], a.byF11[1],
+              a.byF11[2], a.byF11[3], a.last[0], a.last[1], a.last[2], a.last[3], a.maxF11lag);
+}
+
+void compatWithin1e3(const std::string& material) {
+  const Archive ref = loadHead(material);
+  const HeadAgreement a = compareHead(runHead(material, true), ref);
+  reportHead("HEMGEOS nairnCompat vs NairnMPM HEAD, " + material, a);
+  EXPECT_EQ(a.rows, 201u);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_LE(a.byStep[c], 1e-3) << kCols[c];
+    EXPECT_LE(a.byF11[c], 1e-3) << kCols[c];
+  }
+}
+
+TEST(NairnMPMHead, CopperCompatEveryRowWithin1e3) { compatWithin1e3("copper"); }
+TEST(NairnMPMHead, PmmaCompatEveryRowWithin1e3) { compatWithin1e3("pmma"); }
+
+void defaultExplore(const std::string& material) {
+  const Archive ref = loadHead(material);
+  const auto run = runHead(material, false);
+  const HeadAgreement a = compareHead(run, ref);
+  reportHead("HEMGEOS default vs NairnMPM HEAD, " + material, a);
+  const HeadAgreement dt = compareHead(run, loadHead(material, "2.5e-9"));
+  reportHead("HEMGEOS default vs NairnMPM HEAD dt 2.5e-9, " + material, dt);
+  // alpha weighted
+  const auto range = ranges(ref);
+  std::vector<double> W(run.size(), 0.0), Wh(run.size(), 0.0);
+  for (std::size_t k = 1; k < run.size(); ++k) {
+    const double J = run[k].J(), da = run[k].alpha - run[k - 1].alpha;
+    W[k] = W[k - 1] + std::cbrt(J * J) * da;
+    const double Gc = 0; (void)Gc;
+    Wh[k] = W[k];
+  }
+  double wW = 0, wA = 0;
+  for (std::size_t r = 0; r < ref.t.rows.size(); ++r) {
+    const auto k = static_cast<std::size_t>(std::lround(ref.at(r, "step")));
+    wW = std::max(wW, std::abs(W[k] - ref.at(r, "alpha")) / range[3]);
+    wA = std::max(wA, std::abs(run[k].alpha - ref.at(r, "alpha")) / range[3]);
+  }
+  std::printf("alpha: weighted %.2e unweighted %.2e; final W %.6f ours %.6f HEAD %.6f\n", wW, wA, W.back(),
+              run.back().alpha, ref.at(ref.t.rows.size() - 1, "alpha"));
+}
+TEST(NairnMPMHead, Explore) { defaultExplore("copper"); defaultExplore("pmma"); }
 
 }  // namespace
