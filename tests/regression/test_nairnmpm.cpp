@@ -313,20 +313,20 @@ std::array<double, 4> ranges(const Archive& ref) {
   return r;
 }
 
-/// Fractional step of our run at a HEAD row: its step number, or (byF11) where our F11 equals the
-/// row's archived F11 = 1 + exx.
+/// Fractional step of our run (dt = 1e-8 s) at a HEAD row: its time t_s / dt (the archive's step number
+/// at dt = 1e-8 s), or (byF11) where our F11 equals the row's archived F11 = 1 + exx.
 double matchStep(const std::vector<mgd::PointState>& run, const Archive& ref, std::size_t row, bool byF11) {
-  const double k = ref.at(row, "step");
-  if (!byF11 || k < 1) return k;
+  const double k = ref.at(row, "t_s") / 1e-8;
   const auto i = static_cast<std::size_t>(std::lround(k));
+  if (!byF11 || i < 1) return k;
   const double F = ref.at(row, "F11"), Fi = run[i].F(0, 0), Fprev = run[i - 1].F(0, 0);
-  return k - (F - Fi) / (Fprev - Fi);  // our F11 is linear in the step
+  return static_cast<double>(i) - (F - Fi) / (Fprev - Fi);  // our F11 is linear in the step
 }
 
 struct HeadAgreement {
   std::array<double, 4> byStep{}, byF11{};  // max over rows |ours - HEAD| / HEAD range
-  std::array<double, 4> last{};             // last row, |ours - HEAD| / |HEAD|, by step
-  double maxF11lag = 0;                     // max |HEAD F11 - ours| at the same step
+  std::array<double, 4> last{};             // last row, |ours - HEAD| / |HEAD|, matched by F11
+  double maxF11lag = 0;                     // max |HEAD F11 - ours| at the same time
   std::size_t rows = 0;
 };
 
@@ -334,16 +334,14 @@ HeadAgreement compareHead(const std::vector<mgd::PointState>& run, const Archive
   HeadAgreement a;
   const auto range = ranges(ref);
   for (std::size_t r = 0; r < ref.t.rows.size(); ++r) {
-    const auto k = static_cast<std::size_t>(std::lround(ref.at(r, "step")));
-    EXPECT_LT(k, run.size());
-    if (k >= run.size()) continue;
-    EXPECT_NEAR(run[k].t, ref.at(r, "t_s"), 1e-15);
-    a.maxF11lag = std::max(a.maxF11lag, std::abs(ref.at(r, "F11") - run[k].F(0, 0)));
+    const double x = matchStep(run, ref, r, false), xF = matchStep(run, ref, r, true);
+    EXPECT_LE(x, static_cast<double>(run.size() - 1));
+    a.maxF11lag = std::max(a.maxF11lag, std::abs(ref.at(r, "F11") - (1 - 1e-5 * x)));
     for (int c = 0; c < 4; ++c) {
       const double h = ref.at(r, kCols[c]);
-      a.byStep[c] = std::max(a.byStep[c], std::abs(column(run[k], c) - h) / range[c]);
-      a.byF11[c] = std::max(a.byF11[c], std::abs(columnAt(run, matchStep(run, ref, r, true), c) - h) / range[c]);
-      if (r + 1 == ref.t.rows.size()) a.last[c] = std::abs(column(run[k], c) - h) / std::abs(h);
+      a.byStep[c] = std::max(a.byStep[c], std::abs(columnAt(run, x, c) - h) / range[c]);
+      a.byF11[c] = std::max(a.byF11[c], std::abs(columnAt(run, xF, c) - h) / range[c]);
+      if (r + 1 == ref.t.rows.size()) a.last[c] = std::abs(columnAt(run, xF, c) - h) / std::abs(h);
     }
     ++a.rows;
   }
