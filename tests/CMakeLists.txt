@@ -49,6 +49,24 @@ add_test(NAME regression.copper_thermal_constrained COMMAND ${MGD_RUN_SCENE} cop
          reference/closed_form/copper_thermal_constrained.csv --columns T_K,U_J_kg,p_MPa,sxx_MPa,syy_MPa,szz_MPa
          --rtol 1e-7 --atol 1e-6)
 
+# Large simple shear F12: 0 -> 5 of the elastic seed PMMA (closed forms: reference/README.md) and its plastic
+# twins (converged runs).  Tolerances at least 15x the default integrator's measured max |a - b| per column:
+# elastic MGEOS (Jaumann) stresses 1.4e-5 MPa, U 4.3e-3 J/kg; elastic HEMGEOS stresses 2.7e-7 MPa (sxy 1e-12),
+# U 9e-5 J/kg; plastic pair stresses 3.6e-6 MPa, U 1.4e-3 J/kg, T 1.3e-8 K, alpha 5.4e-10, J exact.  The
+# incremental integrator at 10000 steps misses each by far more (p lags one step: 4.9 MPa for HEMGEOS).
+set(MGD_SHEAR_COLUMNS --columns F12,sxx_MPa,syy_MPa,szz_MPa,sxy_MPa,p_MPa,U_J_kg --tol F12=0:1e-14)
+add_test(NAME regression.simple_shear_gamma5_mgeos COMMAND ${MGD_RUN_SCENE} simple_shear_gamma5_mgeos
+         reference/closed_form/simple_shear_gamma5_mgeos.csv ${MGD_SHEAR_COLUMNS} --rtol 1e-7 --atol 1e-4
+         --tol U_J_kg=1e-7:0.05)
+add_test(NAME regression.simple_shear_gamma5_hemgeos COMMAND ${MGD_RUN_SCENE} simple_shear_gamma5_hemgeos
+         reference/closed_form/simple_shear_gamma5_hemgeos.csv ${MGD_SHEAR_COLUMNS} --rtol 1e-9 --atol 5e-6
+         --tol U_J_kg=1e-9:2e-3)
+foreach(scene simple_shear_gamma5_plastic_mgeos simple_shear_gamma5_plastic_hemgeos)
+  add_test(NAME regression.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} reference/converged/${scene}.csv
+           --columns sxx_MPa,syy_MPa,szz_MPa,sxy_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J --rtol 1e-7 --atol 5e-5
+           --tol U_J_kg=1e-7:0.02 --tol T_K=1e-9:1e-6 --tol alpha=1e-7:1e-8 --tol J=0:1e-12)
+endforeach()
+
 # The work-precision bench in its quick form (about 20 s here): it fails if a reference is not agreed
 # by two integrators or if the speed target on the copper scenes is missed.
 add_test(NAME bench.quick COMMAND $<TARGET_FILE:mgdriver> bench --quick --paths ${PROJECT_SOURCE_DIR}/paths
