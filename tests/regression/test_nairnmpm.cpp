@@ -262,17 +262,22 @@ Archive loadHead(const std::string& material, const std::string& dt = "1e-8") {
   return {mgd::parseCsv(mgd::readTextFile(f), f, true)};
 }
 
-/// The shipped path as HEMGEOSMaterial (nairnCompat 1 or the default consistent update), 10 000 steps
-/// of 1e-8 s, every step written.
-std::vector<mgd::PointState> runHead(const std::string& material, bool compat) {
+/// The shipped path as HEMGEOSMaterial (nairnCompat 1, or the default consistent update), every step
+/// written.
+mgd::Scene headScene(const std::string& material, bool compat) {
   std::string text = mgd::readTextFile(kSrc + "/paths/" + material + "_uniaxial_strain_1e3.path");
   replaceOnce(text, "\"MGEOSMaterial\"", "\"HEMGEOSMaterial\"");
   if (compat) replaceOnce(text, "\nDone", "\n  nairnCompat 1\nDone");
   replaceOnce(text, "Output rows 201", "Output every");
+  return mgd::parseScene(text, material + (compat ? " (HEMGEOS nairnCompat)" : " (HEMGEOS)"));
+}
+
+/// That scene run incrementally at HEAD's dt = 1e-8 s: 10 000 steps to F11 = 0.9.
+std::vector<mgd::PointState> runHead(const std::string& material, bool compat) {
   mgd::RunOptions opt;
   opt.integrator = "incremental";
   opt.steps = 10000;
-  const auto rep = mgd::runScene(mgd::parseScene(text, material + " (HEMGEOS, 10000 steps)"), opt);
+  const auto rep = mgd::runScene(headScene(material, compat), opt);
   EXPECT_TRUE(rep.result.ok) << rep.result.failure;
   std::vector<mgd::PointState> out;
   for (const auto& r : rep.result.rows) out.push_back(r.state);
@@ -373,31 +378,108 @@ void compatWithin1e3(const std::string& material) {
 TEST(NairnMPMHead, CopperCompatEveryRowWithin1e3) { compatWithin1e3("copper"); }
 TEST(NairnMPMHead, PmmaCompatEveryRowWithin1e3) { compatWithin1e3("pmma"); }
 
-void defaultExplore(const std::string& material) {
+struct Explained {
+  double alphaUnweighted = 0, alphaJ23 = 0, alphaHardening = 0;  // max |.| / alpha range, plastic rows
+  double offsetLo = 1e300, offsetHi = -1e300;                     // HEAD seq / K(its state) - 1
+  double offsetCompat = 0;      // max |HEAD offset - our nairnCompat run's offset|
+  double seqPredicted = 0;      // max |K(weighted alpha, weighted rate, our T)(1 + HEAD offset) - seq| / range
+  double seqLinear = 0;         // PMMA: max |seq - (40 + 1500 alpha)| / seq range, HEAD rows
+  double seqByAlpha = 0;        // PMMA: max |(seq_ours - seq_HEAD) - 1500 (alpha_ours - alpha_HEAD)| / range
+  double Tunexplained = 0, Tcorrected = 0;  // max |T_ours - T_HEAD| / rise, without / with HEAD's dissipation
+  double phiOurs = 0, phiHead = 0;          // final dissipation, J/kg
+};
+
+Explained explain(const std::string& material) {
+  Explained e;
   const Archive ref = loadHead(material);
   const auto run = runHead(material, false);
-  const HeadAgreement a = compareHead(run, ref);
-  reportHead("HEMGEOS default vs NairnMPM HEAD, " + material, a);
-  const HeadAgreement dt = compareHead(run, loadHead(material, "2.5e-9"));
-  reportHead("HEMGEOS default vs NairnMPM HEAD dt 2.5e-9, " + material, dt);
-  // alpha weighted
+  const auto compat = runHead(material, true);
+  const mgd::Scene scene = headScene(material, false);
+  const mgd::MGEOSModel model(scene.material(), 298.0);
+  const mgd::Scene cscene = headScene(material, true);
+  const mgd::MGEOSModel cmodel(cscene.material(), 298.0);
+  const auto& law = model.hardening();
+  const double G = scene.material().G, Cv = scene.material().Cv, gamma0 = scene.material().eos.gamma0;
   const auto range = ranges(ref);
-  std::vector<double> W(run.size(), 0.0), Wh(run.size(), 0.0);
-  for (std::size_t k = 1; k < run.size(); ++k) {
-    const double J = run[k].J(), da = run[k].alpha - run[k - 1].alpha;
-    W[k] = W[k - 1] + std::cbrt(J * J) * da;
-    const double Gc = 0; (void)Gc;
-    Wh[k] = W[k];
+  const std::size_t n = run.size(), rows = ref.t.rows.size();
+  // (a) alpha weighted per step.
+  std::vector<double> W(n, 0.0), WH(n, 0.0);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double J = run[k].J(), J23 = std::cbrt(J * J), da = run[k].alpha - run[k - 1].alpha;
+    const double Gc = G * run[k].Be.trace() / 3.0 / J;
+    const mgd::FlowArgs a{run[k].alpha, run[k].alphaRate, run[k - 1].T, run[k].p, J};
+    const double H = mgd::flowSlopes(law, a).dAlpha;
+    W[k] = W[k - 1] + J23 * da;
+    WH[k] = WH[k - 1] + da * (3 * Gc + H) / (3 * Gc / J23 + H);
   }
-  double wW = 0, wA = 0;
-  for (std::size_t r = 0; r < ref.t.rows.size(); ++r) {
-    const auto k = static_cast<std::size_t>(std::lround(ref.at(r, "step")));
-    wW = std::max(wW, std::abs(W[k] - ref.at(r, "alpha")) / range[3]);
-    wA = std::max(wA, std::abs(run[k].alpha - ref.at(r, "alpha")) / range[3]);
+  auto at = [&](const std::vector<double>& v, double x) {
+    const auto k = std::min(static_cast<std::size_t>(x), n - 2);
+    const double w = x - static_cast<double>(k);
+    return (1 - w) * v[k] + w * v[k + 1];
+  };
+  for (std::size_t r = 1; r < rows; ++r) {
+    const double x = matchStep(run, ref, r, true), ah = ref.at(r, "alpha");
+    e.alphaUnweighted = std::max(e.alphaUnweighted, std::abs(columnAt(run, x, 3) - ah) / range[3]);
+    e.alphaJ23 = std::max(e.alphaJ23, std::abs(at(W, x) - ah) / range[3]);
+    e.alphaHardening = std::max(e.alphaHardening, std::abs(at(WH, x) - ah) / range[3]);
   }
-  std::printf("alpha: weighted %.2e unweighted %.2e; final W %.6f ours %.6f HEAD %.6f\n", wW, wA, W.back(),
-              run.back().alpha, ref.at(ref.t.rows.size() - 1, "alpha"));
+  // (b) seq.
+  for (std::size_t r = 40; r < rows; ++r) {
+    const double x = matchStep(run, ref, r, true);
+    const auto k = static_cast<std::size_t>(std::lround(x));
+    const double rate = (ref.at(r, "alpha") - ref.at(r - 1, "alpha")) / (ref.at(r, "t_s") - ref.at(r - 1, "t_s"));
+    const double Jh = ref.at(r, "F11");
+    const mgd::FlowArgs ah{ref.at(r, "alpha"), rate, ref.at(r, "T_K"), ref.at(r, "p_MPa") * 1e6, Jh};
+    const double Kh = mgd::flowStress(cmodel.hardening(), ah) * 1e-6, seqh = ref.at(r, "seq_MPa");
+    const double off = seqh / Kh - 1;
+    e.offsetLo = std::min(e.offsetLo, off);
+    e.offsetHi = std::max(e.offsetHi, off);
+    const mgd::PointState& c = compat[k];
+    const mgd::FlowArgs ac{c.alpha, c.alphaRate, compat[k - 1].T, c.p, c.J()};
+    const double offc = mgd::vonMises(c.s) / mgd::flowStress(cmodel.hardening(), ac) - 1;
+    e.offsetCompat = std::max(e.offsetCompat, std::abs(offc - off));
+    const double J = run[k].J();
+    const mgd::FlowArgs ap{at(W, x), run[k].alphaRate * std::cbrt(J * J), run[k - 1].T, run[k].p, J};
+    const double pred = mgd::flowStress(law, ap) * 1e-6 * (1 + off);
+    e.seqPredicted = std::max(e.seqPredicted, std::abs(pred - seqh) / range[1]);
+  }
+  if (material == "pmma")
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double ah = ref.at(r, "alpha"), seqh = ref.at(r, "seq_MPa");
+      if (ah <= 0) continue;
+      e.seqLinear = std::max(e.seqLinear, std::abs(seqh - (40 + 1500 * ah)) / range[1]);
+      const double x = matchStep(run, ref, r, true);
+      e.seqByAlpha = std::max(e.seqByAlpha, std::abs(columnAt(run, x, 1) - seqh - 1500 * (columnAt(run, x, 3) - ah)) / range[1]);
+    }
+  // (c) T.
+  auto phiAt = [&](double x) {
+    const auto k = std::min(static_cast<std::size_t>(x), n - 2);
+    const double w = x - static_cast<double>(k);
+    return (1 - w) * run[k].phi + w * run[k + 1].phi;
+  };
+  for (std::size_t r = 1; r < rows; ++r) {
+    const double x = matchStep(run, ref, r, true) - 1;  // HEAD's T lags a step (compat test)
+    const double Jr = ref.at(r, "F11");
+    double dT = 0;
+    for (std::size_t i = 1; i <= r; ++i) {
+      const double dphiH = ref.at(i, "plastic_energy_J_per_kg") - ref.at(i - 1, "plastic_energy_J_per_kg");
+      const double xi = matchStep(run, ref, i, true) - 1, xi0 = i == 1 ? 0.0 : matchStep(run, ref, i - 1, true) - 1;
+      const double dphiO = phiAt(std::max(xi, 0.0)) - phiAt(std::max(xi0, 0.0));
+      const double Jmid = 0.5 * (ref.at(i, "F11") + ref.at(i - 1, "F11"));
+      dT += std::exp(-gamma0 * (Jr - Jmid)) * (dphiH - dphiO) / Cv;
+    }
+    const double To = columnAt(run, std::max(x, 0.0), 2), Th = ref.at(r, "T_K");
+    e.Tunexplained = std::max(e.Tunexplained, std::abs(To - Th) / range[2]);
+    e.Tcorrected = std::max(e.Tcorrected, std::abs(To + dT - Th) / range[2]);
+  }
+  e.phiOurs = run.back().phi;
+  e.phiHead = ref.at(rows - 1, "plastic_energy_J_per_kg");
+  std::printf("%s: alpha unweighted %.2e J23 %.2e hard %.2e; offset [%.4f, %.4f] vs compat %.1e; seq pred %.2e; "
+              "seqLinear %.1e seqByAlpha %.1e; T %.2e corrected %.2e; phi %.2f vs %.2f\n",
+              material.c_str(), e.alphaUnweighted, e.alphaJ23, e.alphaHardening, e.offsetLo, e.offsetHi,
+              e.offsetCompat, e.seqPredicted, e.seqLinear, e.seqByAlpha, e.Tunexplained, e.Tcorrected, e.phiOurs,
+              e.phiHead);
+  return e;
 }
-TEST(NairnMPMHead, Explore) { defaultExplore("copper"); defaultExplore("pmma"); }
-
+TEST(NairnMPMHead, Explore) { explain("copper"); explain("pmma"); }
 }  // namespace
