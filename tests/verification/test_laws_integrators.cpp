@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <string>
 
@@ -78,5 +79,41 @@ INSTANTIATE_TEST_SUITE_P(ShippedScenes, LawIntegrators,
                          ::testing::Values("copper_scgl_uniaxial_strain_1e5", "tungsten_sl_uniaxial_strain_1e4",
                                            "pmma_nonlinear_uniaxial_strain_1e3", "pmma_nonlinear2_uniaxial_stress_1e3",
                                            "copper_hemgeos_uniaxial_strain_1e3"));
+
+}  // namespace
+
+namespace {
+
+// Steinberg-Lund across its rate regimes (issue 5 item 1): the shipped tungsten scene with the ramp and
+// hold shortened to total strain rates 1e2, 1e6 and 1e8 /s.  At 1e2 /s the plastic rate is inside SL's
+// rate range (viscoplastic mode), at 1e8 /s it exceeds edot(Y_P) (about 7.5e4 /s for these constants:
+// 1/(1/C1 + C2/Y_P)), where Y_T is capped at Y_P (the RateCapped mode of the continuous integrators).
+// The error-controlled run and `incremental` (40000 steps) agree in every regime.  Measured scaled
+// differences: <= 2e-5.
+TEST(LawIntegratorsSL, RateRegimesAgree) {
+  const std::string base = mgd::readTextFile(std::string(MGD_SOURCE_DIR) + "/paths/tungsten_sl_uniaxial_strain_1e4.path");
+  for (double rate : {1e2, 1e6, 1e8}) {
+    std::string text = base;
+    char ramp[64], hold[64];
+    std::snprintf(ramp, sizeof ramp, "  Ramp %.17g F11 0.9", 0.1 / rate);
+    std::snprintf(hold, sizeof hold, "  Hold %.17g", 0.1 / rate);
+    text.replace(text.find("  Ramp 1e-5 F11 0.9"), std::string("  Ramp 1e-5 F11 0.9").size(), ramp);
+    text.replace(text.find("  Hold 2e-6"), std::string("  Hold 2e-6").size(), hold);
+    const mgd::Scene scene = mgd::parseScene(text, "sl_rate.path");
+    mgd::RunOptions a;
+    const mgd::RunResult ra = mgd::runScene(scene, a).result;
+    mgd::RunOptions b;
+    b.integrator = "incremental";
+    b.integratorGiven = true;
+    b.steps = 40000;
+    const mgd::RunResult rb = mgd::runScene(scene, b).result;
+    ASSERT_TRUE(ra.ok) << rate << ": " << ra.failure;
+    ASSERT_TRUE(rb.ok) << rate << ": " << rb.failure;
+    const double e = scaledError(rb, ra);
+    RecordProperty("difference_rate_" + std::to_string(static_cast<long>(rate)), std::to_string(e));
+    EXPECT_LT(e, 1e-4) << "total strain rate " << rate << " /s";
+    EXPECT_GT(ra.rows.back().state.alpha, 0.05) << rate;
+  }
+}
 
 }  // namespace
