@@ -11,6 +11,10 @@
 // NairnMPM2015Data.* check, from the 2015 archive alone, the three things nairnCompat reproduces
 // beyond notes §2.2 (src/material/mgeos.cpp, compat branch), so the explanation of each former
 // difference is tested, not asserted.
+//
+// NairnMPMHead.* compare HEMGEOSMaterial with NairnMPM HEAD (7f47b022, hyperelastic HEMGEOSMaterial) on
+// the same path: nairnCompat at every row, and the default consistent update with a test of the
+// explanation of each column that differs by more than 1e-3 (see the comments there).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -331,7 +335,8 @@ double matchStep(const std::vector<mgd::PointState>& run, const Archive& ref, st
 struct HeadAgreement {
   std::array<double, 4> byStep{}, byF11{};  // max over rows |ours - HEAD| / HEAD range
   std::array<double, 4> last{};             // last row, |ours - HEAD| / |HEAD|, matched by F11
-  double maxF11lag = 0;                     // max |HEAD F11 - ours| at the same time
+  double TlagF11 = 0;   // T matched by F11 and taken one step earlier (HEAD's archived T lags a step)
+  double maxF11lag = 0; // max |HEAD F11 - ours| at the same time
   std::size_t rows = 0;
 };
 
@@ -348,6 +353,7 @@ HeadAgreement compareHead(const std::vector<mgd::PointState>& run, const Archive
       a.byF11[c] = std::max(a.byF11[c], std::abs(columnAt(run, xF, c) - h) / range[c]);
       if (r + 1 == ref.t.rows.size()) a.last[c] = std::abs(columnAt(run, xF, c) - h) / std::abs(h);
     }
+    a.TlagF11 = std::max(a.TlagF11, std::abs(columnAt(run, xF - 1, 2) - ref.at(r, "T_K")) / range[2]);
     ++a.rows;
   }
   return a;
@@ -355,131 +361,228 @@ HeadAgreement compareHead(const std::vector<mgd::PointState>& run, const Archive
 
 void reportHead(const std::string& what, const HeadAgreement& a) {
   std::printf("%s, %zu rows, max |diff|/range (T: of the rise):\n"
-              "  | match   | p       | seq     | T       | alpha   |\n"
-              "  | step    | %.1e | %.1e | %.1e | %.1e |\n"
-              "  | F11     | %.1e | %.1e | %.1e | %.1e |\n"
-              "  last row |diff|/|HEAD|: p %.1e  seq %.1e  T %.1e  alpha %.1e;  max |F11_HEAD - F11_ours| at a "
-              "step %.1e\n",
+              "  | rows matched by | p       | seq     | T       | alpha   |\n"
+              "  | step            | %.1e | %.1e | %.1e | %.1e |\n"
+              "  | F11             | %.1e | %.1e | %.1e | %.1e |\n"
+              "  F11-matched T one step earlier %.1e; last row |diff|/|HEAD| (by F11): p %.1e  seq %.1e  T %.1e  "
+              "alpha %.1e; max |F11_HEAD - F11_ours| at the same step %.1e\n",
               what.c_str(), a.rows, a.byStep[0], a.byStep[1], a.byStep[2], a.byStep[3], a.byF11[0], a.byF11[1],
-              a.byF11[2], a.byF11[3], a.last[0], a.last[1], a.last[2], a.last[3], a.maxF11lag);
+              a.byF11[2], a.byF11[3], a.TlagF11, a.last[0], a.last[1], a.last[2], a.last[3], a.maxF11lag);
 }
 
+// Rows by step or by F11: HEAD's F lags the imposed one (first-order series of its F update, README of
+// reference/nairnmpm), by 5e-7 at the end, i.e. 0.05 of a step. Its stress, J and plastic strain are
+// functions of its own F, so the row is the state at its archived F11: matching by F11 takes p, seq and
+// alpha from ~5e-6 down to <= 5e-7 (copper alpha 5e-10). T is not changed by it: HEAD adds a step's
+// adiabatic temperature rise in the particle update after that step's archive (notes §4.3,
+// IncrementHeatEnergy), so its archived T is one step behind; with that lag T agrees to < 1e-8.
 void compatWithin1e3(const std::string& material) {
   const Archive ref = loadHead(material);
   const HeadAgreement a = compareHead(runHead(material, true), ref);
-  reportHead("HEMGEOS nairnCompat vs NairnMPM HEAD, " + material, a);
+  reportHead("HEMGEOS nairnCompat vs NairnMPM HEAD 7f47b022, " + material, a);
   EXPECT_EQ(a.rows, 201u);
   for (int c = 0; c < 4; ++c) {
     EXPECT_LE(a.byStep[c], 1e-3) << kCols[c];
     EXPECT_LE(a.byF11[c], 1e-3) << kCols[c];
   }
+  EXPECT_LT(a.byF11[0], 0.2 * a.byStep[0]);  // p: the row is the state at HEAD's F11
+  EXPECT_LT(a.byF11[3], 0.2 * a.byStep[3]);  // alpha
+  EXPECT_LT(a.TlagF11, 1e-7);                // T: the archive's one-step lag
 }
 
 TEST(NairnMPMHead, CopperCompatEveryRowWithin1e3) { compatWithin1e3("copper"); }
 TEST(NairnMPMHead, PmmaCompatEveryRowWithin1e3) { compatWithin1e3("pmma"); }
 
+// The default (consistent) HEMGEOS update against HEAD. p agrees within 1e-3; alpha, seq and T do not,
+// and each is explained below (rows matched by F11, T one step earlier, as in the compat test).
+//
+// (a) alpha: the J^(5/3) of notes §7.3 and the Kirchhoff-level mu_bar of §4.3 step 8. In seq form (on
+// the Cauchy level, Gc = mu_bar/J = G tr(Be_bar)/(3J) the Cauchy shear modulus, Delta the elastic
+// trial increment of a step, Y the flow stress, H = dY/dalpha):
+//   consistent: seq_{n+1} = seq_n + Delta - 3 Gc dalpha = Y_{n+1}, so in steady flow
+//               dalpha (3 Gc + H) = Delta - (the part of Y_{n+1} - Y_n not due to alpha).
+//   HEAD: the return uses mu_bar = J Gc, so the written stress is trial - 3 J Gc dalpha' = Y_{n+1}, but
+//         the kept Be relaxes by 3 J Gc dalpha' / J^(5/3) = 3 Gc J^(-2/3) dalpha' on the Cauchy level:
+//         the kept state is Y_{n+1} - 3 Gc dalpha' (J^(-2/3) - J) below the surface, and the next trial
+//         starts from it. With dalpha'_n = dalpha'_{n+1}:  dalpha' (3 Gc J^(-2/3) + H) = the same right side.
+//   So dalpha_HEAD / dalpha_consistent = (3 Gc + H) / (3 Gc J^(-2/3) + H), which is J^(2/3) when
+//   H << 3 Gc (copper: H ~ 0.6 GPa, 3 Gc ~ 160 GPa) but not for PMMA (H = 1.5 GPa, 3 Gc = 3.6 GPa).
+//   Tested: this factor, with Gc and H of our run, integrated over our steps, reproduces HEAD's alpha.
+// (b) seq: copper's JC return stops short of its root in HEAD as in 2015 (nairnLambda in mgeos.cpp):
+//   HEAD's seq is above K(its alpha, rate, T) (rate = d alpha/dt between its rows) by 1.0-1.6 % from
+//   step 251 on (before it, at the knee, alpha < 4e-4 and the rate between rows is undefined), the 2015 band [1 %, 2 %] of NairnMPM2015Data.ItsJohnsonCookStressIsAboveTheFlowStressAtItsRate,
+//   and our nairnCompat run shows the same offset. Our converged seq is K at our state; with the
+//   weighted alpha of (a), its rate, and HEAD's offset, K reproduces HEAD's seq. PMMA (Linear, closed
+//   form in both) has no offset: seq = 40 + 1500 alpha MPa in HEAD and ours, so its seq difference is
+//   1500 MPa times the alpha difference of (a).
+// (c) T: the dissipation. Ours is J K(0) dalpha/rho0 (SPEC §3.3); HEAD's is lambda (s_stored:n) -
+//   dalpha [K(alpha_1) - K(0)] (notes §4.3, §7.7), archived as plastic_energy. T obeys dT = -gamma0 T dJ
+//   + dphi/Cv in both, so heat dphi added at J' is worth exp(-gamma0 (J - J')) dphi/Cv at J. Adding
+//   that integral of (phi_HEAD - phi_ours) to our T gives HEAD's T; the HEAD archive itself follows its
+//   dissipation formula (checked from its own columns).
+// The time step is not needed: HEAD's dt = 1e-8 and 2.5e-9 final states differ by ~2e-5 (README there).
 struct Explained {
-  double alphaUnweighted = 0, alphaJ23 = 0, alphaHardening = 0;  // max |.| / alpha range, plastic rows
-  double offsetLo = 1e300, offsetHi = -1e300;                     // HEAD seq / K(its state) - 1
-  double offsetCompat = 0;      // max |HEAD offset - our nairnCompat run's offset|
-  double seqPredicted = 0;      // max |K(weighted alpha, weighted rate, our T)(1 + HEAD offset) - seq| / range
-  double seqLinear = 0;         // PMMA: max |seq - (40 + 1500 alpha)| / seq range, HEAD rows
-  double seqByAlpha = 0;        // PMMA: max |(seq_ours - seq_HEAD) - 1500 (alpha_ours - alpha_HEAD)| / range
-  double Tunexplained = 0, Tcorrected = 0;  // max |T_ours - T_HEAD| / rise, without / with HEAD's dissipation
-  double phiOurs = 0, phiHead = 0;          // final dissipation, J/kg
+  double alphaUnweighted = 0, alphaJ23 = 0, alphaFactor = 0;  // max |. - alpha_HEAD| / alpha range
+  double offsetLo = 1e300, offsetHi = -1e300;  // HEAD seq / K(its alpha, rate, T) - 1 (rows from step 251)
+  double offsetCompat = 0;  // max |HEAD offset - our nairnCompat run's offset|
+  double seqPredicted = 0;  // max |K(weighted alpha, weighted rate, our T) (1 + HEAD offset) - seq_HEAD| / range
+  double seqKnee = 0;       // max |seq_ours - seq_HEAD| / range over steps 50-201 (not explained by a test)
+  double seqLinear = 0;     // max |seq_HEAD - (40 + 1500 alpha_HEAD)| / range (PMMA)
+  double seqByAlpha = 0;    // max |(seq_ours - seq_HEAD) - 1500 MPa (alpha_ours - alpha_HEAD)| / range (PMMA)
+  double Traw = 0, Tcorrected = 0;  // max |T_ours (+ the dissipation difference) - T_HEAD| / rise
+  double phiFormula = 0;            // max |HEAD's dissipation formula on its columns - its phi| / final phi
+  double phiOurs = 0, phiHead = 0;  // final dissipation, J/kg
 };
 
-Explained explain(const std::string& material) {
+Explained explain(const std::string& material, const std::vector<mgd::PointState>& run) {
   Explained e;
   const Archive ref = loadHead(material);
-  const auto run = runHead(material, false);
   const auto compat = runHead(material, true);
-  const mgd::Scene scene = headScene(material, false);
-  const mgd::MGEOSModel model(scene.material(), 298.0);
-  const mgd::Scene cscene = headScene(material, true);
-  const mgd::MGEOSModel cmodel(cscene.material(), 298.0);
+  const mgd::Scene scene = headScene(material, false), cscene = headScene(material, true);
+  const mgd::MGEOSModel model(scene.material(), 298.0), cmodel(cscene.material(), 298.0);
   const auto& law = model.hardening();
+  const auto& claw = cmodel.hardening();  // HEAD's JC (rate floor 0.5; no difference once plastic)
   const double G = scene.material().G, Cv = scene.material().Cv, gamma0 = scene.material().eos.gamma0;
+  const double rho0 = scene.material().eos.rho0;
   const auto range = ranges(ref);
   const std::size_t n = run.size(), rows = ref.t.rows.size();
-  // (a) alpha weighted per step.
-  std::vector<double> W(n, 0.0), WH(n, 0.0);
-  for (std::size_t k = 1; k < n; ++k) {
-    const double J = run[k].J(), J23 = std::cbrt(J * J), da = run[k].alpha - run[k - 1].alpha;
-    const double Gc = G * run[k].Be.trace() / 3.0 / J;
-    const mgd::FlowArgs a{run[k].alpha, run[k].alphaRate, run[k - 1].T, run[k].p, J};
-    const double H = mgd::flowSlopes(law, a).dAlpha;
-    W[k] = W[k - 1] + J23 * da;
-    WH[k] = WH[k - 1] + da * (3 * Gc + H) / (3 * Gc / J23 + H);
-  }
   auto at = [&](const std::vector<double>& v, double x) {
+    x = std::max(x, 0.0);
     const auto k = std::min(static_cast<std::size_t>(x), n - 2);
     const double w = x - static_cast<double>(k);
     return (1 - w) * v[k] + w * v[k + 1];
   };
+
+  // (a) alpha_HEAD against our alpha weighted step by step.
+  std::vector<double> W(n, 0.0), WF(n, 0.0), phi(n, 0.0);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double J = run[k].J(), J23 = std::cbrt(J * J), da = run[k].alpha - run[k - 1].alpha;
+    const double Gc = G * run[k].Be.trace() / 3.0 / J;
+    const double H = mgd::flowSlopes(law, {run[k].alpha, run[k].alphaRate, run[k - 1].T, run[k].p, J}).dAlpha;
+    W[k] = W[k - 1] + J23 * da;
+    WF[k] = WF[k - 1] + (std::isfinite(H) ? da * (3 * Gc + H) / (3 * Gc / J23 + H) : da);  // H(0) = inf for JC
+    phi[k] = run[k].phi;
+  }
   for (std::size_t r = 1; r < rows; ++r) {
     const double x = matchStep(run, ref, r, true), ah = ref.at(r, "alpha");
     e.alphaUnweighted = std::max(e.alphaUnweighted, std::abs(columnAt(run, x, 3) - ah) / range[3]);
     e.alphaJ23 = std::max(e.alphaJ23, std::abs(at(W, x) - ah) / range[3]);
-    e.alphaHardening = std::max(e.alphaHardening, std::abs(at(WH, x) - ah) / range[3]);
+    e.alphaFactor = std::max(e.alphaFactor, std::abs(at(WF, x) - ah) / range[3]);
   }
-  // (b) seq.
-  for (std::size_t r = 40; r < rows; ++r) {
+
+  // (b) seq: HEAD's offset above its flow stress, the same offset in our nairnCompat run, and HEAD's seq
+  // predicted from our default run.
+  for (std::size_t r = 1; r < 5; ++r) {  // steps 50-201: the knee, alpha < 4e-4
+    const double x = matchStep(run, ref, r, true);
+    e.seqKnee = std::max(e.seqKnee, std::abs(columnAt(run, x, 1) - ref.at(r, "seq_MPa")) / range[1]);
+  }
+  for (std::size_t r = 5; r < rows; ++r) {  // from step 251 (alpha 7e-4), where d alpha/dt between rows is defined
+    if (!(ref.at(r - 1, "alpha") > 0)) continue;  // PMMA: elastic up to step ~1800
     const double x = matchStep(run, ref, r, true);
     const auto k = static_cast<std::size_t>(std::lround(x));
     const double rate = (ref.at(r, "alpha") - ref.at(r - 1, "alpha")) / (ref.at(r, "t_s") - ref.at(r - 1, "t_s"));
-    const double Jh = ref.at(r, "F11");
-    const mgd::FlowArgs ah{ref.at(r, "alpha"), rate, ref.at(r, "T_K"), ref.at(r, "p_MPa") * 1e6, Jh};
-    const double Kh = mgd::flowStress(cmodel.hardening(), ah) * 1e-6, seqh = ref.at(r, "seq_MPa");
-    const double off = seqh / Kh - 1;
+    const mgd::FlowArgs ah{ref.at(r, "alpha"), rate, ref.at(r, "T_K"), ref.at(r, "p_MPa") * 1e6, ref.at(r, "F11")};
+    const double seqh = ref.at(r, "seq_MPa"), off = seqh / (mgd::flowStress(claw, ah) * 1e-6) - 1;
     e.offsetLo = std::min(e.offsetLo, off);
     e.offsetHi = std::max(e.offsetHi, off);
     const mgd::PointState& c = compat[k];
     const mgd::FlowArgs ac{c.alpha, c.alphaRate, compat[k - 1].T, c.p, c.J()};
-    const double offc = mgd::vonMises(c.s) / mgd::flowStress(cmodel.hardening(), ac) - 1;
-    e.offsetCompat = std::max(e.offsetCompat, std::abs(offc - off));
-    const double J = run[k].J();
-    const mgd::FlowArgs ap{at(W, x), run[k].alphaRate * std::cbrt(J * J), run[k - 1].T, run[k].p, J};
-    const double pred = mgd::flowStress(law, ap) * 1e-6 * (1 + off);
-    e.seqPredicted = std::max(e.seqPredicted, std::abs(pred - seqh) / range[1]);
+    e.offsetCompat = std::max(e.offsetCompat, std::abs(mgd::vonMises(c.s) / mgd::flowStress(claw, ac) - 1 - off));
+    const double J = run[k].J(), ratio = (WF[k] - WF[k - 1]) / (run[k].alpha - run[k - 1].alpha);
+    const mgd::FlowArgs ap{at(WF, x), run[k].alphaRate * ratio, run[k - 1].T, run[k].p, J};
+    e.seqPredicted = std::max(e.seqPredicted, std::abs(mgd::flowStress(law, ap) * 1e-6 * (1 + off) - seqh) / range[1]);
   }
-  if (material == "pmma")
-    for (std::size_t r = 0; r < rows; ++r) {
-      const double ah = ref.at(r, "alpha"), seqh = ref.at(r, "seq_MPa");
-      if (ah <= 0) continue;
-      e.seqLinear = std::max(e.seqLinear, std::abs(seqh - (40 + 1500 * ah)) / range[1]);
-      const double x = matchStep(run, ref, r, true);
-      e.seqByAlpha = std::max(e.seqByAlpha, std::abs(columnAt(run, x, 1) - seqh - 1500 * (columnAt(run, x, 3) - ah)) / range[1]);
-    }
-  // (c) T.
-  auto phiAt = [&](double x) {
-    const auto k = std::min(static_cast<std::size_t>(x), n - 2);
-    const double w = x - static_cast<double>(k);
-    return (1 - w) * run[k].phi + w * run[k + 1].phi;
-  };
+  for (std::size_t r = 0; r < rows && material == "pmma"; ++r) {
+    const double ah = ref.at(r, "alpha"), seqh = ref.at(r, "seq_MPa"), x = matchStep(run, ref, r, true);
+    if (!(ah > 0)) continue;  // elastic rows: seq below the yield
+    e.seqLinear = std::max(e.seqLinear, std::abs(seqh - (40 + 1500 * ah)) / range[1]);
+    const double dseq = columnAt(run, x, 1) - seqh, dalpha = columnAt(run, x, 3) - ah;
+    e.seqByAlpha = std::max(e.seqByAlpha, std::abs(dseq - 1500 * dalpha) / range[1]);
+  }
+
+  // (c) T: our T plus the temperature HEAD's extra (here: smaller) dissipation leaves at each row.
+  const double phiEnd = ref.at(rows - 1, "plastic_energy_J_per_kg");
+  double phiSum = 0;
   for (std::size_t r = 1; r < rows; ++r) {
-    const double x = matchStep(run, ref, r, true) - 1;  // HEAD's T lags a step (compat test)
-    const double Jr = ref.at(r, "F11");
     double dT = 0;
     for (std::size_t i = 1; i <= r; ++i) {
       const double dphiH = ref.at(i, "plastic_energy_J_per_kg") - ref.at(i - 1, "plastic_energy_J_per_kg");
       const double xi = matchStep(run, ref, i, true) - 1, xi0 = i == 1 ? 0.0 : matchStep(run, ref, i - 1, true) - 1;
-      const double dphiO = phiAt(std::max(xi, 0.0)) - phiAt(std::max(xi0, 0.0));
       const double Jmid = 0.5 * (ref.at(i, "F11") + ref.at(i - 1, "F11"));
-      dT += std::exp(-gamma0 * (Jr - Jmid)) * (dphiH - dphiO) / Cv;
+      dT += std::exp(-gamma0 * (ref.at(r, "F11") - Jmid)) * (dphiH - (at(phi, xi) - at(phi, xi0))) / Cv;
     }
-    const double To = columnAt(run, std::max(x, 0.0), 2), Th = ref.at(r, "T_K");
-    e.Tunexplained = std::max(e.Tunexplained, std::abs(To - Th) / range[2]);
+    const double To = columnAt(run, std::max(matchStep(run, ref, r, true) - 1, 0.0), 2), Th = ref.at(r, "T_K");
+    e.Traw = std::max(e.Traw, std::abs(To - Th) / range[2]);
     e.Tcorrected = std::max(e.Tcorrected, std::abs(To + dT - Th) / range[2]);
+    // HEAD's formula on its own columns, trapezoidal between rows: dphi = dalpha (J seq - K(alpha) + K(0))/rho0.
+    auto integrand = [&](std::size_t q) {
+      const double rate = q == 0 ? 0.0 : (ref.at(q, "alpha") - ref.at(q - 1, "alpha")) / (ref.at(q, "t_s") - ref.at(q - 1, "t_s"));
+      const double J = ref.at(q, "F11"), T = ref.at(q, "T_K"), p = ref.at(q, "p_MPa") * 1e6;
+      return (J * ref.at(q, "seq_MPa") * 1e6 - mgd::flowStress(claw, {ref.at(q, "alpha"), rate, T, p, J}) +
+              mgd::flowStress(claw, {0.0, rate, T, p, J})) / rho0;
+    };
+    phiSum += 0.5 * (integrand(r) + integrand(r - 1)) * (ref.at(r, "alpha") - ref.at(r - 1, "alpha"));
+    e.phiFormula = std::max(e.phiFormula, std::abs(phiSum - ref.at(r, "plastic_energy_J_per_kg")) / phiEnd);
   }
   e.phiOurs = run.back().phi;
-  e.phiHead = ref.at(rows - 1, "plastic_energy_J_per_kg");
-  std::printf("%s: alpha unweighted %.2e J23 %.2e hard %.2e; offset [%.4f, %.4f] vs compat %.1e; seq pred %.2e; "
-              "seqLinear %.1e seqByAlpha %.1e; T %.2e corrected %.2e; phi %.2f vs %.2f\n",
-              material.c_str(), e.alphaUnweighted, e.alphaJ23, e.alphaHardening, e.offsetLo, e.offsetHi,
-              e.offsetCompat, e.seqPredicted, e.seqLinear, e.seqByAlpha, e.Tunexplained, e.Tcorrected, e.phiOurs,
-              e.phiHead);
+  e.phiHead = phiEnd;
+  std::printf("%s, default vs HEAD explained (max over rows, / range):\n"
+              "  (a) alpha: unweighted %.2e, sum of J^(2/3) dalpha %.2e, sum of (3Gc + H)/(3Gc J^(-2/3) + H) "
+              "dalpha %.2e; final %.6f / %.6f / %.6f, HEAD %.6f\n"
+              "  (b) seq: HEAD seq / K(its state) - 1 in [%.2e, %.2e], |that - ours with nairnCompat| <= %.1e; "
+              "K(weighted alpha and rate, our T) (1 + HEAD offset) vs HEAD %.2e (steps 50-201, not covered: seq differs by %.1e); PMMA seq - (40 + 1500 alpha) "
+              "%.1e, seq diff - 1500 alpha diff %.1e\n"
+              "  (c) T: %.2e, with the dissipation difference %.2e; HEAD phi vs its formula %.1e; final phi ours "
+              "%.2f, HEAD %.2f J/kg\n",
+              material.c_str(), e.alphaUnweighted, e.alphaJ23, e.alphaFactor, run.back().alpha, W.back(), WF.back(),
+              ref.at(rows - 1, "alpha"), e.offsetLo, e.offsetHi, e.offsetCompat, e.seqPredicted, e.seqKnee, e.seqLinear,
+              e.seqByAlpha, e.Traw, e.Tcorrected, e.phiFormula, e.phiOurs, e.phiHead);
   return e;
 }
-TEST(NairnMPMHead, Explore) { explain("copper"); explain("pmma"); }
+
+HeadAgreement defaultTable(const std::string& material, std::vector<mgd::PointState>& run) {
+  run = runHead(material, false);
+  const HeadAgreement a = compareHead(run, loadHead(material));
+  reportHead("HEMGEOS default (consistent) vs NairnMPM HEAD 7f47b022, " + material, a);
+  EXPECT_EQ(a.rows, 201u);
+  EXPECT_LE(a.byF11[0], 1e-3);  // p agrees
+  EXPECT_GT(a.byF11[1], 1e-3);  // seq, T and alpha do not: explained below
+  EXPECT_GT(a.TlagF11, 1e-3);
+  EXPECT_GT(a.byF11[3], 1e-3);
+  return a;
+}
+
+TEST(NairnMPMHead, CopperDefaultDifferencesExplained) {
+  std::vector<mgd::PointState> run;
+  defaultTable("copper", run);
+  const Explained e = explain("copper", run);
+  EXPECT_GT(e.alphaUnweighted, 3e-2);  // (a)
+  EXPECT_LT(e.alphaJ23, 5e-4);
+  EXPECT_LT(e.alphaFactor, 5e-4);
+  EXPECT_GT(e.offsetLo, 0.010);  // (b): the 2015 band
+  EXPECT_LT(e.offsetHi, 0.020);
+  EXPECT_LT(e.offsetCompat, 1e-3);
+  EXPECT_LT(e.seqPredicted, 1e-3);
+  EXPECT_LT(e.seqKnee, 1e-2);  // steps 50-201 (4.7e-3): not covered by an explanation test
+  EXPECT_GT(e.Traw, 1e-3);  // (c)
+  EXPECT_LT(e.Tcorrected, 1e-4);
+  EXPECT_LT(e.phiFormula, 1e-2);
+}
+
+TEST(NairnMPMHead, PmmaDefaultDifferencesExplained) {
+  std::vector<mgd::PointState> run;
+  defaultTable("pmma", run);
+  const Explained e = explain("pmma", run);
+  EXPECT_GT(e.alphaUnweighted, 2e-2);  // (a): J^(2/3) alone is not enough here (H ~ 3 Gc / 2.4)
+  EXPECT_GT(e.alphaJ23, 1e-2);
+  EXPECT_LT(e.alphaFactor, 5e-4);
+  EXPECT_LT(e.offsetHi, 1e-5);  // (b): no offset; seq is linear in alpha in both
+  EXPECT_GT(e.offsetLo, -1e-5);
+  EXPECT_LT(e.seqLinear, 1e-5);
+  EXPECT_LT(e.seqByAlpha, 1e-6);
+  EXPECT_GT(e.Traw, 1e-3);  // (c)
+  EXPECT_LT(e.Tcorrected, 1e-4);
+  EXPECT_LT(e.phiFormula, 1e-2);
+}
+
 }  // namespace
