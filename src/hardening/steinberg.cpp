@@ -94,15 +94,24 @@ FlowSlopes SCGLHardening::slopes(const FlowArgs& a) const {
   return d;
 }
 
-const std::vector<PropertyDef<SCGLHardening>>& SCGLHardening::properties() {
-  static const std::vector<PropertyDef<SCGLHardening>> defs = {
-      {"yield", units::MPa, &SCGLHardening::yield, "sigma0: yield stress at alpha = 0 in the reference state (MPa)"},
-      {"yieldMax", units::MPa, &SCGLHardening::yieldMax, "Ymax: cap on sigma0 (1 + beta alpha)^n (MPa, >= yield)"},
-      {"betahard", 1.0, &SCGLHardening::betahard, "beta in sigma0 (1 + beta alpha)^n"},
-      {"nhard", 1.0, &SCGLHardening::nhard, "n in sigma0 (1 + beta alpha)^n"},
-      {"GPpG0", units::per_MPa, &SCGLHardening::GPpG0, "G'_P/G0: pressure coefficient of G (1/MPa)"},
-      {"GTpG0", 1.0, &SCGLHardening::GTpG0, "G'_T/G0: temperature coefficient of G (1/K)"},
+namespace {
+/// The properties SCGL and SL share (NairnMPM's SL is a subclass of SCGL, notes §3.6), for either law.
+template <class Law>
+std::vector<PropertyDef<Law>> steinbergCommonProperties(const char* yieldHelp) {
+  return {
+      {"yield", units::MPa, &Law::yield, yieldHelp},
+      {"yieldMax", units::MPa, &Law::yieldMax, "Ymax: cap on sigma0 (1 + beta alpha)^n (MPa, >= yield)"},
+      {"betahard", 1.0, &Law::betahard, "beta in sigma0 (1 + beta alpha)^n"},
+      {"nhard", 1.0, &Law::nhard, "n in sigma0 (1 + beta alpha)^n"},
+      {"GPpG0", units::per_MPa, &Law::GPpG0, "G'_P/G0: pressure coefficient of G (1/MPa)"},
+      {"GTpG0", 1.0, &Law::GTpG0, "G'_T/G0: temperature coefficient of G (1/K)"},
   };
+}
+}  // namespace
+
+const std::vector<PropertyDef<SCGLHardening>>& SCGLHardening::properties() {
+  static const std::vector<PropertyDef<SCGLHardening>> defs =
+      steinbergCommonProperties<SCGLHardening>("sigma0: yield stress at alpha = 0 in the reference state (MPa)");
   return defs;
 }
 
@@ -228,19 +237,17 @@ double SLHardening::rateForStress(double seq, const FlowArgs& a) const {
 
 const std::vector<PropertyDef<SLHardening>>& SLHardening::properties() {
   // NairnMPM's C2SL writes into YP (notes §7.9); here C2SL sets C2.
-  static const std::vector<PropertyDef<SLHardening>> defs = {
-      {"yield", units::MPa, &SLHardening::yield, "sigma0: athermal yield stress at alpha = 0 (MPa)"},
-      {"yieldMax", units::MPa, &SLHardening::yieldMax, "Ymax: cap on sigma0 (1 + beta alpha)^n (MPa, >= yield)"},
-      {"betahard", 1.0, &SLHardening::betahard, "beta in sigma0 (1 + beta alpha)^n"},
-      {"nhard", 1.0, &SLHardening::nhard, "n in sigma0 (1 + beta alpha)^n"},
-      {"GPpG0", units::per_MPa, &SLHardening::GPpG0, "G'_P/G0: pressure coefficient of G (1/MPa)"},
-      {"GTpG0", 1.0, &SLHardening::GTpG0, "G'_T/G0: temperature coefficient of G (1/K)"},
-      {"Uk", units::eV_over_k, &SLHardening::UkOverk, "kink-pair energy Uk (eV)"},
-      {"UkOverk", 1.0, &SLHardening::UkOverk, "kink-pair energy over Boltzmann's constant Uk/k (K)"},
-      {"YP", units::MPa, &SLHardening::YP, "Peierls stress Y_P, the cap on the thermal part (MPa)"},
-      {"C1SL", 1.0, &SLHardening::C1, "C1: rate constant of thermal activation (1/s)"},
-      {"C2SL", units::MPa_s, &SLHardening::C2, "C2: drag coefficient (MPa s)"},
-  };
+  static const std::vector<PropertyDef<SLHardening>> defs = [] {
+    auto d = steinbergCommonProperties<SLHardening>("sigma0: athermal yield stress at alpha = 0 (MPa)");
+    d.insert(d.end(), {
+        {"Uk", units::eV_over_k, &SLHardening::UkOverk, "kink-pair energy Uk (eV)"},
+        {"UkOverk", 1.0, &SLHardening::UkOverk, "kink-pair energy over Boltzmann's constant Uk/k (K)"},
+        {"YP", units::MPa, &SLHardening::YP, "Peierls stress Y_P, the cap on the thermal part (MPa)"},
+        {"C1SL", 1.0, &SLHardening::C1, "C1: rate constant of thermal activation (1/s)"},
+        {"C2SL", units::MPa_s, &SLHardening::C2, "C2: drag coefficient (MPa s)"},
+    });
+    return d;
+  }();
   return defs;
 }
 
