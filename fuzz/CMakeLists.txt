@@ -38,6 +38,7 @@ set(MGD_FUZZ_LIBRARY_SOURCES
   ${MGD_ROOT}/src/path/path.cpp
   ${MGD_ROOT}/src/thermo/thermal.cpp
   ${MGD_ROOT}/src/hardening/hardening.cpp
+  ${MGD_ROOT}/src/hardening/steinberg.cpp
   ${MGD_ROOT}/src/material/material.cpp
   ${MGD_ROOT}/src/eos/mie_gruneisen.cpp
 )
