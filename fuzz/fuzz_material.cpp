@@ -20,7 +20,14 @@ constexpr const char* kFile = "fuzz.material";
 
 void checkMaterial(const mgd::MaterialSpec& m) {
   if (m.id.empty()) mgd_fuzz::bug(kTarget, "material parsed with an empty id");
-  if (m.type != mgd::MaterialType::MGEOS) mgd_fuzz::bug(kTarget, "a HEMGEOSMaterial parsed (not available)");
+  if (m.type == mgd::MaterialType::HEMGEOS) {
+    if (m.eos.tensionLaw < 0 || m.eos.tensionLaw > 2) mgd_fuzz::bug(kTarget, "HEMGEOS tension branch outside UJOption 0..2");
+    if (!(m.eos.etaCap > 0.0)) mgd_fuzz::bug(kTarget, "Kmax cap eta_cap <= 0 or NaN");
+    if (m.eos.etaCap < 1e300 && !(m.eos.bulkModulusRatio(m.eos.etaCap) <= m.Kmax * (1.0 + 1e-9)))
+      mgd_fuzz::bug(kTarget, "K/K0 above Kmax at eta_cap");
+  } else if (m.wasSet("kmax") || m.wasSet("ujoption")) {
+    mgd_fuzz::bug(kTarget, "an MGEOSMaterial parsed with a HEMGEOS-only property");
+  }
   if (!(m.eos.rho0 > 0.0)) mgd_fuzz::bug(kTarget, "material parsed with rho <= 0 or NaN");
   if (!(m.eos.C0 > 0.0)) mgd_fuzz::bug(kTarget, "material parsed with C0 <= 0 or NaN");
   if (!(m.Cv > 0.0)) mgd_fuzz::bug(kTarget, "material parsed with Cv <= 0 or NaN");
