@@ -22,7 +22,7 @@ std::string checkReport(const Scene& scene) {
   const DerivedQuantities d = deriveQuantities(m);
   std::string out = scene.file + ": OK\n";
   out += "material '" + m.id + "' (" + m.displayName + ", " + std::string(materialTypeName(m.type)) + ", hardening " +
-         std::string(hardeningName(m.hardening)) + (m.nairnCompat ? ", nairnCompat" : "") + ")\n";
+         std::string(hardeningName(m.hardening)) + (m.nairnCompat.any() ? ", nairnCompat" : "") + ")\n";
   out += line("K0 = rho0 C0^2", d.K0 * 1e-6, "MPa");
   out += line("linear CTE gamma0 Cv/(3 C0^2)", d.cteLinear, "1/K");
   out += line("compression limit eta_max", d.etaMax, "");

@@ -7,7 +7,7 @@ namespace mgd {
 RunReport runScene(const Scene& scene, const RunOptions& given) {
   RunOptions options = given;
   std::string compatNote;
-  if (scene.material().nairnCompat && options.integrator != "incremental") {
+  if (scene.material().nairnCompat.any() && options.integrator != "incremental") {
     // NairnMPM's conventions are those of its discrete update: only `incremental` reproduces them.
     if (options.integratorGiven)
       throw InputError(scene.material().locOf("nairncompat"), "nairnCompat",

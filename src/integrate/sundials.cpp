@@ -384,7 +384,7 @@ std::string_view SundialsIntegrator::name() const {
 RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
   RunResult res;
   res.integrator = std::string(name());
-  if (model.spec().nairnCompat) {
+  if (model.spec().nairnCompat.any()) {
     res.ok = false;
     res.failure = "nairnCompat reproduces NairnMPM's discrete update: use --integrator incremental";
     return res;

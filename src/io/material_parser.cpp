@@ -38,7 +38,7 @@ const std::vector<MaterialProperty>& materialProperties() {
       {"TaylorQuinney", "Taylor-Quinney fraction beta in [0,1]: dissipation = beta sigma_eq alphaDot",
        [](MaterialSpec& m, double v) { m.taylorQuinney = v; }},
       {"nairnCompat", "1 = reproduce NairnMPM's own MGEOS conventions (README), 0 = SPEC (default)",
-       [](MaterialSpec& m, double v) { m.nairnCompat = v != 0.0; }},
+       [](MaterialSpec& m, double v) { m.nairnCompat = v != 0.0 ? NairnConventions::all() : NairnConventions{}; }},
       {"Kmax", "HEMGEOSMaterial: cap on K/K0 in compression", [](MaterialSpec& m, double v) { m.Kmax = v; }},
       {"UJOption", "HEMGEOSMaterial: tension volumetric energy option 0, 1 or 2",
        [](MaterialSpec& m, double v) { m.UJOption = (v == 0.0 || v == 1.0 || v == 2.0) ? static_cast<int>(v) : -1; }},

@@ -65,7 +65,7 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"material\": " << jsonString(scene.material().id) << ",\n";
   o << "  \"material_type\": " << jsonString(std::string(materialTypeName(scene.material().type))) << ",\n";
   o << "  \"hardening\": " << jsonString(std::string(hardeningName(scene.material().hardening))) << ",\n";
-  o << "  \"conventions\": " << jsonString(scene.material().nairnCompat ? "nairnCompat" : "SPEC") << ",\n";
+  o << "  \"conventions\": " << jsonString(scene.material().nairnCompat.any() ? "nairnCompat" : "SPEC") << ",\n";
   o << "  \"integrator\": " << jsonString(r.integrator) << ",\n";
   o << "  \"steps\": " << r.stepsUsed << ",\n";
   o << "  \"rtol\": " << rep.options.rtol << ",\n";

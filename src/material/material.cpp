@@ -9,8 +9,8 @@ void configureEos(MaterialSpec& m) {
   if (m.type != MaterialType::HEMGEOS) return;
   // Tension branch: UJOption if given; otherwise SPEC §3.1's linear branch, or NairnMPM HEAD's
   // default option 0 without the energy term under nairnCompat (notes §4.3, §7.11).
-  m.eos.tensionLaw = m.wasSet("ujoption") ? m.UJOption : (m.nairnCompat ? 0 : 1);
-  m.eos.tensionEnergy = !m.nairnCompat;
+  m.eos.tensionLaw = m.wasSet("ujoption") ? m.UJOption : (m.nairnCompat.tension ? 0 : 1);
+  m.eos.tensionEnergy = !m.nairnCompat.tension;
   m.eos.capBulkModulus(m.Kmax);
 }
 

@@ -124,7 +124,7 @@ MGEOSModel::MGEOSModel(const MaterialSpec& spec, double Tref)
   configureEos(spec_);
   etaMax_ = spec_.eos.etaMax();
   bindReferenceTemperature(law_, Tref);
-  if (auto* jc = std::get_if<JohnsonCookHardening>(&law_)) jc->nairnRateFloor = spec.nairnCompat;
+  if (auto* jc = std::get_if<JohnsonCookHardening>(&law_)) jc->nairnRateFloor = spec.nairnCompat.rateFloor;
 }
 
 PointState MGEOSModel::initialState() const {
@@ -139,16 +139,20 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   const double rho0 = eos.rho0;
   const double G = spec_.G;
   const bool hyper = spec_.type == MaterialType::HEMGEOS;
-  const bool compat = spec_.nairnCompat;
-  const bool kirchhoffIncrements = compat && !hyper;  // NairnMPM 2015's hypoelastic update
+  // NairnMPM's conventions (README; all of them under nairnCompat 1): the 2015 hypoelastic update's
+  // for MGEOS, HEAD's for HEMGEOS.
+  const NairnConventions& nc = spec_.nairnCompat;
+  const bool elasticOnlyF = !hyper && nc.elasticOnlyF;
+  const bool deltaF = !hyper && nc.strainIncrement;
+  const bool tauDeviator = !hyper && nc.kirchhoff;
   // nairnCompat (MGEOS): the 2015 code rebuilds F_n from its stored strains (notes §2.2 steps 2-3), and in
   // its 3D runs that F_n is I + (elastic strain) only: the plastic strain is left out. Its archives show it
   // (README of reference/nairnmpm; test NairnMPM2015Data.*). It then takes F_{n+1} = dF F_n, Delta F =
   // F_{n+1} - F_n, J = det F_{n+1}, and its elastic strain becomes F_{n+1} - I - (plastic increment).
   // So F_2015 = F - D with D_{n+1} = dF D_n + d eps_p, carried here in plasticStrain.
-  const Mat3 dFinc = kirchhoffIncrements ? Mat3(F1 * n.F.inverse()) : Mat3::Identity();  // dF of the step
-  const Mat3 Fn = kirchhoffIncrements ? Mat3(n.F - n.plasticStrain) : n.F;
-  const Mat3 F1m = kirchhoffIncrements ? Mat3(dFinc * Fn) : F1;
+  const Mat3 dFinc = elasticOnlyF ? Mat3(F1 * n.F.inverse()) : Mat3::Identity();  // dF of the step
+  const Mat3 Fn = elasticOnlyF ? Mat3(n.F - n.plasticStrain) : n.F;
+  const Mat3 F1m = elasticOnlyF ? Mat3(dFinc * Fn) : F1;
   const double Jn = Fn.determinant();
   const double J1 = F1m.determinant();
   out = n;
@@ -170,12 +174,12 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   //   SPEC: midpoint velocity gradient dL = (F1 - Fn) Fmid^-1, deviatoric strain on the Cauchy deviator.
   //   nairnCompat: Delta F itself is the strain increment and the deviator is Kirchhoff (tau' = J s).
   const Mat3 dF = F1m - Fn;
-  const Mat3 dL = kirchhoffIncrements ? dF : Mat3(dF * (0.5 * (F1 + n.F)).inverse());
+  const Mat3 dL = deltaF ? dF : Mat3(dF * (0.5 * (F1m + Fn)).inverse());
   const Mat3 dD = sym(dL);
   const Mat3 dDdev = dev(dD);
   const Mat3 Q = hughesWinget(skew(dL));
 
-  const double Jscale_n = kirchhoffIncrements ? Jn : 1.0;  // deviator carried by the update: tau' or s
+  const double Jscale_n = tauDeviator ? Jn : 1.0;  // deviator carried by the update: tau' or s
   const Mat3 devStart = Jscale_n * n.s;
 
   // Yield check at the start-of-step state with no plastic rate (NairnMPM: d alpha = 0); the shear
@@ -194,7 +198,7 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     trial = hyperelasticDeviator(BeTrial, Gn, J1);
     Greturn = Gn * BeTrial.trace() / 3.0 / J1;
     // NairnMPM HEAD solves the Cauchy-level return with the Kirchhoff-level mu_bar (notes §4.3 step 8).
-    if (compat) Greturn *= J1;
+    if (nc.kirchhoff) Greturn *= J1;
   } else {
     trial = Q * devStart * Q.transpose() + 2.0 * Gn * dDdev;
   }
@@ -208,7 +212,7 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   } else if (Gn > 0.0 && seqTrial > flowStress(law_, atStart)) {
     double H = 0.0, y0 = 0.0;
     ReturnMapResult rr;
-    if (compat && !isLinearWithoutFloor(law_, H, y0))  // Linear: closed form in both codes
+    if (nc.returnMap && !isLinearWithoutFloor(law_, H, y0))  // Linear: closed form in both codes
       rr.dAlpha = std::sqrt(2.0 / 3.0) * nairnLambda(law_, std::sqrt(2.0 / 3.0) * seqTrial, Greturn, atStart, dt);
     else
       rr = radialReturn(law_, seqTrial, Greturn, atStart, dt);
@@ -229,7 +233,7 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
       out.Be = Mat3::Identity();  // no shear stiffness: nothing elastic is stored
     } else if (dAlpha == 0.0) {
       out.Be = BeTrial;
-    } else if (compat) {
+    } else if (nc.kirchhoff) {
       // NairnMPM HEAD (notes §4.3 step 8, §7.3): Be = Be_trial - 2 lambda Ie1bar n with lambda solved
       // on the Cauchy level, i.e. the Be correction lacks the J^(5/3) of the stress correction (the
       // stress written is on the yield surface, the Be kept is below it).
@@ -241,22 +245,23 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
       out.Be = unimodularWithDeviator((J1 / Gn) * devEnd, BeTrial.trace() / 3.0);
     }
     out.plasticStrain = henckyPlasticStrain(F1, out.Be);
-  } else if (kirchhoffIncrements) {
+  } else if (elasticOnlyF) {
     // nairnCompat: plasticStrain holds F - F_2015 (the part the 2015 code's F leaves out), carried by dF.
     out.plasticStrain = dFinc * n.plasticStrain + 1.5 * dAlpha * flowDir;
   } else {
     out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
   }
-  const double Jend = kirchhoffIncrements ? Mat3(F1 - out.plasticStrain).determinant() : 1.0;
-  out.s = kirchhoffIncrements ? Mat3(devEnd / Jend) : devEnd;
-  out.p = kirchhoffIncrements ? p1 * J1 / Jend : p1;
+  const double Jend = elasticOnlyF ? Mat3(F1 - out.plasticStrain).determinant() : J1;
+  out.s = tauDeviator ? Mat3(devEnd / Jend) : devEnd;
+  out.p = elasticOnlyF ? p1 * J1 / Jend : p1;
 
   // Mechanical work per unit initial mass (SPEC §3.2), trapezoidal in the step.
   double dWork = 0.0;
-  if (kirchhoffIncrements) {
+  if (deltaF) {
     // NairnMPM: -Pbar delV with P = J p/rho0, delV = 1 - Jn/J1; deviatoric 1/2 (tau_n + tau_1):dEps/rho0.
     const double delV = 1.0 - Jn / J1;
-    dWork = -0.5 * (Jn * n.p + J1 * p1) / rho0 * delV + 0.5 * ddot(devStart + devEnd, dD) / rho0;
+    const Mat3 tauEnd = tauDeviator ? devEnd : Mat3(J1 * devEnd);
+    dWork = -0.5 * (Jn * n.p + J1 * p1) / rho0 * delV + 0.5 * ddot(Jn * n.s + tauEnd, dD) / rho0;
   } else {
     dWork = -0.5 * (n.p + p1) * (J1 - Jn) / rho0 + 0.5 * ddot(Jn * n.s + J1 * out.s, dDdev) / rho0;
   }
@@ -267,10 +272,10 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     FlowArgs virgin{0.0, out.alphaRate, n.T, p1, J1};
     if (spec_.taylorQuinney) {
       dPhi = *spec_.taylorQuinney * (J1 / rho0) * vonMises(out.s) * dAlpha;
-    } else if (compat) {
+    } else if (nc.dissipation) {
       // notes §3.1, §4.3: lambda (s_stored : n) - d alpha [K(alpha_1) - K(0)], K at the step's rate, with
       // s_stored = tau'/rho0 (2015: the Kirchhoff deviator it carries; HEAD: J times the Cauchy one).
-      const double seqStored = kirchhoffIncrements ? vonMises(devEnd) : J1 * vonMises(devEnd);
+      const double seqStored = tauDeviator ? vonMises(devEnd) : J1 * vonMises(devEnd);
       dPhi = dAlpha / rho0 *
              (seqStored - flowStress(law_, {out.alpha, out.alphaRate, n.T, p1, J1}) + flowStress(law_, virgin));
     } else {

@@ -201,7 +201,7 @@ TEST(ParserSeed, CopperFileVerbatimConvertsToSI) {
   EXPECT_DOUBLE_EQ(m.Cv, 385.0);
   EXPECT_DOUBLE_EQ(m.kCond, 401.0);
   EXPECT_FALSE(m.taylorQuinney.has_value());
-  EXPECT_FALSE(m.nairnCompat);
+  EXPECT_FALSE(m.nairnCompat.any());
   EXPECT_EQ(mgd::hardeningName(m.hardening), "JohnsonCook");
   const auto* jc = std::get_if<mgd::JohnsonCookHardening>(&m.hardening);
   ASSERT_NE(jc, nullptr);
@@ -330,7 +330,7 @@ TEST(ParserSeed, OptionalMaterialProperties) {
   const mgd::MaterialSpec m = parseOk(text).material();
   ASSERT_TRUE(m.taylorQuinney.has_value());
   EXPECT_DOUBLE_EQ(*m.taylorQuinney, 0.9);
-  EXPECT_TRUE(m.nairnCompat);
+  EXPECT_TRUE(m.nairnCompat.any());
   EXPECT_DOUBLE_EQ(m.eos.S2, 0.1);
   EXPECT_DOUBLE_EQ(m.eos.S3, 0.01);
 }

@@ -14,6 +14,24 @@ namespace mgd {
 
 enum class MaterialType { MGEOS, HEMGEOS };
 
+/// NairnMPM's own conventions where SPEC's defaults differ (README "How this differs from NairnMPM"),
+/// one flag each so that each one's effect can be measured; the input switch `nairnCompat 1` sets all.
+struct NairnConventions {
+  bool kirchhoff = false;        ///< MGEOS: tau' = J s carried and yield on ||tau'|| (2015); HEMGEOS: HEAD's
+                                 ///< return (mu_bar on the Cauchy level, Be corrected without J^(5/3))
+  bool strainIncrement = false;  ///< MGEOS: Delta F as the strain increment and NairnMPM's volumetric work
+  bool elasticOnlyF = false;     ///< MGEOS: the 2015 code's F = I + elastic strain, and its archive J
+  bool rateFloor = false;        ///< Johnson-Cook R floored at 0.5 below ep0, not clipped at 1 (notes §7.6)
+  bool returnMap = false;        ///< NairnMPM's safe Newton that stops short (notes §3.1), laws without a closed form
+  bool dissipation = false;      ///< lambda (s_stored : n) - dalpha [K(alpha1) - K(0)] (notes §3.1, §4.3)
+  bool tension = false;          ///< HEMGEOS: UJOption 0 by default and no energy term in tension (notes §7.11)
+
+  bool any() const {
+    return kirchhoff || strainIncrement || elasticOnlyF || rateFloor || returnMap || dissipation || tension;
+  }
+  static NairnConventions all() { return {true, true, true, true, true, true, true}; }
+};
+
 std::string_view materialTypeName(MaterialType t);
 
 struct MaterialSpec {
@@ -31,7 +49,7 @@ struct MaterialSpec {
   /// Taylor-Quinney fraction beta: dissipation = beta sigma_eq alphaDot (SPEC §3.3). Unset = NairnMPM's
   /// rule (plastic power less the energy stored by hardening).
   std::optional<double> taylorQuinney;
-  bool nairnCompat = false;  ///< reproduce NairnMPM's own MGEOS conventions (SPEC §3.5)
+  NairnConventions nairnCompat;  ///< NairnMPM's own conventions (SPEC §3.5); `nairnCompat 1` sets all
 
   double Kmax = 0.0;         ///< HEMGEOS: cap on K/K0 in compression (<= 1: none)
   int UJOption = 0;          ///< HEMGEOS: tension volumetric energy option
