@@ -586,3 +586,109 @@ TEST(NairnMPMHead, PmmaDefaultDifferencesExplained) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------------
+// Each NairnMPM convention alone (README "How this differs from NairnMPM": the effect of each
+// difference on a shipped path).  The seed copper path (MGEOS and HEMGEOS) and the PMMA path, run with
+// `incremental` at the default 10000 steps: SPEC's conventions, then SPEC plus one convention, then all
+// of them (= nairnCompat 1).  Final states are printed (they are the README's table); the assertions
+// check what each convention is documented to do:
+//   kirchhoff: MGEOS yield on ||tau'|| = J ||s||, so the Cauchy seq rises ~1/J (>= 8 % at J = 0.9);
+//              HEMGEOS (HEAD's return) gives less plastic strain (alpha down >= 2 %);
+//   strainIncrement: Delta F instead of the logarithmic increment, so less plastic strain (alpha down);
+//   rateFloor, returnMap: JC only (no effect on PMMA's Linear law, exactly), returnMap raises copper's seq
+//              (the early stop leaves the stress above the flow stress);
+//   dissipation: changes T only through the heat (p changes only through U);
+//   tension: no effect on a compression path, exactly;
+//   all: identical to nairnCompat 1.
+namespace {
+
+struct Final {
+  double sxx, p, seq, T, alpha;
+};
+
+Final runWith(const std::string& material, const std::string& type, const mgd::NairnConventions& nc) {
+  std::string text = mgd::readTextFile(kSrc + "/paths/" + material + "_uniaxial_strain_1e3.path");
+  replaceOnce(text, "\"MGEOSMaterial\"", "\"" + type + "\"");
+  mgd::Scene scene = mgd::parseScene(text, material + " " + type);
+  scene.materials[0].nairnCompat = nc;
+  mgd::configureEos(scene.materials[0]);
+  mgd::RunOptions opt;
+  opt.integrator = "incremental";
+  opt.integratorGiven = true;
+  const mgd::RunResult r = mgd::runScene(scene, opt).result;
+  EXPECT_TRUE(r.ok) << r.failure;
+  const mgd::PointState& s = r.rows.back().state;
+  return {s.sigma()(0, 0) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.T, s.alpha};
+}
+
+}  // namespace
+
+TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
+  using NC = mgd::NairnConventions;
+  struct One {
+    const char* name;
+    bool NC::*flag;
+  };
+  const One ones[] = {{"kirchhoff", &NC::kirchhoff},     {"strainIncrement", &NC::strainIncrement},
+                      {"elasticOnlyF", &NC::elasticOnlyF}, {"rateFloor", &NC::rateFloor},
+                      {"returnMap", &NC::returnMap},     {"dissipation", &NC::dissipation},
+                      {"tension", &NC::tension}};
+  struct Case {
+    const char* material;
+    const char* type;
+  };
+  for (const Case c : {Case{"copper", "MGEOSMaterial"}, Case{"copper", "HEMGEOSMaterial"}, Case{"pmma", "MGEOSMaterial"}}) {
+    const bool hyper = std::string(c.type) == "HEMGEOSMaterial";
+    const bool jc = std::string(c.material) == "copper";
+    const Final spec = runWith(c.material, c.type, NC{});
+    std::printf("%s %s, F11 = 0.9 (incremental, 10000 steps)\n  %-16s sxx %10.2f  p %9.2f  seq %7.2f  T %8.3f  alpha %.5f\n",
+                c.material, c.type, "SPEC", spec.sxx, spec.p, spec.seq, spec.T, spec.alpha);
+    for (const One& o : ones) {
+      NC nc;
+      nc.*(o.flag) = true;
+      const Final f = runWith(c.material, c.type, nc);
+      std::printf("  + %-14s sxx %10.2f  p %9.2f  seq %7.2f  T %8.3f  alpha %.5f\n", o.name, f.sxx, f.p, f.seq, f.T,
+                  f.alpha);
+      const std::string what = std::string(c.material) + " " + c.type + " + " + o.name;
+      const std::string name = o.name;
+      if (name == "kirchhoff" && !hyper) {
+        EXPECT_GT(f.seq, 1.08 * spec.seq) << what;
+      }
+      if (name == "kirchhoff" && hyper) {
+        EXPECT_LT(f.alpha, 0.98 * spec.alpha) << what;
+      }
+      if (name == "strainIncrement" && !hyper) {
+        EXPECT_LT(f.alpha, spec.alpha) << what;
+      }
+      if ((name == "rateFloor" || name == "returnMap") && !jc) {
+        EXPECT_EQ(f.seq, spec.seq) << what;
+        EXPECT_EQ(f.alpha, spec.alpha) << what;
+      }
+      if (name == "returnMap" && jc) {
+        EXPECT_GT(f.seq, 1.005 * spec.seq) << what;
+      }
+      if (name == "dissipation") {
+        EXPECT_NE(f.T, spec.T) << what;
+      }
+      if (name == "tension" || (hyper && (name == "strainIncrement" || name == "elasticOnlyF"))) {
+        // no effect: compression only / conventions of the hypoelastic code
+        EXPECT_EQ(f.seq, spec.seq) << what;
+        EXPECT_EQ(f.p, spec.p) << what;
+        EXPECT_EQ(f.T, spec.T) << what;
+      }
+    }
+    const Final all = runWith(c.material, c.type, NC::all());
+    std::printf("  %-16s sxx %10.2f  p %9.2f  seq %7.2f  T %8.3f  alpha %.5f\n", "all (nairnCompat)", all.sxx, all.p,
+                all.seq, all.T, all.alpha);
+    // The same as the input switch.
+    std::string text = mgd::readTextFile(kSrc + "/paths/" + c.material + "_uniaxial_strain_1e3.path");
+    replaceOnce(text, "\"MGEOSMaterial\"", std::string("\"") + c.type + "\"");
+    replaceOnce(text, "\nDone", "\n  nairnCompat 1\nDone");
+    mgd::RunOptions opt;
+    const mgd::RunResult r = mgd::runScene(mgd::parseScene(text, "compat"), opt).result;
+    ASSERT_TRUE(r.ok) << r.failure;
+    EXPECT_EQ(r.rows.back().state.alpha, all.alpha);
+    EXPECT_EQ(mgd::vonMises(r.rows.back().state.s) * 1e-6, all.seq);
+  }
+}
