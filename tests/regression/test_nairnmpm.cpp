@@ -135,20 +135,11 @@ void report(const std::string& name, const Agreement& a) {
               a.alphaFinal);
 }
 
-TEST(NairnMPM2015, CopperJohnsonCookEveryRowWithin1e3) {
-  const Agreement a = compare("copper");
-  report("copper (JohnsonCook)", a);
-  EXPECT_EQ(a.rows, 201u);
-  EXPECT_LE(a.p, 1e-3);
-  EXPECT_LE(a.seq, 1e-3);
-  EXPECT_LE(a.T, 1e-3);
-  EXPECT_LE(a.alpha, 1e-3);
-  EXPECT_LT(a.Thalf, a.T);  // the residual T difference is the half-step archive lag
-}
-
-TEST(NairnMPM2015, PmmaLinearEveryRowWithin1e3) {
-  const Agreement a = compare("pmma");
-  report("PMMA (Linear)", a);
+/// Every archived row within 1e-3 on p, seq, T and alpha; the residual T difference is the half-step
+/// archive lag (smaller half a step earlier).
+void expectEveryRowWithin1e3(const std::string& material, const std::string& name) {
+  const Agreement a = compare(material);
+  report(name, a);
   EXPECT_EQ(a.rows, 201u);
   EXPECT_LE(a.p, 1e-3);
   EXPECT_LE(a.seq, 1e-3);
@@ -156,6 +147,10 @@ TEST(NairnMPM2015, PmmaLinearEveryRowWithin1e3) {
   EXPECT_LE(a.alpha, 1e-3);
   EXPECT_LT(a.Thalf, a.T);
 }
+
+TEST(NairnMPM2015, CopperJohnsonCookEveryRowWithin1e3) { expectEveryRowWithin1e3("copper", "copper (JohnsonCook)"); }
+
+TEST(NairnMPM2015, PmmaLinearEveryRowWithin1e3) { expectEveryRowWithin1e3("pmma", "PMMA (Linear)"); }
 
 // 1. The 2015 code's F is I + (elastic strain): its archived stress is its stored tau'/rho0 times
 // rho0/J with J = det(I + eps_e) (tau'_xx = 2G (2/3)(exx - eyy) there), not the J of the motion
