@@ -687,3 +687,48 @@ TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
     EXPECT_EQ(mgd::vonMises(r.rows.back().state.s) * 1e-6, all.seq);
   }
 }
+
+// The yield knee of copper (HEAD rows at steps 50..201, alpha < 4e-4), where the default-vs-HEAD seq
+// difference (up to 4.7e-3 of HEAD's seq range) has no explanation in NairnMPMHead.CopperDefault...: it is
+// the early-stopping return map alone.  SPEC's HEMGEOS plus only the `returnMap` convention brings those
+// rows to within 1e-4 (measured 2.6e-5), every other single convention leaves them above 4e-3 (measured:
+// kirchhoff 4.8e-3, rateFloor and dissipation 4.7e-3); rows matched by step, as the runs write every step.
+TEST(NairnMPMHead, CopperYieldKneeIsTheEarlyStoppingReturn) {
+  const Archive head = loadHead("copper");
+  double seqRange = 0.0;
+  for (std::size_t i = 0; i < head.t.rows.size(); ++i) seqRange = std::max(seqRange, std::abs(head.at(i, "seq_MPa")));
+  auto kneeDifference = [&](const mgd::NairnConventions& nc) {
+    std::string text = mgd::readTextFile(kSrc + "/paths/copper_uniaxial_strain_1e3.path");
+    replaceOnce(text, "\"MGEOSMaterial\"", "\"HEMGEOSMaterial\"");
+    replaceOnce(text, "Output rows 201", "Output every");
+    mgd::Scene scene = mgd::parseScene(text, "copper HEMGEOS");
+    scene.materials[0].nairnCompat = nc;
+    mgd::RunOptions opt;
+    opt.integrator = "incremental";
+    opt.integratorGiven = true;
+    opt.steps = 10000;
+    const mgd::RunResult r = mgd::runScene(scene, opt).result;
+    EXPECT_TRUE(r.ok) << r.failure;
+    double d = 0.0;
+    for (std::size_t i = 0; i < head.t.rows.size(); ++i) {
+      const long step = std::lround(head.at(i, "step"));
+      if (step <= 0 || step > 201 || static_cast<std::size_t>(step) >= r.rows.size()) continue;
+      const double ours = mgd::vonMises(r.rows[static_cast<std::size_t>(step)].state.s) * 1e-6;
+      d = std::max(d, std::abs(ours - head.at(i, "seq_MPa")) / seqRange);
+    }
+    return d;
+  };
+  mgd::NairnConventions returnMap;
+  returnMap.returnMap = true;
+  const double dNone = kneeDifference({}), dReturn = kneeDifference(returnMap);
+  std::printf("copper yield knee (HEAD steps 50..201), max |seq - HEAD|/range: SPEC %.2e, + returnMap %.2e\n", dNone,
+              dReturn);
+  EXPECT_GT(dNone, 4e-3);
+  EXPECT_LT(dReturn, 1e-4);
+  for (bool mgd::NairnConventions::*flag : {&mgd::NairnConventions::kirchhoff, &mgd::NairnConventions::rateFloor,
+                                            &mgd::NairnConventions::dissipation}) {
+    mgd::NairnConventions other;
+    other.*flag = true;
+    EXPECT_GT(kneeDifference(other), 4e-3);
+  }
+}
