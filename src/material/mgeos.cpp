@@ -226,8 +226,6 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   }
   out.alpha = n.alpha + dAlpha;
   out.alphaRate = dAlpha / dt;
-  // nairnCompat (MGEOS): that code stores tau'/rho0 and J p/rho0 and archives them times rho0/J with the
-  // J of its F after the step (elastic strain updated), not the J1 its pressure used.
   if (hyper) {
     if (!(Gn > 0.0) || !deviatoricActive_) {
       out.Be = Mat3::Identity();  // no shear stiffness: nothing elastic is stored
@@ -251,6 +249,8 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   } else {
     out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
   }
+  // nairnCompat (MGEOS): that code stores tau'/rho0 and J p/rho0 and archives them times rho0/J with the
+  // J of its F after the step (elastic strain updated), not the J1 its pressure used.
   const double Jend = elasticOnlyF ? Mat3(F1 - out.plasticStrain).determinant() : J1;
   out.s = tauDeviator ? Mat3(devEnd / Jend) : devEnd;
   out.p = elasticOnlyF ? p1 * J1 / Jend : p1;
