@@ -50,6 +50,13 @@ void printStats(const mgd::RunReport& rep) {
                "convergence failures %ld, events %ld, plastic steps %ld\n",
                rep.result.integrator.c_str(), st.steps, st.rhsEvals, st.jacEvals, st.errTestFails, st.convFails,
                st.events, st.plasticSteps);
+  const auto& iv = rep.result.invariants;
+  std::fprintf(stderr,
+               "invariants (largest residuals): seq over sigma_y %.3g, off the surface while flowing %.3g, alpha "
+               "decrease %.3g, phi decrease %.3g J/kg, plastic increment/allowed %.3g, stress target %.3g; "
+               "steps redone %ld\n",
+               iv.yieldExcess, iv.surfaceDistance, iv.alphaDecrease, iv.dissipationDecrease, iv.plasticJump,
+               iv.stressTarget, iv.rejected);
   for (const auto& n : rep.result.notes) std::fprintf(stderr, "  %s\n", n.c_str());
 }
 
@@ -248,8 +255,10 @@ int runMain(int argc, char** argv) {
       ->check(CLI::Range(1L, 1000000000L));
   run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  run->add_option("--atol", opt.atol, "absolute tolerance of error-controlled integrators")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  run->add_option("--atol", opt.atol,
+                  "absolute tolerance of error-controlled integrators, in units of each state's natural scale "
+                  "(default: 1e-3 x rtol)")
+      ->check(CLI::PositiveNumber);
 
   auto* check = app.add_subcommand("check", "Validate PATHFILE and print K0, CTE, eta_max, wave speeds, HEL");
   std::string checkFile;
@@ -306,7 +315,7 @@ int runMain(int argc, char** argv) {
   sweep->add_option("--each", sw.eachDir, "also write every member's CSV into this folder");
   sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
   sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
-  sweep->add_option("--atol", opt.atol, "absolute tolerance")->check(CLI::PositiveNumber);
+  sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);

@@ -11,9 +11,13 @@ namespace mgd {
 
 namespace {
 
-/// A state is on the yield surface when seq >= sigma_y (1 - kSurfaceTol): event location puts it
-/// there to far better than this.
-constexpr double kSurfaceTol = 1e-8;
+/// Relaxation time of the drift off the yield surface, as a fraction of the segment duration.
+constexpr double kSurfaceRelaxation = 1e-3;
+/// The invariants of an accepted step hold to this multiple of rtol (issue 8 item 2).
+constexpr double kInvariantFactor = 100.0;
+/// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
+/// absolute tolerance of the free F components: checked to this fraction of the stress scale.
+constexpr double kStressTargetFloor = 1e-7;
 /// Relaxation time of the stress-control drift correction, as a fraction of the segment duration.
 constexpr double kControlRelaxation = 1e-2;
 /// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
@@ -74,6 +78,11 @@ OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const Rig
   if (const auto* jc = std::get_if<JohnsonCookHardening>(&law)) {
     meltT_ = jc->Tref + (jc->Tm - jc->Tref) * std::pow(1.0 - kMeltTheta, 1.0 / jc->m);
   }
+  plastic_ = !isElasticOnly(law) && model.spec().G > 0.0;
+  melts_ = std::holds_alternative<JohnsonCookHardening>(law) && model.spec().G > 0.0;
+  for (PlasticMode m : {PlasticMode::Elastic, PlasticMode::RateIndependent, PlasticMode::Viscoplastic,
+                        PlasticMode::RateCapped, PlasticMode::Melted})
+    events_[static_cast<int>(m)] = buildEvents(m);
 }
 
 double OdeSystem::alphaOf(const double* y) const {
@@ -150,21 +159,24 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
   return k;
 }
 
-double OdeSystem::consistencyRate(double t, const double* y, const Kinematics& k, double& xiRate) const {
-  // On the surface seq = sigma_y(alpha, flowRate, T, p, J) and d/dt (seq - sigma_y) = 0.  Every rate is
-  // affine in the plastic rate alphaDot (the dissipation is sigma_y(0; flowRate) alphaDot, the
-  // heat of the thermal modes and U' follow linearly), so two evaluations of the rates give the gap
-  // rate g(alphaDot) = g0 + (g1 - g0) alphaDot and its root.  With xi = alpha^n (n < 1) the unknown is
-  // xi' and alphaDot = w xi' with w = alpha^(1-n)/n (0 at alpha = 0: xi' stays finite).
+double OdeSystem::consistencyRate(PlasticMode mode, double t, const double* y, const Kinematics& k,
+                                  double& xiRate) const {
+  // On the surface seq = sigma_y(alpha, flowRate, T, p, J) and d/dt (seq - sigma_y) = -(seq - sigma_y)/tau
+  // (the exact solution has seq = sigma_y, so the relaxation only pulls integration drift back onto the
+  // surface).  Every rate is affine in the plastic rate alphaDot (the dissipation is
+  // sigma_y(0; flowRate) alphaDot, the heat of the thermal modes and U' follow linearly), so two
+  // evaluations of the rates give the gap rate g(alphaDot) = g0 + (g1 - g0) alphaDot and its root.
+  // With xi = alpha^n (n < 1) the unknown is xi' and alphaDot = w xi' with w = alpha^(1-n)/n (0 at
+  // alpha = 0: xi' stays finite).
   const Mat3 s = deviatorOf(y, k);
   const double seq = vonMises(s);
   xiRate = 0.0;
   if (!(seq > 0.0)) return 0.0;
-  const double flowRate = mode_ == PlasticMode::RateCapped ? std::numeric_limits<double>::infinity() : 0.0;
+  const double flowRate = mode == PlasticMode::RateCapped ? std::numeric_limits<double>::infinity() : 0.0;
   const FlowArgs fa = flowArgs(y, k, flowRate);
   const HardeningLaw& law = model_.hardening();
   const FlowSlopes d = flowSlopes(law, fa);
-  const bool xi = usesXi();
+  const bool xi = usesXiIn(mode);
   const double Hxi = xi ? std::visit([&](const auto& l) { return lawXiSlope(l, fa); }, law) : 0.0;
   auto gapRate = [&](double adot, double xiDot) {
     Rates r;
@@ -173,12 +185,15 @@ double OdeSystem::consistencyRate(double t, const double* y, const Kinematics& k
     const double hardening = xi ? Hxi * xiDot : d.dAlpha * adot;
     return seqDot - (hardening + d.dT * r.Tdot + d.dP * r.pdot + d.dJ * k.Jdot);
   };
-  const double w = xi ? std::pow(alphaOf(y), 1.0 - xiN_) / xiN_ : 1.0;
+  const double alpha = alphaOf(y);
+  const double w = xi ? std::pow(alpha, 1.0 - xiN_) / xiN_ : 1.0;
   const double g0 = gapRate(0.0, 0.0);
   const double g1 = xi ? gapRate(w, 1.0) : gapRate(1.0, 0.0);
   const double slope = g1 - g0;  // < 0: flow relaxes the stress faster than it hardens
   if (!(slope < 0.0)) return 0.0;
-  const double unit = -g0 / slope;
+  const double tau = std::max(kSurfaceRelaxation * (plan_.tEnd() - plan_.tStart()), 1e-300);
+  const double drift = (seq - flowStress(law, fa)) / tau;
+  const double unit = (-drift - g0) / slope;
   if (xi) {
     xiRate = unit;
     return unit * w;
@@ -186,40 +201,49 @@ double OdeSystem::consistencyRate(double t, const double* y, const Kinematics& k
   return unit;
 }
 
-void OdeSystem::rates(double t, const double* y, const Kinematics& k, Rates& r) const {
-  double adot = 0.0, xiDot = 0.0, flowRate = 0.0;
-  if (!rateless_) {
-    switch (mode_) {
-      case PlasticMode::Elastic: break;
-      case PlasticMode::RateIndependent: {
-        adot = consistencyRate(t, y, k, xiDot);
-        const double cap = rateDependent_ ? rateRange(model_.hardening(), flowArgs(y, k, 0.0)).low
-                                          : std::numeric_limits<double>::infinity();
-        if ((usesXi() ? xiDot : adot) <= 0.0) adot = xiDot = 0.0;
-        else if (adot > cap) {
-          xiDot *= cap / adot;
-          adot = cap;
-        }
-        break;
+double OdeSystem::plasticRate(PlasticMode mode, double t, const double* y, const Kinematics& k, double& xiDot,
+                              double& flowRate) const {
+  double adot = 0.0;
+  xiDot = 0.0;
+  flowRate = 0.0;
+  switch (mode) {
+    case PlasticMode::Elastic: break;
+    case PlasticMode::RateIndependent: {
+      adot = consistencyRate(mode, t, y, k, xiDot);
+      // Below RateRange::low the law is rate independent; the FasterThanStatic event hands over to
+      // Viscoplastic when the consistency rate reaches it, so the cap acts only within that event's
+      // location tolerance (and checkStep's surface invariant catches a miss).
+      const double cap = rateDependent_ ? rateRange(model_.hardening(), flowArgs(y, k, 0.0)).low
+                                        : std::numeric_limits<double>::infinity();
+      if ((usesXiIn(mode) ? xiDot : adot) <= 0.0) adot = xiDot = 0.0;
+      else if (adot > cap) {
+        xiDot *= cap / adot;
+        adot = cap;
       }
-      case PlasticMode::RateCapped: {
-        adot = std::max(consistencyRate(t, y, k, xiDot), 0.0);
-        flowRate = std::numeric_limits<double>::infinity();
-        break;
-      }
-      case PlasticMode::Viscoplastic: {
-        const Mat3 s = deviatorOf(y, k);
-        adot = rateForStress(model_.hardening(), vonMises(s), flowArgs(y, k, 0.0));
-        flowRate = adot;
-        break;
-      }
-      case PlasticMode::Melted: {
-        const Mat3 Dd = dev(k.D);
-        adot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
-        break;
-      }
+      break;
+    }
+    case PlasticMode::RateCapped: {
+      adot = std::max(consistencyRate(mode, t, y, k, xiDot), 0.0);
+      flowRate = std::numeric_limits<double>::infinity();
+      break;
+    }
+    case PlasticMode::Viscoplastic: {
+      adot = rateForStress(model_.hardening(), vonMises(deviatorOf(y, k)), flowArgs(y, k, 0.0));
+      flowRate = adot;
+      break;
+    }
+    case PlasticMode::Melted: {
+      const Mat3 Dd = dev(k.D);
+      adot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+      break;
     }
   }
+  return adot;
+}
+
+void OdeSystem::rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const {
+  double adot = 0.0, xiDot = 0.0, flowRate = 0.0;
+  if (!rateless_) adot = plasticRate(mode, t, y, k, xiDot, flowRate);
   flowRates(t, y, k, adot, xiDot, flowRate, r);
 }
 
@@ -311,7 +335,7 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   r.sigmaDotBase = Rd.transpose() * sig * R + R.transpose() * sigdot * R + R.transpose() * sig * Rd;
 }
 
-Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const {
+Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y, bool& ok) const {
   // sigma'_controlled is affine in the free F rates v: build it from m + 1 evaluations and solve.
   const std::size_t m = plan_.freeComponents().size();
   Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
@@ -324,7 +348,7 @@ Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const 
     return v;
   }
   Rates r;
-  rates(t, y, k0, r);
+  rates(mode, t, y, k0, r);
   Eigen::VectorXd b(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
   const Mat3 R = rot_.R(t);
   const Mat3 sigBase = R.transpose() * (deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
@@ -341,7 +365,7 @@ Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const 
     e[static_cast<Eigen::Index>(j)] = 1.0;
     const Kinematics kj = kinematics(t, y, e);
     Rates rj;
-    rates(t, y, kj, rj);
+    rates(mode, t, y, kj, rj);
     for (std::size_t i = 0; i < m; ++i)
       A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           voigtOf(rj.sigmaDotBase, sIdx[i]) - b[static_cast<Eigen::Index>(i)];
@@ -357,12 +381,12 @@ Eigen::VectorXd OdeSystem::freeRates(double t, const double* y, bool& ok) const 
 int OdeSystem::rhs(double t, const double* y, double* ydot) const {
   const std::size_t m = plan_.freeComponents().size();
   bool ok = true;
-  const Eigen::VectorXd v = freeRates(t, y, ok);
+  const Eigen::VectorXd v = freeRates(mode_, t, y, ok);
   if (!ok) return 1;
   Rates r;
   const Kinematics k = kinematics(t, y, v);
   if (!(k.J > 0.0)) return 1;
-  rates(t, y, k, r);
+  rates(mode_, t, y, k, r);
   toVoigt(r.stateDot, ydot + kS);
   ydot[kU] = r.Udot;
   ydot[kT] = r.Tdot;
@@ -376,72 +400,177 @@ int OdeSystem::rhs(double t, const double* y, double* ydot) const {
   return 0;
 }
 
-bool OdeSystem::selectMode(double t, double* y, int fired) {
+// ------------------------------------------------------------------ events and modes
+
+void OdeSystem::setTolerance(double rtol) {
+  // Yield onset is located at seq = sigma_y (1 + surfaceTol): far below the requested accuracy, far
+  // above round-off (a state left on the surface and carried by a rigid spin must not re-fire).
+  surfaceTol_ = std::clamp(1e-3 * rtol, 1e-10, 1e-8);
+  // The invariants hold to this relative amount after every accepted step.
+  invariantTol_ = std::max(kInvariantFactor * rtol, 1e-8);
+}
+
+std::vector<ModeEvent> OdeSystem::buildEvents(PlasticMode m) const {
+  using K = EventKind;
+  using P = PlasticMode;
+  std::vector<ModeEvent> e = {
+      {K::CompressionLimit, "compression limit", -1, true, m},
+      {K::ZeroTemperature, "zero temperature", -1, true, m},
+  };
+  switch (m) {
+    case P::Elastic:
+      if (plastic_) e.push_back({K::YieldOnset, "yield onset", +1, false, P::RateIndependent});
+      break;
+    case P::RateIndependent:
+      e.push_back({K::Unloading, "elastic unloading", -1, false, P::Elastic});
+      if (rateDependent_) e.push_back({K::FasterThanStatic, "rate above the static range", +1, false, P::Viscoplastic});
+      break;
+    case P::Viscoplastic:
+      e.push_back({K::StaticSurface, "stress down to the static surface", -1, false, P::RateIndependent});
+      if (hasCap_) e.push_back({K::CappedSurface, "stress up to the capped surface", +1, false, P::RateCapped});
+      break;
+    case P::RateCapped:
+      e.push_back({K::SlowerThanCap, "rate below the cap", -1, false, P::Viscoplastic});
+      break;
+    case P::Melted:
+      e.push_back({K::Solidify, "solidification", +1, false, P::Elastic});
+      return e;
+  }
+  if (melts_) e.push_back({K::Melt, "melt", +1, false, P::Melted});
+  return e;
+}
+
+const std::vector<ModeEvent>& OdeSystem::eventsOf(PlasticMode m) const {
+  return events_[static_cast<int>(m)];
+}
+
+OdeSystem::Kinematics OdeSystem::elasticPredictor(double t, const double* y) const {
+  // Loading is judged on the elastic predictor: the free (stress-controlled) F rates of an elastic step.
+  bool ok = true;
+  const Eigen::VectorXd v = freeRates(PlasticMode::Elastic, t, y, ok);
+  return kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+}
+
+double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k) const {
+  const HardeningLaw& law = model_.hardening();
+  auto seqMinusYield = [&](double rate) { return vonMises(deviatorOf(y, k)) - flowStress(law, flowArgs(y, k, rate)); };
+  double xiRate = 0.0;
+  switch (e) {
+    case EventKind::CompressionLimit:
+      return std::isfinite(etaMax_) ? kEtaLimitFraction * etaMax_ - (1.0 - k.J) : 1.0;
+    case EventKind::ZeroTemperature: return y[kT];
+    case EventKind::YieldOnset:
+      // At seq = sigma_y (1 + surfaceTol): a state left on the surface by unloading does not re-fire.
+      return seqMinusYield(0.0) - surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+    case EventKind::Unloading: {
+      const double c = consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate);
+      return usesXiIn(PlasticMode::RateIndependent) ? xiRate : c;
+    }
+    case EventKind::FasterThanStatic:
+      return consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).low;
+    case EventKind::StaticSurface: return seqMinusYield(0.0);
+    case EventKind::CappedSurface: return seqMinusYield(std::numeric_limits<double>::infinity());
+    case EventKind::SlowerThanCap:
+      return consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
+    case EventKind::Melt: return y[kT] - meltT_;
+    case EventKind::Solidify: return meltT_ - y[kT];
+  }
+  return 1.0;
+}
+
+double OdeSystem::guardTolerance(EventKind e, const double* y, const Kinematics& k) const {
+  const HardeningLaw& law = model_.hardening();
+  switch (e) {
+    case EventKind::YieldOnset:
+    case EventKind::StaticSurface:
+    case EventKind::CappedSurface:
+      return 2.0 * surfaceTol_ * std::max(flowStress(law, flowArgs(y, k, 0.0)), 1.0);
+    case EventKind::Unloading:
+    case EventKind::FasterThanStatic:
+    case EventKind::SlowerThanCap: {
+      // A rate: against the deviatoric strain rate of the path and the law's own range.
+      const Mat3 Dd = dev(k.D);
+      const double edot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+      const RateRange r = rateDependent_ ? rateRange(law, flowArgs(y, k, 0.0)) : RateRange{};
+      double scale = edot;
+      if (std::isfinite(r.low)) scale = std::max(scale, r.low);
+      return 1e-9 * std::max(scale, 1e-300);
+    }
+    default: return 0.0;
+  }
+}
+
+PlasticMode OdeSystem::classify(double t, const double* y, const Kinematics& k, bool solidifying,
+                                bool onSurface) const {
+  const HardeningLaw& law = model_.hardening();
+  const double inf = std::numeric_limits<double>::infinity();
+  if (melts_ && !solidifying && y[kT] >= meltT_) return PlasticMode::Melted;
+  if (!plastic_) return PlasticMode::Elastic;
+  const double seq = vonMises(deviatorOf(y, k));
+  const FlowArgs fa = flowArgs(y, k, 0.0);
+  const double sy = flowStress(law, fa);
+  const RateRange range = rateDependent_ ? rateRange(law, fa) : RateRange{};
+  double xiRate = 0.0;
+  if (hasCap_ && seq >= flowStress(law, flowArgs(y, k, inf)) * (1.0 - surfaceTol_) &&
+      consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) > range.high)
+    return PlasticMode::RateCapped;  // on the capped surface and loading faster than its rate
+  // Outside the static surface a rate-dependent law flows at its overstress rate, whatever the
+  // loading direction (unloading from a shocked state keeps flowing until seq falls to sigma_y).
+  // A state an event put on the static surface is judged on its consistency rate alone.
+  if (!onSurface && rateDependent_ && seq > sy * (1.0 + surfaceTol_)) return PlasticMode::Viscoplastic;
+  if (!onSurface && seq < sy * (1.0 - surfaceTol_)) return PlasticMode::Elastic;
+  const double c = consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate);
+  const bool loading = usesXiIn(PlasticMode::RateIndependent) ? xiRate > 0.0 : c > 0.0;
+  if (!loading) return PlasticMode::Elastic;
+  return (rateDependent_ && c > range.low) ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
+}
+
+bool OdeSystem::selectMode(double t, double* y, const std::vector<EventKind>& fired) {
   const PlasticMode old = mode_;
   const double alpha = alphaOf(y);
-  auto storeAlpha = [&]() { y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha; };
-  // Threshold events whose direction decides (root layout: see rootDirections()).
-  if ((old == PlasticMode::RateIndependent && (fired == 2 || (fired == 3 && rateDependent_))) ||
-      (old == PlasticMode::Viscoplastic && fired == 3 && hasCap_) || (old == PlasticMode::RateCapped && fired == 2)) {
-    if (old == PlasticMode::RateIndependent)
-      mode_ = fired == 2 ? PlasticMode::Elastic : PlasticMode::Viscoplastic;  // unloading / faster than low
-    else if (old == PlasticMode::Viscoplastic)
-      mode_ = PlasticMode::RateCapped;  // seq reached the capped surface
-    else
-      mode_ = PlasticMode::Viscoplastic;  // the consistency rate fell below high
-    storeAlpha();
-    return true;
-  }
-  const HardeningLaw& law = model_.hardening();
-  const MaterialSpec& m = model_.spec();
-  // Loading is judged on the elastic predictor: the free (stress-controlled) F rates of an elastic step.
-  mode_ = PlasticMode::Elastic;
-  bool ok = true;
-  const Eigen::VectorXd vElastic = freeRates(t, y, ok);
-  mode_ = old;
-  const Kinematics k = kinematics(t, y, ok ? vElastic : Eigen::VectorXd::Zero(vElastic.size()));
-  PlasticMode next = PlasticMode::Elastic;
-  const auto* jc = std::get_if<JohnsonCookHardening>(&law);
-  const bool meltFired = jc && old != PlasticMode::Melted && fired == rootCount() - 1;
-  const bool solidifyFired = old == PlasticMode::Melted && fired == 2;
-  // The consistency rate on the static (or capped) surface, in the form the mode uses (xi = alpha^n
-  // when n < 1: at alpha = 0 the plastic rate is 0 but xi grows, so loading is judged on xi').
-  auto consistencyIn = [&](PlasticMode trialMode, double& c) {
-    mode_ = trialMode;
-    const double a = y[kA];
-    y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
-    double xiRate = 0.0;
-    c = consistencyRate(t, y, k, xiRate);
-    const bool loading = usesXi() ? xiRate > 0.0 : c > 0.0;
-    y[kA] = a;
-    mode_ = old;
-    return loading;
-  };
-  if (jc && m.G > 0.0 && (meltFired || (!solidifyFired && y[kT] >= meltT_))) {
-    next = PlasticMode::Melted;
-  } else if (!isElasticOnly(law) && m.G > 0.0) {
-    const double seq = vonMises(deviatorOf(y, k));
-    const FlowArgs fa = flowArgs(y, k, 0.0);
-    const double sy = flowStress(law, fa);
-    const RateRange range = rateDependent_ ? rateRange(law, fa) : RateRange{};
-    double c = 0.0;
-    if (hasCap_ && seq >= flowStress(law, flowArgs(y, k, std::numeric_limits<double>::infinity())) * (1.0 - kSurfaceTol) &&
-        consistencyIn(PlasticMode::RateCapped, c) && c > range.high) {
-      next = PlasticMode::RateCapped;  // on the capped surface and loading faster than its rate
-    } else if (rateDependent_ && seq > sy * (1.0 + kSurfaceTol)) {
-      // Outside the static surface a rate-dependent law flows at its overstress rate, whatever the
-      // loading direction (unloading from a shocked or fast-loaded state keeps flowing until seq
-      // falls to sigma_y; the Viscoplastic event then hands over).
-      next = PlasticMode::Viscoplastic;
-    } else if (seq >= sy * (1.0 - kSurfaceTol)) {
-      if (consistencyIn(PlasticMode::RateIndependent, c))
-        next = (rateDependent_ && c > range.low) ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
+  const Kinematics k = elasticPredictor(t, y);
+  // The candidate: the target of the event that fired (its guard sits on its threshold, so its
+  // direction, not a re-evaluation to round-off, decides), else the state's own classification.
+  auto firedKind = [&](EventKind e) { return std::find(fired.begin(), fired.end(), e) != fired.end(); };
+  PlasticMode next = classify(t, y, k, firedKind(EventKind::Solidify),
+                              firedKind(EventKind::YieldOnset) || firedKind(EventKind::StaticSurface));
+  for (EventKind e : fired)
+    for (const ModeEvent& ev : eventsOf(old))
+      if (ev.kind == e && !ev.failure) {
+        if (e == EventKind::Melt || e == EventKind::CappedSurface || e == EventKind::SlowerThanCap ||
+            e == EventKind::FasterThanStatic || e == EventKind::Unloading)
+          next = ev.target;
+      }
+  // Enter a mode only if every exit guard is on its inside; else follow the guard that is past.
+  PlasticMode visited[8];
+  int nVisited = 0;
+  for (int iter = 0; iter < 8; ++iter) {
+    visited[nVisited++] = next;
+    const ModeEvent* past = nullptr;
+    for (const ModeEvent& ev : eventsOf(next)) {
+      if (ev.failure) continue;
+      const double g = guard(ev.kind, t, y, k);
+      if (ev.direction * g > guardTolerance(ev.kind, y, k)) {
+        past = &ev;
+        break;
+      }
     }
+    if (!past) break;
+    PlasticMode to = past->target;
+    if (past->kind == EventKind::StaticSurface || past->kind == EventKind::Solidify) to = classify(t, y, k, past->kind == EventKind::Solidify, false);
+    if (to == PlasticMode::Viscoplastic && past->kind == EventKind::StaticSurface) to = PlasticMode::Elastic;
+    if (std::find(visited, visited + nVisited, to) != visited + nVisited) {
+      // No mode has every guard inside (the state is off the surface by more than the event
+      // tolerance): below the static surface the point is elastic, above it it flows viscoplastically.
+      const double seq = vonMises(deviatorOf(y, k));
+      next = seq < flowStress(model_.hardening(), flowArgs(y, k, 0.0)) || !rateDependent_ ? PlasticMode::Elastic
+                                                                                        : PlasticMode::Viscoplastic;
+      break;
+    }
+    next = to;
   }
-  // Leaving Viscoplastic because seq fell to the static flow stress: not straight back.
-  if (old == PlasticMode::Viscoplastic && fired == 2 && next == PlasticMode::Viscoplastic) next = PlasticMode::RateIndependent;
   mode_ = next;
-  storeAlpha();
+  y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
   if (mode_ == PlasticMode::Melted && old != PlasticMode::Melted) {
     // Melt: the deviator relaxes at once (as incremental): s = 0, or Be_bar = I.
     for (int i = 0; i < 6; ++i) y[kS + i] = 0.0;
@@ -449,41 +578,9 @@ bool OdeSystem::selectMode(double t, double* y, int fired) {
   return mode_ != old;
 }
 
-int OdeSystem::rootCount() const { return static_cast<int>(rootDirections().size()); }
-
-std::vector<int> OdeSystem::rootDirections() const {
-  // Order: [compression limit, T -> 0], then the mode's own events, then melt.
-  std::vector<int> dir = {-1, -1};
-  const bool plastic = !isElasticOnly(model_.hardening()) && model_.spec().G > 0.0;
-  const bool melts = std::holds_alternative<JohnsonCookHardening>(model_.hardening()) && model_.spec().G > 0.0;
-  switch (mode_) {
-    case PlasticMode::Elastic:
-      if (plastic) dir.push_back(+1);  // seq - sigma_y rises through 0: yield onset
-      break;
-    case PlasticMode::RateIndependent:
-      dir.push_back(-1);                     // consistency rate falls through 0: elastic unloading
-      if (rateDependent_) dir.push_back(+1); // consistency rate exceeds RateRange::low: viscoplastic
-      break;
-    case PlasticMode::Viscoplastic:
-      dir.push_back(-1);             // seq falls to the static flow stress
-      if (hasCap_) dir.push_back(+1); // seq reaches the capped flow stress
-      break;
-    case PlasticMode::RateCapped:
-      dir.push_back(-1);  // consistency rate falls below RateRange::high
-      break;
-    case PlasticMode::Melted:
-      dir.push_back(+1);  // Tm - T rises through 0: solid again
-      return dir;
-  }
-  if (melts) dir.push_back(+1);  // T* reaches 1
-  return dir;
-}
-
-bool OdeSystem::rootIsFailure(int i) const { return i < 2; }
-
-std::string OdeSystem::rootFailureMessage(int i) const {
+std::string OdeSystem::failureMessage(EventKind e) const {
   std::ostringstream o;
-  if (i == 0)
+  if (e == EventKind::CompressionLimit)
     o << "compression limit reached: eta -> eta_max = " << etaMax_
       << " (the MG denominator 1 - S1 eta - S2 eta^2 - S3 eta^3 vanishes)";
   else
@@ -493,46 +590,85 @@ std::string OdeSystem::rootFailureMessage(int i) const {
 
 void OdeSystem::roots(double t, const double* y, double* g) const {
   bool ok = true;
-  const Eigen::VectorXd v = freeRates(t, y, ok);
+  const Eigen::VectorXd v = freeRates(mode_, t, y, ok);
   const Kinematics k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
-  g[0] = std::isfinite(etaMax_) ? kEtaLimitFraction * etaMax_ - (1.0 - k.J) : 1.0;
-  g[1] = y[kT];
-  int i = 2;
-  const HardeningLaw& law = model_.hardening();
-  const double T = y[kT];
-  const double inf = std::numeric_limits<double>::infinity();
-  auto seqMinusYield = [&](double rate) {
-    return vonMises(deviatorOf(y, k)) - flowStress(law, flowArgs(y, k, rate));
+  const auto& ev = events();
+  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k);
+}
+
+void InvariantResiduals::merge(const InvariantResiduals& o) {
+  yieldExcess = std::max(yieldExcess, o.yieldExcess);
+  surfaceDistance = std::max(surfaceDistance, o.surfaceDistance);
+  alphaDecrease = std::max(alphaDecrease, o.alphaDecrease);
+  dissipationDecrease = std::max(dissipationDecrease, o.dissipationDecrease);
+  plasticJump = std::max(plasticJump, o.plasticJump);
+  stressTarget = std::max(stressTarget, o.stressTarget);
+  rejected += o.rejected;
+}
+
+std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* y0, double t1, const double* y1,
+                                                       InvariantResiduals& res) const {
+  const double eps = invariantTol_;
+  std::optional<InvariantViolation> bad;
+  auto report = [&](const char* name, double amount, double limit, double& worst) {
+    worst = std::max(worst, amount);
+    if (amount > limit && !bad) bad = InvariantViolation{name, amount, limit};
   };
-  const bool plastic = !isElasticOnly(law) && model_.spec().G > 0.0;
-  const auto* jc = std::get_if<JohnsonCookHardening>(&law);
-  switch (mode_) {
-    case PlasticMode::Elastic:
-      // Yield onset at seq = sigma_y (1 + kSurfaceTol): a state left on the surface by unloading (and
-      // carried around by a rigid spin, where seq - sigma_y is round-off noise) does not re-fire.
-      if (plastic) g[i++] = seqMinusYield(0.0) - kSurfaceTol * flowStress(law, flowArgs(y, k, 0.0));
-      break;
-    case PlasticMode::RateIndependent: {
-      double xiRate = 0.0;
-      const double c = consistencyRate(t, y, k, xiRate);
-      g[i++] = usesXi() ? xiRate : c;
-      if (rateDependent_) g[i++] = c - rateRange(law, flowArgs(y, k, 0.0)).low;
-      break;
+  bool ok = true;
+  const Eigen::VectorXd v1 = freeRates(mode_, t1, y1, ok);
+  const Kinematics k1 = kinematics(t1, y1, ok ? v1 : Eigen::VectorXd::Zero(v1.size()));
+  const HardeningLaw& law = model_.hardening();
+  const double a0 = alphaOf(y0), a1 = alphaOf(y1);
+  // alpha and phi never decrease (dissipation >= 0).
+  report("alpha non-decreasing", std::max(a0 - a1, 0.0), eps * std::max(a1, 1e-12), res.alphaDecrease);
+  report("dissipation non-negative", std::max(y0[kPhi] - y1[kPhi], 0.0),
+         eps * std::max(std::abs(y1[kPhi]), 1e-9 * model_.eos().C0 * model_.eos().C0), res.dissipationDecrease);
+  if (plastic_ && mode_ != PlasticMode::Melted) {
+    const double seq = vonMises(deviatorOf(y1, k1));
+    const double inf = std::numeric_limits<double>::infinity();
+    double xiDot = 0.0, flowRate = 0.0;
+    const double rate1 = plasticRate(mode_, t1, y1, k1, xiDot, flowRate);
+    // seq <= sigma_y(alpha, alphaDot, T, p): the largest flow stress the law allows at this state
+    // (its capped surface, or its value at the current rate).
+    double syMax = flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
+    if (mode_ == PlasticMode::Viscoplastic) syMax = std::max(syMax, seq);  // seq = sigma_y(rate) by construction
+    const double sy0 = std::max(flowStress(law, flowArgs(y1, k1, 0.0)), 1e-300);
+    // Events are located in time to about 1e3 round-offs of t: a fast rise late in a path moves the
+    // stress by |seq'| times that while the event is being located.
+    Rates r1;
+    flowRates(t1, y1, k1, 0.0, 0.0, 0.0, r1);  // the elastic rate bounds how fast seq moves toward the surface
+    const Mat3 s1 = deviatorOf(y1, k1);
+    const double seqRate = seq > 0.0 ? std::abs(1.5 * ddot(s1, r1.sdot) / seq) : std::sqrt(1.5 * ddot(r1.sdot, r1.sdot));
+    const double located = eps + seqRate * 1e3 * std::numeric_limits<double>::epsilon() * std::abs(t1) / sy0;
+    report("seq <= sigma_y", std::max(seq - syMax, 0.0) / sy0, located, res.yieldExcess);
+    if (mode_ == PlasticMode::RateIndependent || mode_ == PlasticMode::RateCapped) {
+      const double syFlow = flowStress(law, flowArgs(y1, k1, mode_ == PlasticMode::RateCapped ? inf : 0.0));
+      report("seq on the yield surface while flowing", std::abs(seq - syFlow) / std::max(syFlow, 1e-300), located,
+             res.surfaceDistance);
     }
-    case PlasticMode::Viscoplastic:
-      g[i++] = seqMinusYield(0.0);
-      if (hasCap_) g[i++] = seqMinusYield(inf);
-      break;
-    case PlasticMode::RateCapped: {
-      double xiRate = 0.0;
-      g[i++] = consistencyRate(t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
-      break;
+    // The step's plastic increment is one its end rates allow (catches a blow-up inside one step).
+    if (t1 > t0) {
+      const Eigen::VectorXd v0 = freeRates(mode_, t0, y0, ok);
+      const Kinematics k0 = kinematics(t0, y0, ok ? v0 : Eigen::VectorXd::Zero(v0.size()));
+      double x0 = 0.0, f0 = 0.0;
+      const double rate0 = plasticRate(mode_, t0, y0, k0, x0, f0);
+      const double allowed = 10.0 * std::max({rate0, rate1, 0.0}) * (t1 - t0) + eps * std::max(a1, 1e-9);
+      const double jump = a1 - a0;
+      report("plastic increment within the step's rates", jump > 0.0 ? jump / allowed : 0.0, 1.0, res.plasticJump);
     }
-    case PlasticMode::Melted:
-      g[i++] = jc ? meltT_ - T : 1.0;
-      return;
   }
-  if (jc && model_.spec().G > 0.0) g[i++] = T - meltT_;
+  // Stress targets met.
+  const auto& sIdx = plan_.controlledStress();
+  if (!sIdx.empty()) {
+    const Mat3 R = rot_.R(t1);
+    const Mat3 sig = R.transpose() * (deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity()) * R;
+    const double scale = std::max({sig.norm(), plan_.startStressScale(), plastic_ ? initialYield(law) : 0.0,
+                                   1e-3 * model_.eos().K0()});
+    for (std::size_t j = 0; j < sIdx.size(); ++j)
+      report("stress target", std::abs(voigtOf(sig, sIdx[j]) - plan_.stressTarget(j, t1)) / scale,
+             std::max(eps, kStressTargetFloor), res.stressTarget);
+  }
+  return bad;
 }
 
 std::vector<int> OdeSystem::activeComponents() const {

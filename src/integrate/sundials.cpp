@@ -24,6 +24,7 @@ namespace {
 
 constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
+constexpr double kLooseRtol = 1e-3;        ///< at and above it a solver failure is blamed on the tolerance
 constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
 
 // ------------------------------------------------------------------ the integrated problem
@@ -166,6 +167,14 @@ class OdeSolver {
     else ARKStepSetStopTime(mem_, t);
   }
 
+  /// Largest internal step (0: no limit).
+  void setMaxStep(double h) {
+    hmax_ = h;
+    if (isCvode()) CVodeSetMaxStep(mem_, h);
+    else if (method_ == OdeMethod::ArkodeErk) ERKStepSetMaxStep(mem_, h);
+    else ARKStepSetMaxStep(mem_, h);
+  }
+
   /// Restart at (t, y()) after an event changed the mode (and maybe y).
   void reinit(double t) {
     collect();
@@ -176,6 +185,7 @@ class OdeSolver {
     // SUNDIALS 6.4: ERKStepReInit/ARKStepReInit clear the stop time (CVodeReInit keeps it): set it again,
     // or the step after an event runs past the segment end.
     if (tStop_) setStopTime(*tStop_);
+    if (hmax_ > 0.0) setMaxStep(hmax_);
     setArkodeOptions();
     setRoots();
   }
@@ -190,7 +200,7 @@ class OdeSolver {
   static bool isFailure(int flag) { return flag < 0; }
 
   std::vector<int> rootsFound() {
-    std::vector<int> info(static_cast<std::size_t>(sys_.rootCount()), 0);
+    std::vector<int> info(sys_.events().size(), 0);
     if (info.empty()) return info;
     if (isCvode()) CVodeGetRootInfo(mem_, info.data());
     else if (method_ == OdeMethod::ArkodeErk) ERKStepGetRootInfo(mem_, info.data());
@@ -265,8 +275,9 @@ class OdeSolver {
       ARKStepSetLinearSolutionScaling(mem_, SUNFALSE);
   }
   void setRoots() {
-    const int nr = sys_.rootCount();
-    auto dir = sys_.rootDirections();
+    const int nr = static_cast<int>(sys_.events().size());
+    std::vector<int> dir;
+    for (const ModeEvent& e : sys_.events()) dir.push_back(e.direction);
     if (isCvode()) {
       CVodeRootInit(mem_, nr, rootFn);
       if (nr) CVodeSetRootDirection(mem_, dir.data());
@@ -290,31 +301,49 @@ class OdeSolver {
   void* mem_ = nullptr;
   IntegratorStats pending_;
   std::optional<double> tStop_;
+  double hmax_ = 0.0;
 };
 
 /// Integrate one segment's system from `start` to the plan's end; calls emit(state) at each time in
-/// `outT` within (tStart, tEnd] (every internal step if `every`), and at the end returns the state.
+/// `outT` within (tStart, tEnd) (every internal step if `every`), and at the end returns the state.
+/// The solver takes one internal step at a time, landing on each output time (a stop time); after
+/// each accepted step the model's
+/// invariants are checked (OdeSystem::checkStep) and a step that violates one is redone from the last
+/// good state with a smaller maximum step, the mode re-selected there.
 struct SegmentOutcome {
   bool ok = true;
   std::string message;
   PointState end;
 };
 
+/// Consecutive rejections of one step before the run fails, and the factor each cuts hmax by.
+constexpr int kMaxRejections = 25;
+constexpr double kRejectionCut = 0.25;
+/// Accepted steps after a rejection before the step limit is lifted again.
+constexpr int kStepsToRelax = 20;
+
 template <class Emit>
 SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& start, double tStart, double tEnd,
                                 const std::vector<double>& outT, bool every, double D, const RunOptions& opt,
-                                IntegratorStats& stats, Emit&& emit) {
+                                IntegratorStats& stats, InvariantResiduals& inv, Emit&& emit) {
   SegmentOutcome out;
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
+  sys.setTolerance(opt.rtol);
   if (sys.selectMode(tStart, y.data())) ++stats.events;
   Problem pb(sys, y);
-  OdeSolver solver(method, pb, tStart, opt.rtol, opt.atol);
+  OdeSolver solver(method, pb, tStart, opt.rtol, opt.effectiveAtol());
   solver.setStopTime(tEnd);
   std::size_t next = 0;
-  while (next < outT.size() && outT[next] <= tStart + kTimeMerge * D) ++next;
+  const double merge = kTimeMerge * D;
+  while (next < outT.size() && outT[next] <= tStart + merge) ++next;
   double t = tStart;
   long events = 0;
+  // The last state that passed every check: where a rejected step restarts.
+  double tGood = tStart;
+  std::vector<double> yGood(pb.y);
+  PlasticMode modeGood = sys.mode();
+  int rejections = 0, sinceRejection = 0;
   auto fail = [&](const std::string& why) {
     solver.collect(&stats);
     out.ok = false;
@@ -324,49 +353,89 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     out.message = o.str();
     return out;
   };
-  while (t < tEnd - kTimeMerge * D) {
-    const double tout = (!every && next < outT.size() && outT[next] < tEnd) ? outT[next] : tEnd;
+  while (t < tEnd - merge) {
+    // Land on the next output time (a stop time): every row is an accepted, checked step, never an
+    // interpolant (ARKODE's Hermite dense output is far less accurate than its steps).
+    const double tStopNow = (!every && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
+    solver.setStopTime(tStopNow);
     double tr = t;
-    const int flag = solver.evolve(tout, tr, every);
+    const int flag = solver.evolve(tEnd, tr, true);
     if (OdeSolver::isFailure(flag)) {
       t = tr;
-      return fail("the integrator failed (" + solver.flagName(flag) + ")");
+      return fail("the integrator failed (" + solver.flagName(flag) + ")" +
+                  (opt.rtol >= kLooseRtol ? ": the tolerance is too loose for this path; tighten --rtol" : ""));
     }
-    t = tr;
-    if (solver.stepsSoFar() > kMaxSolverSteps)
+    if (solver.stepsSoFar() > kMaxSolverSteps) {
+      t = tr;
       return fail("more than " + std::to_string(kMaxSolverSteps) + " integrator steps in one segment (the problem "
                   "is too stiff or chattering for this integrator and tolerance)");
+    }
+    // The model's invariants over the step (tGood, tr].
+    InvariantResiduals stepRes;
+    const auto bad = sys.checkStep(tGood, yGood.data(), tr, solver.y(), stepRes);
+    if (bad) {
+      ++inv.rejected;
+      if (++rejections > kMaxRejections || tr - tGood < 1e-14 * D) {
+        t = tr;
+        std::ostringstream o;
+        o << "invariant '" << bad->name << "' violated by " << bad->amount << " (limit " << bad->limit
+          << ") and not repaired by smaller steps: the tolerance is too loose for this path (rtol " << opt.rtol
+          << "); tighten --rtol";
+        return fail(o.str());
+      }
+      // Redo from the last good state, the mode re-selected there, with a smaller step.
+      const double hmax = kRejectionCut * (tr - tGood);
+      pb.y = yGood;
+      sys.restoreMode(modeGood);
+      if (sys.selectMode(tGood, pb.y.data())) ++stats.events;
+      yGood = pb.y;  // in the representation of the mode selected now
+      modeGood = sys.mode();
+      solver.store();
+      solver.reinit(tGood);
+      solver.setMaxStep(hmax);
+      sinceRejection = 0;
+      t = tGood;
+      continue;
+    }
+    inv.merge(stepRes);
+    rejections = 0;
+    if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
+    // The row at a requested time the step landed on.
+    if (!every) {
+      while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
+        if (std::abs(outT[next] - tr) <= merge) emit(sys.unpack(solver.y(), tr));
+        ++next;
+      }
+    }
+    t = tr;
     if (OdeSolver::isRoot(flag)) {
       ++stats.events;
       if (++events > kMaxEvents) return fail("more than " + std::to_string(kMaxEvents) + " events in one segment");
       const auto info = solver.rootsFound();
-      for (std::size_t i = 0; i < info.size(); ++i)
-        if (info[i] != 0 && sys.rootIsFailure(static_cast<int>(i))) return fail(sys.rootFailureMessage(static_cast<int>(i)));
-      int fired = -1;
-      for (std::size_t i = 0; i < info.size(); ++i)
-        if (info[i] != 0) fired = static_cast<int>(i);
+      const auto& ev = sys.events();
+      std::vector<EventKind> fired;
+      for (std::size_t i = 0; i < info.size() && i < ev.size(); ++i) {
+        if (info[i] == 0) continue;
+        if (ev[i].failure) return fail(sys.failureMessage(ev[i].kind));
+        fired.push_back(ev[i].kind);
+      }
       if (sys.selectMode(t, solver.y(), fired)) {
         solver.store();
         solver.reinit(t);
+        if (sinceRejection < kStepsToRelax) solver.setMaxStep(0.0);
+        sinceRejection = kStepsToRelax;
       }
-      if (every) emit(sys.unpack(solver.y(), t));
-      continue;
     }
-    if (every) {
-      if (t < tEnd - kTimeMerge * D) emit(sys.unpack(solver.y(), t));
-      continue;
-    }
-    if (std::abs(t - tout) <= kTimeMerge * D && tout < tEnd) {
-      emit(sys.unpack(solver.y(), t));
-      ++next;
-    }
+    if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t));
+    tGood = t;
+    yGood.assign(solver.y(), solver.y() + yGood.size());
+    modeGood = sys.mode();
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
   out.end.t = tEnd;
   return out;
 }
-
 
 }  // namespace
 
@@ -394,7 +463,7 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
     std::snprintf(note, sizeof note,
                   "%s: rtol %g, atol %g (absolute tolerances scaled by K0 for stresses, C0^2 for energies, Tref for T, "
                   "1 for strains)",
-                  std::string(name()).c_str(), opt.rtol, opt.atol);
+                  std::string(name()).c_str(), opt.rtol, opt.effectiveAtol());
     res.notes.push_back(note);
   }
   const double D = path.duration();
@@ -438,9 +507,9 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
         // so the iteration converges well below the requested accuracy.
         RunOptions riseOpt = opt;
         riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);
-        riseOpt.atol = std::max(opt.atol * kRiseTolFactor, 1e-15);
+        riseOpt.atol = std::max(opt.effectiveAtol() * kRiseTolFactor, 1e-16);
         const SegmentOutcome o = integrateSegment(method_, sys, ahead, tSegStart, tSegEnd, {}, false, D, riseOpt,
-                                                  res.stats, [](const PointState&) {});
+                                                  res.stats, res.invariants, [](const PointState&) {});
         if (!o.ok) why = o.message;
         end = o.end;
         return o.ok;
@@ -460,7 +529,7 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
       continue;
     }
     OdeSystem sys(model, plan, rot);
-    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats,
+    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats, res.invariants,
                                               [&](const PointState& s) { res.rows.push_back({s, k}); });
     if (!o.ok) {
       res.ok = false;

@@ -69,7 +69,7 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"integrator\": " << jsonString(r.integrator) << ",\n";
   o << "  \"steps\": " << r.stepsUsed << ",\n";
   o << "  \"rtol\": " << rep.options.rtol << ",\n";
-  o << "  \"atol\": " << rep.options.atol << ",\n";
+  o << "  \"atol\": " << rep.options.effectiveAtol() << ",\n";
   o << "  \"status\": " << jsonString(r.ok ? "ok" : "failed") << ",\n";
   if (!r.ok) o << "  \"failure\": " << jsonString(r.failure) << ",\n";
   o << "  \"rows\": " << r.rows.size() << ",\n";
@@ -78,6 +78,11 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
     << ", \"jac_evals\": " << r.stats.jacEvals << ", \"err_test_fails\": " << r.stats.errTestFails
     << ", \"conv_fails\": " << r.stats.convFails << ", \"events\": " << r.stats.events
     << ", \"plastic_steps\": " << r.stats.plasticSteps << "},\n";
+  const InvariantResiduals& iv = r.invariants;
+  o << "  \"invariants\": {\"seq_over_sigma_y\": " << iv.yieldExcess << ", \"surface_distance\": " << iv.surfaceDistance
+    << ", \"alpha_decrease\": " << iv.alphaDecrease << ", \"phi_decrease_J_kg\": " << iv.dissipationDecrease
+    << ", \"plastic_increment_over_allowed\": " << iv.plasticJump << ", \"stress_target\": " << iv.stressTarget
+    << ", \"steps_redone\": " << iv.rejected << "},\n";
   o << "  \"columns\": [";
   for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonString(rep.physics.columns[i]);
   o << "],\n";

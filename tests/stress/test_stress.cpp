@@ -91,7 +91,7 @@ double etaMaxOf(const Props& p) { return eosOf(p).etaMax(); }
 
 // ------------------------------------------------------------------ running and checking
 mgd::RunResult runText(const std::string& text, const std::string& integrator, std::optional<long> steps = {},
-                       double rtol = mgd::kDefaultRtol, double atol = mgd::kDefaultAtol) {
+                       double rtol = mgd::kDefaultRtol, double atol = -1.0) {  // atol < 0: the default, 1e-3 rtol
   mgd::RunOptions opt;
   opt.integrator = integrator;
   opt.integratorGiven = true;
@@ -514,7 +514,7 @@ TEST(StressStrainRate, JohnsonCookFromNegligibleToDominant) {
       finalSeq.push_back(mgd::vonMises(r.rows.back().state.s));
     }
     for (std::size_t i = 1; i < finalSeq.size(); ++i)
-      EXPECT_GE(finalSeq[i], finalSeq[i - 1] * (1.0 - 1e-9))
+      EXPECT_GE(finalSeq[i], finalSeq[i - 1] * (1.0 - 1e-8))  // 100 rtol: the accuracy the default promises
           << integ << ": not monotone at 1e" << static_cast<int>(i) - 3;
     EXPECT_NEAR(finalSeq[0] / finalSeq[3], 1.0, 1e-8) << integ << ": rates below ep0 differ";
     const double gain = finalSeq.back() / finalSeq.front();
@@ -1006,6 +1006,7 @@ TEST(StressFailures, UnreachableStressTargetFailsCleanly) {
     EXPECT_NE(r.failure.find("segment 1 (Ramp, line"), std::string::npos) << r.failure;
     EXPECT_TRUE(r.failure.find("compression limit") != std::string::npos ||
                 r.failure.find("stress solve did not converge") != std::string::npos ||
+                r.failure.find("invariant 'stress target' violated") != std::string::npos ||
                 r.failure.find("the integrator failed") != std::string::npos)
         << integ << ": " << r.failure;
     for (const auto& row : r.rows) EXPECT_TRUE(std::isfinite(row.state.p) && std::isfinite(row.state.T)) << integ;

@@ -20,7 +20,7 @@
 namespace {
 
 mgd::RunResult run(const std::string& scene, const std::string& integrator, long steps = 0, double rtol = mgd::kDefaultRtol,
-                   double atol = mgd::kDefaultAtol) {
+                   double atol = -1.0) {  // < 0: the default, 1e-3 rtol
   mgd::RunOptions opt;
   if (!integrator.empty()) {
     opt.integrator = integrator;

@@ -17,13 +17,16 @@ namespace mgd {
 /// work-precision bench (README "Integrators"); at these tolerances its error is below 3e-8 there.
 inline constexpr const char* kDefaultIntegrator = "cvode-bdf";
 inline constexpr double kDefaultRtol = 1e-10;
-inline constexpr double kDefaultAtol = 1e-11;
+/// Without --atol the absolute tolerance follows the relative one: atol = kAtolPerRtol * rtol (in units
+/// of each state's natural scale), so a tighter rtol is not held back by a fixed floor (issue 8, G).
+inline constexpr double kAtolPerRtol = 1e-3;
 
 struct RunOptions {
   std::string integrator = kDefaultIntegrator;
   std::optional<long> steps;   ///< incremental: total step count (overrides the path's Steps)
   double rtol = kDefaultRtol;  ///< error-controlled integrators
-  double atol = kDefaultAtol;  ///< absolute, in units of each state's natural scale (README)
+  double atol = -1.0;          ///< absolute, in units of each state's natural scale (README); < 0: auto
+  double effectiveAtol() const { return atol >= 0.0 ? atol : kAtolPerRtol * rtol; }
   bool noSkip = false;         ///< integrate every part of the physics (SPEC §5 skip rules off)
   bool integratorGiven = false;  ///< the user chose the integrator (else nairnCompat picks incremental)
   std::vector<std::string> columns;  ///< output columns (empty: all)
@@ -42,6 +45,19 @@ struct IntegratorStats {
   long plasticSteps = 0;   ///< steps that needed the return map
 };
 
+/// Largest residual of each model invariant over the accepted steps of a run (issue 8 item 2):
+/// relative to the flow stress, the stress scale, or absolute as named.
+struct InvariantResiduals {
+  double yieldExcess = 0.0;      ///< max (seq - sigma_y)/sigma_y over steps (elastic or flowing)
+  double surfaceDistance = 0.0;  ///< max |seq - sigma_y|/sigma_y while flowing rate-independently
+  double alphaDecrease = 0.0;    ///< max decrease of alpha over a step
+  double dissipationDecrease = 0.0;  ///< max decrease of phi over a step, J/kg
+  double plasticJump = 0.0;      ///< max of the step's alpha increment over what its end rates allow
+  double stressTarget = 0.0;     ///< max |sigma_c - target| / stress scale
+  long rejected = 0;             ///< accepted steps rejected by an invariant and redone
+  void merge(const InvariantResiduals& o);
+};
+
 struct OutputRow {
   PointState state;
   std::size_t segment = 0;  ///< 0-based index of the segment the row ends
@@ -55,6 +71,7 @@ struct RunResult {
   std::string failure;                  ///< time, segment and state where the run stopped
   std::vector<OutputRow> rows;
   IntegratorStats stats;
+  InvariantResiduals invariants;        ///< error-controlled integrators: the largest residuals
   std::string integrator;
   std::vector<std::string> notes;       ///< facts about the result a user must know (provenance)
   long stepsUsed = 0;

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,36 @@ namespace mgd {
 
 enum class PlasticMode { Elastic, RateIndependent, Viscoplastic, RateCapped, Melted };
 std::string_view plasticModeName(PlasticMode m);
+
+/// The events (root functions) of the continuous integrators.  Each mode has a table of them
+/// (OdeSystem::events): a guard g(t, y) whose crossing in `direction` fires the event; the mode's
+/// inside is direction * g < 0.  A failure event ends the run; any other hands over to `target`.
+enum class EventKind {
+  CompressionLimit,  ///< eta reaches eta_max (failure)
+  ZeroTemperature,   ///< T reaches 0 K (failure)
+  YieldOnset,        ///< Elastic: seq - sigma_y(static) rises through 0
+  Unloading,         ///< RateIndependent: the consistency rate falls through 0
+  FasterThanStatic,  ///< RateIndependent: the consistency rate exceeds RateRange::low
+  StaticSurface,     ///< Viscoplastic: seq falls to the static flow stress
+  CappedSurface,     ///< Viscoplastic: seq reaches the capped flow stress (SL)
+  SlowerThanCap,     ///< RateCapped: the consistency rate falls below RateRange::high
+  Melt,              ///< JC: T reaches the melt threshold
+  Solidify,          ///< Melted: T falls below it
+};
+struct ModeEvent {
+  EventKind kind;
+  std::string_view name;
+  int direction;       ///< +1: fires when g rises through 0, -1: when it falls through 0
+  bool failure;
+  PlasticMode target;  ///< the mode handed over to (re-checked against its own guards)
+};
+
+/// One invariant found violated after an accepted step.
+struct InvariantViolation {
+  std::string name;
+  double amount = 0.0;
+  double limit = 0.0;
+};
 
 /// Energy control of a shock's rise: U' follows the Rayleigh line sigma_R(J), linear in J.
 struct RayleighLine {
@@ -50,7 +81,9 @@ class OdeSystem {
 
   int size() const { return kFree + static_cast<int>(plan_.freeComponents().size()); }
   PlasticMode mode() const { return mode_; }
-  bool usesXi() const { return mode_ == PlasticMode::RateIndependent && xiN_ > 0.0; }
+  /// Back to the mode a saved state was packed in (a rejected step restarts there).
+  void restoreMode(PlasticMode m) { mode_ = m; }
+  bool usesXi() const { return usesXiIn(mode_); }
   bool hyperelastic() const { return hyper_; }
   void setRayleigh(const RayleighLine& r) { rayleigh_ = r; hasRayleigh_ = true; }
   void setRateless(bool r) { rateless_ = r; }  ///< IMEX: the part of the RHS without plastic flow
@@ -59,22 +92,30 @@ class OdeSystem {
   void pack(const PointState& s, double t, double* y) const;
   PointState unpack(const double* y, double t) const;
 
+  /// Tolerance the invariants and the surface events are tied to (issue 8): the integrator's rtol.
+  void setTolerance(double rtol);
+  double invariantTolerance() const { return invariantTol_; }
+
   /// Pick the mode for the state y at t (on entry to a segment and after every event); may change y
-  /// (alpha <-> xi, the melt jump s = 0).  `fired` is the index of the root function that fired (-1 on
-  /// entry): at a threshold event the state sits on the threshold, so the crossing's direction, not a
-  /// re-evaluation to round-off, decides.  Returns true if the mode changed.
-  bool selectMode(double t, double* y, int fired = -1);
+  /// (alpha <-> xi, the melt jump s = 0).  `fired` are the (non-failure) events that fired, empty on
+  /// entry: the state sits on their thresholds, so their targets are the candidates; a candidate is
+  /// taken only if every exit guard of it is on its inside (else its guard's target is tried).
+  /// Returns true if the mode changed.
+  bool selectMode(double t, double* y, const std::vector<EventKind>& fired = {});
 
   /// y' = f(t, y); returns 0, or > 0 for a recoverable failure (the integrator cuts the step).
   int rhs(double t, const double* y, double* ydot) const;
 
-  /// Root functions of the current mode (events), with their directions and what each means.
-  int rootCount() const;
+  /// The events of the current mode; roots() gives their guards in the same order.
+  const std::vector<ModeEvent>& events() const { return eventsOf(mode_); }
+  const std::vector<ModeEvent>& eventsOf(PlasticMode m) const;
   void roots(double t, const double* y, double* g) const;
-  std::vector<int> rootDirections() const;
-  /// The root functions that end the run rather than change the mode (compression limit, T <= 0).
-  bool rootIsFailure(int i) const;
-  std::string rootFailureMessage(int i) const;
+  std::string failureMessage(EventKind e) const;
+
+  /// The model's invariants after an accepted step from (t0, y0) to (t1, y1) in the current mode;
+  /// adds the residuals to `res` and returns the first one beyond its limit, if any.
+  std::optional<InvariantViolation> checkStep(double t0, const double* y0, double t1, const double* y1,
+                                              InvariantResiduals& res) const;
 
   /// The components the integrator carries (the others keep their values: PhysicsPlan skips).
   std::vector<int> activeComponents() const;
@@ -95,7 +136,16 @@ class OdeSystem {
     Mat3 sigmaDotBase;  ///< for mixed control
   };
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
-  void rates(double t, const double* y, const Kinematics& k, Rates& r) const;
+  void rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const;
+  double plasticRate(PlasticMode mode, double t, const double* y, const Kinematics& k, double& xiDot, double& flowRate) const;
+  /// Guard of event e at (t, y).
+  double guard(EventKind e, double t, const double* y, const Kinematics& k) const;
+  /// Tolerance below which a guard counts as on its threshold (not past it).
+  double guardTolerance(EventKind e, const double* y, const Kinematics& k) const;
+  /// The plastic mode the state (t, y) is in, judged on the state alone.
+  PlasticMode classify(double t, const double* y, const Kinematics& k, bool solidifying, bool onSurface) const;
+  Kinematics elasticPredictor(double t, const double* y) const;
+  std::vector<ModeEvent> buildEvents(PlasticMode m) const;
   /// All rates for a given plastic rate alphaDot (xiDot when xi is carried); flowRate is the rate
   /// at which sigma_y is evaluated (0 in RateIndependent, inf in RateCapped, alphaDot otherwise).
   void flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot, double flowRate,
@@ -108,8 +158,11 @@ class OdeSystem {
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
   /// their targets, for the current mode.
-  Eigen::VectorXd freeRates(double t, const double* y, bool& ok) const;
-  double consistencyRate(double t, const double* y, const Kinematics& k, double& xiRate) const;
+  Eigen::VectorXd freeRates(PlasticMode mode, double t, const double* y, bool& ok) const;
+  /// The plastic rate that keeps seq on sigma_y (static, or capped in RateCapped), with the drift
+  /// seq - sigma_y relaxed over kSurfaceRelaxation of the segment (Baumgarte stabilisation).
+  double consistencyRate(PlasticMode mode, double t, const double* y, const Kinematics& k, double& xiRate) const;
+  bool usesXiIn(PlasticMode m) const { return m == PlasticMode::RateIndependent && xiN_ > 0.0; }
 
   const MGEOSModel& model_;
   const SegmentPlan& plan_;
@@ -124,6 +177,11 @@ class OdeSystem {
   bool rateless_ = false;
   double etaMax_;
   double meltT_ = std::numeric_limits<double>::infinity();  ///< JC: where Melted begins
+  bool plastic_ = false;      ///< the material can yield (a law and G > 0)
+  bool melts_ = false;        ///< the law has a melt threshold (JC) and G > 0
+  double surfaceTol_ = 1e-8;  ///< yield onset fires at seq = sigma_y (1 + surfaceTol_)
+  double invariantTol_ = 1e-6;
+  std::vector<ModeEvent> events_[5];
 };
 
 }  // namespace mgd

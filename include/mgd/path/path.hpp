@@ -5,6 +5,9 @@
 // stress components follow their targets (mixed control), and how heat is supplied.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <array>
 #include <optional>
 #include <string>
@@ -104,6 +107,13 @@ class SegmentPlan {
   const std::vector<int>& freeComponents() const { return freeF_; }
   const std::vector<int>& controlledStress() const { return stressIdx_; }
   double stressTarget(std::size_t j, double t) const;
+  /// Largest |component| of the Cauchy stress at the segment's start (Voigt), Pa: the stress scale of
+  /// its targets.
+  double startStressScale() const {
+    double m = 0.0;
+    for (double v : sigma0_) m = std::max(m, std::abs(v));
+    return m;
+  }
   /// Thermal control over [ta, tb].
   ThermalStep thermalStep(double ta, double tb, double Ta) const;
   ThermalMode thermalMode() const { return thermal_.mode; }
