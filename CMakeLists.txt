@@ -59,6 +59,7 @@ add_library(mgd
   src/check.cpp
   src/bench.cpp
   src/sweep.cpp
+  src/verify.cpp
 )
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC

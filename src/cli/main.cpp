@@ -17,6 +17,7 @@
 #include "mgd/io/provenance.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/sweep.hpp"
+#include "mgd/verify.hpp"
 
 #ifdef MGD_WITH_MPI
 #include <mpi.h>
@@ -202,6 +203,27 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   return failed > 0 ? kExitFailed : kExitOk;
 }
 
+struct VerifyCli {
+  std::string pathFile, csvFile;
+  std::vector<std::string> aliases;
+  bool lagged = false, notLagged = false;
+};
+
+int cmdVerify(const VerifyCli& c, mgd::VerifyOptions opt) {
+  const mgd::Scene scene = mgd::loadScene(c.pathFile);
+  for (const auto& a : c.aliases) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+      throw mgd::InputError({}, "--alias", "expected NAME=COLUMN, got '" + a + "'");
+    opt.aliases[a.substr(0, eq)] = a.substr(eq + 1);
+  }
+  if (c.lagged) opt.laggedPressure = true;
+  if (c.notLagged) opt.laggedPressure = false;
+  const mgd::VerifyResult r = mgd::verifyFile(scene, c.csvFile, opt);
+  std::cout << mgd::verifyReport(r);
+  return r.pass() ? kExitOk : kExitFailed;
+}
+
 int cmdCheck(const std::string& pathFile) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   std::cout << mgd::checkReport(scene);
@@ -308,6 +330,36 @@ int runMain(int argc, char** argv) {
   sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
   sweep->add_option("--atol", opt.atol, "absolute tolerance")->check(CLI::PositiveNumber);
 
+  auto* verify = app.add_subcommand(
+      "verify",
+      "Re-check a finished RUN.csv against the model's invariants: p = EOS(J, U) (eos), U - U0 - int (J/rho0) "
+      "sigma:D dt - q = 0 by the trapezoid rule over the rows, Rankine-Hugoniot across shocks (energy, "
+      "rankine-hugoniot), seq <= sigma_y(alpha, rate, T, p) and seq = sigma_y while alpha increases (yield-bound, "
+      "yield-flow), alpha and phi non-decreasing (alpha-monotone, phi-monotone), the prescribed stresses "
+      "(stress-targets). One line per check with its worst row; exit 0 if all pass, 1 if one fails, 2 bad input "
+      "(a missing required column names the file and the column). Works on other codes' CSVs with SPEC's "
+      "columns (see --alias, --allow-missing).");
+  VerifyCli vc;
+  mgd::VerifyOptions verifyOpt;
+  verify->add_option("PATHFILE", vc.pathFile, "the path file the result was computed from (material and path)")
+      ->required();
+  verify->add_option("RUN", vc.csvFile, "the result CSV (SPEC §6 columns; a provenance sidecar is read if present)")
+      ->required();
+  verify->add_option("--tol", verifyOpt.tolScale, "scale every tolerance by X (default 1)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  verify->add_flag("--allow-missing", verifyOpt.allowMissing,
+                   "skip the checks whose columns are missing instead of failing with exit 2 (absent F components "
+                   "are the identity's where the path never changes them; J = det F, p = -tr(sigma)/3, seq from sigma)");
+  verify->add_option("--alias", vc.aliases,
+                     "NAME=COLUMN: read SPEC column NAME from the file's COLUMN (repeatable), e.g. "
+                     "U_J_kg=work_J_per_kg for NairnMPM's archive");
+  auto* lagFlag = verify->add_flag("--lagged-pressure", vc.lagged,
+                                   "the rows hold p from U at the start of the step (incremental, NairnMPM): the eos "
+                                   "and energy tolerances include one row's energy change (default: from the "
+                                   "provenance sidecar's integrator)");
+  verify->add_flag("--no-lagged-pressure", vc.notLagged, "the rows are consistent states (override the provenance)")
+      ->excludes(lagFlag);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -329,6 +381,7 @@ int runMain(int argc, char** argv) {
     }
     if (*run) return cmdRun(pathFile, out, opt, stats);
     if (*check) return cmdCheck(checkFile);
+    if (*verify) return cmdVerify(vc, verifyOpt);
     if (*sweep) return cmdSweep(sw, opt);
     if (*bench) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)

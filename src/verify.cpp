@@ -1,0 +1,789 @@
+#include "mgd/verify.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <sstream>
+
+#include "mgd/integrate/integrator.hpp"
+#include "mgd/io/lexer.hpp"
+#include "mgd/io/provenance.hpp"
+#include "mgd/material/mgeos.hpp"
+
+namespace mgd {
+
+namespace {
+
+constexpr double kMPa = 1e6;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Base tolerances (each times VerifyOptions::tolScale).  They sit above what a consistent,
+// error-controlled run produces (round-off, the integrators' tolerances) and far below a physical
+// error; the row-spacing parts (trapezoid error, row-averaged rates) are added where they apply.
+constexpr double kEosRel = 1e-9;          ///< |p - p(J,U)| / pressure scale of the row
+constexpr double kEnergyFloorRel = 1e-6;  ///< of the energy scale (max |U|, |q|, accumulated |work|)
+constexpr double kRichardsonSafety = 2.0; ///< times |fine - coarse| (>= the fine error at a kink, 3x if smooth)
+constexpr double kShockRel = 1e-9;        ///< Rankine-Hugoniot relations (exact jumps)
+constexpr double kYieldRel = 1e-5;        ///< of sigma_y, plus the spread over the row-averaged rates
+constexpr double kSteadyRatio = 2.0;      ///< flowing rows: the neighbouring intervals' rates within this factor
+constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt: sigma_y = 0)
+constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
+constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
+constexpr double kShockTargetRel = 1e-7;  ///< of a shock's target (the jump solver accepts 1e-8)
+
+const std::array<const char*, 9> kFNames = {"F11", "F12", "F13", "F21", "F22", "F23", "F31", "F32", "F33"};
+const std::array<const char*, 6> kSNames = {"sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa", "sxy_MPa"};
+
+std::string fmt(double v, const char* f = "%.3g") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// The file's columns in SI, and which ones it has.
+struct Data {
+  std::size_t n = 0;
+  std::vector<double> t;
+  std::array<std::vector<double>, 9> F;
+  std::vector<double> J;
+  std::array<std::vector<double>, 6> s;  // Pa, Voigt order sxx syy szz syz sxz sxy
+  std::vector<double> p, seq, U, T, alpha, phi, q, Us, up;
+  std::vector<std::size_t> seg;  // 0-based
+  bool hasF = false, hasJ = false, hasS = false, hasP = false, hasSeq = false, hasU = false, hasT = false,
+       hasAlpha = false, hasPhi = false, hasQ = false, hasShock = false;
+
+  Mat3 Fm(std::size_t i) const {
+    Mat3 m;
+    for (int c = 0; c < 9; ++c) m(c / 3, c % 3) = F[static_cast<std::size_t>(c)][i];
+    return m;
+  }
+  Mat3 sigma(std::size_t i) const {
+    Mat3 m;
+    m(0, 0) = s[0][i];
+    m(1, 1) = s[1][i];
+    m(2, 2) = s[2][i];
+    m(1, 2) = m(2, 1) = s[3][i];
+    m(0, 2) = m(2, 0) = s[4][i];
+    m(0, 1) = m(1, 0) = s[5][i];
+    return m;
+  }
+};
+
+/// Tracks the row with the largest residual / tolerance.
+struct Worst {
+  double ratio = -1.0, res = 0.0, tol = 0.0, t = 0.0;
+  std::size_t row = 0, count = 0;
+  void add(double residual, double tolerance, std::size_t r, double time) {
+    ++count;
+    double q = residual == 0.0 ? 0.0 : (tolerance > 0.0 ? residual / tolerance : kInf);
+    if (std::isnan(residual)) q = kInf;
+    if (q > ratio) {
+      ratio = q;
+      res = residual;
+      tol = tolerance;
+      row = r;
+      t = time;
+    }
+  }
+};
+
+CheckResult finish(const std::string& name, const std::string& unit, const Worst& w, const std::string& note = {}) {
+  CheckResult c;
+  c.name = name;
+  c.unit = unit;
+  c.note = note;
+  c.checked = w.count;
+  if (w.count == 0) {
+    c.status = CheckStatus::Skipped;
+    if (c.note.empty()) c.note = "no row to check";
+    return c;
+  }
+  c.status = w.ratio <= 1.0 ? CheckStatus::Pass : CheckStatus::Fail;
+  c.residual = w.res;
+  c.tolerance = w.tol;
+  c.worstRow = w.row + 1;
+  c.worstTime = w.t;
+  return c;
+}
+
+CheckResult skipped(const std::string& name, const std::string& why) {
+  CheckResult c;
+  c.name = name;
+  c.status = CheckStatus::Skipped;
+  c.note = why;
+  return c;
+}
+
+/// What lies between two consecutive rows.
+enum class Gap {
+  Smooth,      ///< one segment, or the first row is the segment boundary itself
+  Boundary,    ///< one segment boundary inside the interval (not in the file)
+  Shock,       ///< the second row ends a shock whose start state is the first row
+  Reset,       ///< a Reset (fresh sample) inside: nothing carries over
+  Unresolved,  ///< a jump or several segments inside that the rows do not resolve
+};
+
+struct Timeline {
+  std::vector<double> start, end;
+  double tol = 0.0;
+  std::size_t segmentAt(double t) const {
+    for (std::size_t k = 0; k < end.size(); ++k)
+      if (t <= end[k] + tol) return k;
+    return end.empty() ? 0 : end.size() - 1;
+  }
+};
+
+Gap classify(const PathSpec& path, const Timeline& tl, const Data& d, std::size_t i) {
+  const std::size_t a = d.seg[i], b = d.seg[i + 1];
+  const auto kind = [&](std::size_t k) { return path.segments[k].kind; };
+  const bool atEnd = d.t[i] >= tl.end[a] - tl.tol;  // row i is the end of its segment
+  // The second row ends a shock segment whose start state is row i?
+  if (kind(b) == SegmentKind::Shock) {
+    const bool endRow = d.t[i + 1] >= tl.end[b] - tl.tol;
+    const bool startKnown = (a == b && d.t[i] <= tl.start[b] + tl.tol) ||
+                            (a + 1 == b && (atEnd || kind(a) == SegmentKind::Reset));
+    if (endRow && startKnown) return Gap::Shock;
+    for (std::size_t k = a + 1; k <= b; ++k)
+      if (kind(k) == SegmentKind::Reset) return Gap::Reset;
+    return Gap::Unresolved;
+  }
+  for (std::size_t k = a + 1; k <= b; ++k) {
+    if (kind(k) == SegmentKind::Reset) return Gap::Reset;
+    if (kind(k) == SegmentKind::Shock) return Gap::Unresolved;
+  }
+  if (a == b) return Gap::Smooth;
+  if (a + 1 == b) return atEnd ? Gap::Smooth : Gap::Boundary;
+  return Gap::Unresolved;  // several boundaries between two rows
+}
+
+/// Work per unit initial mass over one interval: trapezoid of tau = J sigma on sym(dF F_mid^-1) / rho0.
+double trapezoidWork(const Mat3& F0, const Mat3& tau0, const Mat3& F1, const Mat3& tau1, double rho0) {
+  const Mat3 Fmid = 0.5 * (F0 + F1);
+  const Mat3 dE = sym((F1 - F0) * Fmid.inverse());
+  return ddot(0.5 * (tau0 + tau1), dE) / rho0;
+}
+
+bool adiabaticPath(const PathSpec& path) {
+  for (const auto& s : path.segments) {
+    const ThermalSpec th = s.thermal.value_or(path.thermal);
+    if (s.kind == SegmentKind::Shock) continue;  // the shock's heat is checked by Rankine-Hugoniot
+    if (th.mode != ThermalMode::Adiabatic) return false;
+    if (s.kind == SegmentKind::Table && !s.tableTemperature.empty()) return false;
+  }
+  return true;
+}
+
+/// Can an F component absent from the file be taken as the identity's?  Only if no segment changes it.
+bool pathKeepsIdentity(const PathSpec& path, int c) {
+  const double id = (c % 4 == 0) ? 1.0 : 0.0;
+  if (path.rotation) return false;
+  for (const auto& s : path.segments) {
+    if (s.kind == SegmentKind::Velgrad) return false;
+    if (s.kind == SegmentKind::Shock && c == 0) return false;
+    if (s.kind == SegmentKind::Table && s.tableHasF[static_cast<std::size_t>(c)]) return false;
+    const auto& ft = s.Ftarget[static_cast<std::size_t>(c)];
+    if (ft && *ft != id) return false;
+    for (std::size_t j = 0; j < 6; ++j)
+      if (s.stressTarget[j] && kStressComponentF[j] == c) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::vector<std::string>& verifyRequiredColumns() {
+  static const std::vector<std::string> cols = {
+      "t_s",     "F11",     "F12",     "F13",     "F21",     "F22",     "F23",   "F31",   "F32",
+      "F33",     "J",       "sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa", "sxy_MPa", "p_MPa",
+      "seq_MPa", "U_J_kg",  "T_K",     "alpha",   "phi_J_kg"};
+  return cols;
+}
+
+bool VerifyResult::pass() const {
+  return std::none_of(checks.begin(), checks.end(), [](const CheckResult& c) { return c.status == CheckStatus::Fail; });
+}
+
+const CheckResult* VerifyResult::find(const std::string& name) const {
+  for (const auto& c : checks)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::string& fileName,
+                         const VerifyOptions& opt, const std::string& integrator) {
+  if (!(opt.tolScale > 0.0) || !std::isfinite(opt.tolScale))
+    throw InputError({}, "--tol", "the tolerance scale must be a positive number");
+  const PathSpec& path = scene.path;
+  const MaterialSpec& mat = scene.material();
+  const MGEOSModel model(mat, path.T0);
+  const MieGruneisen& eos = model.eos();
+  const double rho0 = eos.rho0, K0 = eos.K0();
+  const double ts = opt.tolScale;
+  VerifyResult res;
+  res.file = fileName;
+
+  // ------------------------------------------------------------------ columns
+  std::vector<std::string> fileCols = table.columns;
+  for (const auto& [specName, fileCol] : opt.aliases) {
+    if (std::find(verifyRequiredColumns().begin(), verifyRequiredColumns().end(), specName) ==
+            verifyRequiredColumns().end() &&
+        specName != "q_J_kg" && specName != "segment" && specName != "Us_m_s" && specName != "up_m_s")
+      throw InputError({}, "--alias", "'" + specName + "' is not a column verify reads" +
+                                          suggestion(specName, verifyRequiredColumns()));
+    if (table.columnIndex(fileCol) < 0)
+      throw InputError({fileName, 1}, fileCol, "--alias " + specName + "=" + fileCol + ": no column '" + fileCol +
+                                                   "' in the file" + suggestion(fileCol, fileCols));
+    res.notes.push_back(specName + " read from the file's column '" + fileCol + "' (--alias)");
+  }
+  auto colIndex = [&](const std::string& name) {
+    const auto it = opt.aliases.find(name);
+    return table.columnIndex(it != opt.aliases.end() ? it->second : name);
+  };
+  std::vector<std::string> missing;
+  for (const auto& c : verifyRequiredColumns())
+    if (colIndex(c) < 0) missing.push_back(c);
+  if (colIndex("t_s") < 0)
+    throw InputError({fileName, 1}, "t_s", "missing the time column 't_s' (SPEC §6)" + suggestion("t_s", fileCols));
+  if (!missing.empty() && !opt.allowMissing) {
+    std::vector<std::string> others;  // the file's columns that are not SPEC's: candidates for a misspelling
+    for (const auto& c : fileCols)
+      if (std::find(verifyRequiredColumns().begin(), verifyRequiredColumns().end(), c) == verifyRequiredColumns().end())
+        others.push_back(c);
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    throw InputError({fileName, 1}, missing.front(),
+                     "missing required column" + std::string(missing.size() > 1 ? "s " : " ") + list +
+                         " (SPEC §6)" + suggestion(missing.front(), others) +
+                         "; --allow-missing skips the checks that need them, --alias NAME=COLUMN reads one from "
+                         "another column");
+  }
+  if (table.rows.empty()) throw InputError({fileName, 0}, "", "no data rows");
+
+  Data d;
+  d.n = table.rows.size();
+  auto column = [&](const std::string& name, double factor, std::vector<double>& out) {
+    const int c = colIndex(name);
+    if (c < 0) return false;
+    out.resize(d.n);
+    for (std::size_t i = 0; i < d.n; ++i) out[i] = table.rows[i][static_cast<std::size_t>(c)] * factor;
+    return true;
+  };
+  column("t_s", 1.0, d.t);
+  for (std::size_t i = 0; i < d.n; ++i) {
+    if (!std::isfinite(d.t[i]))
+      throw InputError({fileName, static_cast<int>(i + 2)}, "t_s", "the time is empty or not finite");
+    if (i > 0 && d.t[i] < d.t[i - 1])
+      throw InputError({fileName, static_cast<int>(i + 2)}, "t_s", "times decrease (" + fmt(d.t[i - 1], "%.17g") +
+                                                                       " then " + fmt(d.t[i], "%.17g") + ")");
+  }
+  // F: absent components are the identity's where the path never changes them (--allow-missing).
+  {
+    bool all = true;
+    std::string assumed, impossible;
+    for (int c = 0; c < 9; ++c) {
+      auto& v = d.F[static_cast<std::size_t>(c)];
+      if (column(kFNames[static_cast<std::size_t>(c)], 1.0, v)) continue;
+      if (pathKeepsIdentity(path, c)) {
+        v.assign(d.n, c % 4 == 0 ? 1.0 : 0.0);
+        assumed += std::string(assumed.empty() ? "" : ", ") + kFNames[static_cast<std::size_t>(c)];
+      } else {
+        all = false;
+        impossible += std::string(impossible.empty() ? "" : ", ") + kFNames[static_cast<std::size_t>(c)];
+      }
+    }
+    d.hasF = all;
+    if (!assumed.empty()) res.notes.push_back(assumed + " not in the file: taken as the identity's (the path never changes them)");
+    if (!impossible.empty()) res.notes.push_back(impossible + " not in the file and changed by the path: F unknown");
+  }
+  d.hasJ = column("J", 1.0, d.J);
+  if (!d.hasJ && d.hasF) {
+    d.J.resize(d.n);
+    for (std::size_t i = 0; i < d.n; ++i) d.J[i] = d.Fm(i).determinant();
+    d.hasJ = true;
+    res.notes.push_back("J not in the file: det F");
+  }
+  d.hasS = true;
+  for (std::size_t j = 0; j < 6; ++j) d.hasS = column(kSNames[j], kMPa, d.s[j]) && d.hasS;
+  d.hasP = column("p_MPa", kMPa, d.p);
+  if (!d.hasP && d.hasS) {
+    d.p.resize(d.n);
+    for (std::size_t i = 0; i < d.n; ++i) d.p[i] = -(d.s[0][i] + d.s[1][i] + d.s[2][i]) / 3.0;
+    d.hasP = true;
+    res.notes.push_back("p_MPa not in the file: -tr(sigma)/3");
+  }
+  d.hasSeq = column("seq_MPa", kMPa, d.seq);
+  if (!d.hasSeq && d.hasS) {
+    d.seq.resize(d.n);
+    for (std::size_t i = 0; i < d.n; ++i) d.seq[i] = vonMises(dev(d.sigma(i)));
+    d.hasSeq = true;
+    res.notes.push_back("seq_MPa not in the file: von Mises of the stress columns");
+  }
+  d.hasU = column("U_J_kg", 1.0, d.U);
+  d.hasT = column("T_K", 1.0, d.T);
+  d.hasAlpha = column("alpha", 1.0, d.alpha);
+  d.hasPhi = column("phi_J_kg", 1.0, d.phi);
+  d.hasQ = column("q_J_kg", 1.0, d.q);
+  d.hasShock = column("Us_m_s", 1.0, d.Us) && column("up_m_s", 1.0, d.up);
+
+  // Segments: the file's `segment` column (1-based) or the path's time line.
+  Timeline tl;
+  {
+    double t0 = 0.0;
+    for (const auto& s : path.segments) {
+      tl.start.push_back(t0);
+      t0 += s.duration;
+      tl.end.push_back(t0);
+    }
+    tl.tol = kTimeMerge * std::max(path.duration(), 1e-300);
+    if (tl.end.empty()) throw InputError({scene.file, path.loc.line}, "Path", "the path has no segment");
+  }
+  d.seg.resize(d.n);
+  std::vector<double> segCol;
+  if (column("segment", 1.0, segCol)) {
+    for (std::size_t i = 0; i < d.n; ++i) {
+      const double v = segCol[i];
+      if (!(v >= 1.0 && v <= static_cast<double>(path.segments.size()) && v == std::floor(v)))
+        throw InputError({fileName, static_cast<int>(i + 2)}, "segment",
+                         "segment " + fmt(v, "%.17g") + " is not one of the path's " +
+                             std::to_string(path.segments.size()) + " segments (wrong PATHFILE?)");
+      d.seg[i] = static_cast<std::size_t>(v) - 1;
+      if (i > 0 && d.seg[i] < d.seg[i - 1])
+        throw InputError({fileName, static_cast<int>(i + 2)}, "segment", "segment numbers decrease");
+    }
+  } else {
+    for (std::size_t i = 0; i < d.n; ++i) d.seg[i] = tl.segmentAt(d.t[i]);
+    res.notes.push_back("no segment column: rows assigned to segments by time");
+  }
+  if (std::abs(d.t.back() - path.duration()) > 1e-6 * path.duration())
+    res.notes.push_back("the file ends at t = " + fmt(d.t.back(), "%.6g") + " s, the path at " +
+                        fmt(path.duration(), "%.6g") + " s");
+
+  const bool lagged = opt.laggedPressure.value_or(integrator == "incremental");
+  if (lagged)
+    res.notes.push_back(std::string(opt.laggedPressure ? "--lagged-pressure" : "provenance: integrator incremental") +
+                        ": p is from U at the start of each step; the eos and energy tolerances include one row's "
+                        "energy change");
+
+  std::vector<Gap> gap(d.n > 0 ? d.n - 1 : 0);
+  for (std::size_t i = 0; i + 1 < d.n; ++i) gap[i] = classify(path, tl, d, i);
+  auto carries = [&](std::size_t i) { return gap[i] != Gap::Reset; };  // state carries over interval i
+
+  // Scales.
+  double stressScale = 1e-3 * K0;  // Pa
+  if (d.hasS)
+    for (std::size_t i = 0; i < d.n; ++i)
+      for (std::size_t j = 0; j < 6; ++j) stressScale = std::max(stressScale, std::abs(d.s[j][i]));
+  if (d.hasP)
+    for (double v : d.p) stressScale = std::max(stressScale, std::abs(v));
+
+  // ------------------------------------------------------------------ 1. EOS
+  if (!d.hasP || !d.hasJ || !d.hasU) {
+    res.checks.push_back(skipped("eos", std::string("needs p_MPa, J and U_J_kg: ") +
+                                            (!d.hasU ? "no U_J_kg" : !d.hasJ ? "no J" : "no p_MPa")));
+  } else {
+    Worst w;
+    for (std::size_t i = 0; i < d.n; ++i) {
+      const double J = d.J[i], U = d.U[i], p = d.p[i];
+      if (std::isnan(J) || std::isnan(U) || std::isnan(p)) continue;
+      const double pe = eos.pressure(J, U);
+      const double scale = std::max({std::abs(p), std::abs(eos.coldPressure(J)), std::abs(eos.dPressure_dU(J) * U), 1e-12 * K0});
+      double tol = kEosRel;
+      if (lagged && i > 0 && carries(i - 1)) tol += eos.dPressure_dU(J) * std::abs(U - d.U[i - 1]) / scale;
+      w.add(std::abs(p - pe) / scale, ts * tol, i, d.t[i]);
+    }
+    res.checks.push_back(finish("eos", "", w, "|p - p(J,U)| / max(|p|, |p_cold(J)|, |rho0 gamma0 U|)"));
+  }
+
+  // ------------------------------------------------------------------ 2. energy balance
+  const bool qKnown = d.hasQ || adiabaticPath(path);
+  if (!d.hasF || !d.hasJ || !d.hasS || !d.hasU || !qKnown) {
+    res.checks.push_back(skipped("energy", !qKnown ? "no q_J_kg column and the path is not adiabatic"
+                                                   : "needs F11..F33, J, the stress columns and U_J_kg"));
+  } else {
+    if (!d.hasQ) res.notes.push_back("no q_J_kg column: q = 0 (adiabatic path)");
+    auto q = [&](std::size_t i) { return d.hasQ ? d.q[i] : 0.0; };
+    auto tau = [&](std::size_t i) { return Mat3(d.J[i] * d.sigma(i)); };
+    const std::size_t m = d.n - 1;
+    std::vector<double> work(m, 0.0), est(m, 0.0), delta(m, 0.0);
+    std::vector<bool> counted(m, false);
+    std::size_t shocks = 0, skippedGaps = 0, boundaries = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double dU = d.U[i + 1] - d.U[i], dq = q(i + 1) - q(i);
+      switch (gap[i]) {
+        case Gap::Smooth:
+          work[i] = trapezoidWork(d.Fm(i), tau(i), d.Fm(i + 1), tau(i + 1), rho0);
+          delta[i] = dU - work[i] - dq;
+          counted[i] = true;
+          break;
+        case Gap::Boundary: {
+          // The segment boundary tb lies inside: F and tau there, extrapolated linearly from each side's
+          // rows (exact for F of a ramp); the two estimates' difference is the error estimate.
+          ++boundaries;
+          const double tb = tl.end[d.seg[i]];
+          constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+          auto extrapolate = [&](std::size_t near, std::size_t far, auto get) -> Mat3 {
+            const Mat3 xn = get(near);
+            if (far == kNone) return xn;
+            const Mat3 xf = get(far);
+            return Mat3(xn + (xn - xf) * ((tb - d.t[near]) / (d.t[near] - d.t[far])));
+          };
+          const bool leftOk = i >= 1 && d.seg[i - 1] == d.seg[i] && gap[i - 1] == Gap::Smooth && d.t[i] > d.t[i - 1];
+          const bool rightOk = i + 2 < d.n && d.seg[i + 2] == d.seg[i + 1] && gap[i + 1] == Gap::Smooth &&
+                               d.t[i + 2] > d.t[i + 1];
+          auto Fget = [&](std::size_t k) { return d.Fm(k); };
+          auto tget = [&](std::size_t k) { return tau(k); };
+          const std::size_t lf = leftOk ? i - 1 : kNone, rf = rightOk ? i + 2 : kNone;
+          const Mat3 FL = extrapolate(i, lf, Fget), tL = extrapolate(i, lf, tget);
+          const Mat3 FR = extrapolate(i + 1, rf, Fget), tR = extrapolate(i + 1, rf, tget);
+          const double WL = trapezoidWork(d.Fm(i), tau(i), FL, tL, rho0) + trapezoidWork(FL, tL, d.Fm(i + 1), tau(i + 1), rho0);
+          const double WR = trapezoidWork(d.Fm(i), tau(i), FR, tR, rho0) + trapezoidWork(FR, tR, d.Fm(i + 1), tau(i + 1), rho0);
+          work[i] = 0.5 * (WL + WR);
+          est[i] = std::abs(WL - WR);
+          delta[i] = dU - work[i] - dq;
+          counted[i] = true;
+          break;
+        }
+        case Gap::Shock: {
+          // Rankine-Hugoniot energy (SPEC §3.6): U1 - U0 = (sigL0 + sigL1)(J0 - J1) / (2 rho0), sigL = -sxx.
+          ++shocks;
+          const double sL0 = -d.s[0][i], sL1 = -d.s[0][i + 1];
+          work[i] = 0.5 * (sL0 + sL1) * (d.J[i] - d.J[i + 1]) / rho0;
+          est[i] = kShockRel * std::abs(work[i]);
+          delta[i] = dU - work[i];
+          counted[i] = true;
+          break;
+        }
+        case Gap::Reset:
+        case Gap::Unresolved:
+          ++skippedGaps;
+          break;
+      }
+    }
+    // Trapezoid error: Richardson over pairs of smooth intervals without a kink (a segment boundary row)
+    // between them; |fine - coarse| is about 3x the fine rule's error for a smooth integrand.
+    std::vector<std::size_t> run;
+    auto flush = [&]() {
+      const std::size_t L = run.size();
+      auto pairDiff = [&](std::size_t a) {  // intervals run[a], run[a+1] = rows r .. r+2
+        const std::size_t r = run[a];
+        const double coarse = trapezoidWork(d.Fm(r), tau(r), d.Fm(r + 2), tau(r + 2), rho0);
+        return std::abs(work[r] + work[r + 1] - coarse);
+      };
+      for (std::size_t a = 0; a + 1 < L; a += 2) {
+        const double e = kRichardsonSafety * pairDiff(a);
+        est[run[a]] += 0.5 * e;
+        est[run[a + 1]] += 0.5 * e;
+      }
+      if (L % 2 == 1) {
+        if (L >= 3) est[run[L - 1]] += 0.5 * kRichardsonSafety * pairDiff(L - 2);
+        else est[run[0]] += std::abs(work[run[0]]);  // a lone interval: no estimate, its whole work
+      }
+      run.clear();
+    };
+    for (std::size_t i = 0; i < m; ++i) {
+      if (gap[i] != Gap::Smooth) {
+        flush();
+        continue;
+      }
+      // Row i is a kink if it ends its segment and the next interval starts a new one.
+      if (!run.empty() && d.seg[i] != d.seg[i + 1]) flush();
+      run.push_back(i);
+    }
+    flush();
+    if (lagged)
+      for (std::size_t i = 0; i < m; ++i)
+        if (counted[i] && gap[i] != Gap::Shock) est[i] += eos.gamma0 * std::abs(d.U[i + 1] - d.U[i]) * std::abs(d.J[i + 1] - d.J[i]);
+    double escale = 0.0, wsum = 0.0;
+    for (std::size_t i = 0; i < d.n; ++i) escale = std::max({escale, std::abs(d.U[i]), std::abs(q(i))});
+    for (std::size_t i = 0; i < m; ++i) wsum += std::abs(work[i]);
+    escale = std::max({escale, wsum, 1e-12 * eos.C0 * eos.C0});
+    Worst w;
+    double r = 0.0, e = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (!counted[i]) continue;
+      r += delta[i];
+      e += est[i];
+      w.add(std::abs(r), ts * (e + kEnergyFloorRel * escale), i + 1, d.t[i + 1]);
+    }
+    std::string note = "U - U0 - W - q, trapezoid over the rows; tolerance: Richardson estimate of the trapezoid error";
+    if (shocks) note += "; " + std::to_string(shocks) + " shock interval(s) by Rankine-Hugoniot";
+    if (boundaries) note += "; " + std::to_string(boundaries) + " segment boundary(ies) between rows";
+    if (skippedGaps) note += "; " + std::to_string(skippedGaps) + " interval(s) skipped (Reset or an unresolved jump)";
+    res.checks.push_back(finish("energy", "J/kg", w, note));
+  }
+
+  // ------------------------------------------------------------------ Rankine-Hugoniot mass, momentum
+  if (path.hasShocks()) {
+    if (!d.hasShock || !d.hasS || !d.hasJ) {
+      res.checks.push_back(skipped("rankine-hugoniot", "needs Us_m_s, up_m_s, sxx_MPa and J"));
+    } else {
+      Worst w;
+      for (std::size_t i = 0; i + 1 < d.n; ++i) {
+        if (gap[i] != Gap::Shock || std::isnan(d.Us[i + 1]) || std::isnan(d.up[i + 1])) continue;
+        // From rest only (up ahead = 0): the path's start or a Reset.
+        const bool rest = (i == 0 && d.t[0] <= tl.tol) || path.segments[d.seg[i]].kind == SegmentKind::Reset;
+        if (!rest) continue;
+        const double J0 = d.J[i], J1 = d.J[i + 1], Us = d.Us[i + 1], up = d.up[i + 1];
+        const double sL0 = -d.s[0][i], sL1 = -d.s[0][i + 1];
+        const double mass = std::abs(J1 / J0 - (1.0 - up / Us));
+        const double mom = std::abs((sL1 - sL0) - rho0 * Us * up / J0) / std::max(std::abs(sL1 - sL0), 1e-12 * K0);
+        w.add(std::max(mass, mom), ts * kShockRel, i + 1, d.t[i + 1]);
+      }
+      res.checks.push_back(finish("rankine-hugoniot", "", w, "J1/J0 = 1 - up/Us and sigL1 - sigL0 = rho0 Us up (shocks from rest)"));
+    }
+  }
+
+  // ------------------------------------------------------------------ 3. yield
+  const HardeningLaw& law = model.hardening();
+  const bool kirchhoffYield = mat.type == MaterialType::MGEOS && mat.nairnCompat.kirchhoff;
+  if (isElasticOnly(law)) {
+    res.checks.push_back(skipped("yield-bound", "no hardening law: elastic"));
+    res.checks.push_back(skipped("yield-flow", "no hardening law: elastic"));
+  } else if (!d.hasSeq || !d.hasAlpha || !d.hasP || !d.hasJ || (isTemperatureDependent(law) && !d.hasT)) {
+    const std::string why = std::string("needs seq_MPa, alpha, p_MPa, J") + (isTemperatureDependent(law) ? " and T_K" : "");
+    res.checks.push_back(skipped("yield-bound", why));
+    res.checks.push_back(skipped("yield-flow", why));
+  } else {
+    double amax = 0.0;
+    for (double a : d.alpha) amax = std::max(amax, std::abs(a));
+    const double dA = kMonotoneRel * amax;  // an increase above round-off
+    // Plastic rate of each interval: the alpha increase over its duration (a shock's: its rise time).
+    const std::size_t m = d.n - 1;
+    std::vector<double> rate(m, 0.0);
+    std::vector<bool> rateOk(m, false), grows(m, false);
+    for (std::size_t i = 0; i < m; ++i) {
+      const double dt = gap[i] == Gap::Shock ? path.segments[d.seg[i + 1]].duration : d.t[i + 1] - d.t[i];
+      if (gap[i] == Gap::Reset || gap[i] == Gap::Unresolved || !(dt > tl.tol)) continue;  // repeated rows
+      const double da = d.alpha[i + 1] - d.alpha[i];
+      if (std::isnan(da)) continue;
+      rateOk[i] = true;
+      rate[i] = std::max(0.0, da / dt);
+      grows[i] = da > dA;
+    }
+    // Neighbouring intervals with a duration, skipping repeated rows (zero-length intervals).
+    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+    auto zeroLength = [&](std::size_t j) { return gap[j] == Gap::Smooth && d.t[j + 1] - d.t[j] <= tl.tol; };
+    auto before = [&](std::size_t row) {  // the interval ending at `row`, or kNone
+      for (std::size_t j = row; j-- > 0;) {
+        if (rateOk[j]) return j;
+        if (!zeroLength(j)) return kNone;
+      }
+      return kNone;
+    };
+    auto after = [&](std::size_t row) {  // the interval starting at `row`, or kNone
+      for (std::size_t j = row; j < m; ++j) {
+        if (rateOk[j]) return j;
+        if (!zeroLength(j)) return kNone;
+      }
+      return kNone;
+    };
+    Worst bound, flow;
+    std::size_t flowing = 0;
+    for (std::size_t i = 0; i < d.n; ++i) {
+      const double seq = d.seq[i] * (kirchhoffYield ? d.J[i] : 1.0);
+      FlowArgs fa{d.alpha[i], 0.0, d.hasT ? d.T[i] : path.T0, d.p[i], d.J[i]};
+      if (std::isnan(seq) || std::isnan(fa.alpha) || std::isnan(fa.T) || std::isnan(fa.p) || std::isnan(fa.J)) continue;
+      auto sy = [&](double r) {
+        FlowArgs a = fa;
+        a.alphaRate = r;
+        return flowStress(law, a);
+      };
+      const std::size_t bi = before(i), fi = after(i);
+      const std::size_t bbi = bi != kNone ? before(bi) : kNone, ffi = fi != kNone ? after(fi + 1) : kNone;
+      // The row's rate lies about between the rates of the intervals on either side; where one side is
+      // missing, the next interval out on the other side stands in for the spread (second difference).
+      std::vector<double> rates;
+      if (bi != kNone) rates.push_back(rate[bi]);
+      if (fi != kNone) rates.push_back(rate[fi]);
+      double syMax = sy(0.0);
+      for (double r : rates) syMax = std::max(syMax, sy(r));
+      if (fi == kNone && bbi != kNone) rates.push_back(rate[bbi]);
+      if (bi == kNone && ffi != kNone) rates.push_back(rate[ffi]);
+      double lo = kInf, hi = -kInf;
+      for (double r : rates) {
+        lo = std::min(lo, sy(r));
+        hi = std::max(hi, sy(r));
+      }
+      double spread = rates.size() >= 2 ? hi - lo : 0.0;
+      if (lagged && bi != kNone) {
+        // The explicit update's flow stress used T and p of the start of its step: one row's change bounds it.
+        FlowArgs prev = fa;
+        prev.T = d.hasT ? d.T[bi] : path.T0;
+        prev.p = d.p[bi];
+        prev.J = d.J[bi];
+        prev.alphaRate = rate[bi];
+        FlowArgs here = fa;
+        here.alphaRate = rate[bi];
+        spread += std::abs(flowStress(law, prev) - flowStress(law, here));
+      }
+      const double floor = kYieldFloorRel * stressScale;
+      bound.add(std::max(0.0, seq - syMax) / kMPa, ts * (kYieldRel * syMax + spread + floor) / kMPa, i, d.t[i]);
+      // On the surface: alpha grows in the two intervals on each side at rates within a factor of
+      // kSteadyRatio (flow neither starts nor stops near the row).
+      if (bi == kNone || fi == kNone || bbi == kNone || ffi == kNone) continue;
+      if (!(grows[bbi] && grows[bi] && grows[fi] && grows[ffi])) continue;
+      const double rmin = std::min({rate[bbi], rate[bi], rate[fi], rate[ffi]});
+      const double rmax = std::max({rate[bbi], rate[bi], rate[fi], rate[ffi]});
+      if (rmax > kSteadyRatio * rmin) continue;
+      ++flowing;
+      const double rc = (d.alpha[fi + 1] - d.alpha[bi]) / (d.t[fi + 1] - d.t[bi]);
+      const double syc = sy(rc);
+      flow.add(std::abs(seq - syc) / kMPa, ts * (kYieldRel * syc + spread + floor) / kMPa, i, d.t[i]);
+    }
+    const std::string measure = kirchhoffYield ? "J seq (nairnCompat: Kirchhoff)" : "seq";
+    res.checks.push_back(finish("yield-bound", "MPa", bound,
+                                measure + " <= sigma_y(alpha, rate, T, p, J), rate = the larger of the rates to the neighbouring rows"));
+    res.checks.push_back(finish("yield-flow", "MPa", flow,
+                                flowing ? "|" + measure + " - sigma_y| where alpha grows steadily on both sides (central rate; "
+                                              "tolerance includes sigma_y's spread over the one-sided rates)"
+                                        : "no row where alpha grows steadily on both sides"));
+  }
+
+  // ------------------------------------------------------------------ 4. monotone alpha and phi
+  auto monotone = [&](const std::string& name, bool has, const std::vector<double>& v, const std::string& col) {
+    if (!has) {
+      res.checks.push_back(skipped(name, "no " + col + " column"));
+      return;
+    }
+    double vmax = 0.0;
+    for (double x : v) vmax = std::max(vmax, std::isnan(x) ? 0.0 : std::abs(x));
+    Worst w;
+    std::size_t resets = 0;
+    for (std::size_t i = 0; i + 1 < d.n; ++i) {
+      if (!carries(i)) {
+        ++resets;
+        continue;
+      }
+      if (std::isnan(v[i]) || std::isnan(v[i + 1])) continue;
+      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max(kMonotoneRel * vmax, 1e-300), i + 1, d.t[i + 1]);
+    }
+    std::string note = "largest decrease between rows";
+    if (resets) note += " (" + std::to_string(resets) + " interval(s) across a Reset skipped)";
+    res.checks.push_back(finish(name, "", w, note));
+  };
+  monotone("alpha-monotone", d.hasAlpha, d.alpha, "alpha");
+  monotone("phi-monotone", d.hasPhi, d.phi, "phi_J_kg");
+
+  // ------------------------------------------------------------------ 5. stress (and shock) targets
+  {
+    bool anyTarget = false;
+    for (const auto& s : path.segments) anyTarget = anyTarget || s.kind == SegmentKind::Shock ||
+                                                    std::any_of(s.stressTarget.begin(), s.stressTarget.end(),
+                                                                [](const auto& v) { return v.has_value(); });
+    if (!anyTarget) {
+      res.checks.push_back(skipped("stress-targets", "the path prescribes no stress"));
+    } else if (!d.hasS) {
+      res.checks.push_back(skipped("stress-targets", "needs the stress columns"));
+    } else {
+      Worst w;
+      std::string note = "|sigma - target| of each stress-controlled component, MPa";
+      const double tolMPa = kTargetRel * stressScale / kMPa;
+      for (std::size_t k = 0; k < path.segments.size(); ++k) {
+        const Segment& seg = path.segments[k];
+        std::vector<std::size_t> rows;
+        for (std::size_t i = 0; i < d.n; ++i)
+          if (d.seg[i] == k && d.t[i] > tl.start[k] + tl.tol) rows.push_back(i);
+        if (rows.empty()) continue;
+        if (seg.kind == SegmentKind::Shock) {
+          const std::size_t i = rows.back();
+          if (d.t[i] < tl.end[k] - tl.tol) continue;
+          double got = 0.0;
+          if (seg.shockBy == ShockTarget::LongitudinalStress) got = -d.s[0][i];
+          else if (seg.shockBy == ShockTarget::Eta) got = d.hasJ ? 1.0 - d.J[i] : std::nan("");
+          else got = d.hasShock ? d.up[i] : std::nan("");
+          if (std::isnan(got)) continue;
+          const double scale = seg.shockBy == ShockTarget::LongitudinalStress ? kMPa : 1.0;
+          w.add(std::abs(got - seg.shockValue) / scale, ts * kShockTargetRel * std::abs(seg.shockValue) / scale, i, d.t[i]);
+          continue;
+        }
+        if (std::none_of(seg.stressTarget.begin(), seg.stressTarget.end(), [](const auto& v) { return v.has_value(); }))
+          continue;
+        // The target ramps from the stress at the segment's start (SegmentPlan): the row there, if any.
+        std::optional<std::size_t> anchor;
+        for (std::size_t i = 0; i < d.n; ++i)
+          if (std::abs(d.t[i] - tl.start[k]) <= tl.tol && (d.seg[i] + 1 == k || d.seg[i] == k)) anchor = i;
+        Mat3 sigma0 = anchor ? d.sigma(*anchor) : d.sigma(rows.front());
+        const double dur = seg.duration;
+        if (!anchor && dur > 0.0) {
+          // No row at the start: infer the start value from the first row (the others are checked).
+          const double wgt = std::clamp((d.t[rows.front()] - tl.start[k]) / dur, 0.0, 1.0);
+          if (wgt < 1.0)
+            for (std::size_t j = 0; j < 6; ++j) {
+              if (!seg.stressTarget[j]) continue;
+              const int f = kStressComponentF[j];
+              const double v = (d.s[j][rows.front()] - wgt * *seg.stressTarget[j]) / (1.0 - wgt);
+              sigma0(f / 3, f % 3) = sigma0(f % 3, f / 3) = v;
+            }
+          note = "|sigma - target|, MPa (segment " + std::to_string(k + 1) +
+                 ": no row at its start, the ramp's start value inferred from its first row)";
+        }
+        const SegmentPlan plan(path, k, d.hasF ? d.Fm(rows.front()) : Mat3(Mat3::Identity()), sigma0,
+                               d.hasT ? d.T[rows.front()] : path.T0, tl.start[k]);
+        const auto& ctrl = plan.controlledStress();
+        for (std::size_t i : rows)
+          for (std::size_t j = 0; j < ctrl.size(); ++j) {
+            const double target = plan.stressTarget(j, d.t[i]);
+            const double got = d.s[static_cast<std::size_t>(ctrl[j])][i];
+            if (std::isnan(got)) continue;
+            w.add(std::abs(got - target) / kMPa, ts * tolMPa, i, d.t[i]);
+          }
+      }
+      res.checks.push_back(finish("stress-targets", "MPa", w, note));
+    }
+  }
+  return res;
+}
+
+VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const VerifyOptions& options) {
+  const CsvTable table = parseCsv(readTextFile(csvFile), csvFile, /*textCellsAsMissing=*/true);
+  std::string integrator;
+  const std::string prov = provenancePathFor(csvFile);
+  std::vector<std::string> notes;
+  if (std::filesystem::exists(prov)) {
+    std::ifstream in(prov);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    std::smatch m;
+    if (std::regex_search(text, m, std::regex("\"integrator\"\\s*:\\s*\"([^\"]*)\""))) {
+      integrator = m[1].str();
+      notes.push_back("provenance " + prov + ": integrator " + integrator);
+    }
+  }
+  VerifyResult r = verifyTable(scene, table, csvFile, options, integrator);
+  r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
+  return r;
+}
+
+std::string verifyReport(const VerifyResult& r) {
+  std::ostringstream o;
+  std::size_t failed = 0, skippedN = 0;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s %s\n", "check", "residual", "tolerance", "", "worst row");
+  o << line;
+  for (const auto& c : r.checks) {
+    const std::string unit = c.unit.empty() ? "" : " " + c.unit;
+    if (c.status == CheckStatus::Skipped) {
+      ++skippedN;
+      std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s (%s)\n", c.name.c_str(), "-", "-", "SKIP", c.note.c_str());
+      o << line;
+      continue;
+    }
+    if (c.status == CheckStatus::Fail) ++failed;
+    std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s (worst at t=%.6g s, row %zu; %zu checked)\n", c.name.c_str(),
+                  (fmt(c.residual, "%.3g") + unit).c_str(), (fmt(c.tolerance, "%.3g") + unit).c_str(),
+                  c.status == CheckStatus::Pass ? "PASS" : "FAIL", c.worstTime, c.worstRow, c.checked);
+    o << line;
+    if (!c.note.empty()) o << "                  " << c.note << "\n";
+  }
+  for (const auto& n : r.notes) o << "note: " << n << "\n";
+  o << "verify: " << r.file << ": " << r.checks.size() << " checks, " << failed << " failed, " << skippedN << " skipped\n";
+  return o.str();
+}
+
+}  // namespace mgd
