@@ -17,6 +17,7 @@ add_executable(mgd_tests
   verification/test_sundials.cpp
   verification/test_objectivity.cpp
   verification/test_laws_integrators.cpp
+  unit/test_verify.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})
@@ -25,6 +26,15 @@ gtest_discover_tests(mgd_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line contract: exit codes, help, atomic outputs.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+
+# mgdriver verify (issue #8 item 3) on every shipped scene's default output, and its command line.
+file(GLOB MGD_SHIPPED_SCENES RELATIVE ${PROJECT_SOURCE_DIR}/paths CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/paths/*.path)
+foreach(path ${MGD_SHIPPED_SCENES})
+  string(REGEX REPLACE "\\.path$" "" scene ${path})
+  add_test(NAME verify.${scene} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_scene.sh $<TARGET_FILE:mgdriver>
+           ${PROJECT_SOURCE_DIR} ${scene})
+endforeach()
+add_test(NAME cli.verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_verify_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes
 # from).  Tolerances: |a - b| <= atol + rtol |b| per column, set above the default integrator's error
