@@ -216,6 +216,7 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
   h += ",status,reason";
   for (std::size_t c = 0; c < nState; ++c) h += "," + cols[c];
   h += ",peak_abs_sxx_MPa,peak_p_MPa,peak_T_K,final_alpha,wall_s";
+  if (opt.estimateError) h += ",error_estimate";
   sum.header = h;
   sum.rows.assign(members.size(), std::string());
   std::vector<std::size_t> mine = mineIn;
@@ -232,11 +233,15 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
       std::string row = std::to_string(i);
       for (double v : members[i]) cell(row, fmt17(v));
       const auto t0 = std::chrono::steady_clock::now();
-      std::string status = "ok", reason;
+      std::string status = "ok", reason, estimate;
       RunResult res;
       try {
         const Scene s = applySweepMember(base, params, members[i]);
         RunReport rep = runScene(s, opt.run);
+        if (opt.estimateError && rep.result.ok) {
+          const ErrorEstimate e = estimateError(s, rep.options, rep);
+          if (e.ok) estimate = fmt17(e.overall);
+        }
         res = std::move(rep.result);
         if (!res.ok) status = "failed", reason = res.failure;
         if (!opt.eachDir.empty()) {
@@ -267,6 +272,7 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
       char wb[32];
       std::snprintf(wb, sizeof wb, ",%.6g", wall);
       row += wb;
+      if (opt.estimateError) row += "," + estimate;  // empty: no estimate (the run or its second run failed)
       if (status != "ok") ++failed;
       sum.rows[i] = std::move(row);
       const std::size_t d = ++done;

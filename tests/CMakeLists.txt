@@ -18,6 +18,7 @@ add_executable(mgd_tests
   verification/test_objectivity.cpp
   verification/test_laws_integrators.cpp
   unit/test_verify.cpp
+  unit/test_error_estimate.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})

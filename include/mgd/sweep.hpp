@@ -43,6 +43,7 @@ struct SweepOptions {
   int jobs = 0;              ///< 0: all cores
   std::string eachDir;       ///< write every member's CSV here (empty: no)
   bool progress = true;      ///< progress on stderr
+  bool estimateError = false;  ///< add an error_estimate column (run --estimate-error's overall estimate)
 };
 
 /// One summary row per member, as CSV lines without the header; index = member.

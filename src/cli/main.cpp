@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -64,13 +65,34 @@ void printSummary(const mgd::RunReport& rep, const std::string& out) {
               "       U = %.6g J/kg, T = %.6g K, alpha = %.6g\n",
               s.t, s.J(), sig(0, 0) * 1e-6, sig(1, 1) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.U, s.T,
               s.alpha);
+  if (rep.errorEstimate) {
+    const mgd::ErrorEstimate& e = *rep.errorEstimate;
+    if (!e.ok) {
+      std::printf("error estimate: none (%s)\n", e.note.c_str());
+    } else {
+      std::printf("error estimate (max |err| / max |value|): overall %.3g (%s); %s\n", e.overall, e.worstColumn.c_str(),
+                  e.method.c_str());
+      std::string line = " ";
+      for (const auto& [name, v] : e.columns) {
+        char b[64];
+        std::snprintf(b, sizeof b, " %s %.2g", name.c_str(), v);
+        if (line.size() + std::strlen(b) > 110) {
+          std::printf("%s\n", line.c_str());
+          line = " ";
+        }
+        line += b;
+      }
+      if (line.size() > 1) std::printf("%s\n", line.c_str());
+    }
+  }
 }
 
-int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt, bool stats) {
+int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt, bool stats, bool estimate) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   printWarnings(scene);
   if (out.empty()) out = defaultOutput(pathFile);
-  const mgd::RunReport rep = mgd::runScene(scene, opt);
+  mgd::RunReport rep = mgd::runScene(scene, opt);
+  if (estimate && rep.result.ok) rep.errorEstimate = mgd::estimateError(scene, rep.options, rep);
   if (stats) printStats(rep);
   const std::string prov = mgd::provenancePathFor(out);
   if (!rep.result.ok) {
@@ -125,6 +147,7 @@ struct SweepCli {
   long count = 0;
   unsigned long long seed = 1;
   int jobs = 0;
+  bool estimateError = false;
 };
 
 /// Members are split over MPI ranks round-robin (member i on rank i mod size); rank 0 gathers the
@@ -162,6 +185,7 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   so.jobs = c.jobs;
   so.eachDir = c.eachDir;
   so.progress = rank == 0;
+  so.estimateError = c.estimateError;
   mgd::SweepSummary sum = mgd::runSweep(scene, params, members, so, mine);
   long failed = sum.failed;
 #ifdef MGD_WITH_MPI
@@ -262,6 +286,11 @@ int runMain(int argc, char** argv) {
                   "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
       ->capture_default_str();
   run->add_flag("--stats", stats, "print integrator statistics and the physics decisions on stderr");
+  bool estimate = false;
+  run->add_flag("--estimate-error", estimate,
+                "estimate the global error of every column from a second run at a tighter setting (rtol/1000 and "
+                "atol/1000; incremental: 4x the steps with Richardson's first-order correction); printed in the "
+                "summary and written to the provenance");
   run->add_flag("--no-skip", opt.noSkip, "integrate every part of the physics (no skipping of unneeded parts)");
   run->add_option("--columns", opt.columns, "output columns (default: all), e.g. --columns sxx_MPa,p_MPa,T_K")
       ->delimiter(',');
@@ -329,6 +358,9 @@ int runMain(int argc, char** argv) {
   sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
   sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
   sweep->add_option("--atol", opt.atol, "absolute tolerance")->check(CLI::PositiveNumber);
+  sweep->add_flag("--estimate-error", sw.estimateError,
+                  "add an error_estimate column: each member's estimated global error (max over columns of "
+                  "max |err| / max |value|, from a second run at a tighter setting, as run --estimate-error)");
 
   auto* verify = app.add_subcommand(
       "verify",
@@ -379,7 +411,7 @@ int runMain(int argc, char** argv) {
       opt.integrator = "incremental";
       opt.integratorGiven = true;
     }
-    if (*run) return cmdRun(pathFile, out, opt, stats);
+    if (*run) return cmdRun(pathFile, out, opt, stats, estimate);
     if (*check) return cmdCheck(checkFile);
     if (*verify) return cmdVerify(vc, verifyOpt);
     if (*sweep) return cmdSweep(sw, opt);

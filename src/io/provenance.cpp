@@ -88,6 +88,20 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"notes\": [";
   for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << jsonString(r.notes[i]);
   o << "],\n";
+  if (rep.errorEstimate) {
+    const ErrorEstimate& e = *rep.errorEstimate;
+    o << "  \"error_estimate\": {\"ok\": " << (e.ok ? "true" : "false") << ", \"method\": " << jsonString(e.method);
+    if (e.ok) {
+      o << ", \"overall\": " << e.overall << ", \"worst_column\": " << jsonString(e.worstColumn)
+        << ", \"measure\": \"max |err| / max |value| per column\", \"columns\": {";
+      for (std::size_t i = 0; i < e.columns.size(); ++i)
+        o << (i ? ", " : "") << jsonString(e.columns[i].first) << ": " << e.columns[i].second;
+      o << "}";
+    } else {
+      o << ", \"note\": " << jsonString(e.note);
+    }
+    o << "},\n";
+  }
   o << "  \"warnings\": [";
   for (std::size_t i = 0; i < scene.warnings.size(); ++i)
     o << (i ? ", " : "") << jsonString(formatLoc(scene.warnings[i].loc) + scene.warnings[i].message);

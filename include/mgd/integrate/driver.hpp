@@ -1,6 +1,9 @@
 // The driver: binds a scene's material to its path and runs the chosen integrator.
 #pragma once
 
+#include <optional>
+
+#include "mgd/integrate/error_estimate.hpp"
 #include "mgd/integrate/integrator.hpp"
 #include "mgd/integrate/physics_plan.hpp"
 #include "mgd/io/scene.hpp"
@@ -12,6 +15,7 @@ struct RunReport {
   RunOptions options;
   PhysicsPlan physics;
   double wallSeconds = 0.0;
+  std::optional<ErrorEstimate> errorEstimate;  ///< run --estimate-error
 };
 
 /// Run a scene; throws InputError (no file line) for an unknown integrator name.

@@ -1,0 +1,81 @@
+#include "mgd/integrate/error_estimate.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/compare.hpp"
+#include "mgd/io/csv.hpp"
+
+namespace mgd {
+
+namespace {
+constexpr double kTightening = 1000.0;
+constexpr double kMinRtol = 1e-14, kMinAtol = 1e-17;
+constexpr long kRichardsonFactor = 4;
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+}  // namespace
+
+RunOptions refinedOptions(const RunOptions& used, const RunResult& first, bool& richardson) {
+  RunOptions o = used;
+  o.integrator = first.integrator.empty() ? used.integrator : first.integrator;
+  o.integratorGiven = true;
+  richardson = o.integrator == "incremental";
+  if (richardson) {
+    o.steps = std::max<long>(1, first.stepsUsed) * kRichardsonFactor;
+  } else {
+    o.rtol = std::max(used.rtol / kTightening, kMinRtol);
+    o.atol = std::max(used.atol / kTightening, kMinAtol);
+  }
+  return o;
+}
+
+std::vector<std::pair<std::string, double>> scaledDifferences(const Scene& scene, const RunReport& a, const RunReport& b) {
+  const bool shocks = scene.path.hasShocks();
+  const CsvTable ta = parseCsv(renderCsv(a.result.rows, shocks, a.physics.columns), "first run");
+  const CsvTable tb = parseCsv(renderCsv(b.result.rows, shocks, b.physics.columns), "second run");
+  CompareOptions opt;
+  opt.rtol = 0.0;
+  opt.atol = 0.0;
+  const CompareResult r = compareTables(ta, "first run", tb, "second run", opt);
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& c : r.columns)
+    if (c.name != "eta") out.emplace_back(c.name, c.scaledError());  // eta = 1 - J: J's error again
+  return out;
+}
+
+ErrorEstimate estimateError(const Scene& scene, const RunOptions& used, const RunReport& first) {
+  ErrorEstimate e;
+  bool richardson = false;
+  const RunOptions o = refinedOptions(used, first.result, richardson);
+  e.method = richardson ? "second run at " + std::to_string(*o.steps) + " steps (" + std::to_string(kRichardsonFactor) +
+                              "x), Richardson for first order: (4/3) |a - b|"
+                        : "second run at rtol " + g(o.rtol) + ", atol " + g(o.atol) + " (" + o.integrator + "): |a - b|";
+  if (!first.result.ok) {
+    e.note = "the run failed: no estimate";
+    return e;
+  }
+  const RunReport second = runScene(scene, o);
+  if (!second.result.ok) {
+    e.note = "the second run failed: " + second.result.failure;
+    return e;
+  }
+  const double factor = richardson ? double(kRichardsonFactor) / double(kRichardsonFactor - 1) : 1.0;
+  e.columns = scaledDifferences(scene, first, second);
+  for (auto& [name, v] : e.columns) {
+    v *= factor;
+    if (v >= e.overall) {
+      e.overall = v;
+      e.worstColumn = name;
+    }
+  }
+  e.ok = true;
+  return e;
+}
+
+}  // namespace mgd
