@@ -43,9 +43,24 @@ std::vector<std::pair<std::string, double>> scaledDifferences(const Scene& scene
   opt.rtol = 0.0;
   opt.atol = 0.0;
   const CompareResult r = compareTables(ta, "first run", tb, "second run", opt);
+  // Scale: a column's max |b|, but the stresses share the largest stress (a prescribed-zero component
+  // is measured against the stress scale, not against its own round-off), the energies (U, phi, q) the
+  // largest energy, and F and J at least 1.
+  auto group = [](const std::string& n) {
+    if (n.size() > 4 && n.compare(n.size() - 4, 4, "_MPa") == 0) return 1;
+    if (n == "U_J_kg" || n == "phi_J_kg" || n == "q_J_kg") return 2;
+    if (n == "J" || (n.size() == 3 && n[0] == 'F')) return 3;
+    return 0;
+  };
+  double groupScale[4] = {0.0, 1e-3 * scene.material().eos.K0() * 1e-6, 0.0, 1.0};  // stresses >= 1e-3 K0, MPa
+  for (const auto& c : r.columns) groupScale[group(c.name)] = std::max(groupScale[group(c.name)], c.maxAbsReference);
   std::vector<std::pair<std::string, double>> out;
-  for (const auto& c : r.columns)
-    if (c.name != "eta") out.emplace_back(c.name, c.scaledError());  // eta = 1 - J: J's error again
+  for (const auto& c : r.columns) {
+    if (c.name == "eta") continue;  // 1 - J: J's error again
+    const int gi = group(c.name);
+    const double scale = gi == 0 ? c.maxAbsReference : groupScale[gi];
+    out.emplace_back(c.name, scale > 0.0 ? c.maxAbsError / scale : c.maxAbsError);
+  }
   return out;
 }
 

@@ -42,5 +42,11 @@ cut -d, -f"$U" --complement run.csv >noU.csv
 "$MGD" verify "$P" run.csv --alias U_J_kg >out.txt 2>&1; check "bad --alias" 2 $? "NAME=COLUMN" out.txt
 "$MGD" verify "$P" >out.txt 2>&1; check "no RUN" 2 $?
 
+# run --estimate-error: in the summary and the provenance; sweep --estimate-error: a summary column.
+"$MGD" run "$P" -o est.csv --estimate-error --rtol 1e-6 --atol 1e-9 >out.txt 2>&1; check "run --estimate-error" 0 $? "^error estimate .*overall" out.txt
+grep -q '"error_estimate": {"ok": true' est.provenance.json; check "estimate in the provenance" 0 $?
+"$MGD" sweep "$P" --param Ep=1400,1600 --jobs 1 --estimate-error -o sw.csv >out.txt 2>&1; check "sweep --estimate-error" 0 $?
+head -1 sw.csv | grep -q ',error_estimate$'; check "sweep error_estimate column" 0 $?
+
 echo "verify cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

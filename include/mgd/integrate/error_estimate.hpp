@@ -4,8 +4,11 @@
 //     solution's error is about 1000x smaller, so |a - b| estimates the first one's error;
 //   incremental (first order): 4x the steps; with e_N = C/N, a - b = (3/4) C/N, so Richardson's
 //     estimate of the first solution's error is (4/3) |a - b|.
-// The measure per column is max |a - b| / max |b| over the output rows (compare's scaled error, with
-// a interpolated onto b's times); `overall` is the largest over the columns.
+// The measure per column is max |a - b| / scale over the output rows (a interpolated onto b's times),
+// scale = max |b| of the column, except that the stress columns share the largest |stress| of the run
+// (at least 1e-3 K0),
+// the energies (U, phi, q) the largest energy, and F, J use at least 1, so a component that is zero by
+// prescription is measured against the stress scale, not its own round-off; `overall` is the largest.
 #pragma once
 
 #include <string>
@@ -34,7 +37,7 @@ RunOptions refinedOptions(const RunOptions& used, const RunResult& first, bool& 
 /// Estimate the global error of `first` (a finished run of scene with options `used`).
 ErrorEstimate estimateError(const Scene& scene, const RunOptions& used, const RunReport& first);
 
-/// Per-column scaled differences max |a - b| / max |b| of two runs' rows (a interpolated onto b's
+/// Per-column scaled differences max |a - b| / scale (above) of two runs' rows (a interpolated onto b's
 /// times; every column of both but t_s and segment).  Used by estimateError and by its tests.
 std::vector<std::pair<std::string, double>> scaledDifferences(const Scene& scene, const RunReport& a, const RunReport& b);
 
