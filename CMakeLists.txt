@@ -47,6 +47,7 @@ add_library(mgd
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
   src/integrate/driver.cpp
+  src/integrate/error_estimate.cpp
   src/integrate/physics_plan.cpp
   src/io/diagnostics.cpp
   src/io/lexer.cpp
@@ -59,6 +60,7 @@ add_library(mgd
   src/check.cpp
   src/bench.cpp
   src/sweep.cpp
+  src/verify.cpp
 )
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "mgd/io/provenance.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/sweep.hpp"
+#include "mgd/verify.hpp"
 
 #ifdef MGD_WITH_MPI
 #include <mpi.h>
@@ -70,13 +72,34 @@ void printSummary(const mgd::RunReport& rep, const std::string& out) {
               "       U = %.6g J/kg, T = %.6g K, alpha = %.6g\n",
               s.t, s.J(), sig(0, 0) * 1e-6, sig(1, 1) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.U, s.T,
               s.alpha);
+  if (rep.errorEstimate) {
+    const mgd::ErrorEstimate& e = *rep.errorEstimate;
+    if (!e.ok) {
+      std::printf("error estimate: none (%s)\n", e.note.c_str());
+    } else {
+      std::printf("error estimate (max |err| / max |value|): overall %.3g (%s); %s\n", e.overall, e.worstColumn.c_str(),
+                  e.method.c_str());
+      std::string line = " ";
+      for (const auto& [name, v] : e.columns) {
+        char b[64];
+        std::snprintf(b, sizeof b, " %s %.2g", name.c_str(), v);
+        if (line.size() + std::strlen(b) > 110) {
+          std::printf("%s\n", line.c_str());
+          line = " ";
+        }
+        line += b;
+      }
+      if (line.size() > 1) std::printf("%s\n", line.c_str());
+    }
+  }
 }
 
-int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt, bool stats) {
+int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt, bool stats, bool estimate) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   printWarnings(scene);
   if (out.empty()) out = defaultOutput(pathFile);
-  const mgd::RunReport rep = mgd::runScene(scene, opt);
+  mgd::RunReport rep = mgd::runScene(scene, opt);
+  if (estimate && rep.result.ok) rep.errorEstimate = mgd::estimateError(scene, rep.options, rep);
   if (stats) printStats(rep);
   const std::string prov = mgd::provenancePathFor(out);
   if (!rep.result.ok) {
@@ -131,6 +154,7 @@ struct SweepCli {
   long count = 0;
   unsigned long long seed = 1;
   int jobs = 0;
+  bool estimateError = false;
 };
 
 /// Members are split over MPI ranks round-robin (member i on rank i mod size); rank 0 gathers the
@@ -168,6 +192,7 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   so.jobs = c.jobs;
   so.eachDir = c.eachDir;
   so.progress = rank == 0;
+  so.estimateError = c.estimateError;
   mgd::SweepSummary sum = mgd::runSweep(scene, params, members, so, mine);
   long failed = sum.failed;
 #ifdef MGD_WITH_MPI
@@ -209,6 +234,27 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   return failed > 0 ? kExitFailed : kExitOk;
 }
 
+struct VerifyCli {
+  std::string pathFile, csvFile;
+  std::vector<std::string> aliases;
+  bool lagged = false, notLagged = false;
+};
+
+int cmdVerify(const VerifyCli& c, mgd::VerifyOptions opt) {
+  const mgd::Scene scene = mgd::loadScene(c.pathFile);
+  for (const auto& a : c.aliases) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+      throw mgd::InputError({}, "--alias", "expected NAME=COLUMN, got '" + a + "'");
+    opt.aliases[a.substr(0, eq)] = a.substr(eq + 1);
+  }
+  if (c.lagged) opt.laggedPressure = true;
+  if (c.notLagged) opt.laggedPressure = false;
+  const mgd::VerifyResult r = mgd::verifyFile(scene, c.csvFile, opt);
+  std::cout << mgd::verifyReport(r);
+  return r.pass() ? kExitOk : kExitFailed;
+}
+
 int cmdCheck(const std::string& pathFile) {
   const mgd::Scene scene = mgd::loadScene(pathFile);
   std::cout << mgd::checkReport(scene);
@@ -247,6 +293,11 @@ int runMain(int argc, char** argv) {
                   "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
       ->capture_default_str();
   run->add_flag("--stats", stats, "print integrator statistics and the physics decisions on stderr");
+  bool estimate = false;
+  run->add_flag("--estimate-error", estimate,
+                "estimate the global error of every column from a second run at a tighter setting (rtol/1000 and "
+                "atol/1000; incremental: 4x the steps with Richardson's first-order correction); printed in the "
+                "summary and written to the provenance");
   run->add_flag("--no-skip", opt.noSkip, "integrate every part of the physics (no skipping of unneeded parts)");
   run->add_option("--columns", opt.columns, "output columns (default: all), e.g. --columns sxx_MPa,p_MPa,T_K")
       ->delimiter(',');
@@ -316,6 +367,39 @@ int runMain(int argc, char** argv) {
   sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
   sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
   sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(CLI::PositiveNumber);
+  sweep->add_flag("--estimate-error", sw.estimateError,
+                  "add an error_estimate column: each member's estimated global error (max over columns of "
+                  "max |err| / max |value|, from a second run at a tighter setting, as run --estimate-error)");
+
+  auto* verify = app.add_subcommand(
+      "verify",
+      "Re-check a finished RUN.csv against the model's invariants: p = EOS(J, U) (eos), U - U0 - int (J/rho0) "
+      "sigma:D dt - q = 0 by the trapezoid rule over the rows, Rankine-Hugoniot across shocks (energy, "
+      "rankine-hugoniot), seq <= sigma_y(alpha, rate, T, p) and seq = sigma_y while alpha increases (yield-bound, "
+      "yield-flow), alpha and phi non-decreasing (alpha-monotone, phi-monotone), the prescribed stresses "
+      "(stress-targets). One line per check with its worst row; exit 0 if all pass, 1 if one fails, 2 bad input "
+      "(a missing required column names the file and the column). Works on other codes' CSVs with SPEC's "
+      "columns (see --alias, --allow-missing).");
+  VerifyCli vc;
+  mgd::VerifyOptions verifyOpt;
+  verify->add_option("PATHFILE", vc.pathFile, "the path file the result was computed from (material and path)")
+      ->required();
+  verify->add_option("RUN", vc.csvFile, "the result CSV (SPEC §6 columns; a provenance sidecar is read if present)")
+      ->required();
+  verify->add_option("--tol", verifyOpt.tolScale, "scale every tolerance by X (default 1)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  verify->add_flag("--allow-missing", verifyOpt.allowMissing,
+                   "skip the checks whose columns are missing instead of failing with exit 2 (absent F components "
+                   "are the identity's where the path never changes them; J = det F, p = -tr(sigma)/3, seq from sigma)");
+  verify->add_option("--alias", vc.aliases,
+                     "NAME=COLUMN: read SPEC column NAME from the file's COLUMN (repeatable), e.g. "
+                     "U_J_kg=work_J_per_kg for NairnMPM's archive");
+  auto* lagFlag = verify->add_flag("--lagged-pressure", vc.lagged,
+                                   "the rows hold p from U at the start of the step (incremental, NairnMPM): the eos "
+                                   "and energy tolerances include one row's energy change (default: from the "
+                                   "provenance sidecar's integrator)");
+  verify->add_flag("--no-lagged-pressure", vc.notLagged, "the rows are consistent states (override the provenance)")
+      ->excludes(lagFlag);
 
   try {
     app.parse(argc, argv);
@@ -336,8 +420,9 @@ int runMain(int argc, char** argv) {
       opt.integrator = "incremental";
       opt.integratorGiven = true;
     }
-    if (*run) return cmdRun(pathFile, out, opt, stats);
+    if (*run) return cmdRun(pathFile, out, opt, stats, estimate);
     if (*check) return cmdCheck(checkFile);
+    if (*verify) return cmdVerify(vc, verifyOpt);
     if (*sweep) return cmdSweep(sw, opt);
     if (*bench) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
