@@ -15,6 +15,8 @@ namespace {
 constexpr double kSurfaceRelaxation = 1e-3;
 /// The invariants of an accepted step hold to this multiple of rtol (issue 8 item 2).
 constexpr double kInvariantFactor = 100.0;
+/// Squared strain of the energy scale of the absolute tolerances (scales()).
+constexpr double kEnergyScaleStrain2 = 1e-4;
 /// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
 /// absolute tolerance of the free F components: checked to this fraction of the stress scale.
 constexpr double kStressTargetFloor = 1e-7;
@@ -686,11 +688,15 @@ std::vector<int> OdeSystem::activeComponents() const {
 std::vector<double> OdeSystem::scales() const {
   const MieGruneisen& e = model_.eos();
   std::vector<double> sc(static_cast<std::size_t>(size()), 1.0);
-  for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = hyper_ ? 1.0 : e.K0();
-  sc[kU] = e.C0 * e.C0;
+  // The absolute floors are those of a 1 % strain: K0/100 for the deviator, the elastic energy
+  // K0 (1e-2)^2 / rho0 = 1e-4 C0^2 for U, phi and q (a floor of C0^2 held small-strain paths, whose
+  // energies are hundreds of J/kg, to 1e-6 of their U: issue 8, G).
+  const double energy = kEnergyScaleStrain2 * e.C0 * e.C0;
+  for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = hyper_ ? 1e-2 : 1e-2 * e.K0();
+  sc[kU] = energy;
   sc[kT] = model_.Tref();
-  sc[kPhi] = e.C0 * e.C0;
-  sc[kQ] = e.C0 * e.C0;
+  sc[kPhi] = energy;
+  sc[kQ] = energy;
   return sc;
 }
 

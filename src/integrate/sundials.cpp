@@ -344,6 +344,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   std::vector<double> yGood(pb.y);
   PlasticMode modeGood = sys.mode();
   int rejections = 0, sinceRejection = 0;
+  double hLast = 1e-6 * (tEnd - tStart);  ///< the last accepted step (what a retry after a failure cuts)
   auto fail = [&](const std::string& why) {
     solver.collect(&stats);
     out.ok = false;
@@ -360,7 +361,28 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     solver.setStopTime(tStopNow);
     double tr = t;
     const int flag = solver.evolve(tEnd, tr, true);
+    // Redo from the last good state, the mode re-selected there, with at most hmax per step.
+    auto redo = [&](double hmax) {
+      pb.y = yGood;
+      sys.restoreMode(modeGood);
+      if (sys.selectMode(tGood, pb.y.data())) ++stats.events;
+      yGood = pb.y;  // in the representation of the mode selected now
+      modeGood = sys.mode();
+      solver.store();
+      solver.reinit(tGood);
+      solver.setMaxStep(hmax);
+      sinceRejection = 0;
+      t = tGood;
+    };
     if (OdeSolver::isFailure(flag)) {
+      // A solver failure (an unrecoverable right-hand side, no Newton convergence, repeated error-test
+      // failures) is retried like an invariant violation: from the last good state with smaller steps.
+      if (++rejections <= kMaxRejections && hLast > 0.0 && kRejectionCut * hLast > 1e-14 * D) {
+        ++inv.rejected;
+        hLast *= kRejectionCut;
+        redo(hLast);
+        continue;
+      }
       t = tr;
       return fail("the integrator failed (" + solver.flagName(flag) + ")" +
                   (opt.rtol >= kLooseRtol ? ": the tolerance is too loose for this path; tighten --rtol" : ""));
@@ -383,18 +405,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
           << "); tighten --rtol";
         return fail(o.str());
       }
-      // Redo from the last good state, the mode re-selected there, with a smaller step.
-      const double hmax = kRejectionCut * (tr - tGood);
-      pb.y = yGood;
-      sys.restoreMode(modeGood);
-      if (sys.selectMode(tGood, pb.y.data())) ++stats.events;
-      yGood = pb.y;  // in the representation of the mode selected now
-      modeGood = sys.mode();
-      solver.store();
-      solver.reinit(tGood);
-      solver.setMaxStep(hmax);
-      sinceRejection = 0;
-      t = tGood;
+      hLast = kRejectionCut * (tr - tGood);
+      redo(hLast);
       continue;
     }
     inv.merge(stepRes);
@@ -427,6 +439,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       }
     }
     if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t));
+    if (t > tGood) hLast = t - tGood;
     tGood = t;
     yGood.assign(solver.y(), solver.y() + yGood.size());
     modeGood = sys.mode();
