@@ -90,3 +90,19 @@ target_link_libraries(mgd_stress_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_stress_tests PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd_stress_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(mgd_stress_tests PROPERTIES LABELS stress TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+
+# Physics fuzzing (issue #8 item 5): random materials, paths, integrators and tolerances, each run
+# compared with a tight reference and with incremental's extrapolated limit (tests/physics_fuzz).
+# Always built; `.ci/run` runs it for a fixed budget without gating.  The ctests (a short seeded run
+# and the replay of every regression case it found) gate only with -DMGD_PHYSICS_FUZZ_GATE=ON: the
+# current integration core still fails the cases in tests/physics_fuzz/cases.
+option(MGD_PHYSICS_FUZZ_GATE "Register the physics-fuzz ctests (label physics_fuzz)" OFF)
+add_executable(mgd_physics_fuzz physics_fuzz/physics_fuzz.cpp)
+target_link_libraries(mgd_physics_fuzz PRIVATE mgd)
+target_compile_options(mgd_physics_fuzz PRIVATE ${MGD_WARNINGS})
+if(MGD_PHYSICS_FUZZ_GATE)
+  add_test(NAME physics_fuzz.short COMMAND $<TARGET_FILE:mgd_physics_fuzz> --seconds 30 --seed 1 --timeout 60)
+  file(GLOB MGD_PHYSICS_FUZZ_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics_fuzz/cases/*.path)
+  add_test(NAME physics_fuzz.regressions COMMAND $<TARGET_FILE:mgd_physics_fuzz> --replay ${MGD_PHYSICS_FUZZ_CASES})
+  set_tests_properties(physics_fuzz.short physics_fuzz.regressions PROPERTIES LABELS physics_fuzz TIMEOUT 600)
+endif()
