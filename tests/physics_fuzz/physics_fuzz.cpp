@@ -55,9 +55,8 @@ constexpr double kRefRtol = 1e-12, kRefAtol = 1e-15;
 constexpr double kErrorFactor = 100.0;      ///< a run's error may be up to this many times its rtol
 constexpr double kRichardsonFactor = 3.0;   ///< |x_inf - ref| <= 3 |x_2N - x_N| + kRichardsonFloor
 constexpr double kRichardsonFloor = 1e-8;   ///< the reference's own error and round-off
-constexpr long kIncrementalSteps = 10000;   ///< N of the incremental pair (the default step count)
+constexpr long kIncrementalSteps = 20000;   ///< N of the incremental pair (twice the default step count)
 constexpr double kIncrementalMaxSeconds = 3.0;  ///< skip the 2N run if the N run took longer
-constexpr double kIncrementalBudget = 0.5;      ///< s: N grows to 2x, 4x the default while the pair fits in it
 
 /// Below these a reference column is "zero" (src/bench.cpp kZeroScale): sxx, syy, p (MPa), U (J/kg), T (K), alpha.
 constexpr std::array<double, 6> kZeroScale = {1e-3, 1e-3, 1e-3, 1e-3, 1e-6, 1e-9};
@@ -290,7 +289,7 @@ Case generate(std::uint64_t seed, long index) {
   int written = 0;
 
   // A shock path: one or two shocks from rest, then the rest of the path.
-  if (r.coin(0.12)) {
+  if (r.coin(0.10)) {
     c.features.push_back("shock");
     const int by = r.pick(3);
     const std::string rise = (mi.rateDependent || r.coin(0.3)) && r.coin(0.5) ? " rise " + num(r.logu(1e-10, 1e-7)) : "";
@@ -521,6 +520,21 @@ Worst relError(const Table& x, const Table& y, const std::array<double, 6>& scal
   return w;
 }
 
+/// Two consecutive rows at the same time (within the driver's merge tolerance), neither a shock's end
+/// row: the output schedule says each output time is one row.  The description of the first, or "".
+std::string duplicateRow(const mgd::RunResult& r, double duration) {
+  for (std::size_t i = 1; i < r.rows.size(); ++i)
+    if (std::abs(r.rows[i].state.t - r.rows[i - 1].state.t) <= mgd::kTimeMerge * duration && !r.rows[i].shock &&
+        !r.rows[i - 1].shock) {
+      std::ostringstream o;
+      o.precision(17);
+      o << "rows " << i - 1 << " and " << i << " are the same output time (t = " << r.rows[i - 1].state.t << " and "
+        << r.rows[i].state.t << " s, segments " << r.rows[i - 1].segment + 1 << " and " << r.rows[i].segment + 1 << ")";
+      return o.str();
+    }
+  return "";
+}
+
 /// The rows of a and b are at the same times (and the same count).
 bool sameTimes(const mgd::RunResult& a, const mgd::RunResult& b, double duration, std::string& why) {
   if (a.rows.size() != b.rows.size()) {
@@ -626,6 +640,9 @@ Result check(const std::string& text, const std::string& name, const std::string
     res.set("fail", "nan", "reference: non-finite state at row " + std::to_string(bad));
     return res;
   }
+  if (ref.result.ok)
+    if (const std::string dup = duplicateRow(ref.result, duration); !dup.empty())
+      res.set("fail", "rows", "reference (cvode-bdf rtol 1e-12): " + dup);
   const bool refOk = ref.result.ok;
   const Table refT = tableOf(ref.result);
   const auto scale = scalesOf(refT);
@@ -645,6 +662,8 @@ Result check(const std::string& text, const std::string& name, const std::string
     res.set("clean", "clean-test", integrator + " rtol " + num(rtol) + " failed cleanly: " + run.result.failure);
   } else if (long bad = firstNonFinite(run.result); bad >= 0) {
     res.set("fail", "nan", integrator + ": non-finite state at row " + std::to_string(bad));
+  } else if (const std::string dup = duplicateRow(run.result, duration); !dup.empty()) {
+    res.set("fail", "rows", integrator + ": " + dup);
   } else if (refOk) {
     if (!sameTimes(run.result, ref.result, duration, why)) {
       res.set("fail", "rows", integrator + ": " + why);
@@ -670,6 +689,19 @@ Result check(const std::string& text, const std::string& name, const std::string
           note += "differs from the reference by " + fmtE(refs) + ", from this run by " + fmtE(vs2);
           if (refs > 10.0 * kErrorFactor * kRefRtol && vs2 <= kErrorFactor * rtol) category = "reference-error";
         }
+        // The default atol (1e-11 of each state's natural scale: K0, C0^2, Tref, 1) can be far looser than
+        // rtol times a column's actual size (weak materials, small strains, small alpha): then the error is
+        // atol's.  The same run with atol = rtol / 1000 tells.
+        if (category == "test-error") {
+          mgd::RunOptions tight = to;
+          tight.atol = rtol * 1e-3;
+          mgd::RunReport again;
+          if (guardedRun(scene, tight, again, why) && again.result.ok && again.result.rows.size() == ref.result.rows.size()) {
+            const double e3 = relError(tableOf(again.result), refT, scale).err;
+            note += "; with atol = rtol/1000 the error is " + fmtE(e3);
+            if (e3 <= kErrorFactor * rtol) category = "atol-dominated";
+          }
+        }
         res.set("fail", category,
                 integrator + " rtol " + num(rtol) + ": error " + fmtE(w.err) + " > " + num(kErrorFactor) + " rtol; worst " +
                     describe(w, ref.result) + note);
@@ -680,21 +712,9 @@ Result check(const std::string& text, const std::string& name, const std::string
   // 2. The reference against incremental's extrapolated limit.  Every segment's step count must double
   // (within one step) from N to 2N: a shock's rise has a fixed minimum, and then the pair says nothing.
   if (refOk) {
-    // N: the default step count, or more where incremental is cheap (the check is sharper the finer the pair).
-    long N = kIncrementalSteps;
-    {
-      mgd::RunOptions probe;
-      probe.integrator = "incremental";
-      probe.integratorGiven = true;
-      probe.steps = 1000;
-      mgd::RunReport pr;
-      if (guardedRun(scene, probe, pr, why) && pr.result.ok)
-        for (long m : {4L, 2L})  // the pair N, 2N costs about 3 N/1000 probes
-          if (3.0 * static_cast<double>(m * kIncrementalSteps) / 1000.0 * pr.wallSeconds <= kIncrementalBudget) {
-            N = m * kIncrementalSteps;
-            break;
-          }
-    }
+    // N, 2N = 20000, 40000: twice the default step count (the check is sharper the finer the pair),
+    // fixed so that a case's result does not depend on the machine's speed.
+    const long N = kIncrementalSteps;
     const auto n1 = mgd::stepsPerSegment(scene.path, N), n2 = mgd::stepsPerSegment(scene.path, 2 * N);
     bool doubles = true;
     for (std::size_t k = 0; k < n1.size(); ++k)
@@ -723,6 +743,8 @@ Result check(const std::string& text, const std::string& name, const std::string
                   "incremental " + std::to_string(2 * N) + " steps failed cleanly: " + b.result.failure);
         } else if (firstNonFinite(a.result) >= 0 || firstNonFinite(b.result) >= 0) {
           res.set("fail", "nan", "incremental: non-finite state");
+        } else if (const std::string dup = duplicateRow(b.result, duration); !dup.empty()) {
+          res.set("fail", "rows", "incremental: " + dup);
         } else if (!sameTimes(a.result, ref.result, duration, why) || !sameTimes(b.result, ref.result, duration, why)) {
           res.set("fail", "rows", "incremental: " + why);
         } else {
