@@ -611,7 +611,8 @@ bool guardedRun(const mgd::Scene& scene, const mgd::RunOptions& o, mgd::RunRepor
   return false;
 }
 
-Result check(const std::string& text, const std::string& name, const std::string& integrator, double rtol) {
+Result check(const std::string& text, const std::string& name, const std::string& integrator, double rtol,
+             double atol = mgd::kDefaultAtol) {
   Result res;
   mgd::Scene scene;
   try {
@@ -651,6 +652,7 @@ Result check(const std::string& text, const std::string& name, const std::string
   mgd::RunOptions to;
   to.integrator = integrator;
   to.rtol = rtol;
+  to.atol = atol;
   to.integratorGiven = true;
   mgd::RunReport run;
   if (!guardedRun(scene, to, run, why)) {
@@ -692,6 +694,19 @@ Result check(const std::string& text, const std::string& name, const std::string
         // The default atol (1e-11 of each state's natural scale: K0, C0^2, Tref, 1) can be far looser than
         // rtol times a column's actual size (weak materials, small strains, small alpha): then the error is
         // atol's.  The same run with atol = rtol / 1000 tells.
+        // A stress column far smaller than the stress tensor (the normal stresses of simple shear, a
+        // prescribed-zero component) is held by the integrator to rtol of the tensor, not of itself: the
+        // error with every stress column scaled by the largest stress component tells.
+        if (category == "test-error") {
+          auto tensorScale = scale;
+          double smax = 0.0;
+          for (const auto& row : ref.result.rows) smax = std::max(smax, row.state.sigma().cwiseAbs().maxCoeff() * 1e-6);
+          for (std::size_t c = 0; c < 3; ++c) tensorScale[c] = std::max(scale[c], smax);
+          const double et = relError(tableOf(run.result), refT, tensorScale).err;
+          note += "; with the stress columns scaled by the largest stress component (" + num(smax) + " MPa) the error is " +
+                  fmtE(et);
+          if (et <= kErrorFactor * rtol) category = "small-component";
+        }
         if (category == "test-error") {
           mgd::RunOptions tight = to;
           tight.atol = rtol * 1e-3;
@@ -939,7 +954,9 @@ int replay(const std::vector<std::string>& files, double timeout) {
     std::istringstream hdr(text.substr(at + 19, text.find('\n', at) - at - 19));
     std::string word;
     hdr >> integrator >> word >> rtol;
-    const Result r = isolated([&] { return check(text, f, integrator, rtol); }, timeout);
+    double atol = mgd::kDefaultAtol;  // optional "atol Y"
+    if (hdr >> word && word == "atol") hdr >> atol;
+    const Result r = isolated([&] { return check(text, f, integrator, rtol, atol); }, timeout);
     const bool ok = r.status == "pass";
     std::printf("%s: %s [%s] integrator %s rtol %s, error %s, extrapolation %s vs %s%s%s\n", f.c_str(), ok ? "ok" : r.status.c_str(),
                 r.category.c_str(), integrator.c_str(), num(rtol).c_str(), fmtE(r.err).c_str(), fmtE(r.E).c_str(),
@@ -954,7 +971,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: mgd_physics_fuzz --seconds S [--seed X] [--case K] [--verbose] [--log FILE.csv] [--timeout T]\n"
                "       mgd_physics_fuzz --seed X --case K --dump    (print the case's path file)\n"
-               "       mgd_physics_fuzz [--timeout T] --replay FILE.path ...\n");
+               "       mgd_physics_fuzz [--timeout T] --replay FILE.path ...   (header: # fuzz: integrator NAME rtol X [atol Y])\n");
   return 2;
 }
 
