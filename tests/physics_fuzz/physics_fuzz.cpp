@@ -289,7 +289,7 @@ Case generate(std::uint64_t seed, long index) {
   int written = 0;
 
   // A shock path: one or two shocks from rest, then the rest of the path.
-  if (r.coin(0.10)) {
+  if (r.coin(0.06)) {
     c.features.push_back("shock");
     const int by = r.pick(3);
     const std::string rise = (mi.rateDependent || r.coin(0.3)) && r.coin(0.5) ? " rise " + num(r.logu(1e-10, 1e-7)) : "";
@@ -767,16 +767,24 @@ Result check(const std::string& text, const std::string& name, const std::string
           Table xinf = xb;
           for (std::size_t i = 0; i < xinf.size(); ++i)
             for (std::size_t c = 0; c < 6; ++c) xinf[i][c] = 2.0 * xb[i][c] - xa[i][c];
+          // Column by column: a column whose limit differs is not hidden by another column's larger
+          // (first-order, often ragged) step-size error.
           const Worst E = relError(xinf, refT, scale), D = relError(xb, xa, scale);
           res.E = E.err;
           res.D = D.err;
-          if (!(E.err <= kRichardsonFactor * D.err + kRichardsonFloor)) {
-            const Worst e2 = relError(xb, refT, scale);
+          for (std::size_t c = 0; c < 6; ++c) {
+            std::array<double, 6> only{};
+            only.fill(0.0);  // every other column "zero": skipped
+            only[c] = scale[c];
+            const Worst Ec = relError(xinf, refT, only), Dc = relError(xb, xa, only);
+            if (Ec.err <= kRichardsonFactor * Dc.err + kRichardsonFloor) continue;
+            const Worst e2 = relError(xb, refT, only);
             res.set("fail", "richardson",
-                    "incremental's extrapolated limit 2 x_2N - x_N (N = " + std::to_string(N) + ") misses the reference by " +
-                        fmtE(E.err) + " > 3 |x_2N - x_N| + 1e-8 = " + fmtE(kRichardsonFactor * D.err + kRichardsonFloor) +
-                        "; worst " + describe(E, ref.result) + "; x_2N itself misses by " + fmtE(e2.err) + " (" +
-                        describe(e2, ref.result) + ")");
+                    std::string("incremental's extrapolated limit 2 x_2N - x_N (N = ") + std::to_string(N) + ") misses the " +
+                        "reference in " + kColumns[c] + " by " + fmtE(Ec.err) + " > 3 |x_2N - x_N| + 1e-8 = " +
+                        fmtE(kRichardsonFactor * Dc.err + kRichardsonFloor) + "; worst " + describe(Ec, ref.result) +
+                        "; x_2N itself misses by " + fmtE(e2.err) + " (" + describe(e2, ref.result) + ")");
+            break;
           }
         }
       }
