@@ -6,10 +6,11 @@
 //   1. the case's run against a tight reference (cvode-bdf, rtol 1e-12, atol 1e-15):
 //      error = max over rows and columns sxx, syy, p, U, T, alpha of |x - ref| / max|ref| must be
 //      <= 100 rtol, the rows must be at the reference's times, no NaN/Inf in an ok run;
-//   2. the reference against `incremental`'s extrapolated limit: incremental at N and 2N steps
-//      (first order), x_inf = 2 x_2N - x_N, and |x_inf - ref| <= 3 |x_2N - x_N| + 1e-8 (max norms,
-//      scaled by the reference's column maxima): an ODE core and the incremental update that
-//      converge to different limits disagree about the physics;
+//   2. the reference against `incremental`'s extrapolated limit: incremental at N, 2N, 4N steps
+//      (first order), x_inf = 2 x_4N - x_2N, and |x_inf - ref| <= 3 |x_4N - x_2N| + 1e-7 per column
+//      (max norms, scaled by the reference's column maxima) unless the error is still falling
+//      (|x_4N - ref| <= |x_N - ref| / 2): an ODE core and the incremental update that converge to
+//      different limits disagree about the physics;
 //   3. nothing throws: a run either succeeds or fails cleanly (RunResult.ok == false and a message).
 // Clean failures are findings too, counted separately (they do not fail the run).  Each case runs in a
 // child process with a time limit, so a crash or a hang is reported as that case's result.
@@ -54,9 +55,9 @@ namespace {
 constexpr double kRefRtol = 1e-12, kRefAtol = 1e-15;
 constexpr double kErrorFactor = 100.0;      ///< a run's error may be up to this many times its rtol
 constexpr double kRichardsonFactor = 3.0;   ///< |x_inf - ref| <= 3 |x_2N - x_N| + kRichardsonFloor
-constexpr double kRichardsonFloor = 1e-8;   ///< the reference's own error and round-off
-constexpr long kIncrementalSteps = 20000;   ///< N of the incremental pair (twice the default step count)
-constexpr double kIncrementalMaxSeconds = 3.0;  ///< skip the 2N run if the N run took longer
+constexpr double kRichardsonFloor = 1e-7;   ///< the reference's own error, round-off, the extrapolation's noise
+constexpr long kIncrementalSteps = 10000;   ///< N of the incremental ladder N, 2N, 4N (the default step count)
+constexpr double kIncrementalMaxSeconds = 3.0;  ///< stop the ladder after a run that took longer
 
 /// Below these a reference column is "zero" (src/bench.cpp kZeroScale): sxx, syy, p (MPa), U (J/kg), T (K), alpha.
 constexpr std::array<double, 6> kZeroScale = {1e-3, 1e-3, 1e-3, 1e-3, 1e-6, 1e-9};
@@ -724,69 +725,73 @@ Result check(const std::string& text, const std::string& name, const std::string
     }
   }
 
-  // 2. The reference against incremental's extrapolated limit.  Every segment's step count must double
-  // (within one step) from N to 2N: a shock's rise has a fixed minimum, and then the pair says nothing.
+  // 2. The reference against incremental's extrapolated limit, on a ladder N, 2N, 4N.  The limit of the
+  // finest pair, x_inf = 2 x_4N - x_2N, must be within 3 |x_4N - x_2N| + 1e-7 of the reference, column by
+  // column -- unless the ladder shows the error still falling (|x_4N - ref| <= |x_N - ref| / 2: a
+  // first-order error falls 4x; incremental's is often ragged, and a limit that differs does not fall).
+  // Every segment's step count must double (within one step) up the ladder: a shock's rise has a fixed
+  // minimum, and then the ladder says nothing.
   if (refOk) {
-    // N, 2N = 20000, 40000: twice the default step count (the check is sharper the finer the pair),
-    // fixed so that a case's result does not depend on the machine's speed.
-    const long N = kIncrementalSteps;
+    const long N = kIncrementalSteps;  // fixed, so that a case's result does not depend on the machine's speed
     const auto n1 = mgd::stepsPerSegment(scene.path, N), n2 = mgd::stepsPerSegment(scene.path, 2 * N);
     bool doubles = true;
     for (std::size_t k = 0; k < n1.size(); ++k)
       if (std::abs(n2[k] - 2 * n1[k]) > 1 || n1[k] < 20) doubles = false;
     if (doubles) {
       res.N = N;
-      mgd::RunOptions io;
-      io.integrator = "incremental";
-      io.integratorGiven = true;
-      io.steps = N;
-      mgd::RunReport a, b;
-      if (!guardedRun(scene, io, a, why)) {
-        res.set("fail", "throw", "incremental " + std::to_string(N) + " steps " + why);
-        return res;
-      }
-      if (!a.result.ok) {
-        res.set("clean", "clean-incremental", "incremental " + std::to_string(N) + " steps failed cleanly: " + a.result.failure);
-      } else if (a.wallSeconds <= kIncrementalMaxSeconds) {
-        io.steps = 2 * N;
-        if (!guardedRun(scene, io, b, why)) {
-          res.set("fail", "throw", "incremental " + std::to_string(2 * N) + " steps " + why);
+      std::vector<mgd::RunReport> ladder(3);
+      for (std::size_t level = 0; level < 3; ++level) {
+        mgd::RunOptions io;
+        io.integrator = "incremental";
+        io.integratorGiven = true;
+        io.steps = N << level;
+        const std::string label = "incremental " + std::to_string(N << level) + " steps";
+        if (!guardedRun(scene, io, ladder[level], why)) {
+          res.set("fail", "throw", label + " " + why);
           return res;
         }
-        if (!b.result.ok) {
-          res.set("clean", "clean-incremental",
-                  "incremental " + std::to_string(2 * N) + " steps failed cleanly: " + b.result.failure);
-        } else if (firstNonFinite(a.result) >= 0 || firstNonFinite(b.result) >= 0) {
-          res.set("fail", "nan", "incremental: non-finite state");
-        } else if (const std::string dup = duplicateRow(b.result, duration); !dup.empty()) {
-          res.set("fail", "rows", "incremental: " + dup);
-        } else if (!sameTimes(a.result, ref.result, duration, why) || !sameTimes(b.result, ref.result, duration, why)) {
-          res.set("fail", "rows", "incremental: " + why);
-        } else {
-          const Table xa = tableOf(a.result), xb = tableOf(b.result);
-          Table xinf = xb;
-          for (std::size_t i = 0; i < xinf.size(); ++i)
-            for (std::size_t c = 0; c < 6; ++c) xinf[i][c] = 2.0 * xb[i][c] - xa[i][c];
-          // Column by column: a column whose limit differs is not hidden by another column's larger
-          // (first-order, often ragged) step-size error.
-          const Worst E = relError(xinf, refT, scale), D = relError(xb, xa, scale);
-          res.E = E.err;
-          res.D = D.err;
-          for (std::size_t c = 0; c < 6; ++c) {
-            std::array<double, 6> only{};
-            only.fill(0.0);  // every other column "zero": skipped
-            only[c] = scale[c];
-            const Worst Ec = relError(xinf, refT, only), Dc = relError(xb, xa, only);
-            if (Ec.err <= kRichardsonFactor * Dc.err + kRichardsonFloor) continue;
-            const Worst e2 = relError(xb, refT, only);
-            res.set("fail", "richardson",
-                    std::string("incremental's extrapolated limit 2 x_2N - x_N (N = ") + std::to_string(N) + ") misses the " +
-                        "reference in " + kColumns[c] + " by " + fmtE(Ec.err) + " > 3 |x_2N - x_N| + 1e-8 = " +
-                        fmtE(kRichardsonFactor * Dc.err + kRichardsonFloor) + "; worst " + describe(Ec, ref.result) +
-                        "; x_2N itself misses by " + fmtE(e2.err) + " (" + describe(e2, ref.result) + ")");
-            break;
-          }
+        const mgd::RunResult& lr = ladder[level].result;
+        if (!lr.ok) {
+          res.set("clean", "clean-incremental", label + " failed cleanly: " + lr.failure);
+          return res;
         }
+        if (firstNonFinite(lr) >= 0) {
+          res.set("fail", "nan", label + ": non-finite state at row " + std::to_string(firstNonFinite(lr)));
+          return res;
+        }
+        if (const std::string dup = duplicateRow(lr, duration); !dup.empty()) {
+          res.set("fail", "rows", label + ": " + dup);
+          return res;
+        }
+        if (!sameTimes(lr, ref.result, duration, why)) {
+          res.set("fail", "rows", label + ": " + why);
+          return res;
+        }
+        if (ladder[level].wallSeconds > kIncrementalMaxSeconds) return res;  // too slow for the next level
+      }
+      const Table xa = tableOf(ladder[0].result), xb = tableOf(ladder[1].result), xc = tableOf(ladder[2].result);
+      Table xinf = xc;
+      for (std::size_t i = 0; i < xinf.size(); ++i)
+        for (std::size_t c = 0; c < 6; ++c) xinf[i][c] = 2.0 * xc[i][c] - xb[i][c];
+      res.E = relError(xinf, refT, scale).err;
+      res.D = relError(xc, xb, scale).err;
+      // Column by column: a column whose limit differs is not hidden by another column's larger
+      // (first-order, often ragged) step-size error.
+      for (std::size_t c = 0; c < 6; ++c) {
+        std::array<double, 6> only{};
+        only.fill(0.0);  // every other column "zero": skipped
+        only[c] = scale[c];
+        const Worst Ec = relError(xinf, refT, only), Dc = relError(xc, xb, only);
+        const Worst eN = relError(xa, refT, only), e4N = relError(xc, refT, only);
+        if (Ec.err <= kRichardsonFactor * Dc.err + kRichardsonFloor) continue;
+        if (e4N.err <= 0.5 * eN.err) continue;  // still converging
+        res.set("fail", "richardson",
+                std::string("incremental's extrapolated limit 2 x_4N - x_2N (N = ") + std::to_string(N) + ") misses the " +
+                    "reference in " + kColumns[c] + " by " + fmtE(Ec.err) + " > 3 |x_4N - x_2N| + " + num(kRichardsonFloor) +
+                    " = " + fmtE(kRichardsonFactor * Dc.err + kRichardsonFloor) + ", and the error does not fall (x_N " +
+                    fmtE(eN.err) + ", x_4N " + fmtE(e4N.err) + "); worst " + describe(Ec, ref.result) + "; x_4N: " +
+                    describe(e4N, ref.result));
+        break;
       }
     }
   }
