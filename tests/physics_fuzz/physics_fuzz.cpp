@@ -16,7 +16,10 @@
 // child process with a time limit, so a crash or a hang is reported as that case's result.
 //
 //   mgd_physics_fuzz --seconds S [--seed X] [--case K] [--verbose] [--log FILE.csv] [--timeout T]
+//   mgd_physics_fuzz --seed X --case K --dump   (the case as a path file, with the header --replay reads)
 //   mgd_physics_fuzz --replay FILE.path ...     (the regression cases in tests/physics_fuzz/cases)
+// A case that runs longer than the time limit is stopped and counted as a timeout (reported, not failed);
+// a generated input the parser rejects fails.  tests/physics_fuzz/README.md has the details.
 //
 // Any case is reproducible from the seed and case number printed with it: `--seed X --case K`.
 #include <poll.h>
@@ -1046,7 +1049,7 @@ int main(int argc, char** argv) {
     const Result r = isolated([&] { return check(c.text, "fuzz_case_" + std::to_string(k) + ".path", c.integrator, c.rtol); },
                               timeout);
     ++cases;
-    if (r.status == "fail") ++failed;
+    if (r.status == "fail" || r.status == "invalid") ++failed;  // the generator must write valid input
     if (r.status == "clean") ++clean;
     if (r.status == "invalid") ++invalid;
     if (r.status == "timeout") ++timeouts;
