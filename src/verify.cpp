@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 
 #include "mgd/integrate/integrator.hpp"
@@ -749,10 +748,17 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
-    std::smatch m;
-    if (std::regex_search(text, m, std::regex("\"integrator\"\\s*:\\s*\"([^\"]*)\""))) {
-      integrator = m[1].str();
-      notes.push_back("provenance " + prov + ": integrator " + integrator);
+    // "integrator": "NAME" (the sidecar mgdriver writes; no regex: GCC 12's <regex> trips
+    // -Wmaybe-uninitialized under the sanitizer build).
+    const std::string key = "\"integrator\"";
+    const std::size_t at = text.find(key);
+    if (at != std::string::npos) {
+      const std::size_t open = text.find('"', text.find(':', at + key.size()) + 1);
+      const std::size_t close = open == std::string::npos ? open : text.find('"', open + 1);
+      if (close != std::string::npos) {
+        integrator = text.substr(open + 1, close - open - 1);
+        notes.push_back("provenance " + prov + ": integrator " + integrator);
+      }
     }
   }
   VerifyResult r = verifyTable(scene, table, csvFile, options, integrator);

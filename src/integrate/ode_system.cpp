@@ -22,6 +22,8 @@ constexpr double kEnergyScaleStrain2 = 1e-4;
 constexpr double kStressTargetFloor = 1e-7;
 /// Relaxation time of the stress-control drift correction, as a fraction of the segment duration.
 constexpr double kControlRelaxation = 1e-2;
+/// Newton iterations of the stress-control solve (freeRates).
+constexpr int kControlIterations = 4;
 /// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
 /// Theta = 1 - T*^m falls to this value: the viscoplastic flow is infinitely stiff as Theta -> 0 and
 /// the deviator left (Theta sigma_y0, < 1 MPa for copper) is dropped.  `incremental` melts at T* = 1.
@@ -361,21 +363,35 @@ Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y
     const double rate = d > 0.0 ? (plan_.stressTarget(j, plan_.tEnd()) - plan_.stressTarget(j, plan_.tStart())) / d : 0.0;
     target[static_cast<Eigen::Index>(j)] = rate + (plan_.stressTarget(j, t) - voigtOf(sigBase, sIdx[j])) / tau;
   }
+  // The controlled stress rates at free F rates w.
+  auto controlled = [&](const Eigen::VectorXd& w, Eigen::VectorXd& out) {
+    const Kinematics kw = kinematics(t, y, w);
+    Rates rw;
+    rates(mode, t, y, kw, rw);
+    for (std::size_t i = 0; i < m; ++i) out[static_cast<Eigen::Index>(i)] = voigtOf(rw.sigmaDotBase, sIdx[i]);
+  };
+  // sigma'_controlled(v) is affine in v within a plastic regime but kinked where the consistency rate
+  // changes sign (loading <-> unloading): Newton on the piecewise-affine map, each linearisation
+  // exact on its piece, until the rates meet the targets.
   Eigen::MatrixXd A(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  for (std::size_t j = 0; j < m; ++j) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
-    e[static_cast<Eigen::Index>(j)] = 1.0;
-    const Kinematics kj = kinematics(t, y, e);
-    Rates rj;
-    rates(mode, t, y, kj, rj);
-    for (std::size_t i = 0; i < m; ++i)
-      A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          voigtOf(rj.sigmaDotBase, sIdx[i]) - b[static_cast<Eigen::Index>(i)];
+  Eigen::VectorXd f = b, fj(static_cast<Eigen::Index>(m));
+  const double tolerance = 1e-10 * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300;
+  for (int iter = 0; iter < kControlIterations; ++iter) {
+    const double h = iter == 0 ? 1.0 : 1e-6 * std::max(v.lpNorm<Eigen::Infinity>(), 1.0);
+    for (std::size_t j = 0; j < m; ++j) {
+      Eigen::VectorXd e = v;
+      e[static_cast<Eigen::Index>(j)] += h;
+      controlled(e, fj);
+      A.col(static_cast<Eigen::Index>(j)) = (fj - f) / h;
+    }
+    // Minimum-norm solution: with no shear stiffness (G = 0, melt) only the volume rate is determined
+    // (A has rank 1) and the free components share it equally, smoothly in time; a pivoting LU would
+    // put it all on one component, switching as round-off differences between them change sign.
+    v += A.completeOrthogonalDecomposition().solve(target - f);
+    if (!v.allFinite()) break;
+    controlled(v, f);
+    if ((f - target).lpNorm<Eigen::Infinity>() <= tolerance) break;
   }
-  // Minimum-norm solution: with no shear stiffness (G = 0, melt) only the volume rate is determined
-  // (A has rank 1) and the free components share it equally, smoothly in time; a pivoting LU would put
-  // it all on one component, switching as round-off differences between them change sign.
-  v = A.completeOrthogonalDecomposition().solve(target - b);
   ok = v.allFinite();
   return v;
 }

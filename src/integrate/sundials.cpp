@@ -24,7 +24,8 @@ namespace {
 
 constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
-constexpr double kLooseRtol = 1e-3;        ///< at and above it a solver failure is blamed on the tolerance
+constexpr double kLooseRtol = 1e-3;
+constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
 
 // ------------------------------------------------------------------ the integrated problem
@@ -271,8 +272,13 @@ class OdeSolver {
   /// implicit part that vanishes (elastic IMEX stages) the rescaled first iterate was accepted as
   /// converged, 6 % off (found by tests/verification/test_sundials.cpp).
   void setArkodeOptions() {
-    if (method_ == OdeMethod::ArkodeDirk || method_ == OdeMethod::ArkodeImex)
+    if (method_ == OdeMethod::ArkodeDirk || method_ == OdeMethod::ArkodeImex) {
       ARKStepSetLinearSolutionScaling(mem_, SUNFALSE);
+      // The Newton iteration stops at this fraction of the error-test norm (ARKODE's default 0.1): with
+      // the linear-solution scaling off, 0.1 left Newton errors of ~1e3 rtol in the smooth isentrope and
+      // the power-law hardening cases of the physics fuzz (tests/physics_fuzz/cases/002, 011).
+      ARKStepSetNonlinConvCoef(mem_, kArkNonlinConvCoef);
+    }
   }
   void setRoots() {
     const int nr = static_cast<int>(sys_.events().size());

@@ -616,7 +616,7 @@ bool guardedRun(const mgd::Scene& scene, const mgd::RunOptions& o, mgd::RunRepor
 }
 
 Result check(const std::string& text, const std::string& name, const std::string& integrator, double rtol,
-             double atol = mgd::kDefaultAtol) {
+             double atol = -1.0) {  // < 0: the default (1e-3 rtol)
   Result res;
   mgd::Scene scene;
   try {
@@ -970,7 +970,7 @@ int replay(const std::vector<std::string>& files, double timeout) {
     std::istringstream hdr(text.substr(at + 19, text.find('\n', at) - at - 19));
     std::string word;
     hdr >> integrator >> word >> rtol;
-    double atol = mgd::kDefaultAtol;  // optional "atol Y"
+    double atol = -1.0;  // optional "atol Y"; < 0: the default
     if (hdr >> word && word == "atol") hdr >> atol;
     const Result r = isolated([&] { return check(text, f, integrator, rtol, atol); }, timeout);
     const bool ok = r.status == "pass";
