@@ -25,6 +25,8 @@ constexpr double kTargetError = 1e-6;
 /// The reference integrators' tolerance, and their agreement that makes a reference trustworthy.
 constexpr double kRefRtol = 1e-12;
 constexpr double kRefAgreement = 1e-8;
+/// A run that reports ok is within this multiple of its rtol (issue 8 item 1).
+constexpr double kProportionalityConstant = 100.0;
 
 struct SceneDef {
   std::string name;
@@ -175,7 +177,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
     RunOptions r1;
     r1.integrator = "cvode-bdf";
     r1.rtol = kRefRtol;
-    r1.atol = kRefRtol / 10;
+    r1.atol = kRefRtol * 1e-4;
     const RunReport a = runScene(scene, r1);
     if (!a.result.ok) {
       L << def.name << ": reference run failed: " << a.result.failure << "\n";
@@ -190,11 +192,12 @@ int runBench(const BenchOptions& bo, std::string& log) {
                 fmt("%.2e", benchError(tableOf(a.result), ref));
     } else {
       RunOptions r2 = r1;
-      r2.integrator = "arkode-dirk";
+      r2.integrator = "cvode-adams";
       const RunReport b = runScene(scene, r2);
       const double agree = b.result.ok ? benchError(tableOf(b.result), tableOf(a.result)) : 1.0;
       ref = tableOf(a.result);
-      refNote = "converged run: cvode-bdf at rtol 1e-12, agreed by arkode-dirk at rtol 1e-12 to " + fmt("%.2e", agree);
+      refNote = "converged run: cvode-bdf at rtol 1e-12, atol 1e-16, agreed by cvode-adams (Adams-Moulton, another "
+                "method) at the same tolerance to " + fmt("%.2e", agree);
       if (!(agree <= kRefAgreement)) {
         refNote += " (WORSE than " + fmt("%.0e", kRefAgreement) + ": reference not trusted)";
         targetOk = false;
@@ -220,8 +223,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
         if (bo.quick && def.name == "copper_shock_release" && (integ == "arkode-dirk" || integ == "arkode-imex")) continue;
         RunOptions o;
         o.integrator = integ;
-        o.rtol = rt;
-        o.atol = rt / 10;
+        o.rtol = rt;  // the default atol (1e-3 rtol): tolerance proportionality as a user gets it
         record(integ, fmt("%.0e", rt), o);
       }
     // Skipping: default integrator and tolerance with and without the skip rules.
@@ -277,6 +279,28 @@ int runBench(const BenchOptions& bo, std::string& log) {
   L << "sum over scenes of each SUNDIALS integrator's fastest run at error <= 1e-6:\n";
   for (const auto& [integ, t] : bestByIntegrator)
     L << "  " << integ << ": " << (std::isfinite(t) ? fmt("%.4g", t * 1e3) + " ms" : std::string("does not reach 1e-6 on every scene")) << "\n";
+  // Tolerance proportionality: error / rtol of every run that reported ok (issue 8 item 1).
+  L << "tolerance proportionality (largest error/rtol over the bench scenes; a run that reports ok must be "
+       "within 100 rtol):\n";
+  std::ostringstream prop;
+  prop << "integrator,rtol,max_error_over_rtol\n";
+  for (const auto& integ : sundials) {
+    L << "  " << integ << ":";
+    for (double rt : rtolLadder) {
+      const std::string setting = fmt("%.0e", rt);
+      double worst = 0.0;
+      for (const auto& r : rows)
+        if (r.integrator == integ && r.setting == setting && std::isfinite(r.error)) worst = std::max(worst, r.error / rt);
+      L << " " << setting << " " << fmt("%.3g", worst);
+      prop << integ << "," << rt << "," << worst << "\n";
+      if (worst > kProportionalityConstant) {
+        L << " (OVER)";
+        targetOk = false;
+      }
+    }
+    L << "\n";
+  }
+  writeFileAtomically(stem + ".proportionality.csv", prop.str());
   L << "speed target (copper JC scenes: SUNDIALS >= 10x faster than incremental at error <= 1e-6): "
     << (targetOk ? "met" : "NOT met") << "\n";
 
@@ -317,7 +341,38 @@ int runBench(const BenchOptions& bo, std::string& log) {
       }
       renderPlot(ps);
     }
-    L << "work-precision diagrams: " << dir << "/*.svg\n";
+    {
+      PlotSpec ps;
+      ps.output = dir + "/tolerance_proportionality.svg";
+      ps.title = "tolerance proportionality: largest error / rtol over the bench scenes";
+      ps.xLabel = "rtol (atol = 1e-3 rtol)";
+      ps.yLabel = "error / rtol";
+      ps.logX = ps.logY = true;
+      ps.key = "top left";
+      for (const auto& integ : sundials) {
+        const std::string f = dir + "/proportionality." + integ + ".csv";
+        std::ostringstream d;
+        d << "rtol,ratio\n";
+        d.precision(10);
+        for (double rt : rtolLadder) {
+          double worst = 0.0;
+          for (const auto& r : rows)
+            if (r.integrator == integ && r.setting == fmt("%.0e", rt) && std::isfinite(r.error))
+              worst = std::max(worst, r.error / rt);
+          if (worst > 0.0) d << rt << "," << worst << "\n";
+        }
+        writeFileAtomically(f, d.str());
+        PlotSeries ser;
+        ser.file = f;
+        ser.xColumn = "rtol";
+        ser.yColumn = "ratio";
+        ser.title = integ;
+        ser.style = PlotSeries::Style::LinesPoints;
+        ps.series.push_back(ser);
+      }
+      renderPlot(ps);
+    }
+    L << "work-precision diagrams: " << dir << "/*.svg (and tolerance_proportionality.svg)\n";
   } else {
     L << "work-precision diagrams: skipped (gnuplot not found; apt-get install gnuplot-nox)\n";
   }

@@ -17,6 +17,7 @@ add_executable(mgd_tests
   verification/test_sundials.cpp
   verification/test_objectivity.cpp
   verification/test_laws_integrators.cpp
+  verification/test_tolerance.cpp
   unit/test_verify.cpp
   unit/test_error_estimate.cpp
 )

@@ -637,10 +637,12 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
   const Kinematics k1 = kinematics(t1, y1, ok ? v1 : Eigen::VectorXd::Zero(v1.size()));
   const HardeningLaw& law = model_.hardening();
   const double a0 = alphaOf(y0), a1 = alphaOf(y1);
-  // alpha and phi never decrease (dissipation >= 0).
-  report("alpha non-decreasing", std::max(a0 - a1, 0.0), eps * std::max(a1, 1e-12), res.alphaDecrease);
+  // alpha and phi never decrease (dissipation >= 0): only their local integration error, rtol of their
+  // value, may take them back.
+  const double rtol = eps / kInvariantFactor;
+  report("alpha non-decreasing", std::max(a0 - a1, 0.0), rtol * std::max(a1, 1e-12), res.alphaDecrease);
   report("dissipation non-negative", std::max(y0[kPhi] - y1[kPhi], 0.0),
-         eps * std::max(std::abs(y1[kPhi]), 1e-9 * model_.eos().C0 * model_.eos().C0), res.dissipationDecrease);
+         rtol * std::max(std::abs(y1[kPhi]), 1e-12 * model_.eos().C0 * model_.eos().C0), res.dissipationDecrease);
   if (plastic_ && mode_ != PlasticMode::Melted) {
     const double seq = vonMises(deviatorOf(y1, k1));
     const double inf = std::numeric_limits<double>::infinity();
@@ -659,6 +661,12 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     const double seqRate = seq > 0.0 ? std::abs(1.5 * ddot(s1, r1.sdot) / seq) : std::sqrt(1.5 * ddot(r1.sdot, r1.sdot));
     const double located = eps + seqRate * 1e3 * std::numeric_limits<double>::epsilon() * std::abs(t1) / sy0;
     report("seq <= sigma_y", std::max(seq - syMax, 0.0) / sy0, located, res.yieldExcess);
+    if (mode_ == PlasticMode::Viscoplastic) {
+      // Viscoplastic flow is overstress flow: seq stays on or above the static surface (its exit event
+      // fires where it falls to it), so a step that lands below it has jumped past the event.
+      report("seq on or above the static surface while flowing viscoplastically",
+             std::max(sy0 - seq, 0.0) / sy0, located + 2.0 * surfaceTol_, res.surfaceDistance);
+    }
     if (mode_ == PlasticMode::RateIndependent || mode_ == PlasticMode::RateCapped) {
       const double syFlow = flowStress(law, flowArgs(y1, k1, mode_ == PlasticMode::RateCapped ? inf : 0.0));
       report("seq on the yield surface while flowing", std::abs(seq - syFlow) / std::max(syFlow, 1e-300), located,

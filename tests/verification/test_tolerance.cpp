@@ -1,0 +1,122 @@
+// Tolerance proportionality at loose settings (issue 8 items 1, 2, 6): every integrator the CLI offers,
+// at rtol 1e-3 and 1e-5 with the default atol, on the paths where the earlier core reported ok with
+// wrong answers (mechanisms A-F of issue 8: Johnson-Cook copper stalling at the static surface, PMMA
+// uniaxial stress missing its target, the aluminium JC path, simple shear under rotation).  Each run
+// either reports ok within 100 rtol of a tight cvode-bdf run (rtol 1e-12, atol 1e-16, a converged
+// run: a regression check of the time integration, not a validation of the model) or, at rtol >= 1e-3
+// only, fails saying the tolerance is too loose.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/scene.hpp"
+
+namespace {
+
+mgd::RunResult runFile(const std::string& file, const std::string& integrator, double rtol, double atol = -1.0) {
+  mgd::RunOptions opt;
+  opt.integrator = integrator;
+  opt.integratorGiven = true;
+  opt.rtol = rtol;
+  opt.atol = atol;
+  return mgd::runScene(mgd::loadScene(file), opt).result;
+}
+
+/// The bench's measure: max over rows and sxx, syy, p, U, T, alpha of |x - ref| / max |ref| (columns
+/// whose reference stays ~0 left out).
+double benchError(const mgd::RunResult& x, const mgd::RunResult& ref) {
+  if (x.rows.size() != ref.rows.size()) return INFINITY;
+  using Get = double (*)(const mgd::PointState&);
+  const Get cols[] = {[](const mgd::PointState& s) { return s.sigma()(0, 0) * 1e-6; },
+                      [](const mgd::PointState& s) { return s.sigma()(1, 1) * 1e-6; },
+                      [](const mgd::PointState& s) { return s.p * 1e-6; },
+                      [](const mgd::PointState& s) { return s.U; },
+                      [](const mgd::PointState& s) { return s.T; },
+                      [](const mgd::PointState& s) { return s.alpha; }};
+  const double zero[] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-6, 1e-9};
+  double err = 0.0;
+  for (int c = 0; c < 6; ++c) {
+    double scale = 0.0;
+    for (const auto& r : ref.rows) scale = std::max(scale, std::abs(cols[c](r.state)));
+    if (scale <= zero[c]) continue;
+    for (std::size_t i = 0; i < x.rows.size(); ++i)
+      err = std::max(err, std::abs(cols[c](x.rows[i].state) - cols[c](ref.rows[i].state)) / scale);
+  }
+  return err;
+}
+
+struct Case {
+  const char* file;  // relative to the source tree
+};
+const Case kCases[] = {{"paths/copper_uniaxial_strain_1e3.path"},
+                       {"paths/pmma_uniaxial_stress_1e3.path"},
+                       {"tests/tolerance/aluminum6061_jc_uniaxial_strain_1e4.path"},
+                       {"paths/copper_simple_shear_rotation.path"},
+                       {"tests/tolerance/copper_uniaxial_strain_0.8_release_1e4.path"}};
+
+TEST(ToleranceProportionality, EveryIntegratorAtLooseTolerancesIsWithin100RtolOrSaysTooLoose) {
+  for (const Case& c : kCases) {
+    const std::string file = std::string(MGD_SOURCE_DIR) + "/" + c.file;
+    const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-12, 1e-16);
+    ASSERT_TRUE(ref.ok) << c.file << ": " << ref.failure;
+    for (const std::string& integ : mgd::integratorNames()) {
+      if (integ == "incremental") continue;
+      for (double rtol : {1e-3, 1e-5}) {
+        const mgd::RunResult r = runFile(file, integ, rtol);
+        if (!r.ok) {
+          EXPECT_GE(rtol, 1e-3) << c.file << " " << integ << " rtol " << rtol << ": " << r.failure;
+          EXPECT_NE(r.failure.find("too loose"), std::string::npos) << r.failure;
+          continue;
+        }
+        const double err = benchError(r, ref);
+        EXPECT_LE(err, 100.0 * rtol) << c.file << " " << integ << " rtol " << rtol;
+        // The invariants held at every accepted step to their limit (max(100 rtol, 1e-8)).
+        EXPECT_LE(r.invariants.yieldExcess, 100.0 * rtol * 1.01) << c.file << " " << integ;
+        // alpha never fell by more than its local error (rtol of its value) over an accepted step.
+        EXPECT_LE(r.invariants.alphaDecrease, rtol * std::max(r.rows.back().state.alpha, 1e-12) * 1.01)
+            << c.file << " " << integ;
+      }
+    }
+  }
+}
+
+TEST(ToleranceProportionality, JohnsonCookCopperKeepsFlowingAtRtol1e3) {
+  // Issue 8 mechanism A: at rtol 1e-3 the earlier core ended at seq = 8422 MPa with alpha 0.0118
+  // (plastic flow stopped at the static surface); the flow stress there is about 240 MPa.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/paths/copper_uniaxial_strain_1e3.path";
+  const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-12, 1e-16);
+  const mgd::RunResult r = runFile(file, "cvode-bdf", 1e-3);
+  ASSERT_TRUE(r.ok) << r.failure;
+  const auto& a = r.rows.back().state;
+  const auto& b = ref.rows.back().state;
+  EXPECT_NEAR(mgd::vonMises(a.s) / mgd::vonMises(b.s), 1.0, 0.05);
+  EXPECT_NEAR(a.alpha / b.alpha, 1.0, 0.05);
+}
+
+TEST(ToleranceProportionality, RowsDoNotDependOnTheOutputSchedule) {
+  // Issue 8 mechanism F: rows at common times agree within the tolerance whatever the Output schedule.
+  const std::string base = std::string(MGD_SOURCE_DIR) + "/paths/copper_uniaxial_strain_1e3.path";
+  mgd::Scene s201 = mgd::loadScene(base);
+  mgd::Scene s51 = s201;
+  s51.path.output.rows = 51;
+  mgd::RunOptions opt;
+  opt.rtol = 1e-3;
+  const auto a = mgd::runScene(s201, opt).result;
+  const auto b = mgd::runScene(s51, opt).result;
+  ASSERT_TRUE(a.ok && b.ok);
+  ASSERT_EQ(a.rows.size(), 201u);
+  ASSERT_EQ(b.rows.size(), 51u);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < b.rows.size(); ++i) {
+    const auto& x = a.rows[4 * i].state;
+    const auto& y = b.rows[i].state;
+    ASSERT_NEAR(x.t, y.t, 1e-15);
+    worst = std::max(worst, std::abs(mgd::vonMises(x.s) - mgd::vonMises(y.s)) / 240e6);
+  }
+  EXPECT_LE(worst, 0.1);  // 100 rtol of the flow stress
+}
+
+}  // namespace
