@@ -280,6 +280,13 @@ int runBench(const BenchOptions& bo, std::string& log) {
   for (const auto& [integ, t] : bestByIntegrator)
     L << "  " << integ << ": " << (std::isfinite(t) ? fmt("%.4g", t * 1e3) + " ms" : std::string("does not reach 1e-6 on every scene")) << "\n";
   // Tolerance proportionality: error / rtol of every run that reported ok (issue 8 item 1).
+  auto worstRatio = [&](const std::string& integ, double rt) {
+    const std::string setting = fmt("%.0e", rt);
+    double worst = 0.0;
+    for (const auto& r : rows)
+      if (r.integrator == integ && r.setting == setting && std::isfinite(r.error)) worst = std::max(worst, r.error / rt);
+    return worst;
+  };
   L << "tolerance proportionality (largest error/rtol over the bench scenes; a run that reports ok must be "
        "within 100 rtol):\n";
   std::ostringstream prop;
@@ -287,11 +294,8 @@ int runBench(const BenchOptions& bo, std::string& log) {
   for (const auto& integ : sundials) {
     L << "  " << integ << ":";
     for (double rt : rtolLadder) {
-      const std::string setting = fmt("%.0e", rt);
-      double worst = 0.0;
-      for (const auto& r : rows)
-        if (r.integrator == integ && r.setting == setting && std::isfinite(r.error)) worst = std::max(worst, r.error / rt);
-      L << " " << setting << " " << fmt("%.3g", worst);
+      const double worst = worstRatio(integ, rt);
+      L << " " << fmt("%.0e", rt) << " " << fmt("%.3g", worst);
       prop << integ << "," << rt << "," << worst << "\n";
       if (worst > kProportionalityConstant) {
         L << " (OVER)";
@@ -355,10 +359,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
         d << "rtol,ratio\n";
         d.precision(10);
         for (double rt : rtolLadder) {
-          double worst = 0.0;
-          for (const auto& r : rows)
-            if (r.integrator == integ && r.setting == fmt("%.0e", rt) && std::isfinite(r.error))
-              worst = std::max(worst, r.error / rt);
+          const double worst = worstRatio(integ, rt);
           if (worst > 0.0) d << rt << "," << worst << "\n";
         }
         writeFileAtomically(f, d.str());

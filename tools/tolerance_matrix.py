@@ -15,6 +15,7 @@ Exit 1 if a cell fails.
 import argparse, csv, math, os, subprocess, sys, tempfile
 from concurrent.futures import ThreadPoolExecutor
 
+TIMEOUT = 300  # seconds per run (--timeout)
 COLS = ["sxx_MPa", "syy_MPa", "p_MPa", "U_J_kg", "T_K", "alpha"]
 ZERO = {"sxx_MPa": 1e-3, "syy_MPa": 1e-3, "p_MPa": 1e-3, "U_J_kg": 1e-3, "T_K": 1e-6, "alpha": 1e-9}
 
@@ -29,7 +30,10 @@ def run(exe, pathfile, integ, rtol, atol, out):
     cmd = [exe, "run", pathfile, "-o", out, "--integrator", integ, "--rtol", repr(rtol)]
     if atol is not None:
         cmd += ["--atol", repr(atol)]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=1800)
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        return 124, f"timed out after {TIMEOUT} s"
     lines = [l for l in p.stderr.splitlines() if "run failed" in l] or p.stderr.strip().splitlines()[-1:]
     return p.returncode, lines[0] if lines else ""
 
@@ -59,7 +63,10 @@ def main():
     ap.add_argument("--C", type=float, default=100.0)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--out")
+    ap.add_argument("--timeout", type=float, default=300.0)
     a = ap.parse_args()
+    global TIMEOUT
+    TIMEOUT = a.timeout
     integs = a.integrators.split(",")
     rtols = [float(r) for r in a.rtols.split(",")]
     tmp = tempfile.mkdtemp(prefix="tolmat-")
