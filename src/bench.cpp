@@ -157,7 +157,8 @@ int runBench(const BenchOptions& bo, std::string& log) {
   std::vector<BenchRow> rows;
   std::ostringstream skipCsv;
   skipCsv << "scene,integrator,wall_skip_s,wall_noskip_s,speedup,difference\n";
-  const std::vector<std::string> sundials = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex"};
+  std::vector<std::string> sundials = integratorNames();  // the one list of integrator names
+  std::erase(sundials, std::string("incremental"));
   const std::vector<long> stepsLadder =
       bo.quick ? std::vector<long>{1000, 10000, 100000}
                : std::vector<long>{100, 300, 1000, 3000, 10000, 30000, 100000, 300000, 1000000};
