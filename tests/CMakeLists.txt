@@ -101,7 +101,9 @@ add_executable(mgd_stress_tests stress/test_stress.cpp)
 target_link_libraries(mgd_stress_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_stress_tests PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd_stress_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(mgd_stress_tests PROPERTIES LABELS stress TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+# TIMEOUT is a hang guard, not a speed test: under ASan+UBSan the slowest (arkode-imex along the
+# compression-limit ramps) takes about 60 s.
+gtest_discover_tests(mgd_stress_tests PROPERTIES LABELS stress TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 
 # Physics fuzzing (issue #8 item 5): random materials, paths, integrators and tolerances, each run
 # compared with a tight reference and with incremental's extrapolated limit (tests/physics_fuzz).
