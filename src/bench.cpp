@@ -60,6 +60,17 @@ Table tableOf(const RunResult& r) {
 /// the column is left out, its relative error being undefined.  sxx, syy, p (MPa), U (J/kg), T (K), alpha.
 constexpr std::array<double, 6> kZeroScale = {1e-3, 1e-3, 1e-3, 1e-3, 1e-6, 1e-9};
 
+/// One lines-and-points series of a diagram: column y against column x of file f.
+PlotSeries linesPoints(const std::string& f, const std::string& x, const std::string& y, const std::string& title) {
+  PlotSeries s;
+  s.file = f;
+  s.xColumn = x;
+  s.yColumn = y;
+  s.title = title;
+  s.style = PlotSeries::Style::LinesPoints;
+  return s;
+}
+
 /// max over rows and columns of |x - ref| / max|ref|.
 double benchError(const Table& x, const Table& ref) {
   if (x.size() != ref.size()) return std::numeric_limits<double>::infinity();
@@ -336,13 +347,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
           }
         if (!any) continue;
         writeFileAtomically(f, d.str());
-        PlotSeries s;
-        s.file = f;
-        s.xColumn = "wall_s";
-        s.yColumn = "error";
-        s.title = integ;
-        s.style = PlotSeries::Style::LinesPoints;
-        ps.series.push_back(s);
+        ps.series.push_back(linesPoints(f, "wall_s", "error", integ));
       }
       renderPlot(ps);
     }
@@ -364,13 +369,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
           if (worst > 0.0) d << rt << "," << worst << "\n";
         }
         writeFileAtomically(f, d.str());
-        PlotSeries ser;
-        ser.file = f;
-        ser.xColumn = "rtol";
-        ser.yColumn = "ratio";
-        ser.title = integ;
-        ser.style = PlotSeries::Style::LinesPoints;
-        ps.series.push_back(ser);
+        ps.series.push_back(linesPoints(f, "rtol", "ratio", integ));
       }
       renderPlot(ps);
     }
