@@ -20,6 +20,8 @@ add_executable(mgd_tests
   verification/test_tolerance.cpp
   unit/test_verify.cpp
   unit/test_error_estimate.cpp
+  verification/test_features.cpp
+  unit/test_check.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})
@@ -119,4 +121,11 @@ if(MGD_PHYSICS_FUZZ_GATE)
   file(GLOB MGD_PHYSICS_FUZZ_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics_fuzz/cases/*.path)
   add_test(NAME physics_fuzz.regressions COMMAND $<TARGET_FILE:mgd_physics_fuzz> --replay ${MGD_PHYSICS_FUZZ_CASES})
   set_tests_properties(physics_fuzz.short physics_fuzz.regressions PROPERTIES LABELS physics_fuzz TIMEOUT 600)
+endif()
+
+# The MPI sweep (issue 12 item 3): with -DMGD_MPI=ON, a 2-rank sweep equals the single-process one and
+# the direct run.  Without MGD_MPI the executable has no MPI and the test is not registered.
+if(MGD_MPI)
+  add_test(NAME sweep.mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_mpi.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep.mpi PROPERTIES SKIP_RETURN_CODE 77)
 endif()

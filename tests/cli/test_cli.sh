@@ -87,5 +87,21 @@ done
 "$MGD" run tab_good.path -o tab.csv >out.txt 2>&1; check "table runs" 0 $? "final:" out.txt
 [ "$(cat keep.csv)" = precious ]; check "output untouched after table errors" 0 $?
 
+# sweep --each: one CSV per member, whose last row is the member's final state in SUMMARY.csv (the
+# same digits), and whose row count is the run's (101 rows by default plus the header).
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --jobs 1 -o each.csv --each each >out.txt 2>&1
+check "sweep --each" 0 $?
+lastcol() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i } NR > 1 { v = $c } END { print v }' "$1"; }
+for m in 0 1; do
+  f=each/member_00000$m.csv
+  [ "$(wc -l <"$f")" = 202 ]; check "sweep --each member $m rows" 0 $?
+  want=$(awk -F, -v m=$((m + 2)) 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "sxx_MPa") c = i } NR == m { print $c }' each.csv)
+  [ -n "$want" ] && [ "$(lastcol "$f" sxx_MPa)" = "$want" ]; check "sweep --each member $m equals its summary row" 0 $?
+done
+# yield 30 < 50: the lower-yield member ends with the lower seq.
+s0=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "seq_MPa") c = i } NR == 2 { print $c }' each.csv)
+s1=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "seq_MPa") c = i } NR == 3 { print $c }' each.csv)
+awk -v a="$s0" -v b="$s1" 'BEGIN { exit !(a < b) }'; check "sweep: lower yield, lower final seq" 0 $?
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -1,5 +1,5 @@
 // Uses the installed mgdriver library: the seed copper Hugoniot identity p(J, U_H) = P_H at eta = 0.1
-// (notes/reference-data.md §5a: P_H = 19.183067 GPa).
+// (tests/data/README.md §5a: P_H = 19.183067 GPa).
 #include <cmath>
 #include <cstdio>
 

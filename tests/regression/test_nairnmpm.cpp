@@ -9,7 +9,7 @@
 // time: the 2015 archive's t = step * dt, and our run uses the same dt and writes every step.
 //
 // NairnMPM2015Data.* check, from the 2015 archive alone, the three things nairnCompat reproduces
-// beyond notes §2.2 (src/material/mgeos.cpp, compat branch), so the explanation of each former
+// beyond tests/data/README.md N2.2 (src/material/mgeos.cpp, compat branch), so the explanation of each former
 // difference is tested, not asserted.
 //
 // NairnMPMHead.* compare HEMGEOSMaterial with NairnMPM HEAD (7f47b022, hyperelastic HEMGEOSMaterial) on
@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -217,7 +218,7 @@ TEST(NairnMPM2015Data, ItsStrainIncrementsFollowTheElasticOnlyF) {
 // archived plastic rate. tau_eq = J seq (J = det(I + eps_e)) against K(alpha, d alpha/dt, T) with the
 // rate between archived rows: about 1.5 % above all along (the rate the stress implies is about twice
 // the real one). Its safe Newton moves a bracket end to the new iterate by the sign of g at the old one
-// (notes §3.1), so after a Newton step that stops short of the root the bisections close in on that
+// (tests/data/README.md N3.1), so after a Newton step that stops short of the root the bisections close in on that
 // iterate; nairnCompat does the same (nairnLambda in src/material/mgeos.cpp). PMMA's Linear law has a
 // closed form there, and its tau_eq equals yield + Ep alpha.
 TEST(NairnMPM2015Data, ItsJohnsonCookStressIsAboveTheFlowStressAtItsRate) {
@@ -369,7 +370,7 @@ void reportHead(const std::string& what, const HeadAgreement& a) {
 // reference/nairnmpm), by 5e-7 at the end, i.e. 0.05 of a step. Its stress, J and plastic strain are
 // functions of its own F, so the row is the state at its archived F11: matching by F11 takes p, seq and
 // alpha from ~5e-6 down to <= 5e-7 (copper alpha 5e-10). T is not changed by it: HEAD adds a step's
-// adiabatic temperature rise in the particle update after that step's archive (notes §4.3,
+// adiabatic temperature rise in the particle update after that step's archive (tests/data/README.md N4.3,
 // IncrementHeatEnergy), so its archived T is one step behind; with that lag T agrees to < 1e-8.
 void compatWithin1e3(const std::string& material) {
   const Archive ref = loadHead(material);
@@ -391,7 +392,7 @@ TEST(NairnMPMHead, PmmaCompatEveryRowWithin1e3) { compatWithin1e3("pmma"); }
 // The default (consistent) HEMGEOS update against HEAD. p agrees within 1e-3; alpha, seq and T do not,
 // and each is explained below (rows matched by F11, T one step earlier, as in the compat test).
 //
-// (a) alpha: the J^(5/3) of notes §7.3 and the Kirchhoff-level mu_bar of §4.3 step 8. In seq form (on
+// (a) alpha: the J^(5/3) of tests/data/README.md N7.3 and the Kirchhoff-level mu_bar of N4.3 step 8. In seq form (on
 // the Cauchy level, Gc = mu_bar/J = G tr(Be_bar)/(3J) the Cauchy shear modulus, Delta the elastic
 // trial increment of a step, Y the flow stress, H = dY/dalpha):
 //   consistent: seq_{n+1} = seq_n + Delta - 3 Gc dalpha = Y_{n+1}, so in steady flow
@@ -411,7 +412,7 @@ TEST(NairnMPMHead, PmmaCompatEveryRowWithin1e3) { compatWithin1e3("pmma"); }
 //   form in both) has no offset: seq = 40 + 1500 alpha MPa in HEAD and ours, so its seq difference is
 //   1500 MPa times the alpha difference of (a).
 // (c) T: the dissipation. Ours is J K(0) dalpha/rho0 (SPEC §3.3); HEAD's is lambda (s_stored:n) -
-//   dalpha [K(alpha_1) - K(0)] (notes §4.3, §7.7), archived as plastic_energy. T obeys dT = -gamma0 T dJ
+//   dalpha [K(alpha_1) - K(0)] (tests/data/README.md N4.3, N7.7), archived as plastic_energy. T obeys dT = -gamma0 T dJ
 //   + dphi/Cv in both, so heat dphi added at J' is worth exp(-gamma0 (J - J')) dphi/Cv at J. Adding
 //   that integral of (phi_HEAD - phi_ours) to our T gives HEAD's T; the HEAD archive itself follows its
 //   dissipation formula (checked from its own columns).
@@ -617,6 +618,62 @@ Final runWith(const std::string& material, const std::string& type, const mgd::N
   return {s.sigma()(0, 0) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.T, s.alpha};
 }
 
+/// The README's "Each convention alone" table, as printed there (seq MPa, alpha, and T K for copper or
+/// p MPa for PMMA; `other` is what the README prints besides: copper elasticOnlyF's p, PMMA
+/// dissipation's T).  A run of this test must reproduce every printed digit: this keeps the README's
+/// numbers true (they are a record of the library's own output, not an independent reference).
+/// NaN: the README says "no effect", i.e. the SPEC row's values.
+struct ReadmeCell {
+  double seq, alpha, third, other;
+};
+constexpr double kNoEffect = std::numeric_limits<double>::quiet_NaN();
+constexpr ReadmeCell kSame{kNoEffect, kNoEffect, kNoEffect, kNoEffect};
+struct ReadmeRow {
+  const char* name;
+  ReadmeCell cell[3];  // copper MGEOS, copper HEMGEOS, PMMA MGEOS
+};
+const ReadmeRow kReadmeTable[] = {
+    {"SPEC",
+     {{240.44, 0.06857, 365.743, kNoEffect},
+      {240.49, 0.06864, 365.746, kNoEffect},
+      {99.21, 0.03948, 929.43, kNoEffect}}},
+    {"kirchhoff",
+     {{267.16, 0.06857, 365.743, kNoEffect},
+      {238.61, 0.06625, 365.674, kNoEffect},
+      {110.24, 0.03948, 929.94, kNoEffect}}},
+    {"strainIncrement", {{237.62, 0.06502, 365.637, kNoEffect}, kSame, {95.56, 0.03704, 928.81, kNoEffect}}},
+    {"elasticOnlyF", {{240.44, 0.06857, 365.748, 18982.2}, kSame, {99.21, 0.03948, 915.59, kNoEffect}}},
+    {"rateFloor", {kSame, kSame, kSame}},
+    {"returnMap", {{244.10, 0.06855, 365.743, kNoEffect}, {243.73, 0.06862, 365.745, kNoEffect}, kSame}},
+    {"dissipation",
+     {{240.47, 0.06857, 365.609, kNoEffect},
+      {240.52, 0.06864, 365.611, kNoEffect},
+      {99.21, 0.03948, kNoEffect, 358.358}}},
+    {"tension", {kSame, kSame, kSame}},
+    {"all",
+     {{270.13, 0.06723, 365.882, kNoEffect},
+      {242.50, 0.06623, 365.608, kNoEffect},
+      {107.25, 0.03777, 915.78, kNoEffect}}},
+};
+
+/// A run's final state against its README cell, to half a unit in each printed last digit (seq, p 2
+/// decimals, alpha 5, T 3; copper elasticOnlyF's p 1).  "No effect" cells are the SPEC cell's numbers.
+void expectReadmeCell(const char* convention, int column, const Final& f) {
+  const ReadmeRow* row = nullptr;
+  for (const auto& r : kReadmeTable)
+    if (std::string(r.name) == convention) row = &r;
+  ASSERT_NE(row, nullptr) << convention;
+  ReadmeCell c = row->cell[column];
+  const ReadmeCell& spec = kReadmeTable[0].cell[column];
+  if (std::isnan(c.seq)) c = {spec.seq, spec.alpha, spec.third, kNoEffect};
+  const bool pmma = column == 2;
+  const std::string what = std::string(convention) + ", README column " + std::to_string(column + 1);
+  EXPECT_NEAR(f.seq, c.seq, 0.005 + 1e-9) << what;
+  EXPECT_NEAR(f.alpha, c.alpha, 5e-6 + 1e-12) << what;
+  if (!std::isnan(c.third)) EXPECT_NEAR(pmma ? f.p : f.T, c.third, (pmma ? 0.005 : 5e-4) + 1e-9) << what;
+  if (!std::isnan(c.other)) EXPECT_NEAR(pmma ? f.T : f.p, c.other, (pmma ? 5e-4 : 0.05) + 1e-9) << what;
+}
+
 }  // namespace
 
 TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
@@ -637,6 +694,8 @@ TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
     const bool hyper = std::string(c.type) == "HEMGEOSMaterial";
     const bool jc = std::string(c.material) == "copper";
     const Final spec = runWith(c.material, c.type, NC{});
+    const int column = jc ? (hyper ? 1 : 0) : 2;
+    expectReadmeCell("SPEC", column, spec);
     std::printf("%s %s, F11 = 0.9 (incremental, 10000 steps)\n  %-16s sxx %10.2f  p %9.2f  seq %7.2f  T %8.3f  alpha %.5f\n",
                 c.material, c.type, "SPEC", spec.sxx, spec.p, spec.seq, spec.T, spec.alpha);
     for (const One& o : ones) {
@@ -645,6 +704,7 @@ TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
       const Final f = runWith(c.material, c.type, nc);
       std::printf("  + %-14s sxx %10.2f  p %9.2f  seq %7.2f  T %8.3f  alpha %.5f\n", o.name, f.sxx, f.p, f.seq, f.T,
                   f.alpha);
+      expectReadmeCell(o.name, column, f);
       const std::string what = std::string(c.material) + " " + c.type + " + " + o.name;
       const std::string name = o.name;
       if (name == "kirchhoff" && !hyper) {
@@ -676,6 +736,7 @@ TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
     const Final all = runWith(c.material, c.type, NC::all());
     std::printf("  %-16s sxx %10.2f  p %9.2f  seq %7.2f  T %8.3f  alpha %.5f\n", "all (nairnCompat)", all.sxx, all.p,
                 all.seq, all.T, all.alpha);
+    expectReadmeCell("all", column, all);
     // The same as the input switch.
     std::string text = mgd::readTextFile(kSrc + "/paths/" + c.material + "_uniaxial_strain_1e3.path");
     replaceOnce(text, "\"MGEOSMaterial\"", std::string("\"") + c.type + "\"");

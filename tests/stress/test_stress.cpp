@@ -7,7 +7,7 @@
 // each test takes at most a few seconds (2.5 s; 16 s under ASan+UBSan), and ctest's TIMEOUT 60 turns a
 // hang into a failure.
 //
-// Closed forms used (SPEC §3.1-3.6, notes/reference-data.md §5):
+// Closed forms used (SPEC §3.1-3.6, tests/data/README.md §5):
 //   isentrope (G = 0, adiabatic, reversible):  T = T0 exp(gamma0 eta), and U(eta) from
 //     dU/deta = p_c(eta)/rho0 + gamma0 U (p = p_c + rho0 gamma0 U, dU = -p dJ/rho0), i.e.
 //     U = exp(gamma0 eta) int_0^eta p_c/rho0 exp(-gamma0 e) de  (quadrature below; closed form in tension);
@@ -722,7 +722,7 @@ TEST_P(StressMelt, ConstrainedShearHeatedThroughMeltAndCooled) {
 TEST(StressMeltFree, StressFreeThermalCycleThroughMeltIncremental) {
   // Stress-free heating 298 -> 1400 K (> Tmjc) and back (sxx = syy = szz = 0) of the seed copper: an
   // isotropic expansion has no deviator, so melt changes nothing and the cycle is reversible: J -> 1,
-  // U -> 0 at the end, and at 1400 K J = 1 + gamma0 q/C0^2 with q(T) the closed form (notes §5c).
+  // U -> 0 at the end, and at 1400 K J = 1 + gamma0 q/C0^2 with q(T) the closed form (tests/data/README.md §5c).
   // incremental only: once melted the point has no shear stiffness, the SUNDIALS integrators' mixed-
   // control system for the three free F rates is singular and they crawl (cvode-bdf: CV_TOO_MUCH_WORK
   // after ~20 s just past melt; a known defect, to be covered here once fixed).
@@ -758,7 +758,7 @@ TEST(StressMeltFree, StressFreeThermalCycleThroughMeltIncremental) {
 // The continuous integrators on the same cycle, and on a strengthless (G = 0) material: once there is no
 // shear stiffness the three free F rates are fixed only through the volume rate (a rank-1 system),
 // solved with the minimum-norm solution (regression: a pivoting LU made cvode-bdf take 1.5e6 steps per
-// kelvin, or fail with CV_TOO_MUCH_WORK just past melt).  Closed form J(T) of notes §5c; measured
+// kelvin, or fail with CV_TOO_MUCH_WORK just past melt).  Closed form J(T) of tests/data/README.md §5c; measured
 // cvode-bdf: 62 steps (G = 0), 142 steps (through melt), J errors < 1e-9.
 TEST_P(StressMelt, StressFreeThermalCycleContinuous) {
   const std::string integ = GetParam();

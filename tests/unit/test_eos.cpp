@@ -1,5 +1,5 @@
 // Mie-Grueneisen EOS (SPEC §3.1) against closed forms and published numbers
-// (notes/reference-data.md §5a, §5c, §6).
+// (tests/data/README.md §5a, §5c, §6).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,7 +17,7 @@ mgd::MieGruneisen seedCopper() {
   return e;
 }
 
-// notes/reference-data.md §5a: (eta, P_H GPa, U_H J/kg) of the seed copper, 7 significant digits.
+// tests/data/README.md §5a: (eta, P_H GPa, U_H J/kg) of the seed copper, 7 significant digits.
 struct HugoniotRow {
   double eta, PH_GPa, UH;
 };
@@ -50,7 +50,7 @@ TEST(MieGruneisen, HugoniotIdentityExact) {
 }
 
 TEST(MieGruneisen, TensionBranchPublishedPoints) {
-  // notes/reference-data.md §6: singularity-eos copper constants evaluated with the seed form (b = 0):
+  // tests/data/README.md §6: singularity-eos copper constants evaluated with the seed form (b = 0):
   // rho 8000 kg/m^3, e 1e5 J/kg -> -1.431138320e10 Pa; rho 9000, 5e4 -> 1.996874901e9; 9500, 1e4 -> 9.602170939e9.
   mgd::MieGruneisen e;
   e.rho0 = 8930.0;
@@ -87,7 +87,7 @@ TEST(MieGruneisen, DerivativesAgainstFiniteDifferences) {
 }
 
 TEST(MieGruneisen, TangentModulusClosedForm) {
-  // dp/deta = rho0 C0^2 [1 + (S - g0) eta] / (1 - S eta)^3 at U = 0 (notes §5a, Uintah doc).
+  // dp/deta = rho0 C0^2 [1 + (S - g0) eta] / (1 - S eta)^3 at U = 0 (tests/data/README.md §5a, Uintah doc).
   const auto e = seedCopper();
   for (double eta : {0.0001, 0.05, 0.2, 0.4}) {
     const double closed = e.K0() * (1.0 + (e.S1 - e.gamma0) * eta) / std::pow(1.0 - e.S1 * eta, 3);
@@ -97,13 +97,17 @@ TEST(MieGruneisen, TangentModulusClosedForm) {
 }
 
 TEST(MieGruneisen, FreeThermalExpansionIdentity) {
-  // At p = 0 in tension: J = 1 + gamma0 U / C0^2 exactly (notes §5c); U = 38500 J/kg -> J = 1.00495297.
+  // At p = 0 in tension: J = 1 + gamma0 U / C0^2 exactly (tests/data/README.md §5c); U = 38500 J/kg -> J = 1.00495297.
   const auto e = seedCopper();
   for (double U : {1.0, 385.0, 38500.0, 192500.0}) {
     const double J = 1.0 + e.gamma0 * U / (e.C0 * e.C0);
     EXPECT_NEAR(e.pressure(J, U), 0.0, 1e-12 * e.K0());
   }
-  EXPECT_NEAR(1.0 + e.gamma0 * 38500.0 / (e.C0 * e.C0), 1.00495297, 5e-9);
+  // The library's EOS itself: its zero in J at U = 38500 J/kg (bisection on e.pressure) is the worked
+  // number of tests/data/README.md §5c, 1.00495297 to its 8 decimals.
+  double lo = 1.0, hi = 1.1;  // p(1, U) = rho0 gamma0 U > 0, p(1.1, U) < 0
+  for (int it = 0; it < 100; ++it) (e.pressure(0.5 * (lo + hi), 38500.0) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+  EXPECT_NEAR(0.5 * (lo + hi), 1.00495297, 5e-9);
 }
 
 TEST(MieGruneisen, CompressionLimit) {

@@ -1,5 +1,5 @@
-// Hardening laws (SPEC §3.5, notes/nairnmpm-implementation.md §3) against closed forms and the
-// worked Johnson-Cook numbers of notes/reference-data.md §5g (seed copper JC parameters).
+// Hardening laws (SPEC §3.5, tests/data/README.md N3) against closed forms and the
+// worked Johnson-Cook numbers of tests/data/README.md §5g (seed copper JC parameters).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,7 +24,7 @@ mgd::JohnsonCookHardening seedCopperJC() {
 mgd::FlowArgs at(double alpha, double rate, double T) { return {alpha, rate, T, 0.0, 1.0}; }
 
 TEST(JohnsonCook, FlowStressWithoutRateOrSoftening) {
-  // notes §5g: sigma = A + B eps^n at R = 1, Theta = 1: 233.015, 325.539, 382.000 MPa.
+  // tests/data/README.md §5g: sigma = A + B eps^n at R = 1, Theta = 1: 233.015, 325.539, 382.000 MPa.
   const auto jc = seedCopperJC();
   EXPECT_NEAR(jc.flowStress(at(0.1, 1.0, 298.0)) / 1e6, 233.015, 5e-4);
   EXPECT_NEAR(jc.flowStress(at(0.5, 1.0, 298.0)) / 1e6, 325.539, 5e-4);
@@ -33,7 +33,7 @@ TEST(JohnsonCook, FlowStressWithoutRateOrSoftening) {
 }
 
 TEST(JohnsonCook, FlowStressWithSofteningAndRate) {
-  // notes §5g, m = 1.09: (eps 0.5, T 332.7866 K) -> 317.6680 MPa; (1.0, 377.2919 K) -> 359.3257 MPa;
+  // tests/data/README.md §5g, m = 1.09: (eps 0.5, T 332.7866 K) -> 317.6680 MPa; (1.0, 377.2919 K) -> 359.3257 MPa;
   // at 1000/s (R = 1.17269): (0.5, 338.7039 K) -> 370.8033 MPa.  Values carry 7 digits.
   const auto jc = seedCopperJC();
   EXPECT_NEAR(jc.flowStress(at(0.5, 1.0, 332.7866)) / 1e6, 317.6680, 2e-4);
@@ -43,7 +43,7 @@ TEST(JohnsonCook, FlowStressWithSofteningAndRate) {
 }
 
 TEST(JohnsonCook, RateConventions) {
-  // SPEC §3.5: R = 1 below ep0.  NairnMPM (notes §3.4, §7.6): 1 + C ln(rate/ep0), floored at 0.5.
+  // SPEC §3.5: R = 1 below ep0.  NairnMPM (tests/data/README.md N3.4, N7.6): 1 + C ln(rate/ep0), floored at 0.5.
   auto jc = seedCopperJC();
   EXPECT_DOUBLE_EQ(jc.rateFactor(0.0), 1.0);
   EXPECT_DOUBLE_EQ(jc.rateFactor(0.5), 1.0);

@@ -522,7 +522,7 @@ TEST(ParserHardening, UnknownLawNumber) {
                         {"unknown hardening law '9'"}));
 }
 
-/// The copper scene with the SCGL tungsten-like example of notes §6 in place of its JC lines
+/// The copper scene with the SCGL tungsten-like example of tests/data/README.md N6 in place of its JC lines
 /// (hardening on line 9, yield 10, yieldMax 11, betahard 12, nhard 13, GPpG0 14, GTpG0 15).
 SceneText scglScene(const std::string& law = "SCGL") {
   return copperScene()
@@ -561,7 +561,7 @@ TEST(ParserHardening, SLParsesInSI) {
   ASSERT_NE(l, nullptr);
   EXPECT_DOUBLE_EQ(l->yieldMax, 4000e6);
   EXPECT_DOUBLE_EQ(l->C1, 0.71e6);
-  EXPECT_DOUBLE_EQ(l->C2, 0.012e6);          // MPa s -> Pa s, and not written into YP (notes §7.9)
+  EXPECT_DOUBLE_EQ(l->C2, 0.012e6);          // MPa s -> Pa s, and not written into YP (tests/data/README.md N7.9)
   EXPECT_DOUBLE_EQ(l->YP, 3e6);
   EXPECT_DOUBLE_EQ(l->UkOverk, 0.31 / 8.617332478e-5);  // eV -> K
   EXPECT_EQ(mgd::hardeningName(parseOk(scglScene("\"SL\"").text()).material().hardening), "SL");
@@ -572,7 +572,7 @@ TEST(ParserHardening, SLParsesInSI) {
 }
 
 TEST(ParserHardening, YieldMaxBelowYield) {
-  // NairnMPM rejects yieldMax < yield (notes §3.5, §7.13); the error names the yieldMax line ...
+  // NairnMPM rejects yieldMax < yield (tests/data/README.md N3.5, N7.13); the error names the yieldMax line ...
   SceneText t = scglScene().replace("yieldMax 4000", "  yieldMax 1000");
   EXPECT_TRUE(failsWith(t.text(), 11, "yieldMax",
                         {"less than the yield stress", "1000 MPa", "2200 MPa", "SCGL hardening"}));

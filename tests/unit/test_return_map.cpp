@@ -1,5 +1,5 @@
 // Radial return (SPEC §3.5): the root of g(x) = seq_trial - 3G x - sigma_y(alpha_n + x, x/dt), and its
-// exactness for linear hardening (notes/reference-data.md §5f).
+// exactness for linear hardening (tests/data/README.md §5f).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,7 +55,7 @@ TEST(RadialReturn, MeltRelaxesTheDeviator) {
 }
 
 // Exactness for linear hardening, any step size: drive uniaxial strain F11: 1 -> 1 - 0.005 in N steps
-// with G and H constant.  The closed form (notes §5e) is sigma_eq = Y0 + H (2G e - Y0)/(3G + H),
+// with G and H constant.  The closed form (tests/data/README.md §5e) is sigma_eq = Y0 + H (2G e - Y0)/(3G + H),
 // alpha = (2G e - Y0)/(3G + H), with e the accumulated axial strain increment the scheme applies,
 // e = sum (F_k - F_{k+1}) / ((F_k + F_{k+1})/2) (midpoint velocity gradient, SPEC kinematics).
 TEST(RadialReturn, LinearHardeningExactForAnyStepCount) {

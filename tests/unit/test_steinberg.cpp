@@ -1,6 +1,6 @@
-// SCGL and SL hardening (notes/nairnmpm-implementation.md §3.5, §3.6; include/mgd/hardening/steinberg.hpp)
+// SCGL and SL hardening (tests/data/README.md N3.5, N3.6; include/mgd/hardening/steinberg.hpp)
 // against closed forms evaluated independently here, central finite differences and round trips.
-// Parameters: the tungsten-like SCGL example of notes §6 (HypoTension.fmcmd: yield 2200, GPpG0 1e-5,
+// Parameters: the tungsten-like SCGL example of tests/data/README.md N6 (HypoTension.fmcmd: yield 2200, GPpG0 1e-5,
 // GTpG0 -2.2e-4, yieldMax 4000, betahard 7.7, nhard .13) and, for SL, the same with the defaults
 // C1SL .71e6, C2SL .012, Uk .31 and YP 1000 (or YP 3 from HETension.fmcmd).
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@
 
 namespace {
 
-constexpr double kBoltzmann_eV = 8.617332478e-5;  // eV/K, the constant NairnMPM uses (notes §3.6)
+constexpr double kBoltzmann_eV = 8.617332478e-5;  // eV/K, the constant NairnMPM uses (tests/data/README.md N3.6)
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 template <class Law>
@@ -110,7 +110,8 @@ TEST(SCGL, ShearRatioTextbookForm) {
   const auto l = tungstenSCGL();
   EXPECT_NEAR(l.shearRatio(stateA()), 1.0741089385, 1e-10);
   EXPECT_TRUE(relNear(l.shearRatio(stateA()), shearRatioRef(l, 1e10, 400.0, 0.9), 1e-15));
-  // Not NairnMPM's J [1 + G'_P J p J^(1/3) + ...] (notes §7.5): that would be 0.9 (1 + 0.1 * 0.9^(4/3) - 0.02244).
+  // Not NairnMPM's J [1 + G'_P J p J^(1/3) + ...] (tests/data/README.md N7.5): that would be
+  // 0.9 (1 + 0.1 * 0.9^(4/3) - 0.02244).
   EXPECT_GT(std::abs(l.shearRatio(stateA()) - 0.9 * (1.0 + 0.1 * std::pow(0.9, 4.0 / 3.0) - 0.02244)), 0.1);
   // Reference state: 1.
   EXPECT_DOUBLE_EQ(l.shearRatio({0.0, 0.0, 298.0, 0.0, 1.0}), 1.0);
@@ -139,8 +140,11 @@ TEST(SCGL, YieldMaxCap) {
   const auto l = tungstenSCGL();
   const mgd::FlowArgs below{12.7, 0.0, 298.0, 0.0, 1.0};
   const mgd::FlowArgs above{12.9, 0.0, 298.0, 0.0, 1.0};
+  // Below the cap (G/G0 = 1 at p = 0, T = Tref): the closed form 2200 (1 + 7.7 alpha)^0.13 MPa and its
+  // slope 2200 * 0.13 * 7.7 (1 + 7.7 alpha)^(0.13 - 1), to round-off.
+  EXPECT_NEAR(l.flowStress(below) / (2200e6 * std::pow(1.0 + 7.7 * 12.7, 0.13)), 1.0, 1e-14);
   EXPECT_LT(l.flowStress(below), 4000e6);
-  EXPECT_GT(l.slopes(below).dAlpha, 0.0);
+  EXPECT_NEAR(l.slopes(below).dAlpha / (2200e6 * 0.13 * 7.7 * std::pow(1.0 + 7.7 * 12.7, 0.13 - 1.0)), 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(l.flowStress(above), 4000e6);
   EXPECT_DOUBLE_EQ(l.flowStress({20.0, 0.0, 400.0, 1e10, 0.9}), 4000e6 * 1.0741089384605629);
   EXPECT_EQ(l.slopes(above).dAlpha, 0.0);
@@ -184,7 +188,7 @@ TEST(SCGL, SlopesMatchFiniteDifferences) {
 }
 
 TEST(SCGL, ValidateYieldMax) {
-  mgd::SCGLHardening l;  // NairnMPM's defaults: yield 2200, yieldMax 0 (notes §7.13)
+  mgd::SCGLHardening l;  // NairnMPM's defaults: yield 2200, yieldMax 0 (tests/data/README.md N7.13)
   const std::string msg = l.validate();
   EXPECT_EQ(msg.rfind("yieldMax ", 0), 0u) << msg;
   EXPECT_NE(msg.find("less than the yield stress"), std::string::npos) << msg;
@@ -392,7 +396,7 @@ TEST(SteinbergRegistry, NamesNumbersAndDefaults) {
   ASSERT_TRUE(mgd::makeHardening("4", law));
   ASSERT_TRUE(std::holds_alternative<mgd::SCGLHardening>(law));
   const auto& scgl = std::get<mgd::SCGLHardening>(law);
-  // NairnMPM defaults (notes §3.5) in SI.
+  // NairnMPM defaults (tests/data/README.md N3.5) in SI.
   EXPECT_DOUBLE_EQ(scgl.yield, 2200e6);
   EXPECT_DOUBLE_EQ(scgl.yieldMax, 0.0);
   EXPECT_DOUBLE_EQ(scgl.betahard, 0.0);
@@ -405,7 +409,7 @@ TEST(SteinbergRegistry, NamesNumbersAndDefaults) {
   ASSERT_TRUE(mgd::makeHardening("5", law));
   ASSERT_TRUE(std::holds_alternative<mgd::SLHardening>(law));
   const auto& sl = std::get<mgd::SLHardening>(law);
-  // notes §3.6: Uk 0.31 eV, YP 1000 MPa, C1SL 0.71e6 /s, C2SL 0.012 MPa s.
+  // tests/data/README.md N3.6: Uk 0.31 eV, YP 1000 MPa, C1SL 0.71e6 /s, C2SL 0.012 MPa s.
   EXPECT_DOUBLE_EQ(sl.UkOverk, 0.31 / kBoltzmann_eV);
   EXPECT_DOUBLE_EQ(sl.YP, 1000e6);
   EXPECT_DOUBLE_EQ(sl.C1, 0.71e6);
@@ -440,7 +444,7 @@ TEST(SteinbergRegistry, PropertyUnitConversions) {
   EXPECT_DOUBLE_EQ(sl.UkOverk, 0.25 / kBoltzmann_eV);  // 2901.1 K
   EXPECT_NEAR(sl.UkOverk, 2901.1, 0.1);
   EXPECT_EQ(mgd::validateHardening(law), "");
-  // C2SL sets C2 and leaves YP alone (NairnMPM writes it into YP: notes §7.9).
+  // C2SL sets C2 and leaves YP alone (NairnMPM writes it into YP: tests/data/README.md N7.9).
   EXPECT_TRUE(mgd::setHardeningProperty(law, "c2sl", 0.05));
   EXPECT_DOUBLE_EQ(std::get<mgd::SLHardening>(law).YP, 3e6);
   EXPECT_DOUBLE_EQ(std::get<mgd::SLHardening>(law).C2, 0.05e6);

@@ -1,5 +1,5 @@
 // Observed order of the incremental integrator (SPEC §5: first order): the error of T against the
-// exact isentrope T = T0 exp(gamma0 eta) (notes/reference-data.md §5b) as the step count doubles.
+// exact isentrope T = T0 exp(gamma0 eta) (tests/data/README.md §5b) as the step count doubles.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Verification of whole runs of the incremental integrator against closed forms
-// (notes/reference-data.md §5b isentrope, §5d adiabatic heating, §5e uniaxial strain HEL, 2Y/3 offset
+// (tests/data/README.md §5b isentrope, §5d adiabatic heating, §5e uniaxial strain HEL, 2Y/3 offset
 // and linear hardening), the isothermal mode against an independent RK4 quadrature.
 #include <gtest/gtest.h>
 
@@ -31,7 +31,7 @@ constexpr double T0 = 298.0, gamma0 = 1.99, rho0 = 8960.0;
 
 TEST(Isentrope, StrengthlessUniaxialStrainToEta01) {
   // G = 0, adiabatic: reversible, so T = T0 exp(gamma0 eta) exactly (363.6142 K at eta = 0.1) and
-  // U, p follow the isentrope of notes §5b: U_s = 9.538203e4 J/kg, p_s = 18.975052 GPa at eta = 0.1.
+  // U, p follow the isentrope of tests/data/README.md §5b: U_s = 9.538203e4 J/kg, p_s = 18.975052 GPa at eta = 0.1.
   // First-order scheme, 20000 steps: tolerance 1e-4 relative.
   const auto r = run(copper("0", "") + "Path\n Output rows 11\n Ramp 1e-4 F11 0.9\nDone\n", 20000);
   const auto& s = r.rows.back().state;
@@ -43,13 +43,13 @@ TEST(Isentrope, StrengthlessUniaxialStrainToEta01) {
 }
 
 TEST(AdiabaticHeating, ElasticCompressionFollowsExponential) {
-  // notes §5d: T = T0 exp(gamma0 (1 - J)) for any deviatoric part: J = 0.99 -> 303.9896 K.
+  // tests/data/README.md §5d: T = T0 exp(gamma0 (1 - J)) for any deviatoric part: J = 0.99 -> 303.9896 K.
   const auto r = run(copper("48000", "") + "Path\n Ramp 1e-5 F11 0.99\nDone\n", 10000);
   EXPECT_NEAR(r.rows.back().state.T, 303.9896, 2e-3);
 }
 
 TEST(UniaxialStrain, HELAndTwoThirdsYieldOffset) {
-  // Elastic-perfectly plastic, Y = 120 MPa (notes §5e): yield at |eps| = Y/(2G) = 1.25e-3 with
+  // Elastic-perfectly plastic, Y = 120 MPa (tests/data/README.md §5e): yield at |eps| = Y/(2G) = 1.25e-3 with
   // |sigma_x| = 253.6823 MPa (MG pressure, U = 0); afterwards -sigma_x - p = 2Y/3 = 80 MPa exactly.
   const auto r = run(copper("48000", " hardening \"Linear\"\n yield 120\n") +
                          "Path\n Output every\n Ramp 1e-5 F11 0.99\nDone\n",
@@ -73,7 +73,7 @@ TEST(UniaxialStrain, HELAndTwoThirdsYieldOffset) {
 }
 
 TEST(UniaxialStrain, LinearHardeningClosedForm) {
-  // notes §5e: sigma_eq = Y0 + H (2G|e| - Y0)/(3G + H), alpha = (2G|e| - Y0)/(3G + H), Y0 = 120 MPa,
+  // tests/data/README.md §5e: sigma_eq = Y0 + H (2G|e| - Y0)/(3G + H), alpha = (2G|e| - Y0)/(3G + H), Y0 = 120 MPa,
   // H = 1 GPa; |e| = 0.005 -> 122.4828 MPa.  The scheme integrates D, so e = -ln F11 here.
   const auto r = run(copper("48000", " hardening \"Linear\"\n yield 120\n Ep 1000\n") +
                          "Path\n Ramp 1e-5 F11 0.995\nDone\n",
@@ -82,7 +82,7 @@ TEST(UniaxialStrain, LinearHardeningClosedForm) {
   const double e = -std::log(0.995), G = 48e9, H = 1e9, Y0 = 120e6;
   EXPECT_NEAR(s.alpha / ((2 * G * e - Y0) / (3 * G + H)), 1.0, 1e-6);
   EXPECT_NEAR(mgd::vonMises(s.s) / (Y0 + H * (2 * G * e - Y0) / (3 * G + H)), 1.0, 1e-8);
-  EXPECT_NEAR(mgd::vonMises(s.s) / 1e6, 122.4828, 0.01);  // small-strain number of the notes
+  EXPECT_NEAR(mgd::vonMises(s.s) / 1e6, 122.4828, 0.01);  // small-strain number of tests/data/README.md §5e
 }
 
 TEST(Isothermal, EnergyFollowsIndependentQuadrature) {

@@ -25,7 +25,7 @@ namespace {
 /// Seed copper EOS and shear modulus, with each law's properties (input units).  JC: the seed page.
 /// SCGL: Steinberg, Cochran & Guinan, J. Appl. Phys. 51, 1498 (1980), copper (Y0 0.12 GPa, Ymax 0.64
 /// GPa, beta 36, n 0.45, G'_P/G0 = 2.83e-5 /MPa, G'_T/G0 = -3.77e-4 /K).  SL: the same athermal part
-/// with NairnMPM's default thermal constants (notes §3.6) and a Peierls stress of 200 MPa.
+/// with NairnMPM's default thermal constants (tests/data/README.md N3.6) and a Peierls stress of 200 MPa.
 struct Law {
   const char* name;
   const char* block;
@@ -89,7 +89,7 @@ TEST_P(Objectivity, RigidRotationLeavesInvariantsAndRotatesStress) {
     const mgd::RunResult a = run(scene(type, law, turns));
     ASSERT_TRUE(a.ok) << turns << " turns: " << a.failure;
     ASSERT_EQ(a.rows.size(), b.rows.size());
-    const double bound = turns > 1.0 ? 1e-3 : 1e-6;
+    const double bound = turns > 1.0 ? 2e-4 : 1e-7;
     double dp = 0, dseq = 0, dU = 0, dT = 0, dA = 0, dSigma = 0;
     for (std::size_t i = 0; i < a.rows.size(); ++i) {
       const auto& sa = a.rows[i].state;

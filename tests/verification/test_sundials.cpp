@@ -1,11 +1,11 @@
 // Verification of the error-controlled SUNDIALS integrators (SPEC §5: cvode-bdf, cvode-adams,
 // arkode-erk, arkode-dirk, arkode-imex) on whole runs against closed forms and independent references:
-// row consistency p = p(J, U) (SPEC §3.1, §5), the isentrope (notes/reference-data.md §5b), error against
+// row consistency p = p(J, U) (SPEC §3.1, §5), the isentrope (tests/data/README.md §5b), error against
 // tolerance, free and constrained heating (§5c), the 2Y/3 offset and linear hardening in uniaxial strain
 // (§5e), agreement with the Richardson-extrapolated `incremental` scheme, plastic-mode events, and the
 // Rankine-Hugoniot conditions of a shock (§5a, SPEC §3.6).
 //
-// Every reference number is either quoted from notes/reference-data.md or computed here from the
+// Every reference number is either quoted from tests/data/README.md or computed here from the
 // closed form; none is taken from an mgdriver run.  Tolerances are stated at each check, with the
 // errors measured on GCC 12 / SUNDIALS 6.4 they were set from.  The measured errors quoted are those of
 // correct runs; where a check caught a defect, the comment says so.
@@ -125,7 +125,7 @@ TEST_P(SundialsConsistency, MixedControlUniaxialStress) {
 const std::string kIsentrope = copper("0", "") + "Path\n Output rows 11\n Ramp 1e-4 F11 0.9\nDone\n";
 
 /// max over rows of |T / (T0 exp(gamma0 eta)) - 1|: G = 0 and adiabatic make the path reversible, so
-/// T = T0 exp(gamma0 eta) exactly (notes §5b, §5d).
+/// T = T0 exp(gamma0 eta) exactly (tests/data/README.md §5b, §5d).
 double isentropeTemperatureError(const mgd::RunResult& r) {
   double e = 0.0;
   for (const auto& row : r.rows)
@@ -140,8 +140,8 @@ TEST_P(SundialsIsentrope, ClosedFormAtTightTolerance) {
   EXPECT_LT(isentropeTemperatureError(r), 1e-8);
   const auto& s = r.rows.back().state;
   EXPECT_NEAR(s.J(), 0.9, 1e-15);
-  EXPECT_NEAR(s.T, 363.6142, 5e-5);  // notes §5d, 4 decimals
-  // notes §5b (RK4 quadrature, 7-8 significant digits): U_s = 9.538203e4 J/kg, p_s = 18.975052 GPa at
+  EXPECT_NEAR(s.T, 363.6142, 5e-5);  // tests/data/README.md §5d, 4 decimals
+  // tests/data/README.md §5b (RK4 quadrature, 7-8 significant digits): U_s = 9.538203e4 J/kg, p_s = 18.975052 GPa at
   // eta = 0.1.  The table's rounding is 5e-8 (U) and 3e-8 (p) relative; measured errors <= 1.2e-7 (U,
   // cvode-bdf; the others <= 2e-8) and 6e-9 (p).  Bound 1e-6.
   EXPECT_NEAR(s.U / 9.538203e4, 1.0, 1e-6);
@@ -169,7 +169,7 @@ TEST_P(SundialsIsentrope, ErrorTracksTolerance) {
 }
 
 // ------------------------------------------------------------------ 4-6. thermal
-// Stress-free heating of a strengthless point, exactly (notes §5c, SPEC §3.3): with q the heat per
+// Stress-free heating of a strengthless point, exactly (tests/data/README.md §5c, SPEC §3.3): with q the heat per
 // unit mass, p = 0 gives J = 1 + gamma0 q / C0^2, and T = Tinf - (Tinf - T0) exp(-gamma0^2 q / C0^2),
 // i.e. q(T) = -(C0^2/gamma0^2) ln((Tinf - T)/(Tinf - T0)), Tinf = C0^2/(Cv gamma0^2) = 10146 K.
 // The seed copper has strength, but an isotropic expansion has no deviator, so the same holds.
@@ -198,7 +198,7 @@ TEST_P(SundialsThermal, FreeHeatingToTemperatureFollowsExactJ) {
 }
 
 TEST_P(SundialsThermal, FreeHeatingByEnergy) {
-  // q = 38500 J/kg, stress free: notes §5c gives J = 1.00495297, T = 394.5860 K (not 398.0: 3.4 K of
+  // q = 38500 J/kg, stress free: tests/data/README.md §5c gives J = 1.00495297, T = 394.5860 K (not 398.0: 3.4 K of
   // Grueneisen cooling from the expansion).
   const auto r = runTight(kSeedCopper + "Path\n Output rows 101\n Hold 1e-3 sxx 0 syy 0 szz 0 thermal heating 38500\nDone\n",
                           GetParam());
@@ -238,8 +238,8 @@ TEST_P(SundialsThermal, ConstrainedHeatingThermalStress) {
 
 // ------------------------------------------------------------------ 7. plasticity in uniaxial strain
 TEST_P(SundialsPlasticity, PerfectPlasticityTwoThirdsYieldOffset) {
-  // Elastic-perfectly plastic, Y = 120 MPa (notes §5e): in uniaxial strain s = sxx' diag(1, -1/2, -1/2),
-  // so on the yield surface -sxx - p = -s_xx = 2Y/3 = 80 MPa exactly, whatever p.  1e-6 relative at
+  // Elastic-perfectly plastic, Y = 120 MPa (tests/data/README.md §5e): in uniaxial strain
+  // s = sxx' diag(1, -1/2, -1/2), so on the yield surface -sxx - p = -s_xx = 2Y/3 = 80 MPa exactly, whatever p.  1e-6 relative at
   // every plastic row (measured <= 7.5e-14: the consistency condition keeps seq on Y).
   const auto r = runTight(copper("48000", " hardening \"Linear\"\n yield 120\n") +
                               "Path\n Output rows 101\n Ramp 1e-5 F11 0.99\nDone\n",
@@ -260,7 +260,7 @@ TEST_P(SundialsPlasticity, PerfectPlasticityTwoThirdsYieldOffset) {
   EXPECT_EQ(plasticRows, 88);
 }
 
-// Linear hardening, Y0 = 120 MPa, H = 1 GPa (notes §5e): sigma_eq = Y0 + H (2G e - Y0)/(3G + H),
+// Linear hardening, Y0 = 120 MPa, H = 1 GPa (tests/data/README.md §5e): sigma_eq = Y0 + H (2G e - Y0)/(3G + H),
 // alpha = (2G e - Y0)/(3G + H) above e = Y0/(2G), and seq = 2G e below, with e = -ln F11: the
 // continuous form integrates D = (dF11/dt / F11) e1 e1, so the closed form holds exactly at any strain.
 struct LinearHardeningExact {
@@ -275,8 +275,8 @@ LinearHardeningExact linearHardening(double F11) {
 const std::string kLinearHardening = copper("48000", " hardening \"Linear\"\n yield 120\n Ep 1000\n");
 
 TEST_P(SundialsPlasticity, LinearHardeningClosedForm) {
-  // To F11 = 0.995 (e = 5.0125e-3; 122.4828 MPa in the notes' small-strain numbers): alpha and seq at
-  // the end to 1e-7 relative.  Measured: <= 3.1e-9 (cvode-bdf), 6.9e-10 (cvode-adams); the ARKODE
+  // To F11 = 0.995 (e = 5.0125e-3; 122.4828 MPa in the small-strain numbers of tests/data/README.md
+  // §5e): alpha and seq at the end to 1e-7 relative.  Measured: <= 3.1e-9 (cvode-bdf), 6.9e-10 (cvode-adams); the ARKODE
   // integrators measure <= 1e-13 once they stop at the segment end, but as committed they step past
   // it after the yield event and interpolate back (alpha off by 1.6e-8 - 8.6e-7 arkode-erk, 1.3e-7
   // arkode-dirk, 2.2e-8 arkode-imex, depending on the version; see the report).
@@ -286,7 +286,7 @@ TEST_P(SundialsPlasticity, LinearHardeningClosedForm) {
   EXPECT_NEAR(s.F(0, 0), 0.995, 1e-15);
   EXPECT_NEAR(s.alpha / ref.alpha, 1.0, 1e-7);
   EXPECT_NEAR(mgd::vonMises(s.s) / ref.seq, 1.0, 1e-7);
-  EXPECT_NEAR(mgd::vonMises(s.s) / 1e6, 122.4828, 0.01);  // the notes' small-strain number
+  EXPECT_NEAR(mgd::vonMises(s.s) / 1e6, 122.4828, 0.01);  // the small-strain number of tests/data/README.md §5e
 }
 
 TEST_P(SundialsPlasticity, LinearHardeningEveryStepRows) {
@@ -355,7 +355,7 @@ TEST(SundialsAgreement, RichardsonExtrapolatedIncrementalMatchesErrorControlled)
 TEST_P(SundialsEvents, JohnsonCookYieldsThroughEvents) {
   // Seed copper at 1e3 /s: yield onset (seq reaches A = 90 MPa) and, the consistency rate being ~660 /s
   // > ep0 = 1 /s, the switch to the viscoplastic mode: at least two events.  Yield starts at
-  // e = A/(2G) = 9.375e-4 (notes §5e), so the end (e = 0.105) is well plastic.
+  // e = A/(2G) = 9.375e-4 (tests/data/README.md §5e), so the end (e = 0.105) is well plastic.
   mgd::RunOptions opt;
   opt.integrator = GetParam();
   const auto rep = mgd::runScene(mgd::loadScene(kJohnsonCookPathFile), opt);
@@ -389,7 +389,7 @@ TEST_P(SundialsEvents, StrengthlessMaterialNeverYields) {
 // ------------------------------------------------------------------ 10. shock
 TEST_P(SundialsShock, RankineHugoniotFromRest) {
   // Seed copper shocked from rest to up = 500 m/s (default rise 1e-9 s, default tolerances).  The jump
-  // conditions (notes §5a, SPEC §3.6) hold to round-off on the shock row whatever the rise's accuracy:
+  // conditions (tests/data/README.md §5a, SPEC §3.6) hold to round-off on the shock row whatever the rise's accuracy:
   // sigma_L = -sxx = rho0 Us up and J = 1 - up/Us to 1e-12 relative, U = up^2/2 to 1e-10 relative
   // (measured <= 3.3e-16 for all five).
   const auto r = run(kSeedCopper + "Path\n Shock up 500\nDone\n", GetParam(), 1e-6, 1e-9);
