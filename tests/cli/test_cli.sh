@@ -87,6 +87,15 @@ done
 "$MGD" run tab_good.path -o tab.csv >out.txt 2>&1; check "table runs" 0 $? "final:" out.txt
 [ "$(cat keep.csv)" = precious ]; check "output untouched after table errors" 0 $?
 
+# run --columns: exactly the asked columns, in the CSV's order, with the full run's values.
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" -o cols.csv --columns p_MPa,t_s >out.txt 2>&1; check "run --columns" 0 $?
+[ "$(head -1 cols.csv)" = "t_s,p_MPa" ]; check "run --columns header" 0 $?
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" -o full.csv >out.txt 2>&1
+# p_MPa is column 18 of the full CSV; 1e-9 relative (skipping T changes the integrator's steps, not the answer)
+awk -v a="$(tail -1 cols.csv | cut -d, -f2)" -v b="$(tail -1 full.csv | cut -d, -f18)" \
+  'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b != 0 && d <= 1e-9 * (b < 0 ? -b : b)) }'
+check "run --columns values" 0 $?
+
 # sweep --each: one CSV per member, whose last row is the member's final state in SUMMARY.csv (the
 # same digits), and whose row count is the run's (101 rows by default plus the header).
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --jobs 1 -o each.csv --each each >out.txt 2>&1

@@ -670,8 +670,12 @@ void expectReadmeCell(const char* convention, int column, const Final& f) {
   const std::string what = std::string(convention) + ", README column " + std::to_string(column + 1);
   EXPECT_NEAR(f.seq, c.seq, 0.005 + 1e-9) << what;
   EXPECT_NEAR(f.alpha, c.alpha, 5e-6 + 1e-12) << what;
-  if (!std::isnan(c.third)) EXPECT_NEAR(pmma ? f.p : f.T, c.third, (pmma ? 0.005 : 5e-4) + 1e-9) << what;
-  if (!std::isnan(c.other)) EXPECT_NEAR(pmma ? f.T : f.p, c.other, (pmma ? 5e-4 : 0.05) + 1e-9) << what;
+  if (!std::isnan(c.third)) {
+    EXPECT_NEAR(pmma ? f.p : f.T, c.third, (pmma ? 0.005 : 5e-4) + 1e-9) << what;
+  }
+  if (!std::isnan(c.other)) {
+    EXPECT_NEAR(pmma ? f.T : f.p, c.other, (pmma ? 5e-4 : 0.05) + 1e-9) << what;
+  }
 }
 
 }  // namespace

@@ -519,4 +519,73 @@ TEST(FeatureHemgeos, KmaxCapsTheColdBulkModulus) {
     EXPECT_NEAR(e.pressure(J, 0.0) / (K0 * f(xcap) + k * K0 * std::log(Jcap / J)), 1.0, 1e-9) << "J = " << J;
 }
 
+// ------------------------------------------------------------------ every stress target component
+// Mixed control of each Cauchy component in turn (paths/README.md: sxx->F11, syy->F22, szz->F33,
+// syz->F23, sxz->F13, sxy->F12): the component follows its target linearly in time from 0, while
+// another F component is ramped (F22 when sxx is controlled, else F11).  Elastic seed copper.
+TEST(FeatureMixedControl, EveryComponentFollowsItsTarget) {
+  const char* names[] = {"sxx", "syy", "szz", "syz", "sxz", "sxy"};
+  const int voigt[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+  for (int c = 0; c < 6; ++c) {
+    const double target = c < 3 ? -30e6 : 20e6;
+    const auto r = run(copper("48000") + "Path\n Output rows 11\n Ramp 1e-5 " + (c == 0 ? "F22" : "F11") + " 0.999 " +
+                       names[c] + " " + fmt(target * 1e-6) + "\nDone\n");
+    for (const auto& row : r.rows) {
+      const auto& s = row.state;
+      // 1e-6 of the stress scale (the stress-target invariant; scale ~ 200 MPa here): 200 Pa, and 1e-3 MPa
+      // leaves room for the rows' own error.
+      EXPECT_NEAR(s.sigma()(voigt[c][0], voigt[c][1]), target * s.t / 1e-5, 1e3) << names[c] << ", t = " << s.t;
+    }
+    EXPECT_GT(std::abs(r.rows.back().state.p), 50e6) << names[c];  // the ramped component did compress
+  }
+}
+
+// ------------------------------------------------------------------ --no-skip, ignored keywords
+// The skip rules (README "Skipping what a scene does not need") and the keywords accepted and ignored
+// with a warning (E, nu, alpha, ArtificialVisc, avA1, avA2; kCond, stored but unused at a point) must
+// not change a result: the shipped copper scene with every part integrated, and with those keywords
+// added, against the plain run — 1e-9 of each quantity's scale for --no-skip (the same equations, other
+// states integrated alongside), exactly for the ignored keywords (the same scene in SI).
+TEST(FeatureNoSkip, SameResultWithEveryPartIntegrated) {
+  const auto scene = mgd::loadScene(MGD_SOURCE_DIR "/paths/copper_uniaxial_strain_1e3.path");
+  mgd::RunOptions opt;
+  const auto a = mgd::runScene(scene, opt).result;
+  opt.noSkip = true;
+  const auto b = mgd::runScene(scene, opt).result;
+  ASSERT_TRUE(a.ok && b.ok);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  const auto& sa = a.rows.back().state;
+  const auto& sb = b.rows.back().state;
+  EXPECT_NEAR(sb.p / sa.p, 1.0, 1e-9);
+  EXPECT_NEAR(seqOf(sb) / seqOf(sa), 1.0, 1e-9);
+  EXPECT_NEAR(sb.T / sa.T, 1.0, 1e-9);
+  EXPECT_NEAR(sb.alpha / sa.alpha, 1.0, 1e-9);
+}
+
+TEST(FeatureIgnoredKeywords, DoNotChangeTheRun) {
+  const std::string law = " hardening Linear\n yield 120\n Ep 1000\n", path = "Path\n Ramp 1e-5 F11 0.99\nDone\n";
+  const auto a = run(copper("48000", law) + path);
+  const auto b = run(
+      copper("48000", " E 130000\n nu 0.3\n alpha 17\n ArtificialVisc 1\n avA1 0.2\n avA2 2\n kCond 401\n" + law) + path);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    EXPECT_EQ(a.rows[i].state.p, b.rows[i].state.p);
+    EXPECT_EQ(a.rows[i].state.T, b.rows[i].state.T);
+    EXPECT_EQ(a.rows[i].state.alpha, b.rows[i].state.alpha);
+  }
+}
+
+// ------------------------------------------------------------------ per-segment thermal override
+// Segment 1 isothermal (T stays T0 while compressing to J = 0.99), segment 2 adiabatic by the path's
+// default (strengthless: dT/T = -gamma0 dJ, so expanding back to J = 1 cools to T0 exp(-0.01 gamma0)).
+TEST(FeatureThermalOverride, PerSegmentModeReplacesThePathsForThatSegment) {
+  const auto r = run(copper("0") + "Path\n Ramp 1e-5 F11 0.99 thermal isothermal\n Ramp 1e-5 F11 1\nDone\n");
+  for (const auto& row : r.rows) {
+    if (row.segment == 0) {
+      EXPECT_NEAR(row.state.T, T0, 1e-9 * T0) << "t = " << row.state.t;
+    }
+  }
+  EXPECT_NEAR(r.rows.back().state.T / (T0 * std::exp(-0.01 * gamma0)), 1.0, 1e-9);
+}
+
 }  // namespace
