@@ -232,7 +232,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
       for (double rt : rtolLadder) {
         // --quick: the implicit ARKODE methods take seconds per shock run (a Newton solve per stage
         // through every rise); the full bench has them.
-        if (bo.quick && def.name == "copper_shock_release" && (integ == "arkode-dirk" || integ == "arkode-imex")) continue;
+        if (bo.quick && def.name == "copper_shock_release" && integ == "arkode-dirk") continue;
         RunOptions o;
         o.integrator = integ;
         o.rtol = rt;  // the default atol (1e-3 rtol): tolerance proportionality as a user gets it

@@ -58,7 +58,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("exe")
     ap.add_argument("paths", nargs="+")
-    ap.add_argument("--integrators", default="cvode-bdf,cvode-adams,arkode-erk,arkode-dirk,arkode-imex")
+    ap.add_argument("--integrators", default="cvode-bdf,cvode-adams,arkode-erk,arkode-dirk")
     ap.add_argument("--rtols", default=",".join(f"1e-{k}" for k in range(3, 13)))
     ap.add_argument("--C", type=float, default=100.0)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)

@@ -289,7 +289,7 @@ int runMain(int argc, char** argv) {
   run->add_option("-o,--output", out, "output CSV (default: PATHFILE's name with .csv, in the current folder)");
   bool stats = false;
   auto* integOpt = run->add_option("--integrator", opt.integrator,
-                  "integrator: cvode-bdf, cvode-adams, arkode-erk, arkode-dirk, arkode-imex (SUNDIALS, error "
+                  "integrator: cvode-bdf, cvode-adams, arkode-erk, arkode-dirk (SUNDIALS, error "
                   "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
       ->capture_default_str();
   run->add_flag("--stats", stats, "print integrator statistics and the physics decisions on stderr");

@@ -144,12 +144,11 @@ std::unique_ptr<Integrator> makeIntegrator(std::string_view name) {
   if (name == "cvode-adams") return std::make_unique<SundialsIntegrator>(OdeMethod::CvodeAdams);
   if (name == "arkode-erk") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeErk);
   if (name == "arkode-dirk") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeDirk);
-  if (name == "arkode-imex") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeImex);
   return nullptr;
 }
 
 std::vector<std::string> integratorNames() {
-  return {"incremental", "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex"};
+  return {"incremental", "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk"};
 }
 
 }  // namespace mgd

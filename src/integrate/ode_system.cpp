@@ -246,8 +246,8 @@ double OdeSystem::plasticRate(PlasticMode mode, double t, const double* y, const
 }
 
 void OdeSystem::rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const {
-  double adot = 0.0, xiDot = 0.0, flowRate = 0.0;
-  if (!rateless_) adot = plasticRate(mode, t, y, k, xiDot, flowRate);
+  double xiDot = 0.0, flowRate = 0.0;
+  const double adot = plasticRate(mode, t, y, k, xiDot, flowRate);
   flowRates(t, y, k, adot, xiDot, flowRate, r);
 }
 

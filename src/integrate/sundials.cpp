@@ -25,8 +25,12 @@ namespace {
 constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
-constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
-constexpr double kRiseTolFactor = 1e-2;    ///< shock rises are integrated this much tighter
+constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
+constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
+/// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
+/// 1e-1 is as accurate as 1e-2 on copper_hugoniot (cvode-bdf error 6.8e-9 vs 8.8e-9 at rtol 1e-10) and
+/// 3.7x faster for arkode-dirk there.
+constexpr double kRiseTolFactor = 1e-1;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -53,27 +57,6 @@ struct Problem {
 
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
-}
-// IMEX split: explicit part = the rates without plastic flow, implicit part = the rest.
-int rhsExplicitPart(realtype t, N_Vector y, N_Vector yd, void* ud) {
-  auto* pb = static_cast<Problem*>(ud);
-  pb->sys.setRateless(true);
-  const int r = pb->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
-  pb->sys.setRateless(false);
-  return r;
-}
-int rhsImplicitPart(realtype t, N_Vector y, N_Vector yd, void* ud) {
-  auto* pb = static_cast<Problem*>(ud);
-  const int n = pb->n();
-  std::vector<double> ex(static_cast<std::size_t>(n));
-  pb->sys.setRateless(true);
-  int r = pb->rhs(t, N_VGetArrayPointer(y), ex.data());
-  pb->sys.setRateless(false);
-  if (r != 0) return r;
-  double* d = N_VGetArrayPointer(yd);
-  r = pb->rhs(t, N_VGetArrayPointer(y), d);
-  for (int i = 0; i < n; ++i) d[i] -= ex[static_cast<std::size_t>(i)];
-  return r;
 }
 int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
   auto* pb = static_cast<Problem*>(ud);
@@ -123,16 +106,13 @@ class OdeSolver {
         ERKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
         break;
       case OdeMethod::ArkodeDirk:
-      case OdeMethod::ArkodeImex:
-        if (method == OdeMethod::ArkodeDirk) mem_ = ARKStepCreate(nullptr, rhsFull, t0, y_, ctx_);
-        else mem_ = ARKStepCreate(rhsExplicitPart, rhsImplicitPart, t0, y_, ctx_);
+        mem_ = ARKStepCreate(nullptr, rhsFull, t0, y_, ctx_);
         ARKStepSetErrHandlerFn(mem_, quietArkode, nullptr);
         ARKStepSVtolerances(mem_, rtol, abstol_);
         ARKStepSetUserData(mem_, &pb_);
         ARKStepSetLinearSolver(mem_, LS_, A_);
         ARKStepSetMaxNumSteps(mem_, kMaxSolverSteps);
-        if (method == OdeMethod::ArkodeDirk) ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ERK_NONE);
-        else ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ARK548L2SA_ERK_8_4_5);
+        ARKStepSetTableNum(mem_, ARKODE_ARK548L2SA_DIRK_8_4_5, ARKODE_ERK_NONE);
         setArkodeOptions();
         break;
     }
@@ -181,8 +161,7 @@ class OdeSolver {
     collect();
     if (isCvode()) CVodeReInit(mem_, t, y_);
     else if (method_ == OdeMethod::ArkodeErk) ERKStepReInit(mem_, rhsFull, t, y_);
-    else if (method_ == OdeMethod::ArkodeDirk) ARKStepReInit(mem_, nullptr, rhsFull, t, y_);
-    else ARKStepReInit(mem_, rhsExplicitPart, rhsImplicitPart, t, y_);
+    else ARKStepReInit(mem_, nullptr, rhsFull, t, y_);
     // SUNDIALS 6.4: ERKStepReInit/ARKStepReInit clear the stop time (CVodeReInit keeps it): set it again,
     // or the step after an event runs past the segment end.
     if (tStop_) setStopTime(*tStop_);
@@ -272,12 +251,16 @@ class OdeSolver {
   /// implicit part that vanishes (elastic IMEX stages) the rescaled first iterate was accepted as
   /// converged, 6 % off (found by tests/verification/test_sundials.cpp).
   void setArkodeOptions() {
-    if (method_ == OdeMethod::ArkodeDirk || method_ == OdeMethod::ArkodeImex) {
+    if (method_ == OdeMethod::ArkodeDirk) {
       ARKStepSetLinearSolutionScaling(mem_, SUNFALSE);
       // The Newton iteration stops at this fraction of the error-test norm (ARKODE's default 0.1): with
       // the linear-solution scaling off, 0.1 left Newton errors of ~1e3 rtol in the smooth isentrope and
       // the power-law hardening cases of the physics fuzz (tests/physics_fuzz/cases/002, 011).
       ARKStepSetNonlinConvCoef(mem_, kArkNonlinConvCoef);
+      // That tighter test needs more than ARKODE's default 3 Newton iterations: with 3, arkode-dirk had a
+      // convergence failure (and a Jacobian update) on 90 % of its steps in the shock rises of
+      // copper_hugoniot (244788 of 272832 at rtol 1e-8; with 6: 14121 of 79381, 3.4x faster).
+      ARKStepSetMaxNonlinIters(mem_, kArkMaxNonlinIters);
     }
   }
   void setRoots() {
@@ -464,7 +447,6 @@ std::string_view SundialsIntegrator::name() const {
     case OdeMethod::CvodeAdams: return "cvode-adams";
     case OdeMethod::ArkodeErk: return "arkode-erk";
     case OdeMethod::ArkodeDirk: return "arkode-dirk";
-    case OdeMethod::ArkodeImex: return "arkode-imex";
   }
   return "?";
 }
@@ -522,7 +504,7 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
         const SegmentPlan risePlan(*ramp, path.thermal, Fb0, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
         OdeSystem sys(model, risePlan, rot);
         if (line) sys.setRayleigh(*line);
-        // The shock solver iterates on the rise's end state: integrate it 100x tighter than the path
+        // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
         // so the iteration converges well below the requested accuracy.
         RunOptions riseOpt = opt;
         riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);

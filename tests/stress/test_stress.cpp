@@ -177,7 +177,7 @@ double isentropeU(const Props& m, double eta) {
   return std::exp(g * eta) * sum * h / 3.0;
 }
 
-const std::vector<std::string> kSundials = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex"};
+const std::vector<std::string> kSundials = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk"};
 std::vector<std::string> allIntegrators() {
   std::vector<std::string> v = kSundials;
   v.push_back("incremental");

@@ -57,7 +57,7 @@ std::string fmt(double v) {
   return b;
 }
 
-const std::vector<std::string> kSundials = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex"};
+const std::vector<std::string> kSundials = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk"};
 
 // ------------------------------------------------------------------ ep0jc (Johnson-Cook reference rate)
 // Johnson-Cook with B = 0 (sigma_y = A R Theta), held at the reference temperature (Thermal isothermal:

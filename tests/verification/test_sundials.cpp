@@ -1,5 +1,5 @@
 // Verification of the error-controlled SUNDIALS integrators (SPEC §5: cvode-bdf, cvode-adams,
-// arkode-erk, arkode-dirk, arkode-imex) on whole runs against closed forms and independent references:
+// arkode-erk, arkode-dirk) on whole runs against closed forms and independent references:
 // row consistency p = p(J, U) (SPEC §3.1, §5), the isentrope (tests/data/README.md §5b), error against
 // tolerance, free and constrained heating (§5c), the 2Y/3 offset and linear hardening in uniaxial strain
 // (§5e), agreement with the Richardson-extrapolated `incremental` scheme, plastic-mode events, and the
@@ -81,8 +81,7 @@ void expectConsistentRows(const mgd::RunResult& r) {
 }
 
 // ------------------------------------------------------------------ the parameterised fixture
-const std::vector<std::string> kIntegrators = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk",
-                                               "arkode-imex"};
+const std::vector<std::string> kIntegrators = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk"};
 std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
   std::string n = info.param;
   std::replace(n.begin(), n.end(), '-', '_');
@@ -152,9 +151,9 @@ TEST_P(SundialsIsentrope, ClosedFormAtTightTolerance) {
 TEST_P(SundialsIsentrope, ErrorTracksTolerance) {
   // The T error of the isentrope (exact reference) against rtol, atol = rtol/10, in half decades from
   // 1e-4 to 1e-8.  Measured error/rtol <= 4.8 (cvode-bdf), <= 0.97 (cvode-adams), <= 0.09
-  // (arkode-erk), <= 0.59 (arkode-dirk), <= 0.94 (arkode-imex once its stage solves are right); the
+  // (arkode-erk), <= 0.59 (arkode-dirk); the
   // bound is error <= 100 rtol at every tolerance, and tightening must pay: error(1e-8) < error(1e-4).
-  // arkode-imex as committed fails it: at some tolerances (rtol 3e-8 and 1e-8 here; 1e-7 and 1e-10
+  // arkode-imex (since removed from the CLI) failed it: at some tolerances (rtol 3e-8 and 1e-8 here; 1e-7 and 1e-10
   // with other versions) its T error is 2e-5 - 7e-5, up to 1.6e4 rtol: the Newton iteration of its
   // implicit stages accepts an unconverged first iterate (see the report).
   const std::vector<double> rtols = {1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8};

@@ -86,7 +86,6 @@ class OdeSystem {
   bool usesXi() const { return usesXiIn(mode_); }
   bool hyperelastic() const { return hyper_; }
   void setRayleigh(const RayleighLine& r) { rayleigh_ = r; hasRayleigh_ = true; }
-  void setRateless(bool r) { rateless_ = r; }  ///< IMEX: the part of the RHS without plastic flow
 
   /// Pack a point state (at time t) into y for the current mode; unpack y at t.
   void pack(const PointState& s, double t, double* y) const;
@@ -174,7 +173,6 @@ class OdeSystem {
   bool hyper_ = false;        ///< HEMGEOSMaterial
   bool hasRayleigh_ = false;
   RayleighLine rayleigh_;
-  bool rateless_ = false;
   double etaMax_;
   double meltT_ = std::numeric_limits<double>::infinity();  ///< JC: where Melted begins
   bool plastic_ = false;      ///< the material can yield (a law and G > 0)

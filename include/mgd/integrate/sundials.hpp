@@ -9,7 +9,7 @@
 
 namespace mgd {
 
-enum class OdeMethod { CvodeBdf, CvodeAdams, ArkodeErk, ArkodeDirk, ArkodeImex };
+enum class OdeMethod { CvodeBdf, CvodeAdams, ArkodeErk, ArkodeDirk };
 
 class SundialsIntegrator final : public Integrator {
  public:
