@@ -34,14 +34,16 @@ void checkResult(const mgd::CompareResult& r, const mgd::CsvTable& b) {
   bool all = true;
   for (const auto& c : r.columns) {
     all = all && c.pass;
-    if (c.points + c.uncovered > b.rows.size()) mgd_fuzz::bug(kTarget, "more points compared than B has rows");
-    if (c.uncovered > 0 && c.pass) mgd_fuzz::bug(kTarget, "a column passes with uncovered reference points");
-    if (c.maxAbsError < 0 || c.maxRelError < 0) mgd_fuzz::bug(kTarget, "a negative error");
+    if (c.points + c.emptyBoth > b.rows.size()) mgd_fuzz::bug(kTarget, "more points compared than B has rows");
+    if ((c.badCells > 0 || c.missing) && c.pass) mgd_fuzz::bug(kTarget, "a column passes with bad cells or missing");
+    if (c.maxAbsError < 0 || c.scaledError() < 0) mgd_fuzz::bug(kTarget, "a negative error");
   }
-  if (all != r.pass) mgd_fuzz::bug(kTarget, "the overall verdict disagrees with the columns'");
+  if (r.uncovered > 0 && r.pass) mgd_fuzz::bug(kTarget, "a pass with uncovered reference points");
+  if (all && r.coverage.empty() && !r.gridFailed && !r.pass) mgd_fuzz::bug(kTarget, "a failure without a cause");
+  if (!all && r.pass) mgd_fuzz::bug(kTarget, "a pass with a failing column");
   if (mgd::compareReport(r).empty()) mgd_fuzz::bug(kTarget, "an empty report");
   // XML 1.0 allows no control characters but tab, newline and carriage return (escaped here).
-  for (const char ch : mgd::compareJUnit(r))
+  for (const char ch : mgd::compareJUnit({mgd::outcomeOf(r, mgd::utcTimestamp())}))
     if (static_cast<unsigned char>(ch) < 0x20 && ch != '\n')
       mgd_fuzz::bug(kTarget, "a control character in the JUnit XML");
 }
@@ -74,15 +76,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (c != opt.key) others.push_back(c);
     if ((flags & 16u) != 0)
       for (std::size_t k = 0; k < others.size() && k < 2; ++k) opt.columns.push_back(others[k]);
-    if ((flags & 32u) != 0 && others.size() > 1) opt.perColumn[others[1]] = {1e-2, 1e-6};
+    if ((flags & 32u) != 0 && others.size() > 1) {
+      mgd::ToleranceEntry e;
+      e.column = others[1];
+      e.rtol = 1e-2;
+      e.atol = 1e-6;
+      e.allowEmpty = true;
+      opt.tolerances.push_back(e);
+    }
     switch ((flags >> 6) & 3u) {
       case 1: opt.rtol = 0; opt.atol = 0; break;
       case 2: opt.rtol = 1e-3; opt.atol = 1e-9; break;
-      case 3: opt.rtol = std::nan(""); break;
+      case 3: opt.rtol = std::nan(""); opt.sameGrid = true; break;
       default: break;
     }
     const mgd::CompareResult r = mgd::compareTables(a, "a.csv", b, "b.csv", opt);
-    if (std::isnan(opt.rtol)) mgd_fuzz::bug(kTarget, "a NaN tolerance was accepted");
+    if (opt.rtol && std::isnan(*opt.rtol)) mgd_fuzz::bug(kTarget, "a NaN tolerance was accepted");
     checkResult(r, b);
   });
   return 0;

@@ -39,54 +39,22 @@ endforeach()
 add_test(NAME cli.verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_verify_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes
-# from).  Tolerances: |a - b| <= atol + rtol |b| per column, set above the default integrator's error
-# (about 1e-6 of each column's scale) and far below any physical change.
+# from), every column of the reference, with the shipped tolerances (reference/tolerances.txt).
 set(MGD_RUN_SCENE bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_scene.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
-set(MGD_STRESS_TOL --tol sxx_MPa=1e-5:0.05 --tol syy_MPa=1e-5:0.05 --tol szz_MPa=1e-5:0.05 --tol p_MPa=1e-5:0.05
-                   --tol seq_MPa=1e-5:0.05)
-set(MGD_STATE_TOL --tol U_J_kg=1e-5:1 --tol T_K=1e-6:1e-3 --tol alpha=1e-5:1e-6 --tol J=1e-7:1e-8)
-set(MGD_ALL_COLUMNS --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J)
-foreach(scene copper_uniaxial_strain_1e3 copper_uniaxial_strain_1e5 pmma_uniaxial_strain_1e3 copper_isentrope_ramp
-              copper_cyclic_tension_compression copper_simple_shear_rotation copper_shock_release copper_hugoniot
-              copper_scgl_uniaxial_strain_1e5 tungsten_sl_uniaxial_strain_1e4 pmma_nonlinear_uniaxial_strain_1e3
-              copper_hemgeos_uniaxial_strain_1e3)
-  add_test(NAME regression.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} reference/converged/${scene}.csv
-           ${MGD_ALL_COLUMNS} ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
+foreach(path ${MGD_SHIPPED_SCENES})
+  string(REGEX REPLACE "\\.path$" "" scene ${path})
+  set(ref reference/converged/${scene}.csv)
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/${ref})
+    set(ref reference/closed_form/${scene}.csv)
+  endif()
+  add_test(NAME regression.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} ${ref})
 endforeach()
-add_test(NAME regression.pmma_uniaxial_stress_1e3 COMMAND ${MGD_RUN_SCENE} pmma_uniaxial_stress_1e3
-         reference/converged/pmma_uniaxial_stress_1e3.csv --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J
-         ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
-add_test(NAME regression.pmma_nonlinear2_uniaxial_stress_1e3 COMMAND ${MGD_RUN_SCENE} pmma_nonlinear2_uniaxial_stress_1e3
-         reference/converged/pmma_nonlinear2_uniaxial_stress_1e3.csv --columns sxx_MPa,syy_MPa,szz_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J
-         ${MGD_STRESS_TOL} ${MGD_STATE_TOL})
-# Closed forms (reference/generate_closed_form.py, notes/reference-data.md §5c).
-add_test(NAME regression.copper_thermal_cycle_free COMMAND ${MGD_RUN_SCENE} copper_thermal_cycle_free
-         reference/closed_form/copper_thermal_cycle_free.csv --columns T_K,J,F11,U_J_kg,p_MPa
-         --tol J=1e-9:1e-10 --tol F11=1e-9:1e-10 --tol U_J_kg=1e-6:0.5 --tol T_K=1e-9:1e-9 --tol p_MPa=0:1e-3)
-add_test(NAME regression.copper_heating_energy COMMAND ${MGD_RUN_SCENE} copper_heating_energy
-         reference/closed_form/copper_heating_energy.csv --columns J,F11,T_K,U_J_kg,q_J_kg
-         --tol J=1e-9:1e-10 --tol F11=1e-9:1e-10 --tol T_K=1e-7:1e-5 --tol U_J_kg=1e-7:1e-3 --tol q_J_kg=1e-7:1e-3)
-add_test(NAME regression.copper_thermal_constrained COMMAND ${MGD_RUN_SCENE} copper_thermal_constrained
-         reference/closed_form/copper_thermal_constrained.csv --columns T_K,U_J_kg,p_MPa,sxx_MPa,syy_MPa,szz_MPa
-         --rtol 1e-7 --atol 1e-6)
-
-# Large simple shear F12: 0 -> 5 of the elastic seed PMMA (closed forms: reference/README.md) and its plastic
-# twins (converged runs).  Tolerances at least 15x the default integrator's measured max |a - b| per column:
-# elastic MGEOS (Jaumann) stresses 1.4e-5 MPa, U 4.3e-3 J/kg; elastic HEMGEOS stresses 2.7e-7 MPa (sxy 1e-12),
-# U 9e-5 J/kg; plastic pair stresses 3.6e-6 MPa, U 1.4e-3 J/kg, T 1.3e-8 K, alpha 5.4e-10, J exact.  The
-# incremental integrator at 10000 steps misses each by far more (p lags one step: 4.9 MPa for HEMGEOS).
-set(MGD_SHEAR_COLUMNS --columns F12,sxx_MPa,syy_MPa,szz_MPa,sxy_MPa,p_MPa,U_J_kg --tol F12=0:1e-14)
-add_test(NAME regression.simple_shear_gamma5_mgeos COMMAND ${MGD_RUN_SCENE} simple_shear_gamma5_mgeos
-         reference/closed_form/simple_shear_gamma5_mgeos.csv ${MGD_SHEAR_COLUMNS} --rtol 1e-7 --atol 1e-4
-         --tol U_J_kg=1e-7:0.05)
-add_test(NAME regression.simple_shear_gamma5_hemgeos COMMAND ${MGD_RUN_SCENE} simple_shear_gamma5_hemgeos
-         reference/closed_form/simple_shear_gamma5_hemgeos.csv ${MGD_SHEAR_COLUMNS} --rtol 1e-9 --atol 5e-6
-         --tol U_J_kg=1e-9:2e-3)
-foreach(scene simple_shear_gamma5_plastic_mgeos simple_shear_gamma5_plastic_hemgeos)
-  add_test(NAME regression.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} reference/converged/${scene}.csv
-           --columns sxx_MPa,syy_MPa,szz_MPa,sxy_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,J --rtol 1e-7 --atol 5e-5
-           --tol U_J_kg=1e-7:0.02 --tol T_K=1e-9:1e-6 --tol alpha=1e-7:1e-8 --tol J=0:1e-12)
-endforeach()
+# Folder mode over every shipped scene (reference/scenes.txt) with the shipped tolerances; the JUnit and
+# JSON reports checked against their schema (tests/regression/check_reports.py); also run by .ci/run.
+add_test(NAME regression.folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_folder.sh
+         $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare_cli.sh $<TARGET_FILE:mgdriver>
+         ${PROJECT_SOURCE_DIR})
 
 # The work-precision bench in its quick form (about 20 s here): it fails if a reference is not agreed
 # by two integrators or if the speed target on the copper scenes is missed.

@@ -2,7 +2,11 @@
 // 2 bad input or usage.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -62,12 +66,21 @@ void printStats(const mgd::RunReport& rep) {
   for (const auto& n : rep.result.notes) std::fprintf(stderr, "  %s\n", n.c_str());
 }
 
-void printSummary(const mgd::RunReport& rep, const std::string& out) {
+/// Where the wall time of `run` went (measured by the command, from the start to the last file written).
+struct RunTiming {
+  double wallSeconds = 0, writeSeconds = 0;
+  std::size_t bytes = 0;
+};
+
+void printSummary(const mgd::RunReport& rep, const std::string& out, const RunTiming& tm) {
   const auto& r = rep.result;
   const mgd::PointState& s = r.rows.back().state;
   const mgd::Mat3 sig = s.sigma();
-  std::printf("mgdriver %s: %s, %ld steps, %zu rows -> %s (%.3g s)\n", std::string(mgd::mgdriverVersion()).c_str(),
-              r.integrator.c_str(), r.stepsUsed, r.rows.size(), out.c_str(), rep.wallSeconds);
+  std::printf("mgdriver %s: %s, %ld steps, %zu rows -> %s (%.3g s wall: integration %.3g s, CSV write %.3g s, "
+              "%.0f MB/s)\n",
+              std::string(mgd::mgdriverVersion()).c_str(), r.integrator.c_str(), r.stepsUsed, r.rows.size(), out.c_str(),
+              tm.wallSeconds, rep.wallSeconds, tm.writeSeconds,
+              tm.writeSeconds > 0 ? static_cast<double>(tm.bytes) / tm.writeSeconds * 1e-6 : 0.0);
   std::printf("final: t = %.6g s, J = %.6g, sxx = %.6g MPa, syy = %.6g MPa, p = %.6g MPa, seq = %.6g MPa,\n"
               "       U = %.6g J/kg, T = %.6g K, alpha = %.6g\n",
               s.t, s.J(), sig(0, 0) * 1e-6, sig(1, 1) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.U, s.T,
@@ -95,6 +108,10 @@ void printSummary(const mgd::RunReport& rep, const std::string& out) {
 }
 
 int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& opt, bool stats, bool estimate) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   const mgd::Scene scene = mgd::loadScene(pathFile);
   printWarnings(scene);
   if (out.empty()) out = defaultOutput(pathFile);
@@ -104,48 +121,268 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   const std::string prov = mgd::provenancePathFor(out);
   if (!rep.result.ok) {
     const std::string partial = partialPathFor(out);
-    mgd::writeFileAtomically(partial, mgd::renderCsv(rep.result.rows, scene.path.hasShocks(), rep.physics.columns));
+    mgd::writeCsvAtomically(partial, rep.result.rows, scene.path.hasShocks(), rep.physics.columns);
     mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial));
     std::cerr << "mgdriver: run failed: " << rep.result.failure << "\n"
               << "mgdriver: the " << rep.result.rows.size() << " rows computed until then are in '" << partial
               << "'; '" << out << "' was not written\n";
     return kExitFailed;
   }
-  mgd::writeFileAtomically(out, mgd::renderCsv(rep.result.rows, scene.path.hasShocks(), rep.physics.columns));
+  RunTiming tm;
+  const auto w0 = std::chrono::steady_clock::now();
+  tm.bytes = mgd::writeCsvAtomically(out, rep.result.rows, scene.path.hasShocks(), rep.physics.columns);
+  tm.writeSeconds = since(w0);
   mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out));
-  printSummary(rep, out);
+  tm.wallSeconds = since(t0);
+  printSummary(rep, out, tm);
   return kExitOk;
 }
 
-int cmdCompare(const std::string& a, const std::string& b, const mgd::CompareOptions& opt, const std::string& junit) {
-  const mgd::CompareResult r = mgd::compareFiles(a, b, opt);
-  std::cout << mgd::compareReport(r);
-  if (!junit.empty()) mgd::writeCompareJUnit(junit, r);
-  return r.pass ? kExitOk : kExitFailed;
+struct CompareCli {
+  std::string fileA, fileB, runsDir, manifest, tolerancesFile, junit, json, plotsDir;
+  std::vector<std::string> referenceDirs, tolSpecs;
+  std::string rtol, atol, keyTol;  ///< read as text: checked here, one clear line when wrong
+  bool quiet = false;
+  mgd::CompareOptions opt;
+};
+
+/// A command-line number: finite and >= 0, or an InputError naming the option.
+double nonNegative(const std::string& option, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+    throw mgd::InputError({}, option, "expected a finite number >= 0, got '" + text + "'");
+  return v;
 }
 
-/// --tol NAME=RTOL[:ATOL] -> per-column tolerance.
-void parseColumnTolerances(const std::vector<std::string>& specs, mgd::CompareOptions& opt) {
+/// --tol NAME=RTOL[:ATOL] (NAME may hold wildcards) -> a tolerance entry for every scene; a NAME
+/// given twice is an error.
+std::vector<mgd::ToleranceEntry> parseColumnTolerances(const std::vector<std::string>& specs) {
+  std::vector<mgd::ToleranceEntry> out;
+  std::vector<std::string> given;
   for (const auto& spec : specs) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos || eq == 0)
       throw mgd::InputError({}, "--tol", "expected NAME=RTOL[:ATOL], got '" + spec + "'");
-    const std::string name = spec.substr(0, eq), val = spec.substr(eq + 1);
+    mgd::ToleranceEntry e;
+    e.column = spec.substr(0, eq);
+    e.loc = {"--tol " + spec, 0};
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (out[i].column == e.column)
+        throw mgd::InputError({}, "--tol", "'" + e.column + "' is given twice ('" + given[i] + "' and '" + spec +
+                                               "'); give it once");
+    const std::string val = spec.substr(eq + 1);
     const auto colon = val.find(':');
-    mgd::ColumnTolerance t{opt.rtol, opt.atol};
-    try {
-      std::size_t used = 0;
-      t.rtol = std::stod(val.substr(0, colon), &used);
-      if (used != (colon == std::string::npos ? val.size() : colon)) throw std::invalid_argument("trailing");
-      if (colon != std::string::npos) {
-        t.atol = std::stod(val.substr(colon + 1), &used);
-        if (used != val.size() - colon - 1) throw std::invalid_argument("trailing");
-      }
-    } catch (const std::exception&) {
-      throw mgd::InputError({}, "--tol", "expected NAME=RTOL[:ATOL] with numbers, got '" + spec + "'");
-    }
-    opt.perColumn[name] = t;
+    e.rtol = nonNegative("--tol " + e.column, val.substr(0, colon));
+    if (colon != std::string::npos) e.atol = nonNegative("--tol " + e.column, val.substr(colon + 1));
+    out.push_back(std::move(e));
+    given.push_back(spec);
   }
+  return out;
+}
+
+/// Each --tol must match a column of some reference compared (catches misspellings).
+void checkTolMatches(const std::vector<mgd::ToleranceEntry>& tols, const std::vector<mgd::CompareOutcome>& pairs,
+                     const std::string& key) {
+  if (tols.empty()) return;
+  std::vector<std::string> names;
+  for (const auto& p : pairs) {
+    try {
+      const mgd::CsvReader header(p.reference);
+      for (const auto& c : header.columns())
+        if (c != key && std::find(names.begin(), names.end(), c) == names.end()) names.push_back(c);
+    } catch (const mgd::InputError&) {
+      // reported with its comparison
+    }
+  }
+  for (const auto& t : tols) {
+    const bool any =
+        std::any_of(names.begin(), names.end(), [&](const std::string& n) { return mgd::wildcardMatch(t.column, n); });
+    if (!any && !names.empty())
+      throw mgd::InputError({}, "--tol", "'" + t.column + "' matches no column of the reference" +
+                                             (pairs.size() > 1 ? "s" : "") + mgd::suggestion(t.column, names));
+  }
+}
+
+/// For each failing column: DIR/SCENE.COLUMN.svg (the run over the reference) and
+/// DIR/SCENE.COLUMN.diff.svg (a - b at the reference points, from DIR/SCENE.COLUMN.diff.csv).
+void plotFailures(const mgd::CompareResult& r, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const auto& c : r.columns) {
+    if (c.pass || c.missing) continue;
+    const std::string base = (std::filesystem::path(dir) / (r.scene + "." + c.name)).string();
+    std::string csv = r.key + ",run,reference,a_minus_b\n";
+    char buf[32];
+    for (std::size_t k = 0; k < r.referenceKeys.size(); ++k) {
+      const double a = c.runValues[k], b = c.referenceValues[k];
+      for (const double v : {r.referenceKeys[k], a, b, a - b}) {
+        if (std::isfinite(v)) {  // else empty: no value
+          std::snprintf(buf, sizeof buf, "%.17g", v);
+          csv += buf;
+        }
+        csv += ',';
+      }
+      csv.back() = '\n';
+    }
+    mgd::writeFileAtomically(base + ".diff.csv", csv);
+    mgd::PlotSpec over;
+    over.output = base + ".svg";
+    over.title = r.scene + ": " + c.name + " (FAIL)";
+    over.xLabel = r.key;
+    over.yLabel = c.name;
+    mgd::PlotSeries ref;
+    ref.file = r.fileB;
+    ref.xColumn = r.key;
+    ref.yColumn = c.name;
+    ref.title = "reference";
+    ref.style = mgd::PlotSeries::Style::Points;
+    mgd::PlotSeries run = ref;
+    run.file = r.fileA;
+    run.title = "run";
+    run.style = mgd::PlotSeries::Style::Line;
+    over.series = {ref, run};
+    std::cerr << mgd::renderPlot(over);
+    mgd::PlotSpec diff = over;
+    diff.output = base + ".diff.svg";
+    diff.title = r.scene + ": " + c.name + ", run - reference";
+    diff.yLabel = c.name + ": a - b";
+    mgd::PlotSeries d;
+    d.file = base + ".diff.csv";
+    d.xColumn = r.key;
+    d.yColumn = "a_minus_b";
+    d.title = "a - b";
+    d.style = mgd::PlotSeries::Style::LinesPoints;
+    diff.series = {d};
+    std::cerr << mgd::renderPlot(diff);
+  }
+}
+
+/// Writes the reports asked for; one that cannot be written (an old one is removed) makes the exit 2.
+int writeCompareReports(const std::string& junit, const std::string& json,
+                        const std::vector<mgd::CompareOutcome>& outcomes, int rc) {
+  for (const bool isJUnit : {true, false}) {
+    const std::string& path = isJUnit ? junit : json;
+    if (path.empty()) continue;
+    try {
+      mgd::writeFileAtomically(path, isJUnit ? mgd::compareJUnit(outcomes) : mgd::compareJson(outcomes, rc));
+    } catch (const std::exception& e) {
+      std::cerr << "mgdriver: cannot write the " << (isJUnit ? "JUnit" : "JSON") << " report: " << e.what() << "\n";
+      std::remove(path.c_str());
+      rc = kExitBadInput;
+    }
+  }
+  return rc;
+}
+
+/// A command line CLI11 rejected: the compare reports named on it still say so (value of --junit,
+/// --json as "--junit F" or "--junit=F").
+void reportParseError(int argc, char** argv, const std::string& message) {
+  if (argc < 2 || std::string(argv[1]) != "compare") return;
+  std::string junit, json;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    for (const auto& [flag, target] : {std::pair<std::string, std::string*>{"--junit", &junit}, {"--json", &json}}) {
+      if (a == flag && i + 1 < argc) *target = argv[i + 1];
+      if (a.compare(0, flag.size() + 1, flag + "=") == 0) *target = a.substr(flag.size() + 1);
+    }
+  }
+  if (junit.empty() && json.empty()) return;
+  mgd::CompareOutcome o;
+  o.scene = "mgdriver compare";
+  o.error = "command line: " + message;
+  o.timestamp = mgd::utcTimestamp();
+  (void)writeCompareReports(junit, json, {o}, kExitBadInput);
+}
+
+/// The comparisons; fills outcomes (each file's result or error) and returns the exit code.
+int runComparisons(CompareCli& c, std::vector<mgd::CompareOutcome>& outcomes) {
+  mgd::CompareOptions& opt = c.opt;
+  if (!c.rtol.empty()) opt.rtol = nonNegative("--rtol", c.rtol);
+  if (!c.atol.empty()) opt.atol = nonNegative("--atol", c.atol);
+  if (!c.keyTol.empty()) opt.keyTolerance = nonNegative("--key-tol", c.keyTol);
+  const bool folder = !c.runsDir.empty();
+  if (folder && (!c.fileA.empty() || !c.fileB.empty()))
+    throw mgd::InputError({}, "--runs", "give either RUN.csv REFERENCE.csv or --runs DIR, not both");
+  if (!folder && (c.fileA.empty() || c.fileB.empty()))
+    throw mgd::InputError({}, "compare", "expected RUN.csv REFERENCE.csv, or --runs DIR with --references DIR or --manifest FILE");
+  if (folder && c.referenceDirs.empty() == c.manifest.empty())
+    throw mgd::InputError({}, "--runs", "needs either --references DIR (repeatable) or --manifest FILE");
+  if (!folder && (!c.referenceDirs.empty() || !c.manifest.empty()))
+    throw mgd::InputError({}, c.manifest.empty() ? "--references" : "--manifest", "goes with --runs DIR");
+  if (!c.plotsDir.empty() && !mgd::gnuplotAvailable())
+    throw mgd::InputError({}, "--plots", "needs gnuplot on PATH (Debian/Ubuntu: apt-get install gnuplot-nox)");
+  if (!c.tolerancesFile.empty()) opt.tolerances = mgd::loadToleranceFile(c.tolerancesFile);
+  const auto cliTols = parseColumnTolerances(c.tolSpecs);
+  opt.tolerances.insert(opt.tolerances.end(), cliTols.begin(), cliTols.end());
+  opt.keepValues = !c.plotsDir.empty();
+
+  std::vector<std::string> unmatched;
+  std::vector<mgd::CompareOutcome> pairs;
+  if (!folder) {
+    mgd::CompareOutcome o;
+    o.run = c.fileA;
+    o.reference = c.fileB;
+    o.scene = std::filesystem::path(c.fileB).stem().string();
+    pairs.push_back(o);
+  } else {
+    pairs = c.manifest.empty() ? mgd::pairsByName(c.runsDir, c.referenceDirs, unmatched)
+                               : mgd::pairsFromManifest(c.runsDir, c.manifest, unmatched);
+  }
+  checkTolMatches(cliTols, pairs, opt.key);
+
+  bool anyError = false, anyFail = false;
+  for (auto& o : pairs) {
+    o.timestamp = mgd::utcTimestamp();
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!o.missingRun) {
+      mgd::CompareOptions each = opt;
+      if (!o.key.empty()) each.key = o.key;
+      each.scene = o.scene;
+      try {
+        o.result = mgd::compareFiles(o.run, o.reference, each);
+      } catch (const mgd::InputError& e) {
+        if (!folder) throw;
+        o.error = e.what();
+      }
+    }
+    o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (o.result) std::cout << mgd::compareReport(*o.result, c.quiet);
+    else std::cout << mgd::outcomeLine(o);
+    if (!o.error.empty()) std::cerr << "mgdriver: " << o.error << "\n";
+    anyError = anyError || !o.error.empty();
+    anyFail = anyFail || !o.pass();
+    outcomes.push_back(o);
+    if (o.result && !o.result->pass && !c.plotsDir.empty()) plotFailures(*o.result, c.plotsDir);
+  }
+  if (folder) {
+    for (const auto& u : unmatched) std::cout << "note: no reference for run '" << u << "' (not compared)\n";
+    std::cout << mgd::compareSummary(outcomes);
+  }
+  return anyError ? kExitBadInput : anyFail ? kExitFailed : kExitOk;
+}
+
+/// compare: every outcome, a bad input included, leaves its reports (--junit, --json) written;
+/// a report that cannot be written is exit 2.
+int cmdCompare(CompareCli& c) {
+  std::vector<mgd::CompareOutcome> outcomes;
+  int rc = kExitBadInput;
+  try {
+    rc = runComparisons(c, outcomes);
+  } catch (const mgd::InputError& e) {
+    std::cerr << "mgdriver: " << e.what() << "\n";
+    mgd::CompareOutcome o;
+    o.scene = c.fileB.empty() ? "mgdriver compare" : std::filesystem::path(c.fileB).stem().string();
+    o.run = c.fileA.empty() ? c.runsDir : c.fileA;
+    o.reference = c.fileB;
+    o.error = e.what();
+    o.timestamp = mgd::utcTimestamp();
+    outcomes.push_back(o);
+    rc = kExitBadInput;
+  } catch (const std::exception& e) {  // e.g. a plot gnuplot could not draw
+    std::cerr << "mgdriver: " << e.what() << "\n";
+    rc = kExitBadInput;
+  }
+  return writeCompareReports(c.junit, c.json, outcomes, rc);
 }
 
 struct SweepCli {
@@ -316,19 +553,40 @@ int runMain(int argc, char** argv) {
   check->add_option("PATHFILE", checkFile, "path file to validate")->required();
 
   auto* compare = app.add_subcommand(
-      "compare", "Compare the columns of A.csv with reference B.csv (matched by name, A interpolated onto B's times)");
-  std::string fileA, fileB, junit;
-  mgd::CompareOptions cmpOpt;
-  std::vector<std::string> tolSpecs;
-  compare->add_option("A", fileA, "CSV to check")->required();
-  compare->add_option("B", fileB, "reference CSV")->required();
-  compare->add_option("--rtol", cmpOpt.rtol, "relative tolerance: |a - b| <= atol + rtol |b|")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  compare->add_option("--atol", cmpOpt.atol, "absolute tolerance")->check(CLI::NonNegativeNumber)->capture_default_str();
-  compare->add_option("--columns", cmpOpt.columns, "columns to compare (default: all in both files)")->delimiter(',');
-  compare->add_option("--tol", tolSpecs, "per-column tolerance NAME=RTOL[:ATOL] (repeatable)");
-  compare->add_option("--key", cmpOpt.key, "independent variable to interpolate in")->capture_default_str();
-  compare->add_option("--junit", junit, "also write a JUnit XML report to FILE");
+      "compare",
+      "Compare RUN.csv with REFERENCE.csv, or a folder of runs with their references: columns matched by name, the "
+      "run interpolated onto the reference's key (never extrapolated), |a - b| <= atol + rtol max|b| per column "
+      "(per-unit defaults, README). Exit 0 all pass, 1 a difference, 2 bad input or a report not written.");
+  CompareCli cc;
+  compare->add_option("RUN", cc.fileA, "CSV to check");
+  compare->add_option("REFERENCE", cc.fileB, "reference CSV");
+  compare->add_option("--runs", cc.runsDir, "folder mode: the folder of run CSVs");
+  compare->add_option("--references", cc.referenceDirs,
+                      "folder mode: a folder of reference CSVs, each paired with the run of the same file name "
+                      "(repeatable; a reference without a run fails)");
+  compare->add_option("--manifest", cc.manifest,
+                      "folder mode: pairs from FILE, lines 'RUN REFERENCE [key=COLUMN]' (REFERENCE relative to FILE)");
+  compare->add_option("--tolerances", cc.tolerancesFile,
+                      "tolerance file: lines 'SCENE COLUMN [rtol=X] [atol=X] [empty=allow|fail]', wildcards allowed, "
+                      "later lines override earlier ones (e.g. reference/tolerances.txt)");
+  compare->add_option("--rtol", cc.rtol, "relative tolerance of every column, replacing the per-unit defaults");
+  compare->add_option("--atol", cc.atol, "absolute tolerance of every column, replacing the per-unit defaults");
+  compare->add_option("--tol", cc.tolSpecs,
+                      "per-column tolerance NAME=RTOL[:ATOL] (NAME may hold wildcards; repeatable, once per NAME); "
+                      "overrides the tolerance file");
+  compare->add_option("--columns", cc.opt.columns, "compare only these columns (default: every reference column but "
+                                                   "the key and segment)")
+      ->delimiter(',');
+  compare->add_option("--key", cc.opt.key, "independent variable, monotone (increasing or decreasing) in both files")
+      ->capture_default_str();
+  compare->add_option("--key-tol", cc.keyTol,
+                      "the run must reach the reference's key range within X times its span (default 1e-9)");
+  compare->add_flag("--same-grid", cc.opt.sameGrid, "fail unless the run has exactly the reference's keys");
+  compare->add_option("--junit", cc.junit, "also write a JUnit XML report to FILE (one suite per file)");
+  compare->add_option("--json", cc.json, "also write a JSON report to FILE (the same content)");
+  compare->add_flag("--quiet", cc.quiet, "print failures only");
+  compare->add_option("--plots", cc.plotsDir,
+                      "on failure, draw each failing column (run over reference, and a - b) into DIR (needs gnuplot)");
 
   auto* bench = app.add_subcommand("bench", "Work-precision report of every integrator on the bench scenes");
   mgd::BenchOptions benchOpt;
@@ -411,6 +669,7 @@ int runMain(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    reportParseError(argc, argv, e.what());
     return kExitBadInput;
   }
   try {
@@ -471,10 +730,7 @@ int runMain(int argc, char** argv) {
       std::cout << "wrote " << plotOut << "\n";
       return kExitOk;
     }
-    if (*compare) {
-      parseColumnTolerances(tolSpecs, cmpOpt);
-      return cmdCompare(fileA, fileB, cmpOpt, junit);
-    }
+    if (*compare) return cmdCompare(cc);
   } catch (const mgd::InputError& e) {
     std::cerr << "mgdriver: " << e.what() << "\n";
     return kExitBadInput;

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -53,6 +54,8 @@ std::vector<Command> lexCommands(const std::string& text, const std::string& fil
 }
 
 std::string readTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError({path, 0}, "", "is a folder; expected a file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError({path, 0}, "", "cannot open file for reading");
   std::ostringstream ss;

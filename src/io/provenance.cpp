@@ -10,8 +10,7 @@
 
 namespace mgd {
 
-namespace {
-std::string jsonString(const std::string& s) {
+std::string jsonQuoted(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     switch (c) {
@@ -31,7 +30,7 @@ std::string jsonString(const std::string& s) {
   }
   return o + "\"";
 }
-}  // namespace
+
 
 std::string fnv1a64Hex(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -58,20 +57,20 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   std::ostringstream o;
   o.precision(17);
   o << "{\n";
-  o << "  \"mgdriver_version\": " << jsonString(std::string(mgdriverVersion())) << ",\n";
-  o << "  \"input_file\": " << jsonString(scene.file) << ",\n";
-  o << "  \"input_fnv1a64\": " << jsonString(fnv1a64Hex(scene.text)) << ",\n";
-  o << "  \"output_csv\": " << jsonString(csvPath) << ",\n";
-  o << "  \"material\": " << jsonString(scene.material().id) << ",\n";
-  o << "  \"material_type\": " << jsonString(std::string(materialTypeName(scene.material().type))) << ",\n";
-  o << "  \"hardening\": " << jsonString(std::string(hardeningName(scene.material().hardening))) << ",\n";
-  o << "  \"conventions\": " << jsonString(scene.material().nairnCompat.any() ? "nairnCompat" : "SPEC") << ",\n";
-  o << "  \"integrator\": " << jsonString(r.integrator) << ",\n";
+  o << "  \"mgdriver_version\": " << jsonQuoted(std::string(mgdriverVersion())) << ",\n";
+  o << "  \"input_file\": " << jsonQuoted(scene.file) << ",\n";
+  o << "  \"input_fnv1a64\": " << jsonQuoted(fnv1a64Hex(scene.text)) << ",\n";
+  o << "  \"output_csv\": " << jsonQuoted(csvPath) << ",\n";
+  o << "  \"material\": " << jsonQuoted(scene.material().id) << ",\n";
+  o << "  \"material_type\": " << jsonQuoted(std::string(materialTypeName(scene.material().type))) << ",\n";
+  o << "  \"hardening\": " << jsonQuoted(std::string(hardeningName(scene.material().hardening))) << ",\n";
+  o << "  \"conventions\": " << jsonQuoted(scene.material().nairnCompat.any() ? "nairnCompat" : "SPEC") << ",\n";
+  o << "  \"integrator\": " << jsonQuoted(r.integrator) << ",\n";
   o << "  \"steps\": " << r.stepsUsed << ",\n";
   o << "  \"rtol\": " << rep.options.rtol << ",\n";
   o << "  \"atol\": " << rep.options.effectiveAtol() << ",\n";
-  o << "  \"status\": " << jsonString(r.ok ? "ok" : "failed") << ",\n";
-  if (!r.ok) o << "  \"failure\": " << jsonString(r.failure) << ",\n";
+  o << "  \"status\": " << jsonQuoted(r.ok ? "ok" : "failed") << ",\n";
+  if (!r.ok) o << "  \"failure\": " << jsonQuoted(r.failure) << ",\n";
   o << "  \"rows\": " << r.rows.size() << ",\n";
   o << "  \"wall_s\": " << rep.wallSeconds << ",\n";
   o << "  \"stats\": {\"steps\": " << r.stats.steps << ", \"rhs_evals\": " << r.stats.rhsEvals
@@ -84,32 +83,32 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
     << ", \"plastic_increment_over_allowed\": " << iv.plasticJump << ", \"stress_target\": " << iv.stressTarget
     << ", \"steps_redone\": " << iv.rejected << "},\n";
   o << "  \"columns\": [";
-  for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonString(rep.physics.columns[i]);
+  for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonQuoted(rep.physics.columns[i]);
   o << "],\n";
   o << "  \"no_skip\": " << (rep.options.noSkip ? "true" : "false") << ",\n";
   o << "  \"physics\": [";
-  for (std::size_t i = 0; i < rep.physics.decisions.size(); ++i) o << (i ? ", " : "") << jsonString(rep.physics.decisions[i]);
+  for (std::size_t i = 0; i < rep.physics.decisions.size(); ++i) o << (i ? ", " : "") << jsonQuoted(rep.physics.decisions[i]);
   o << "],\n";
   o << "  \"notes\": [";
-  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << jsonString(r.notes[i]);
+  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << jsonQuoted(r.notes[i]);
   o << "],\n";
   if (rep.errorEstimate) {
     const ErrorEstimate& e = *rep.errorEstimate;
-    o << "  \"error_estimate\": {\"ok\": " << (e.ok ? "true" : "false") << ", \"method\": " << jsonString(e.method);
+    o << "  \"error_estimate\": {\"ok\": " << (e.ok ? "true" : "false") << ", \"method\": " << jsonQuoted(e.method);
     if (e.ok) {
-      o << ", \"overall\": " << e.overall << ", \"worst_column\": " << jsonString(e.worstColumn)
+      o << ", \"overall\": " << e.overall << ", \"worst_column\": " << jsonQuoted(e.worstColumn)
         << ", \"measure\": \"max |err| / max |value| per column\", \"columns\": {";
       for (std::size_t i = 0; i < e.columns.size(); ++i)
-        o << (i ? ", " : "") << jsonString(e.columns[i].first) << ": " << e.columns[i].second;
+        o << (i ? ", " : "") << jsonQuoted(e.columns[i].first) << ": " << e.columns[i].second;
       o << "}";
     } else {
-      o << ", \"note\": " << jsonString(e.note);
+      o << ", \"note\": " << jsonQuoted(e.note);
     }
     o << "},\n";
   }
   o << "  \"warnings\": [";
   for (std::size_t i = 0; i < scene.warnings.size(); ++i)
-    o << (i ? ", " : "") << jsonString(formatLoc(scene.warnings[i].loc) + scene.warnings[i].message);
+    o << (i ? ", " : "") << jsonQuoted(formatLoc(scene.warnings[i].loc) + scene.warnings[i].message);
   o << "]\n}\n";
   return o.str();
 }

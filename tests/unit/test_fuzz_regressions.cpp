@@ -302,10 +302,11 @@ TEST(FuzzRegressionCsv, JunkAndLargeTablesStayClean) {
   const mgd::CsvTable labels = mgd::parseCsv("t_s,x,label\n0,1,\xfe\xff\n1,2,abc\n", "labels.csv", true);
   ASSERT_EQ(labels.rows.size(), 2u);
   EXPECT_TRUE(std::isnan(labels.rows[1][2]));
-  // A header-only table has no data to compare; decreasing times are an error.
+  // A header-only table has no data to compare; times that turn back are an error (decreasing is a
+  // monotone key, compared as such).
   const mgd::CsvTable header = mgd::parseCsv("t_s,x\n", "h.csv");
   EXPECT_THROW(mgd::compareTables(header, "h.csv", header, "h.csv", {}), mgd::InputError);
-  const mgd::CsvTable back = mgd::parseCsv("t_s,x\n1,1\n0,1\n", "b.csv");
+  const mgd::CsvTable back = mgd::parseCsv("t_s,x\n1,1\n0,1\n2,1\n", "b.csv");
   EXPECT_THROW(mgd::compareTables(back, "b.csv", back, "b.csv", {}), mgd::InputError);
   // 10^5 rows compare against themselves exactly.
   std::string big = "t_s,x,y\n";

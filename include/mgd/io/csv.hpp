@@ -2,7 +2,9 @@
 // renamed so an existing file is replaced only by a complete new one.  Also a small CSV reader.
 #pragma once
 
+#include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mgd/integrate/integrator.hpp"
@@ -24,6 +26,11 @@ std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns = fa
 /// Throws std::runtime_error naming the path on failure.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
+/// renderCsv's text written straight to path (aside and renamed, as writeFileAtomically) without
+/// holding it in memory.  Returns the bytes written.  Throws std::runtime_error.
+std::size_t writeCsvAtomically(const std::string& path, const std::vector<OutputRow>& rows, bool shockColumns = false,
+                               const std::vector<std::string>& columns = {});
+
 /// A table read from a CSV file: header names and numeric rows.
 struct CsvTable {
   std::vector<std::string> columns;
@@ -34,6 +41,38 @@ struct CsvTable {
 /// Parse CSV text with a header row and numeric cells (an empty cell reads as NaN: "no value");
 /// throws InputError (file, line) on bad input.  textCellsAsMissing: a non-numeric cell (a label
 /// column of a data file) also reads as NaN instead of being an error.
+/// A leading UTF-8 byte-order mark is skipped and a line may end in CRLF.
 CsvTable parseCsv(const std::string& text, const std::string& fileName, bool textCellsAsMissing = false);
+
+/// A CSV file read one row at a time, as parseCsv reads it (same errors, BOM and CRLF accepted), in
+/// memory independent of the file's length.
+class CsvReader {
+ public:
+  /// Opens path and reads its header row.  Throws InputError naming the file: cannot be opened, is a
+  /// folder, has no header row or an empty column name.
+  explicit CsvReader(const std::string& path, bool textCellsAsMissing = false);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  const std::vector<std::string>& columns() const { return columns_; }
+  int columnIndex(const std::string& name) const;  ///< -1 if absent
+  /// The next data row into row (resized to columns().size()); false at the end of the file.
+  /// Throws InputError (file, line) on a bad row or a read error.
+  bool next(std::vector<double>& row);
+  int line() const { return line_; }  ///< the line number of the row (or header) last read
+
+ private:
+  bool nextLine(std::string& line);
+  std::string path_;
+  bool textCellsAsMissing_;
+  std::FILE* file_ = nullptr;
+  std::vector<std::string> columns_;
+  std::string buf_, line_text_;
+  std::vector<std::string_view> cells_;
+  std::size_t pos_ = 0;
+  bool eof_ = false;
+  int line_ = 0;
+};
 
 }  // namespace mgd
