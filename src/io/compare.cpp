@@ -534,7 +534,12 @@ CompareResult compareTables(const CsvTable& a, const std::string& nameA, const C
 }
 
 CompareResult compareFiles(const std::string& run, const std::string& reference, const CompareOptions& opt) {
-  const CsvTable b = parseCsv(readTextFile(reference), reference);
+  CsvTable b;  // read row by row: no copy of the whole text beside the table
+  {
+    CsvReader in(reference);
+    b.columns = in.columns();
+    for (std::vector<double> row; in.next(row);) b.rows.push_back(row);
+  }
   FileRows rows(run);
   return compareRows(rows, run, b, reference, opt);
 }
