@@ -120,3 +120,46 @@ if(MGD_PHYSICS_FUZZ_GATE)
   add_test(NAME physics_fuzz.regressions COMMAND $<TARGET_FILE:mgd_physics_fuzz> --replay ${MGD_PHYSICS_FUZZ_CASES})
   set_tests_properties(physics_fuzz.short physics_fuzz.regressions PROPERTIES LABELS physics_fuzz TIMEOUT 600)
 endif()
+
+# Validation (issue 12 items 1-2): every shipped scene without a closed form against an independent
+# reference, reference/independent/SCENE.csv, made by reference/independent/mgref.py (a solver written for
+# the purpose from SPEC.md, sharing no code with the library: implicit steps, Richardson over N, 2N, 4N).
+# Per-column tolerances (reference/independent/tolerances.cmake): 10x mgref's own error estimate, at least
+# 1e-7 of the column's scale.  The regression.* tests above stay as fast regression checks (converged runs
+# of mgdriver itself, reference/converged/); the closed-form scenes are validated by their regression.* tests.
+include(${PROJECT_SOURCE_DIR}/reference/independent/tolerances.cmake)
+foreach(scene copper_uniaxial_strain_1e3 copper_uniaxial_strain_1e5 copper_hemgeos_uniaxial_strain_1e3
+              copper_isentrope_ramp copper_cyclic_tension_compression copper_simple_shear_rotation
+              pmma_uniaxial_strain_1e3 pmma_uniaxial_stress_1e3 pmma_nonlinear_uniaxial_strain_1e3
+              pmma_nonlinear2_uniaxial_stress_1e3 simple_shear_gamma5_plastic_mgeos
+              simple_shear_gamma5_plastic_hemgeos copper_scgl_uniaxial_strain_1e5 tungsten_sl_uniaxial_strain_1e4
+              copper_shock_release copper_hugoniot)
+  add_test(NAME validation.${scene} COMMAND ${MGD_RUN_SCENE} ${scene} reference/independent/${scene}.csv
+           ${MGD_VALIDATION_${scene}})
+  set_tests_properties(validation.${scene} PROPERTIES LABELS validation)
+endforeach()
+# A reshock (shock from a shocked state) of the seed copper with strength, and its release.
+add_test(NAME validation.copper_reshock_release
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/run_path.sh $<TARGET_FILE:mgdriver>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/validation/copper_reshock_release.path
+                 ${PROJECT_SOURCE_DIR}/reference/independent/copper_reshock_release.csv
+                 ${MGD_VALIDATION_copper_reshock_release})
+set_tests_properties(validation.copper_reshock_release PROPERTIES LABELS validation)
+# Shock physics (tests/validation/shock_physics.py, Python 3 stdlib): a hydrodynamic shock, reshock and
+# release against an independent Rankine-Hugoniot solve and a quadrature of the release isentrope; the
+# Hugoniot scene's Us(up) against Marsh (1980) by a chi-square test at the 1 % level.
+find_program(MGD_PYTHON3 python3)
+if(MGD_PYTHON3)
+  add_test(NAME validation.shock_hydro_reshock_release
+           COMMAND ${MGD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/shock_physics.py $<TARGET_FILE:mgdriver>
+                   ${PROJECT_SOURCE_DIR} hydro)
+  add_test(NAME validation.hugoniot_marsh1980_chi2
+           COMMAND ${MGD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/shock_physics.py $<TARGET_FILE:mgdriver>
+                   ${PROJECT_SOURCE_DIR} marsh)
+  # mgref reproduces its committed reference (a coarser run, within its own error estimate): about 10 s.
+  add_test(NAME validation.mgref_reproduces
+           COMMAND ${MGD_PYTHON3} ${PROJECT_SOURCE_DIR}/reference/independent/generate.py --check
+                   copper_uniaxial_strain_1e3)
+  set_tests_properties(validation.shock_hydro_reshock_release validation.hugoniot_marsh1980_chi2
+                       validation.mgref_reproduces PROPERTIES LABELS validation)
+endif()

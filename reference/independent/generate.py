@@ -2,6 +2,7 @@
 """Independent references for the shipped scenes (issue 12 item 1), made by reference/independent/mgref.py
 (shares no code with the library).  Run from the repository root (minutes per scene):
     python3 reference/independent/generate.py [SCENE ...] [--quick]
+    python3 reference/independent/generate.py --check SCENE   # a 4x coarser run against the committed file
 Writes reference/independent/SCENE.csv and appends the error estimate of each column to
 reference/independent/errors.csv.  Each scene below restates its path file (paths/SCENE.path) by hand:
 material constants in the input units, segments, row count."""
@@ -72,6 +73,9 @@ SCENES = {
                                         1.2e-5 / 4000, 0),
     "copper_shock_release": (COPPER, False, 298, 101, [shock(1000), ramp(1e-7, sig={F11: 0.0})], 0.0,
                              1.01e-7 / 2000, 1000),
+    # not a shipped scene: tests/validation/copper_reshock_release.path (issue 12 item 2: a reshock)
+    "copper_reshock_release": (COPPER, False, 298, 101, [shock(500), shock(1000), ramp(1e-7, sig={F11: 0.0})], 0.0,
+                               1.02e-7 / 2000, 1000),
     "copper_hugoniot": (COPPER, False, 298, 121, HUGONIOT, 0.0, 6.56e-7 / 6000, 1000),
 }
 
@@ -110,23 +114,54 @@ def solve(name, refine, quick=False):
     return out, shocky
 
 
+def richardson(name, quick=False):
+    """The scene at N, 2N, 4N steps: (columns, reference rows 2 y(4N) - y(2N), per-row error estimates)."""
+    lv = [solve(name, r, quick) for r in (1, 2, 4)]
+    cols = mgref.COLUMNS + (["Us_m_s", "up_m_s"] if lv[0][1] else [])
+    y1, y2, y4 = (x[0] for x in lv)
+    assert len(y1) == len(y2) == len(y4)
+    ref, est = [], []
+    for a, b, c in zip(y1, y2, y4):
+        r2 = [2 * cc - bb for bb, cc in zip(b, c)]
+        r1 = [2 * bb - aa for aa, bb in zip(a, b)]
+        ref.append([c[0]] + r2[1:])
+        est.append([0.0] + [abs(x - y) if not math.isnan(x) else 0.0 for x, y in zip(r2[1:], r1[1:])])
+    return cols, ref, est
+
+
+def check(name):
+    """Re-run at a 4x coarser step and compare with the committed reference: every value within 3x the
+    coarse run's error estimate plus 1e-9 of the column's range (exit 1 otherwise)."""
+    cols, ref, est = richardson(name, quick=True)
+    import csv
+    with open(os.path.join(HERE, name + ".csv")) as f:
+        com = [[float(v) if v != "" else math.nan for v in row] for row in list(csv.reader(f))[1:]]
+    assert len(com) == len(ref), "row count differs"
+    worst, bad = 0.0, []
+    for j, c in enumerate(cols[1:], 1):
+        vals = [r[j] for r in com if not math.isnan(r[j])]
+        rng = max(vals) - min(vals)
+        emax = max(e[j] for e in est)
+        d = max(abs(a[j] - b[j]) for a, b in zip(ref, com) if not math.isnan(b[j]))
+        allowed = 3 * emax + 1e-9 * rng
+        print("%-9s |coarse - committed| %.2e  coarse error estimate %.2e  allowed %.2e" % (c, d, emax, allowed))
+        if d > allowed:
+            bad.append(c)
+    if bad:
+        print("FAILED: " + ", ".join(bad))
+        return 1
+    return 0
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     quick = "--quick" in sys.argv
+    if "--check" in sys.argv:
+        return max(check(n) for n in args)
     names = args or list(SCENES)
     for name in names:
         t0 = time.time()
-        lv = [solve(name, r, quick) for r in (1, 2, 4)]
-        shocky = lv[0][1]
-        cols = mgref.COLUMNS + (["Us_m_s", "up_m_s"] if shocky else [])
-        y1, y2, y4 = (x[0] for x in lv)
-        assert len(y1) == len(y2) == len(y4)
-        ref, est = [], []
-        for a, b, c in zip(y1, y2, y4):
-            r2 = [2 * cc - bb for bb, cc in zip(b, c)]
-            r1 = [2 * bb - aa for aa, bb in zip(a, b)]
-            ref.append([c[0]] + r2[1:])
-            est.append([0.0] + [abs(x - y) if not math.isnan(x) else 0.0 for x, y in zip(r2[1:], r1[1:])])
+        cols, ref, est = richardson(name, quick)
         fn = os.path.join(HERE, name + ".csv")
         with open(fn, "w") as f:
             f.write(",".join(cols) + "\n")
@@ -147,7 +182,8 @@ def main():
         worst = max((e / rng if rng > 0 else 0.0, c) for c, e, rng in summ)
         print("%s: %d rows, %.0f s, largest error estimate / range %.2e (%s)" %
               (name, len(ref), time.time() - t0, worst[0], worst[1]), flush=True)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
