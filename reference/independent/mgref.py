@@ -460,6 +460,7 @@ def run(m, T0, segments, row_times, omega=0.0, h=None, refine=1):
     t = 0.0
     if row_times and row_times[0] == 0.0:
         rows.append(st.copy())
+    after_shock = False
     for seg in segments:
         if seg["kind"] == "shock_up":
             e = shock_up(m, st, seg["up"], seg["rise"], h["rise_steps"] * refine)
@@ -468,6 +469,7 @@ def run(m, T0, segments, row_times, omega=0.0, h=None, refine=1):
             st = e
             rows.append(st.copy())
             st.Us = None
+            after_shock = True
             continue
         if seg["kind"] == "reset":
             st = State(T0)
@@ -479,6 +481,8 @@ def run(m, T0, segments, row_times, omega=0.0, h=None, refine=1):
         a = t
         for b in marks:  # steps of at most h within each interval between rows
             n = max(1, int(math.ceil((b - a) / h["ramp"] - 1e-9))) * refine
+            if a == t and after_shock:  # the viscoplastic relaxation at a release's start: 100x finer
+                n *= 100
             stops += [a + (b - a) * k / n for k in range(1, n)] + [b]
             a = b
         out = []
@@ -488,6 +492,7 @@ def run(m, T0, segments, row_times, omega=0.0, h=None, refine=1):
         if any(abs(t_end - x) <= 1e-12 * t_end for x in row_times):
             rows.append(out[-1].copy())
         t = t_end
+        after_shock = False
     return rows
 
 
