@@ -481,8 +481,8 @@ def run(m, T0, segments, row_times, omega=0.0, h=None, refine=1):
         a = t
         for b in marks:  # steps of at most h within each interval between rows
             n = max(1, int(math.ceil((b - a) / h["ramp"] - 1e-9))) * refine
-            if a == t and after_shock:  # the viscoplastic relaxation at a release's start: 100x finer
-                n *= 100
+            if after_shock:  # the viscoplastic relaxation at a release's start: finer steps
+                n *= 100 if a - t < 0.01 * seg["dur"] else 20 if a - t < 0.1 * seg["dur"] else 1
             stops += [a + (b - a) * k / n for k in range(1, n)] + [b]
             a = b
         out = []
