@@ -24,7 +24,7 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
   RunReport rep;
   rep.options = options;
   rep.physics = planPhysics(scene, options.columns, options.noSkip);
-  model.setActive(rep.physics.temperature, rep.physics.deviatoric);
+  model.setActive(rep.physics.temperature, rep.physics.deviatoric, rep.physics.reducedState);
   const auto t0 = std::chrono::steady_clock::now();
   rep.result = integ->run(model, scene.path, options);
   for (const auto& d : rep.physics.decisions) rep.result.notes.push_back(d);

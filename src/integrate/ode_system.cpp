@@ -697,13 +697,42 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
   return bad;
 }
 
-std::vector<int> OdeSystem::activeComponents() const {
+std::vector<double> OdeSystem::breakpoints() const {
+  std::vector<double> b;
+  const Segment& seg = plan_.segment();
+  if (seg.kind != SegmentKind::Table) return b;
+  for (double tau : seg.tableTime)
+    if (tau > 0.0 && tau < seg.duration) b.push_back(plan_.tStart() + tau);
+  return b;
+}
+
+std::vector<int> OdeSystem::activeComponents(const double* y0) const {
+  const bool reduce = model_.reducedState();
+  // No heat enters an adiabatic segment (a shock rise's Rayleigh-line energy control is heat): q' = 0.
+  const bool noHeat = reduce && !hasRayleigh_ && plan_.effectiveThermalMode() == ThermalMode::Adiabatic;
+  // On an unrotated Ramp or Hold whose F (start, target, free components) and deviator are diagonal,
+  // D is diagonal and W = 0, so s' (or Be_bar') and the flow direction stay diagonal (SPEC §3.5).
+  bool diagonal = reduce && rot_.rate == 0.0 &&
+                  (plan_.segment().kind == SegmentKind::Ramp || plan_.segment().kind == SegmentKind::Hold);
+  if (diagonal) {
+    for (double t : {plan_.tStart(), plan_.tEnd()}) {
+      const Mat3 F = plan_.Fprescribed(t);
+      diagonal = diagonal && F(0, 1) == 0.0 && F(0, 2) == 0.0 && F(1, 0) == 0.0 && F(1, 2) == 0.0 && F(2, 0) == 0.0 &&
+                 F(2, 1) == 0.0;
+    }
+    for (int c : plan_.freeComponents()) diagonal = diagonal && c / 3 == c % 3;
+    for (int i = 3; i < 6; ++i) diagonal = diagonal && y0[kS + i] == 0.0;
+  }
   std::vector<int> a;
   for (int i = 0; i < size(); ++i) {
     const bool deviatoric = (i >= kS && i < kS + 6) || i == kA || i == kPhi || (i >= kEp && i < kEp + 6);
     if (deviatoric && !model_.deviatoricActive()) continue;
-    if (hyper_ && i >= kEp && i < kEp + 6) continue;  // HEMGEOS: computed from Be_bar
+    // The plastic strain: HEMGEOS computes it from Be_bar; for MGEOS no output reads it (only
+    // nairnCompat's 2015 F, an `incremental` feature, does).
+    if (i >= kEp && i < kEp + 6 && (hyper_ || reduce)) continue;
     if (i == kT && !model_.temperatureActive()) continue;
+    if (i == kQ && noHeat) continue;
+    if (diagonal && i >= kS + 3 && i < kS + 6) continue;
     a.push_back(i);
   }
   return a;

@@ -73,6 +73,11 @@ PhysicsPlan planPhysics(const Scene& scene, const std::vector<std::string>& colu
   } else {
     plan.decisions.push_back("deviatoric response: integrated");
   }
+  plan.reducedState = !noSkip;
+  plan.decisions.push_back(noSkip ? "ODE state: every component (--no-skip)"
+                                  : "ODE state: per segment, without the components no output reads or that stay zero "
+                                    "(plastic strain; heat with no source; off-diagonal deviator on unrotated diagonal "
+                                    "ramps)");
   plan.plasticity = plan.deviatoric && !isElasticOnly(m.hardening);
   if (!noSkip && plan.deviatoric && isElasticOnly(m.hardening))
     plan.decisions.push_back("plasticity: skipped (no hardening law: elastic)");

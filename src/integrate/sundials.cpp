@@ -39,7 +39,7 @@ struct Problem {
   OdeSystem& sys;
   std::vector<int> active;
   mutable std::vector<double> y, yd;
-  Problem(OdeSystem& s, const std::vector<double>& y0) : sys(s), active(s.activeComponents()), y(y0), yd(y0.size(), 0.0) {}
+  Problem(OdeSystem& s, const std::vector<double>& y0) : sys(s), active(s.activeComponents(y0.data())), y(y0), yd(y0.size(), 0.0) {}
   int n() const { return static_cast<int>(active.size()); }
   void expand(const double* z) const {
     for (std::size_t i = 0; i < active.size(); ++i) y[static_cast<std::size_t>(active[i])] = z[i];
@@ -333,6 +333,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   std::vector<double> yGood(pb.y);
   PlasticMode modeGood = sys.mode();
   int rejections = 0, sinceRejection = 0;
+  const std::vector<double> breaks = sys.breakpoints();
+  std::size_t nextBreak = 0;
   double hLast = 1e-6 * (tEnd - tStart);  ///< the last accepted step (what a retry after a failure cuts)
   auto fail = [&](const std::string& why) {
     solver.collect(&stats);
@@ -346,7 +348,9 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   while (t < tEnd - merge) {
     // Land on the next output time (a stop time): every row is an accepted, checked step, never an
     // interpolant (ARKODE's Hermite dense output is far less accurate than its steps).
-    const double tStopNow = (!every && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
+    double tStopNow = (!every && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
+    while (nextBreak < breaks.size() && breaks[nextBreak] <= t + merge) ++nextBreak;
+    if (nextBreak < breaks.size()) tStopNow = std::min(tStopNow, breaks[nextBreak]);
     solver.setStopTime(tStopNow);
     double tr = t;
     const int flag = solver.evolve(tEnd, tr, true);
@@ -426,6 +430,10 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
         if (sinceRejection < kStepsToRelax) solver.setMaxStep(0.0);
         sinceRejection = kStepsToRelax;
       }
+    }
+    if (nextBreak < breaks.size() && std::abs(t - breaks[nextBreak]) <= merge) {
+      solver.store();
+      solver.reinit(t);  // a kink of the prescribed data: restart rather than carry the history across
     }
     if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t));
     if (t > tGood) hLast = t - tGood;

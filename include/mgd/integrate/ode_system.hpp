@@ -116,8 +116,13 @@ class OdeSystem {
   std::optional<InvariantViolation> checkStep(double t0, const double* y0, double t1, const double* y1,
                                               InvariantResiduals& res) const;
 
-  /// The components the integrator carries (the others keep their values: PhysicsPlan skips).
-  std::vector<int> activeComponents() const;
+  /// The components the integrator carries over a segment starting at y0 (the others keep their
+  /// values: PhysicsPlan skips).
+  std::vector<int> activeComponents(const double* y0) const;
+
+  /// Times strictly inside the segment where the prescribed data have a kink (a Table's rows): the
+  /// integrators stop and restart there rather than step across a jump in the rates.
+  std::vector<double> breakpoints() const;
 
   /// Natural scale of each component, for absolute tolerances (atol_i = atol * scale_i).
   std::vector<double> scales() const;

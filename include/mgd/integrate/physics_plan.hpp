@@ -16,6 +16,10 @@ struct PhysicsPlan {
   bool plasticity = true;    ///< yield checks, return map, plastic events
   bool mixedControl = false; ///< stress-controlled F components are solved
   bool shocks = false;       ///< Rankine-Hugoniot jumps
+  /// Continuous integrators: leave out of each segment's ODE the components that no output reads
+  /// (the MGEOS plastic strain) or that provably stay zero over it (the heat without a heat source;
+  /// the off-diagonal deviator on an unrotated Ramp or Hold with diagonal F and deviator).
+  bool reducedState = true;
   std::vector<std::string> columns;    ///< output columns, in CSV order
   std::vector<std::string> decisions;  ///< one line per part: active or skipped, and why
 };

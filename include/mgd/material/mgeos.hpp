@@ -48,10 +48,12 @@ class MGEOSModel {
   PointState initialState() const;
 
   /// Parts of the physics to skip (PhysicsPlan): no T integration, no deviatoric response.
-  void setActive(bool temperature, bool deviatoric) {
+  void setActive(bool temperature, bool deviatoric, bool reducedState = true) {
     temperatureActive_ = temperature;
     deviatoricActive_ = deviatoric;
+    reducedState_ = reducedState;
   }
+  bool reducedState() const { return reducedState_; }  ///< PhysicsPlan::reducedState
   bool temperatureActive() const { return temperatureActive_; }
   bool deviatoricActive() const { return deviatoricActive_; }
 
@@ -66,6 +68,7 @@ class MGEOSModel {
   double etaMax_;
   bool temperatureActive_ = true;
   bool deviatoricActive_ = true;
+  bool reducedState_ = true;
 };
 
 }  // namespace mgd
