@@ -25,6 +25,8 @@ namespace {
 constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
+constexpr double kMixedControlRtolFactor = 0.1;  ///< see integrateSegment
+constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -321,7 +323,11 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   sys.setTolerance(opt.rtol);
   if (sys.selectMode(tStart, y.data())) ++stats.events;
   Problem pb(sys, y);
-  OdeSolver solver(method, pb, tStart, opt.rtol, opt.effectiveAtol());
+  // Under stress control the stresses carry the free F components' error amplified by K0/sigma (a
+  // weak or nearly stress-free state: 100-500x rtol at every rtol, physics-fuzz cases 004 and 009, the
+  // Hugoniot's releases): such segments are integrated kMixedControlRtolFactor tighter.
+  const double tighten = sys.mixedControl() ? kMixedControlRtolFactor : 1.0;
+  OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
   solver.setStopTime(tEnd);
   std::size_t next = 0;
   const double merge = kTimeMerge * D;
@@ -527,6 +533,10 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
       if (!sr.ok) {
         res.ok = false;
         res.failure = segmentLabel(path, k) + ": " + sr.message;
+        // The jump iterates on rises integrated at the path's tolerance: at a loose one they are too
+        // noisy for the iteration to settle.
+        if (opt.rtol >= kLooseRtol && res.failure.find("too loose") == std::string::npos)
+          res.failure += " (the tolerance is too loose for this path; tighten --rtol)";
         return res;
       }
       state = sr.state;

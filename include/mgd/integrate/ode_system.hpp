@@ -80,6 +80,7 @@ class OdeSystem {
   OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation);
 
   int size() const { return kFree + static_cast<int>(plan_.freeComponents().size()); }
+  bool mixedControl() const { return !plan_.freeComponents().empty(); }  ///< stress targets in force
   PlasticMode mode() const { return mode_; }
   /// Back to the mode a saved state was packed in (a rejected step restarts there).
   void restoreMode(PlasticMode m) { mode_ = m; }
