@@ -66,21 +66,24 @@ const std::vector<std::string> kSundials = {"cvode-bdf", "cvode-adams", "arkode-
 // is alpha-dot = sqrt(2/3 D':D') = (2/3)|L11| = 6666.7 /s.  Then seq = A [1 + C ln(alpha-dot/ep0)]
 // above ep0 and A below it (SPEC §3.5).  The transient lasts about (A C/alpha-dot)/(3G) = 2.3e-9 s,
 // 1/4000 of the path.  ep0 = 1, 1e3, 1e5 /s give R = 1.2203, 1.0474, 1.
-TEST(FeatureJohnsonCook, Ep0jcSetsTheRateTermsReference) {
+/// The steady-flow check for ep0 = 1, 1e3, 1e5 /s with `integrator`, to relative tolerance `tol`.
+void checkEp0Closedform(const std::string& integrator, double tol) {
   const double A = 90e6, C = 0.025, rate = 2.0 / 3.0 * 1e4;
   for (double ep0 : {1.0, 1e3, 1e5}) {
     const std::string jc = " hardening JohnsonCook\n Ajc 90\n Bjc 0\n njc 1\n Cjc 0.025\n ep0jc " + fmt(ep0) +
                            "\n Tmjc 1356\n mjc 1.09\n";
-    const auto r = run(copper("48000", jc) + "Path\n Thermal isothermal\n Velgrad 1e-5 L11 -1e4\nDone\n");
+    const auto r = run(copper("48000", jc) + "Path\n Thermal isothermal\n Velgrad 1e-5 L11 -1e4\nDone\n", integrator);
     const double R = rate > ep0 ? 1.0 + C * std::log(rate / ep0) : 1.0;
     ASSERT_GE(r.rows.size(), 2u);
     const auto& s = r.rows.back().state;
     const auto& before = r.rows[r.rows.size() - 2].state;
-    // 1e-7: the flow stays on the surface to ~100 rtol (README "Error control"); the transient is gone.
-    EXPECT_NEAR(seqOf(s) / (A * R), 1.0, 1e-7) << "ep0jc " << ep0;
-    EXPECT_NEAR((s.alpha - before.alpha) / (s.t - before.t) / rate, 1.0, 1e-7) << "ep0jc " << ep0;
+    EXPECT_NEAR(seqOf(s) / (A * R), 1.0, tol) << integrator << ", ep0jc " << ep0;
+    EXPECT_NEAR((s.alpha - before.alpha) / (s.t - before.t) / rate, 1.0, tol) << integrator << ", ep0jc " << ep0;
   }
 }
+
+// 1e-7: the flow stays on the surface to ~100 rtol (README "Error control"); the transient is gone.
+TEST(FeatureJohnsonCook, Ep0jcSetsTheRateTermsReference) { checkEp0Closedform(mgd::kDefaultIntegrator, 1e-7); }
 
 // ------------------------------------------------------------------ Velgrad
 // F(t) = exp(L t) F0 (paths/README.md).  Segment 1: L = a e1(x)e1 + b e1(x)e2 from F0 = I, whose
@@ -586,6 +589,105 @@ TEST(FeatureThermalOverride, PerSegmentModeReplacesThePathsForThatSegment) {
     }
   }
   EXPECT_NEAR(r.rows.back().state.T / (T0 * std::exp(-0.01 * gamma0)), 1.0, 1e-9);
+}
+
+// ------------------------------------------------------------------ found by mutation testing
+// The tests below kill mutants of tools/mutation/mutants.json that the rest of the suite let live
+// (tools/mutation/README.md): each checks a closed form or a symmetry the mutated line would break.
+
+// ep0jc under `incremental`: its return map evaluates sigma_y at the step's rate through the
+// Johnson-Cook rate factor (the continuous integrators invert the law with rateForStress instead, so
+// the test above cannot see a wrong rate factor).  Same steady flow and closed form as above:
+// seq = A [1 + C ln(alpha-dot/ep0)], alpha-dot = (2/3)|L11|.  Kills jc-ep0-dropped.
+// 1e-6: in steady flow the implicit return holds seq = A R(d alpha/dt) a step; the midpoint strain
+// increment 2 tanh(L dt/2) differs from L dt by (L dt)^2/12 ~ 1e-9.
+TEST(FeatureJohnsonCook, Ep0jcSetsTheRateTermsReferenceIncremental) { checkEp0Closedform("incremental", 1e-6); }
+
+// Stress targets under Rotation with a shear stress in the path frame: the frame terms of
+// d/dt (R^T sigma R) are R^T [sigma, Omega] R, zero on the diagonal while the base stress is diagonal
+// (FeatureRotation above), but 2 omega sxy on syy here.  Simple shear F12 with syy = szz = 0 held, one
+// turn about z (and x, y): the rotated run must meet the targets in the rotating frame and equal the
+// unrotated run there (objectivity).  Kills ode-sigma-base-frame.
+TEST(FeatureRotation, ShearStressTargetsApplyInTheRotatingFrame) {
+  const std::string law = " hardening Linear\n yield 120\n Ep 1000\n";
+  const std::string segs = " Output rows 11\n Ramp 1e-4 F12 0.02 syy 0 szz 0\nDone\n";
+  const double rate = 2.0 * std::numbers::pi / 1e-4;
+  const auto b = run(copper("48000", law) + "Path\n" + segs);
+  EXPECT_GT(std::abs(b.rows.back().state.s(0, 1)), 50e6);  // the shear stress the frame terms carry
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto a = run(copper("48000", law) + "Path\n Rotation " + fmt(rate) + " axis " + "xyz"[axis] + "\n" + segs);
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    const mgd::Vec3 n = mgd::Vec3::Unit(axis);
+    for (std::size_t i = 0; i < a.rows.size(); ++i) {
+      const auto& sa = a.rows[i].state;
+      const mgd::Mat3 R = Eigen::AngleAxisd(rate * sa.t, n).toRotationMatrix();
+      const mgd::Mat3 local = R.transpose() * sa.sigma() * R;
+      // 1e3 Pa: 1e-6 of the stress scale, as in FeatureRotation.
+      EXPECT_NEAR(local(1, 1), 0.0, 1e3) << "axis " << axis << ", t = " << sa.t;
+      EXPECT_NEAR(local(2, 2), 0.0, 1e3) << "axis " << axis << ", t = " << sa.t;
+      EXPECT_LT((local - b.rows[i].state.sigma()).cwiseAbs().maxCoeff(), 1e3) << "axis " << axis << ", t = " << sa.t;
+    }
+  }
+}
+
+// Objectivity of `incremental` (Hughes-Winget rotation of the deviator, SPEC §3.5): a uniaxial
+// compression under one turn about z must give, in the rotating frame, the unrotated run's deviator;
+// a wrong-sense rotation mixes sxx and syy by twice the turn (~100 MPa).  What is left is the step's
+// first-order error (the strain and spin increments of a rotating F are taken at the midpoint): 0.044
+// MPa at 10000 steps here, so the checks are < 1e-3 of the yield stress and a 4x smaller difference at
+// 4x the steps.  Kills mg-jaumann-frame.
+TEST(FeatureRotation, IncrementalIsObjective) {
+  const std::string material = copper("48000", " hardening Linear\n yield 120\n Ep 1000\n");
+  const std::string segs = " Output rows 11\n Ramp 1e-4 F11 0.97\nDone\n";
+  const double rate = 2.0 * std::numbers::pi / 1e-4, Y = 120e6;
+  double worst[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    mgd::RunOptions opt;
+    opt.integrator = "incremental";
+    opt.steps = k == 0 ? 10000 : 40000;
+    const auto b = mgd::runScene(mgd::parseScene(material + "Path\n" + segs, "b.path"), opt).result;
+    const auto a =
+        mgd::runScene(mgd::parseScene(material + "Path\n Rotation " + fmt(rate) + " axis z\n" + segs, "a.path"), opt).result;
+    ASSERT_TRUE(a.ok && b.ok);
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    EXPECT_GT(b.rows.back().state.alpha, 1e-3);
+    for (std::size_t i = 0; i < a.rows.size(); ++i) {
+      const auto& sa = a.rows[i].state;
+      const mgd::Mat3 R = Eigen::AngleAxisd(rate * sa.t, mgd::Vec3::UnitZ()).toRotationMatrix();
+      worst[k] = std::max(worst[k], (R.transpose() * sa.s * R - b.rows[i].state.s).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst[0], 1e-3 * Y);
+  EXPECT_NEAR(worst[0] / worst[1], 4.0, 0.5);  // first order in the step
+}
+
+// HEMGEOS plastic strain (the CSV's ep columns): the Hencky measure eps_p = (ln B_bar - ln Be_bar)/2,
+// built here from the row's F and deviator alone.  Uniaxial strain keeps everything diagonal:
+// ln B_bar = ln(J^(-2/3) F_ii^2); Be_bar = J s/G + x I with det Be_bar = 1 (s = G dev(Be_bar)/J), x by
+// Newton on the cubic.  Also, for this proportional loading, sqrt(2/3 eps_p:eps_p) = alpha to the
+// order of the elastic strain times the plastic strain (< 1 %).  Kills he-hencky-half.
+TEST(FeatureHemgeos, PlasticStrainIsHalfTheLogOfBbarOverBeBar) {
+  const double G = 48e9;
+  const auto r = run(copper("48000", " hardening Linear\n yield 120\n Ep 1000\n", "HEMGEOSMaterial") +
+                     "Path\n Output rows 6\n Ramp 1e-4 F11 0.95\nDone\n");
+  const auto& s = r.rows.back().state;
+  ASSERT_GT(s.alpha, 0.01);
+  const double J = s.F.determinant();
+  double d[3], x = 1.0;
+  for (int i = 0; i < 3; ++i) d[i] = J * s.s(i, i) / G;
+  for (int k = 0; k < 50; ++k) {
+    const double g = (d[0] + x) * (d[1] + x) * (d[2] + x) - 1.0;
+    const double dg = (d[1] + x) * (d[2] + x) + (d[0] + x) * (d[2] + x) + (d[0] + x) * (d[1] + x);
+    x -= g / dg;
+  }
+  double norm2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double Bbar = std::pow(J, -2.0 / 3.0) * s.F(i, i) * s.F(i, i);
+    const double ep = 0.5 * (std::log(Bbar) - std::log(d[i] + x));
+    EXPECT_NEAR(s.plasticStrain(i, i), ep, 1e-9) << "component " << i;
+    norm2 += ep * ep;
+  }
+  EXPECT_NEAR(std::sqrt(2.0 / 3.0 * norm2) / s.alpha, 1.0, 1e-2);
 }
 
 }  // namespace
