@@ -9,4 +9,4 @@ cmake -B build-asan -DCMAKE_BUILD_TYPE=Debug -DMGD_WERROR=ON \
 cmake --build build-asan -j2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-asan --output-on-failure -LE bench
+ctest --test-dir build-asan --output-on-failure -LE bench -j2
