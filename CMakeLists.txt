@@ -56,6 +56,7 @@ add_library(mgd
   src/io/csv.cpp
   src/io/compare.cpp
   src/io/provenance.cpp
+  src/io/json.cpp
   src/io/plot.cpp
   src/check.cpp
   src/bench.cpp

@@ -35,6 +35,7 @@ set(MGD_FUZZ_LIBRARY_SOURCES
   ${MGD_ROOT}/src/io/path_parser.cpp
   ${MGD_ROOT}/src/io/csv.cpp
   ${MGD_ROOT}/src/io/compare.cpp
+  ${MGD_ROOT}/src/io/json.cpp
   ${MGD_ROOT}/src/path/path.cpp
   ${MGD_ROOT}/src/thermo/thermal.cpp
   ${MGD_ROOT}/src/hardening/hardening.cpp

@@ -59,10 +59,10 @@ void printStats(const mgd::RunReport& rep) {
   const auto& iv = rep.result.invariants;
   std::fprintf(stderr,
                "invariants (largest residuals): seq over sigma_y %.3g, off the surface while flowing %.3g, alpha "
-               "decrease %.3g, phi decrease %.3g J/kg, plastic increment/allowed %.3g, stress target %.3g; "
-               "steps redone %ld\n",
+               "decrease %.3g, phi decrease %.3g J/kg, plastic increment/allowed %.3g, dissipation mismatch %.3g, stress "
+               "target %.3g; steps redone %ld\n",
                iv.yieldExcess, iv.surfaceDistance, iv.alphaDecrease, iv.dissipationDecrease, iv.plasticJump,
-               iv.stressTarget, iv.rejected);
+               iv.dissipationMismatch, iv.stressTarget, iv.rejected);
   for (const auto& n : rep.result.notes) std::fprintf(stderr, "  %s\n", n.c_str());
 }
 

@@ -30,6 +30,8 @@ constexpr int kControlIterations = 4;
 constexpr double kMeltTheta = 1e-3;
 /// The compression-limit event fires at this fraction of eta_max.
 constexpr double kEtaLimitFraction = 1.0 - 1e-6;
+/// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).
+constexpr double kDissipationSlack = 0.1;
 
 Mat3 fromVoigt(const double* v) {
   Mat3 m;
@@ -126,6 +128,13 @@ PointState OdeSystem::unpack(const double* y, double t) const {
     s.plasticStrain = fromVoigt(y + kEp);
   }
   return s;
+}
+
+double OdeSystem::dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const {
+  const MaterialSpec& m = model_.spec();
+  const double p = model_.eos().pressure(k.J, y[kU]);
+  if (m.taylorQuinney) return *m.taylorQuinney * (k.J / model_.eos().rho0) * vonMises(deviatorOf(y, k));
+  return (k.J / model_.eos().rho0) * flowStress(model_.hardening(), FlowArgs{0.0, flowRate, y[kT], p, k.J});
 }
 
 FlowArgs OdeSystem::flowArgs(const double* y, const Kinematics& k, double rate) const {
@@ -288,11 +297,8 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   r.epdot = hyper_ ? Mat3(Mat3::Zero()) : Mat3(Dp + k.W * fromVoigt(y + kEp) - fromVoigt(y + kEp) * k.W);
   r.adot = usesXi() ? xiDot : adot;
 
-  double phidot = 0.0;
-  if (adot > 0.0 && !melted) {
-    if (m.taylorQuinney) phidot = *m.taylorQuinney * (k.J / rho0) * seq * adot;
-    else phidot = (k.J / rho0) * flowStress(law, FlowArgs{0.0, flowRate, T, p, k.J}) * adot;
-  }
+  // SPEC §3.3: phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot, or beta seq alphaDot (TaylorQuinney).
+  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(y, k, flowRate) * adot : 0.0;
   const double work = (k.J / rho0) * (ddot(s, k.D) - p * k.D.trace());
   double qdot = 0.0;
   double Tdot = 0.0;
@@ -420,12 +426,13 @@ int OdeSystem::rhs(double t, const double* y, double* ydot) const {
 
 // ------------------------------------------------------------------ events and modes
 
-void OdeSystem::setTolerance(double rtol) {
+void OdeSystem::setTolerance(double rtol, double atol) {
   // Yield onset is located at seq = sigma_y (1 + surfaceTol): far below the requested accuracy, far
   // above round-off (a state left on the surface and carried by a rigid spin must not re-fire).
   surfaceTol_ = std::clamp(1e-3 * rtol, 1e-10, 1e-8);
   // The invariants hold to this relative amount after every accepted step.
   invariantTol_ = std::max(kInvariantFactor * rtol, 1e-8);
+  phiNoise_ = 10.0 * atol * scales()[kPhi];
 }
 
 std::vector<ModeEvent> OdeSystem::buildEvents(PlasticMode m) const {
@@ -620,6 +627,7 @@ void InvariantResiduals::merge(const InvariantResiduals& o) {
   alphaDecrease = std::max(alphaDecrease, o.alphaDecrease);
   dissipationDecrease = std::max(dissipationDecrease, o.dissipationDecrease);
   plasticJump = std::max(plasticJump, o.plasticJump);
+  dissipationMismatch = std::max(dissipationMismatch, o.dissipationMismatch);
   stressTarget = std::max(stressTarget, o.stressTarget);
   rejected += o.rejected;
 }
@@ -681,6 +689,21 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
       const double allowed = 10.0 * std::max({rate0, rate1, 0.0}) * (t1 - t0) + eps * std::max(a1, 1e-9);
       const double jump = a1 - a0;
       report("plastic increment within the step's rates", jump > 0.0 ? jump / allowed : 0.0, 1.0, res.plasticJump);
+      // phi' = c alphaDot with c = dissipationPerAlpha > 0, so the step's increments satisfy
+      // dphi = c(tau) dalpha for some tau in the step: dphi / dalpha lies between c at the ends (up to
+      // kDissipationSlack for a c that is not monotone over the step). alpha (carried as xi = alpha^n
+      // for n < 1) and phi are integrated separately, so this catches an alpha that runs ahead of its
+      // own rate (physics-fuzz case 015: alpha 2.3x off at rtol 1e-4 with phi right).
+      const double c0 = dissipationPerAlpha(y0, k0, f0), c1 = dissipationPerAlpha(y1, k1, flowRate);
+      const double dphi = y1[kPhi] - y0[kPhi];
+      const double noise = rtol * std::abs(y1[kPhi]) + phiNoise_;
+      if (jump > 0.0 && c0 > 0.0 && c1 > 0.0) {
+        const double lo = (1.0 - kDissipationSlack) * std::min(c0, c1) * jump - noise;
+        const double hi = (1.0 + kDissipationSlack) * std::max(c0, c1) * jump + noise;
+        const double scale = std::max(c0, c1) * jump + noise;
+        const double off = dphi < lo ? lo - dphi : dphi > hi ? dphi - hi : 0.0;
+        report("dissipation increment matches the plastic increment", off / scale, eps, res.dissipationMismatch);
+      }
     }
   }
   // Stress targets met.

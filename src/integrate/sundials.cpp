@@ -320,7 +320,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   SegmentOutcome out;
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
-  sys.setTolerance(opt.rtol);
+  sys.setTolerance(opt.rtol, opt.effectiveAtol());
   if (sys.selectMode(tStart, y.data())) ++stats.events;
   Problem pb(sys, y);
   // Under stress control the stresses carry the free F components' error amplified by K0/sigma (a

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "mgd/io/lexer.hpp"
-#include "mgd/io/provenance.hpp"
+#include "mgd/io/json.hpp"
 
 namespace mgd {
 

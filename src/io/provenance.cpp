@@ -10,28 +10,6 @@
 
 namespace mgd {
 
-std::string jsonQuoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o + "\"";
-}
-
-
 std::string fnv1a64Hex(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : bytes) {
@@ -80,7 +58,8 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   const InvariantResiduals& iv = r.invariants;
   o << "  \"invariants\": {\"seq_over_sigma_y\": " << iv.yieldExcess << ", \"surface_distance\": " << iv.surfaceDistance
     << ", \"alpha_decrease\": " << iv.alphaDecrease << ", \"phi_decrease_J_kg\": " << iv.dissipationDecrease
-    << ", \"plastic_increment_over_allowed\": " << iv.plasticJump << ", \"stress_target\": " << iv.stressTarget
+    << ", \"plastic_increment_over_allowed\": " << iv.plasticJump
+    << ", \"dissipation_mismatch\": " << iv.dissipationMismatch << ", \"stress_target\": " << iv.stressTarget
     << ", \"steps_redone\": " << iv.rejected << "},\n";
   o << "  \"columns\": [";
   for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonQuoted(rep.physics.columns[i]);

@@ -53,6 +53,9 @@ struct InvariantResiduals {
   double alphaDecrease = 0.0;    ///< max decrease of alpha over a step
   double dissipationDecrease = 0.0;  ///< max decrease of phi over a step, J/kg
   double plasticJump = 0.0;      ///< max of the step's alpha increment over what its end rates allow
+  /// max relative mismatch of the step's phi increment with its alpha increment times the dissipation
+  /// per unit alpha at the step's ends (phi' = c alphaDot: the increments must agree)
+  double dissipationMismatch = 0.0;
   double stressTarget = 0.0;     ///< max |sigma_c - target| / stress scale
   long rejected = 0;             ///< accepted steps rejected by an invariant and redone
   void merge(const InvariantResiduals& o);

@@ -93,7 +93,7 @@ class OdeSystem {
   PointState unpack(const double* y, double t) const;
 
   /// Tolerance the invariants and the surface events are tied to (issue 8): the integrator's rtol.
-  void setTolerance(double rtol);
+  void setTolerance(double rtol, double atol);
   double invariantTolerance() const { return invariantTol_; }
 
   /// Pick the mode for the state y at t (on entry to a segment and after every event); may change y
@@ -160,6 +160,8 @@ class OdeSystem {
   Mat3 elasticTensor(const double* y) const;  ///< HEMGEOS: Be_bar
   double shearModulus(const double* y, const Kinematics& k) const;
   FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
+  /// phi' / alphaDot at (y, k): (J/rho0) sigma_y(0; flowRate, T, p), or beta seq J/rho0 (SPEC §3.3).
+  double dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const;
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
   /// their targets, for the current mode.
@@ -185,6 +187,7 @@ class OdeSystem {
   bool melts_ = false;        ///< the law has a melt threshold (JC) and G > 0
   double surfaceTol_ = 1e-8;  ///< yield onset fires at seq = sigma_y (1 + surfaceTol_)
   double invariantTol_ = 1e-6;
+  double phiNoise_ = 0.0;     ///< J/kg: phi's absolute tolerance, 10x (the integrator's noise on it)
   std::vector<ModeEvent> events_[5];
 };
 

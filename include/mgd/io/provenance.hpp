@@ -5,14 +5,12 @@
 #include <string>
 
 #include "mgd/integrate/driver.hpp"
+#include "mgd/io/json.hpp"
 
 namespace mgd {
 
 /// 64-bit FNV-1a hash of bytes, as 16 hex digits.
 std::string fnv1a64Hex(const std::string& bytes);
-
-/// s as a JSON string literal (quotes, backslashes and control characters escaped).
-std::string jsonQuoted(const std::string& s);
 
 /// mgdriver's version string.
 std::string_view mgdriverVersion();
