@@ -130,11 +130,16 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   return s;
 }
 
-double OdeSystem::dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const {
+double OdeSystem::dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const {
   const MaterialSpec& m = model_.spec();
-  const double p = model_.eos().pressure(k.J, y[kU]);
-  if (m.taylorQuinney) return *m.taylorQuinney * (k.J / model_.eos().rho0) * vonMises(deviatorOf(y, k));
-  return (k.J / model_.eos().rho0) * flowStress(model_.hardening(), FlowArgs{0.0, flowRate, y[kT], p, k.J});
+  if (m.taylorQuinney) return *m.taylorQuinney * (J / model_.eos().rho0) * seq;
+  return (J / model_.eos().rho0) * flowStress(model_.hardening(), FlowArgs{0.0, flowRate, T, p, J});
+}
+
+double OdeSystem::dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const {
+  const bool tq = model_.spec().taylorQuinney.has_value();
+  return dissipationPerAlpha(k.J, y[kT], model_.eos().pressure(k.J, y[kU]), tq ? vonMises(deviatorOf(y, k)) : 0.0,
+                             flowRate);
 }
 
 FlowArgs OdeSystem::flowArgs(const double* y, const Kinematics& k, double rate) const {
@@ -298,7 +303,7 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   r.adot = usesXi() ? xiDot : adot;
 
   // SPEC §3.3: phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot, or beta seq alphaDot (TaylorQuinney).
-  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(y, k, flowRate) * adot : 0.0;
+  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(k.J, T, p, seq, flowRate) * adot : 0.0;
   const double work = (k.J / rho0) * (ddot(s, k.D) - p * k.D.trace());
   double qdot = 0.0;
   double Tdot = 0.0;

@@ -162,6 +162,8 @@ class OdeSystem {
   FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
   /// phi' / alphaDot at (y, k): (J/rho0) sigma_y(0; flowRate, T, p), or beta seq J/rho0 (SPEC §3.3).
   double dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const;
+  /// The same from values the caller already has (the right-hand side: no second EOS or deviator).
+  double dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const;
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
   /// their targets, for the current mode.
