@@ -64,6 +64,10 @@ void printStats(const mgd::RunReport& rep) {
                iv.yieldExcess, iv.surfaceDistance, iv.alphaDecrease, iv.dissipationDecrease, iv.plasticJump,
                iv.dissipationMismatch, iv.stressTarget, iv.rejected);
   for (const auto& n : rep.result.notes) std::fprintf(stderr, "  %s\n", n.c_str());
+  const auto& ev = rep.result.events;
+  std::fprintf(stderr, "events (%zu%s):\n", ev.events.size() + static_cast<std::size_t>(ev.unlisted),
+               ev.unlisted ? (", the first " + std::to_string(ev.events.size()) + " listed").c_str() : "");
+  for (const auto& e : ev.events) std::fprintf(stderr, "  t = %-12.6g s  segment %zu  %s\n", e.t, e.segment + 1, e.name.c_str());
 }
 
 /// Where the wall time of `run` went (measured by the command, from the start to the last file written).

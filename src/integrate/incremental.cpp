@@ -78,6 +78,7 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
       state.t = tSegStart;
       state.F = rot.R(tSegStart);
       up = 0.0;
+      res.events.reset();
     }
     const Mat3 R0 = rot.R(tSegStart);
     const Mat3 Fbase0 = R0.transpose() * state.F;
@@ -87,10 +88,14 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
     if (seg.kind == SegmentKind::Shock) {
       ShockResult sr = shockJump(model, plan, rot, state, up, incrementalRise(model, plan, rot, state, nSeg[k], res.stats));
       if (!sr.ok) return fail(tSegEnd, sr.message);
+      const double alphaAhead = state.alpha;
       state = sr.state;
       state.t = tSegEnd;
       up = sr.up;
       res.rows.push_back({state, k, true, sr.Us, sr.up});
+      res.events.add(tSegEnd, k, "shock");
+      res.events.observe(tSegEnd, k, state.alpha > alphaAhead, model.melted(state.T));
+      res.events.add(tSegEnd, k, "segment end");
       out.takeUpTo(tSegEnd);  // rows inside the rise time are not output: the shock row stands for them
       tSegStart = tSegEnd;
       continue;
@@ -127,11 +132,13 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
       }
       if (!st.ok()) return fail(t1, st.message);
       if (next.alpha > state.alpha) ++res.stats.plasticSteps;
+      res.events.observe(t1, k, next.alpha > state.alpha, model.melted(next.T));
       state = next;
       state.t = t1;
       ++res.stats.steps;
       if (every || out.takeUpTo(t1)) res.rows.push_back({state, k});
     }
+    res.events.add(tSegEnd, k, "segment end");
     tSegStart = tSegEnd;
   }
   res.stepsUsed = res.stats.steps;

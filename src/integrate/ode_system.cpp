@@ -81,11 +81,11 @@ OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const Rig
   rateDependent_ = isRateDependent(law);
   hyper_ = model.spec().type == MaterialType::HEMGEOS;
   hasCap_ = std::isfinite(rateRange(law, FlowArgs{0.0, 0.0, model.Tref(), 0.0, 1.0}).high);
-  if (const auto* jc = std::get_if<JohnsonCookHardening>(&law)) {
-    meltT_ = jc->Tref + (jc->Tm - jc->Tref) * std::pow(1.0 - kMeltTheta, 1.0 / jc->m);
-  }
   plastic_ = !isElasticOnly(law) && model.spec().G > 0.0;
-  melts_ = std::holds_alternative<JohnsonCookHardening>(law) && model.spec().G > 0.0;
+  if (const auto Tmelt = meltOnset(law, kMeltTheta); Tmelt && model.spec().G > 0.0) {
+    meltT_ = *Tmelt;
+    melts_ = true;
+  }
   for (PlasticMode m : {PlasticMode::Elastic, PlasticMode::RateIndependent, PlasticMode::Viscoplastic,
                         PlasticMode::RateCapped, PlasticMode::Melted})
     events_[static_cast<int>(m)] = buildEvents(m);

@@ -128,6 +128,7 @@ class OdeSolver {
     }
     if (LS_) SUNLinSolFree(LS_);
     if (A_) SUNMatDestroy(A_);
+    if (dky_) N_VDestroy(dky_);
     N_VDestroy(abstol_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
@@ -142,6 +143,20 @@ class OdeSolver {
   }
   /// Copy a modified full state back into the integrator's vector.
   void store() { pb_.compress(pb_.y, N_VGetArrayPointer(y_)); }
+
+  /// Whether rows inside a step come from the solver's own interpolant rather than from a step landing on
+  /// them: CVODE's Nordsieck array is the method's own polynomial (CVodeGetDky), as accurate as the steps;
+  /// ARKODE's Hermite dense output is far less accurate than its steps, so ARKODE lands on every row.
+  bool interpolatesRows() const { return isCvode(); }
+  /// The full state at t inside the last step (interpolatesRows() only); y() is left as it was.
+  std::vector<double> at(double t) {
+    if (!dky_) dky_ = N_VNew_Serial(n_, ctx_);
+    CVodeGetDky(mem_, t, 0, dky_);
+    std::vector<double> full(pb_.y);
+    const double* z = N_VGetArrayPointer(dky_);
+    for (std::size_t i = 0; i < pb_.active.size(); ++i) full[static_cast<std::size_t>(pb_.active[i])] = z[i];
+    return full;
+  }
 
   void setStopTime(double t) {
     tStop_ = t;
@@ -286,7 +301,7 @@ class OdeSolver {
   Problem& pb_;
   int n_;
   SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr, abstol_ = nullptr;
+  N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver LS_ = nullptr;
   void* mem_ = nullptr;
@@ -316,12 +331,18 @@ constexpr int kStepsToRelax = 20;
 template <class Emit>
 SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& start, double tStart, double tEnd,
                                 const std::vector<double>& outT, bool every, double D, const RunOptions& opt,
-                                IntegratorStats& stats, InvariantResiduals& inv, Emit&& emit) {
+                                IntegratorStats& stats, InvariantResiduals& inv, EventLog* log, std::size_t seg,
+                                Emit&& emit) {
   SegmentOutcome out;
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
   sys.setTolerance(opt.rtol, opt.effectiveAtol());
   if (sys.selectMode(tStart, y.data())) ++stats.events;
+  auto observe = [&](double t) {
+    if (!log) return;
+    log->observe(t, seg, isFlowing(sys.mode()), sys.mode() == PlasticMode::Melted);
+  };
+  observe(tStart);
   Problem pb(sys, y);
   // Under stress control the stresses carry the free F components' error amplified by K0/sigma (a
   // weak or nearly stress-free state: 100-500x rtol at every rtol, physics-fuzz cases 004 and 009, the
@@ -352,9 +373,12 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     return out;
   };
   while (t < tEnd - merge) {
-    // Land on the next output time (a stop time): every row is an accepted, checked step, never an
-    // interpolant (ARKODE's Hermite dense output is far less accurate than its steps).
-    double tStopNow = (!every && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
+    // ARKODE lands on the next output time (a stop time): each of its rows is an accepted, checked step,
+    // never an interpolant (its Hermite dense output is far less accurate than its steps). CVODE steps
+    // freely and its rows inside a step come from its own interpolating polynomial, so the steps, and the
+    // rows at common times, do not depend on the Output schedule (issue F of #8).
+    const bool landOnRows = !every && !solver.interpolatesRows();
+    double tStopNow = (landOnRows && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
     while (nextBreak < breaks.size() && breaks[nextBreak] <= t + merge) ++nextBreak;
     if (nextBreak < breaks.size()) tStopNow = std::min(tStopNow, breaks[nextBreak]);
     solver.setStopTime(tStopNow);
@@ -411,10 +435,15 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     inv.merge(stepRes);
     rejections = 0;
     if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
-    // The row at a requested time the step landed on.
+    // The rows at requested times within the step (tGood, tr]: the step's end where it landed on one,
+    // else the solver's interpolant (CVODE only; ARKODE lands on every row).
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
         if (std::abs(outT[next] - tr) <= merge) emit(sys.unpack(solver.y(), tr));
+        else if (solver.interpolatesRows()) {
+          const std::vector<double> yRow = solver.at(outT[next]);
+          emit(sys.unpack(yRow.data(), outT[next]));
+        }
         ++next;
       }
     }
@@ -443,9 +472,11 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t));
     if (t > tGood) hLast = t - tGood;
+    if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
     yGood.assign(solver.y(), solver.y() + yGood.size());
     modeGood = sys.mode();
+    observe(t);
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
@@ -500,6 +531,7 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
       state.t = tSegStart;
       state.F = rot.R(tSegStart);
       up = 0.0;
+      res.events.reset();
     }
     const Mat3 R0 = rot.R(tSegStart);
     const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
@@ -523,8 +555,9 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
         RunOptions riseOpt = opt;
         riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);
         riseOpt.atol = std::max(opt.effectiveAtol() * kRiseTolFactor, 1e-16);
+        // (the rise is the jump's construction, not a history: its mode changes are no events)
         const SegmentOutcome o = integrateSegment(method_, sys, ahead, tSegStart, tSegEnd, {}, false, D, riseOpt,
-                                                  res.stats, res.invariants, [](const PointState&) {});
+                                                  res.stats, res.invariants, nullptr, k, [](const PointState&) {});
         if (!o.ok) why = o.message;
         end = o.end;
         return o.ok;
@@ -539,16 +572,21 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
           res.failure += " (the tolerance is too loose for this path; tighten --rtol)";
         return res;
       }
+      const double alphaAhead = state.alpha;
       state = sr.state;
       state.t = tSegEnd;
       up = sr.up;
       res.rows.push_back({state, k, true, sr.Us, sr.up});
+      res.events.add(tSegEnd, k, "shock");
+      res.events.observe(tSegEnd, k, state.alpha > alphaAhead, model.melted(state.T));
+      res.events.add(tSegEnd, k, "segment end");
       out.takeUpTo(tSegEnd);
       tSegStart = tSegEnd;
       continue;
     }
     OdeSystem sys(model, plan, rot);
-    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats, res.invariants,
+    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats,
+                                              res.invariants, &res.events, k,
                                               [&](const PointState& s) { res.rows.push_back({s, k}); });
     if (!o.ok) {
       res.ok = false;
@@ -557,6 +595,7 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
       return res;
     }
     state = o.end;
+    res.events.add(tSegEnd, k, "segment end");
     out.skipBefore(tSegEnd);  // emitted inside the segment
     if (every || out.takeUpTo(tSegEnd)) res.rows.push_back({state, k});
     tSegStart = tSegEnd;

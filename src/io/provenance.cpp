@@ -61,6 +61,14 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
     << ", \"plastic_increment_over_allowed\": " << iv.plasticJump
     << ", \"dissipation_mismatch\": " << iv.dissipationMismatch << ", \"stress_target\": " << iv.stressTarget
     << ", \"steps_redone\": " << iv.rejected << "},\n";
+  o << "  \"events\": [";
+  for (std::size_t i = 0; i < r.events.events.size(); ++i) {
+    const RunEvent& e = r.events.events[i];
+    o << (i ? ", " : "") << "{\"t_s\": " << e.t << ", \"event\": " << jsonQuoted(e.name) << ", \"segment\": " << e.segment + 1
+      << "}";
+  }
+  o << "],\n";
+  o << "  \"events_unlisted\": " << r.events.unlisted << ",\n";
   o << "  \"columns\": [";
   for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonQuoted(rep.physics.columns[i]);
   o << "],\n";

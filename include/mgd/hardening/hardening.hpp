@@ -3,6 +3,7 @@
 // held in one variant so a material names its law in one line and the hot path dispatches statically.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -61,6 +62,15 @@ inline bool isTemperatureDependent(const HardeningLaw& law) {
 }
 inline bool isRateDependent(const HardeningLaw& law) {
   return std::visit([](const auto& l) { return l.rateDependent(); }, law);
+}
+
+/// Melt, an optional capability of a law (one that defines temperatureAtThermalFactor, e.g. JC): the
+/// temperature at which its thermal softening factor has fallen to Theta; none for laws that do not melt.
+inline std::optional<double> meltOnset(const HardeningLaw& law, double Theta) {
+  return std::visit([&](const auto& l) -> std::optional<double> {
+    if constexpr (requires { l.temperatureAtThermalFactor(Theta); }) return l.temperatureAtThermalFactor(Theta);
+    else return std::nullopt;
+  }, law);
 }
 
 /// Shear-modulus ratio G(p, T, J)/G0 (SCGL and SL, notes §3.5; 1 for the other laws).  It scales the

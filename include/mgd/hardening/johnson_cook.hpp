@@ -5,6 +5,7 @@
 //   Theta = 1 - T*^m, T* = (T - Tref)/(Tm - Tref); Theta = 1 for T* <= 0, sigma_y = 0 for T* >= 1 (melt).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct JohnsonCookHardening {
   double xiExponent() const { return (B != 0.0 && n < 1.0) ? n : 0.0; }
   double dFlowStress_dXi(const FlowArgs& a) const { return B * rateFactor(a.alphaRate) * thermalFactor(a.T); }
   static const std::vector<PropertyDef<JohnsonCookHardening>>& properties();
+  /// Melt, a capability (hardening.hpp meltOnset): the temperature at which the thermal factor Theta has
+  /// fallen to `Theta` (Tm at Theta = 0, where sigma_y = 0).
+  double temperatureAtThermalFactor(double Theta) const { return Tref + (Tm - Tref) * std::pow(1.0 - Theta, 1.0 / m); }
   bool rateDependent() const { return C != 0.0; }
   bool temperatureDependent() const { return true; }
   std::string validate() const;

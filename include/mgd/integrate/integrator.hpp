@@ -69,6 +69,31 @@ struct OutputRow {
   double up = 0.0;          ///< particle velocity behind the shock, m/s
 };
 
+/// A change of the material's regime along the path (issue 15 item 5), with its time: listed in the
+/// provenance and by --stats.
+struct RunEvent {
+  double t = 0.0;
+  std::string name;  ///< "yield onset", "unloading", "re-yield", "melt", "solidify", "shock", "segment end"
+  std::size_t segment = 0;  ///< 0-based
+};
+
+/// Turns what an integrator observes after each accepted step (flowing or not, melted or not) into the
+/// run's events.  At most kMaxListed are kept; the rest are counted.
+class EventLog {
+ public:
+  static constexpr std::size_t kMaxListed = 1000;
+  /// The state after an accepted step ending at t in segment seg.
+  void observe(double t, std::size_t seg, bool flowing, bool melted);
+  void add(double t, std::size_t seg, std::string name);
+  /// A Reset: the material starts afresh (its next yield is an onset again).
+  void reset() { flowing_ = melted_ = yielded_ = false; }
+  std::vector<RunEvent> events;
+  long unlisted = 0;
+
+ private:
+  bool flowing_ = false, melted_ = false, yielded_ = false;
+};
+
 struct RunResult {
   bool ok = true;
   std::string failure;                  ///< time, segment and state where the run stopped
@@ -77,6 +102,7 @@ struct RunResult {
   InvariantResiduals invariants;        ///< error-controlled integrators: the largest residuals
   std::string integrator;
   std::vector<std::string> notes;       ///< facts about the result a user must know (provenance)
+  EventLog events;                      ///< yield onset, unloading, melt, shocks, segment ends
   long stepsUsed = 0;
 };
 

@@ -26,6 +26,10 @@ namespace mgd {
 
 enum class PlasticMode { Elastic, RateIndependent, Viscoplastic, RateCapped, Melted };
 std::string_view plasticModeName(PlasticMode m);
+/// The modes in which the material flows plastically (alphaDot > 0).
+inline bool isFlowing(PlasticMode m) {
+  return m == PlasticMode::RateIndependent || m == PlasticMode::Viscoplastic || m == PlasticMode::RateCapped;
+}
 
 /// The events (root functions) of the continuous integrators.  Each mode has a table of them
 /// (OdeSystem::events): a guard g(t, y) whose crossing in `direction` fires the event; the mode's

@@ -44,6 +44,12 @@ class MGEOSModel {
   const HardeningLaw& hardening() const { return law_; }
   double Tref() const { return Tref_; }
 
+  /// At or past the law's melt temperature (sigma_y = 0 there; false for a law that does not melt).
+  bool melted(double T) const {
+    const auto Tm = meltOnset(law_, 0.0);
+    return Tm && spec_.G > 0.0 && T >= *Tm;
+  }
+
   /// Initial state at rest: F = I, sigma = 0, U = 0, T = Tref.
   PointState initialState() const;
 
