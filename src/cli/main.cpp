@@ -529,10 +529,10 @@ int runMain(int argc, char** argv) {
   run->add_option("PATHFILE", pathFile, "path file (material blocks + one Path block)")->required();
   run->add_option("-o,--output", out, "output CSV (default: PATHFILE's name with .csv, in the current folder)");
   bool stats = false;
-  auto* integOpt = run->add_option("--integrator", opt.integrator,
-                  "integrator: cvode-bdf, cvode-adams, arkode-erk, arkode-dirk (SUNDIALS, error "
-                  "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
-      ->capture_default_str();
+  std::string integratorHelp = "integrator:";
+  for (const auto& e : mgd::integratorTable())
+    integratorHelp += std::string("\n  ") + std::string(e.name) + ": " + std::string(e.summary);
+  auto* integOpt = run->add_option("--integrator", opt.integrator, integratorHelp)->capture_default_str();
   run->add_flag("--stats", stats, "print integrator statistics and the physics decisions on stderr");
   bool estimate = false;
   run->add_flag("--estimate-error", estimate,

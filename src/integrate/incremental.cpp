@@ -145,17 +145,34 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
   return res;
 }
 
+const std::vector<IntegratorEntry>& integratorTable() {
+  // The one list of integrators: the CLI's --integrator help and checks, makeIntegrator, the tests'
+  // per-integrator loops and the bench read it.
+  static const std::vector<IntegratorEntry> table = {
+      {"incremental", "NairnMPM's explicit update, fixed steps", false,
+       [](std::string_view) { return std::unique_ptr<Integrator>(new IncrementalIntegrator()); }},
+      {"cvode-bdf", "SUNDIALS CVODE, variable-order BDF (stiff), error controlled", true,
+       [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::CvodeBdf, n)); }},
+      {"cvode-adams", "SUNDIALS CVODE, Adams-Moulton, error controlled", true,
+       [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::CvodeAdams, n)); }},
+      {"arkode-erk", "SUNDIALS ARKODE, explicit Dormand-Prince 5(4), error controlled", true,
+       [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::ArkodeErk, n)); }},
+      {"arkode-dirk", "SUNDIALS ARKODE, diagonally implicit ARK5(4)8L[2]SA, error controlled", true,
+       [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::ArkodeDirk, n)); }},
+  };
+  return table;
+}
+
 std::unique_ptr<Integrator> makeIntegrator(std::string_view name) {
-  if (name == "incremental") return std::make_unique<IncrementalIntegrator>();
-  if (name == "cvode-bdf") return std::make_unique<SundialsIntegrator>(OdeMethod::CvodeBdf);
-  if (name == "cvode-adams") return std::make_unique<SundialsIntegrator>(OdeMethod::CvodeAdams);
-  if (name == "arkode-erk") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeErk);
-  if (name == "arkode-dirk") return std::make_unique<SundialsIntegrator>(OdeMethod::ArkodeDirk);
+  for (const auto& e : integratorTable())
+    if (e.name == name) return e.make(e.name);
   return nullptr;
 }
 
 std::vector<std::string> integratorNames() {
-  return {"incremental", "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk"};
+  std::vector<std::string> names;
+  for (const auto& e : integratorTable()) names.emplace_back(e.name);
+  return names;
 }
 
 }  // namespace mgd

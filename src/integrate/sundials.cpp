@@ -486,16 +486,6 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
 
 }  // namespace
 
-std::string_view SundialsIntegrator::name() const {
-  switch (method_) {
-    case OdeMethod::CvodeBdf: return "cvode-bdf";
-    case OdeMethod::CvodeAdams: return "cvode-adams";
-    case OdeMethod::ArkodeErk: return "arkode-erk";
-    case OdeMethod::ArkodeDirk: return "arkode-dirk";
-  }
-  return "?";
-}
-
 RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
   RunResult res;
   res.integrator = std::string(name());

@@ -113,6 +113,15 @@ class Integrator {
   virtual RunResult run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const = 0;
 };
 
+/// One integrator the CLI offers: its name, a line for the help, whether it is error controlled.
+struct IntegratorEntry {
+  std::string_view name;
+  std::string_view summary;
+  bool errorControlled;
+  std::unique_ptr<Integrator> (*make)(std::string_view name);
+};
+/// The one list of integrators (incremental.cpp).
+const std::vector<IntegratorEntry>& integratorTable();
 /// The integrator of that name, or nullptr.
 std::unique_ptr<Integrator> makeIntegrator(std::string_view name);
 std::vector<std::string> integratorNames();
