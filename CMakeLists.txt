@@ -47,6 +47,7 @@ add_library(mgd
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
   src/integrate/driver.cpp
+  src/integrate/path_driver.cpp
   src/integrate/error_estimate.cpp
   src/integrate/physics_plan.cpp
   src/io/diagnostics.cpp

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mgd/integrate/mixed_control.hpp"
+#include "mgd/integrate/path_driver.hpp"
 #include "mgd/integrate/shock.hpp"
 #include "mgd/integrate/sundials.hpp"
 
@@ -42,72 +43,26 @@ std::vector<long> stepsPerSegment(const PathSpec& path, long N) {
   return n;
 }
 
-RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
-  RunResult res;
-  res.integrator = std::string(name());
-  res.notes.push_back(
-      "incremental: p is computed from U at the start of each step (NairnMPM), so p and U of a row agree to first "
-      "order in the step; the CSV holds the stress the algorithm holds");
-  const double D = path.duration();
-  const long N = opt.steps.value_or(path.steps.value_or(kDefaultSteps));
-  const std::vector<long> nSeg = stepsPerSegment(path, N);
-  OutputSchedule out(path);
-  const bool every = out.every();
-  const std::vector<double>& outT = out.times();
+namespace {
 
-  PointState state = model.initialState();
-  double up = 0.0;  // particle velocity carried from shock to shock
-  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
-  double tSegStart = 0.0;
-  const RigidRotation noRotation;
-  const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
+/// NairnMPM's explicit update (SPEC §5 incremental): a fixed number of steps per segment, shared by
+/// duration, with the requested output times as further step ends.
+class IncrementalAdvancer final : public SegmentAdvancer {
+ public:
+  IncrementalAdvancer(const PathSpec& path, long N) : nSeg_(stepsPerSegment(path, N)) {}
 
-  for (std::size_t k = 0; k < path.segments.size(); ++k) {
-    const Segment& seg = path.segments[k];
-    const double tSegEnd = tSegStart + seg.duration;
-    auto fail = [&](double t, const std::string& why) {
-      std::ostringstream o;
-      o << segmentLabel(path, k) << ", step ending at t = " << t << " s: " << why;
-      res.ok = false;
-      res.failure = o.str();
-      res.stepsUsed = res.stats.steps;
-      return res;
-    };
-    if (seg.kind == SegmentKind::Reset) {
-      state = model.initialState();
-      state.t = tSegStart;
-      state.F = rot.R(tSegStart);
-      up = 0.0;
-      res.events.reset();
-    }
-    const Mat3 R0 = rot.R(tSegStart);
-    const Mat3 Fbase0 = R0.transpose() * state.F;
-    const Mat3 sigBase0 = R0.transpose() * state.sigma() * R0;
-    const SegmentPlan plan(path, k, Fbase0, sigBase0, state.T, tSegStart);
-
-    if (seg.kind == SegmentKind::Shock) {
-      ShockResult sr = shockJump(model, plan, rot, state, up, incrementalRise(model, plan, rot, state, nSeg[k], res.stats));
-      if (!sr.ok) return fail(tSegEnd, sr.message);
-      const double alphaAhead = state.alpha;
-      state = sr.state;
-      state.t = tSegEnd;
-      up = sr.up;
-      res.rows.push_back({state, k, true, sr.Us, sr.up});
-      res.events.add(tSegEnd, k, "shock");
-      res.events.observe(tSegEnd, k, state.alpha > alphaAhead, model.melted(state.T));
-      res.events.add(tSegEnd, k, "segment end");
-      out.takeUpTo(tSegEnd);  // rows inside the rise time are not output: the shock row stands for them
-      tSegStart = tSegEnd;
-      continue;
-    }
-
+  SegmentOutcome advance(const SegmentContext& c, const PointState& start, const Emit& emit) override {
+    SegmentOutcome o;
+    const double D = c.path.duration();
+    const double tSegStart = c.tStart, tSegEnd = c.tEnd, duration = c.path.segments[c.index].duration;
+    const long n = nSeg_[c.index];
     // Step ends: uniform in the segment, plus the requested output times inside it.
     std::vector<double> ends;
-    for (long j = 1; j <= nSeg[k]; ++j)
-      ends.push_back(j == nSeg[k] ? tSegEnd
-                                  : tSegStart + seg.duration * static_cast<double>(j) / static_cast<double>(nSeg[k]));
-    for (std::size_t o = out.next(); o < outT.size() && outT[o] < tSegEnd; ++o)
-      if (outT[o] > tSegStart) ends.push_back(outT[o]);
+    for (long j = 1; j <= n; ++j)
+      ends.push_back(j == n ? tSegEnd : tSegStart + duration * static_cast<double>(j) / static_cast<double>(n));
+    const std::vector<double>& outT = c.out.times();
+    for (std::size_t i = c.out.next(); i < outT.size() && outT[i] < tSegEnd; ++i)
+      if (outT[i] > tSegStart) ends.push_back(outT[i]);
     std::sort(ends.begin(), ends.end());
     std::vector<double> merged;
     for (double t : ends)
@@ -117,31 +72,56 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
       else merged.push_back(tSegEnd);
     }
 
-    MixedControlSolver mixed(model, plan, rot);
-    PointState next;
+    RunResult& res = c.result;
+    MixedControlSolver mixed(c.model, c.plan, c.rotation);
+    PointState state = start, next;
     for (double t1 : merged) {
       const double dt = t1 - state.t;
-      const ThermalStep th = plan.thermalStep(state.t, t1, state.T);
+      const ThermalStep th = c.plan.thermalStep(state.t, t1, state.T);
       StepStatus st;
-      if (plan.freeComponents().empty()) {
-        const Mat3 F1 = rot.R(t1) * plan.Fprescribed(t1);
-        st = model.incrementalStep(state, F1, dt, th, next);
+      if (c.plan.freeComponents().empty()) {
+        const Mat3 F1 = c.rotation.R(t1) * c.plan.Fprescribed(t1);
+        st = c.model.incrementalStep(state, F1, dt, th, next);
         ++res.stats.rhsEvals;
       } else {
         st = mixed.step(state, t1, th, next, res.stats);
       }
-      if (!st.ok()) return fail(t1, st.message);
+      if (!st.ok()) {
+        std::ostringstream m;
+        m << "step ending at t = " << t1 << " s: " << st.message;
+        o.ok = false;
+        o.message = m.str();
+        return o;
+      }
       if (next.alpha > state.alpha) ++res.stats.plasticSteps;
-      res.events.observe(t1, k, next.alpha > state.alpha, model.melted(next.T));
+      res.events.observe(t1, c.index, next.alpha > state.alpha, c.model.melted(next.T));
       state = next;
       state.t = t1;
       ++res.stats.steps;
-      if (every || out.takeUpTo(t1)) res.rows.push_back({state, k});
+      if (t1 < tSegEnd && (c.out.every() || c.out.takeUpTo(t1))) emit(state);
     }
-    res.events.add(tSegEnd, k, "segment end");
-    tSegStart = tSegEnd;
+    o.end = state;
+    return o;
   }
-  res.stepsUsed = res.stats.steps;
+
+  RiseRunner rise(const SegmentContext& c, const PointState& ahead) override {
+    return incrementalRise(c.model, c.plan, c.rotation, ahead, nSeg_[c.index], c.result.stats);
+  }
+
+ private:
+  std::vector<long> nSeg_;
+};
+
+}  // namespace
+
+RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
+  RunResult res;
+  res.integrator = std::string(name());
+  res.notes.push_back(
+      "incremental: p is computed from U at the start of each step (NairnMPM), so p and U of a row agree to first "
+      "order in the step; the CSV holds the stress the algorithm holds");
+  IncrementalAdvancer advancer(path, opt.steps.value_or(path.steps.value_or(kDefaultSteps)));
+  drivePath(model, path, opt, advancer, res);
   return res;
 }
 

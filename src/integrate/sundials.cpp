@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "mgd/integrate/ode_system.hpp"
+#include "mgd/integrate/path_driver.hpp"
 #include "mgd/integrate/shock.hpp"
 
 namespace mgd {
@@ -316,11 +317,6 @@ class OdeSolver {
 /// each accepted step the model's
 /// invariants are checked (OdeSystem::checkStep) and a step that violates one is redone from the last
 /// good state with a smaller maximum step, the mode re-selected there.
-struct SegmentOutcome {
-  bool ok = true;
-  std::string message;
-  PointState end;
-};
 
 /// Consecutive rejections of one step before the run fails, and the factor each cuts hmax by.
 constexpr int kMaxRejections = 25;
@@ -484,6 +480,63 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   return out;
 }
 
+/// The SUNDIALS family's side of the path driver: each segment its own OdeSystem and solver.
+class SundialsAdvancer final : public SegmentAdvancer {
+ public:
+  explicit SundialsAdvancer(OdeMethod method) : method_(method) {}
+
+  SegmentOutcome advance(const SegmentContext& c, const PointState& start, const Emit& emit) override {
+    OdeSystem sys(c.model, c.plan, c.rotation);
+    return integrateSegment(method_, sys, start, c.tStart, c.tEnd, c.out.times(), c.out.every(), c.path.duration(), c.opt,
+                            c.result.stats, c.result.invariants, &c.result.events, c.index, emit);
+  }
+
+  /// The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
+  RiseRunner rise(const SegmentContext& c, const PointState& ahead) override {
+    const Mat3 R0 = c.rotation.R(c.tStart);
+    const Mat3 Fb0 = R0.transpose() * ahead.F;
+    const Mat3 sigB0 = R0.transpose() * ahead.sigma() * R0;
+    const Segment& seg = c.path.segments[c.index];
+    return [this, &c, &seg, ahead, Fb0, sigB0](double J1, const std::optional<RayleighLine>& line, PointState& end,
+                                               std::string& why) {
+      Segment ramp;
+      ramp.kind = SegmentKind::Ramp;
+      ramp.keyword = "Shock";
+      ramp.duration = seg.duration;
+      ramp.Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
+      ramp.thermal = ThermalSpec{};
+      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, c.tStart);
+      OdeSystem sys(c.model, risePlan, c.rotation);
+      if (line) sys.setRayleigh(*line);
+      // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
+      // so the iteration converges well below the requested accuracy.
+      RunOptions riseOpt = c.opt;
+      riseOpt.rtol = std::max(c.opt.rtol * kRiseTolFactor, 1e-13);
+      riseOpt.atol = std::max(c.opt.effectiveAtol() * kRiseTolFactor, 1e-16);
+      // (the rise is the jump's construction, not a history: its mode changes are no events)
+      const SegmentOutcome o = integrateSegment(method_, sys, ahead, c.tStart, c.tEnd, {}, false, c.path.duration(), riseOpt,
+                                                c.result.stats, c.result.invariants, nullptr, c.index,
+                                                [](const PointState&) {});
+      if (!o.ok) why = o.message;
+      end = o.end;
+      return o.ok;
+    };
+  }
+
+  /// The jump iterates on rises integrated at the path's tolerance: at a loose one they are too noisy
+  /// for the iteration to settle.
+  std::string shockAdvice(const std::string& message) const override {
+    return rtol_ >= kLooseRtol && message.find("too loose") == std::string::npos
+               ? " (the tolerance is too loose for this path; tighten --rtol)"
+               : "";
+  }
+  void setRtol(double rtol) { rtol_ = rtol; }
+
+ private:
+  OdeMethod method_;
+  double rtol_ = 0.0;
+};
+
 }  // namespace
 
 RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
@@ -502,95 +555,9 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
                   std::string(name()).c_str(), opt.rtol, opt.effectiveAtol());
     res.notes.push_back(note);
   }
-  const double D = path.duration();
-  OutputSchedule out(path);
-  const bool every = out.every();
-  const std::vector<double>& outT = out.times();
-  const RigidRotation noRotation;
-  const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
-
-  PointState state = model.initialState();
-  double up = 0.0;
-  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
-  double tSegStart = 0.0;
-  for (std::size_t k = 0; k < path.segments.size(); ++k) {
-    const Segment& seg = path.segments[k];
-    const double tSegEnd = tSegStart + seg.duration;
-    if (seg.kind == SegmentKind::Reset) {
-      state = model.initialState();
-      state.t = tSegStart;
-      state.F = rot.R(tSegStart);
-      up = 0.0;
-      res.events.reset();
-    }
-    const Mat3 R0 = rot.R(tSegStart);
-    const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
-    if (seg.kind == SegmentKind::Shock) {
-      // The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
-      const Mat3 Fb0 = R0.transpose() * state.F;
-      const PointState ahead = state;
-      std::vector<std::unique_ptr<Segment>> keep;
-      RiseRunner rise = [&](double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
-        auto ramp = std::make_unique<Segment>();
-        ramp->kind = SegmentKind::Ramp;
-        ramp->keyword = "Shock";
-        ramp->duration = seg.duration;
-        ramp->Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
-        ramp->thermal = ThermalSpec{};
-        const SegmentPlan risePlan(*ramp, path.thermal, Fb0, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
-        OdeSystem sys(model, risePlan, rot);
-        if (line) sys.setRayleigh(*line);
-        // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
-        // so the iteration converges well below the requested accuracy.
-        RunOptions riseOpt = opt;
-        riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);
-        riseOpt.atol = std::max(opt.effectiveAtol() * kRiseTolFactor, 1e-16);
-        // (the rise is the jump's construction, not a history: its mode changes are no events)
-        const SegmentOutcome o = integrateSegment(method_, sys, ahead, tSegStart, tSegEnd, {}, false, D, riseOpt,
-                                                  res.stats, res.invariants, nullptr, k, [](const PointState&) {});
-        if (!o.ok) why = o.message;
-        end = o.end;
-        return o.ok;
-      };
-      const ShockResult sr = shockJump(model, plan, rot, state, up, rise);
-      if (!sr.ok) {
-        res.ok = false;
-        res.failure = segmentLabel(path, k) + ": " + sr.message;
-        // The jump iterates on rises integrated at the path's tolerance: at a loose one they are too
-        // noisy for the iteration to settle.
-        if (opt.rtol >= kLooseRtol && res.failure.find("too loose") == std::string::npos)
-          res.failure += " (the tolerance is too loose for this path; tighten --rtol)";
-        return res;
-      }
-      const double alphaAhead = state.alpha;
-      state = sr.state;
-      state.t = tSegEnd;
-      up = sr.up;
-      res.rows.push_back({state, k, true, sr.Us, sr.up});
-      res.events.add(tSegEnd, k, "shock");
-      res.events.observe(tSegEnd, k, state.alpha > alphaAhead, model.melted(state.T));
-      res.events.add(tSegEnd, k, "segment end");
-      out.takeUpTo(tSegEnd);
-      tSegStart = tSegEnd;
-      continue;
-    }
-    OdeSystem sys(model, plan, rot);
-    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats,
-                                              res.invariants, &res.events, k,
-                                              [&](const PointState& s) { res.rows.push_back({s, k}); });
-    if (!o.ok) {
-      res.ok = false;
-      res.failure = segmentLabel(path, k) + ", " + o.message;
-      res.stepsUsed = res.stats.steps;
-      return res;
-    }
-    state = o.end;
-    res.events.add(tSegEnd, k, "segment end");
-    out.skipBefore(tSegEnd);  // emitted inside the segment
-    if (every || out.takeUpTo(tSegEnd)) res.rows.push_back({state, k});
-    tSegStart = tSegEnd;
-  }
-  res.stepsUsed = res.stats.steps;
+  SundialsAdvancer advancer(method_);
+  advancer.setRtol(opt.rtol);
+  drivePath(model, path, opt, advancer, res);
   return res;
 }
 

@@ -1,0 +1,70 @@
+#include "mgd/integrate/path_driver.hpp"
+
+namespace mgd {
+
+void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt, SegmentAdvancer& advancer,
+               RunResult& res) {
+  OutputSchedule out(path);
+  const bool every = out.every();
+  const RigidRotation noRotation;
+  const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
+
+  PointState state = model.initialState();
+  double up = 0.0;  // particle velocity carried from shock to shock
+  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
+  double tSegStart = 0.0;
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    const Segment& seg = path.segments[k];
+    const double tSegEnd = tSegStart + seg.duration;
+    if (seg.kind == SegmentKind::Reset) {  // SPEC §4: back to the initial state, in the rotated frame
+      state = model.initialState();
+      state.t = tSegStart;
+      state.F = rot.R(tSegStart);
+      up = 0.0;
+      res.events.reset();
+    }
+    // The plan is in the path frame: F and sigma of the start state rotated back by R(tStart)^T.
+    const Mat3 R0 = rot.R(tSegStart);
+    const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
+    const SegmentContext c{model, path, opt, rot, k, plan, tSegStart, tSegEnd, out, res};
+
+    if (seg.kind == SegmentKind::Shock) {
+      // SPEC §3.6: one row, the jump's end state; rows inside the rise time are not output.
+      const ShockResult sr = shockJump(model, plan, rot, state, up, advancer.rise(c, state));
+      if (!sr.ok) {
+        res.ok = false;
+        res.failure = segmentLabel(path, k) + ": " + sr.message + advancer.shockAdvice(sr.message);
+        res.stepsUsed = res.stats.steps;
+        return;
+      }
+      const double alphaAhead = state.alpha;
+      state = sr.state;
+      state.t = tSegEnd;
+      up = sr.up;
+      res.rows.push_back({state, k, true, sr.Us, sr.up});
+      res.events.add(tSegEnd, k, "shock");
+      res.events.observe(tSegEnd, k, state.alpha > alphaAhead, model.melted(state.T));
+      res.events.add(tSegEnd, k, "segment end");
+      out.takeUpTo(tSegEnd);
+      tSegStart = tSegEnd;
+      continue;
+    }
+
+    const SegmentOutcome o = advancer.advance(c, state, [&](const PointState& s) { res.rows.push_back({s, k}); });
+    if (!o.ok) {
+      res.ok = false;
+      res.failure = segmentLabel(path, k) + ", " + o.message;
+      res.stepsUsed = res.stats.steps;
+      return;
+    }
+    state = o.end;
+    state.t = tSegEnd;
+    res.events.add(tSegEnd, k, "segment end");
+    out.skipBefore(tSegEnd);  // emitted inside the segment
+    if (every || out.takeUpTo(tSegEnd)) res.rows.push_back({state, k});
+    tSegStart = tSegEnd;
+  }
+  res.stepsUsed = res.stats.steps;
+}
+
+}  // namespace mgd
