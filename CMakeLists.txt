@@ -16,6 +16,14 @@ if(DEFINED ENV{CI})
 endif()
 option(MGD_WERROR "Treat compiler warnings as errors" ${_mgd_werror_default})
 option(MGD_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The Python module (python/, pybind11): on by default, off in sanitizer builds (an ASan-instrumented
+# extension cannot load into an uninstrumented interpreter).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(_mgd_python_default OFF)
+else()
+  set(_mgd_python_default ON)
+endif()
+option(MGD_PYTHON "Build the Python module mgdriver (needs python3-dev, pybind11-dev; tests: python3-pytest, python3-numpy)" ${_mgd_python_default})
 option(MGD_MPI "Build mgdriver sweep with MPI (members split over ranks; OpenMPI from Debian)" OFF)
 
 include(GNUInstallDirs)
@@ -105,4 +113,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mgdriverConfig.cmake
 if(MGD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# ---------------------------------------------------------------- the Python module
+if(MGD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -238,6 +238,7 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
       try {
         const Scene s = applySweepMember(base, params, members[i]);
         RunReport rep = runScene(s, opt.run);
+        if (opt.onMember) opt.onMember(i, s, rep);
         if (opt.estimateError && rep.result.ok) {
           const ErrorEstimate e = estimateError(s, rep.options, rep);
           if (e.ok) estimate = fmt17(e.overall);

@@ -13,6 +13,8 @@
 
 namespace mgd {
 
+struct RunReport;  // mgd/integrate/driver.hpp
+
 /// --param NAME=START:STOP:COUNT or NAME=v1,v2,...
 struct SweepParam {
   std::string name;
@@ -44,6 +46,9 @@ struct SweepOptions {
   std::string eachDir;       ///< write every member's CSV here (empty: no)
   bool progress = true;      ///< progress on stderr
   bool estimateError = false;  ///< add an error_estimate column (run --estimate-error's overall estimate)
+  /// Called on the member's worker thread after its run (not for a member whose parameters were
+  /// rejected): member index, its scene and report.  The Python module keeps the curves this way.
+  std::function<void(std::size_t, const Scene&, const RunReport&)> onMember;
 };
 
 /// One summary row per member, as CSV lines without the header; index = member.

@@ -34,8 +34,9 @@ HERE = Path(__file__).resolve().parent
 DEFAULT_TREE = HERE.parent.parent
 TARGETS = ["mgdriver", "mgd_tests"]
 # ctest selection: everything but the slow labels; mgref_reproduces runs the independent Python solver
-# only (no library code), so it cannot see a mutant.
-DEFAULT_CTEST = ["-LE", "bench|stress|physics_fuzz", "-E", "mgref_reproduces"]
+# only (no library code), so it cannot see a mutant; the python label's module is not among TARGETS (it
+# would test the unmutated library against the mutated CLI).
+DEFAULT_CTEST = ["-LE", "bench|stress|physics_fuzz|python", "-E", "mgref_reproduces"]
 MARKER = "mutation-active.json"
 
 

@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Sweep the Hugoniot slope S1 and the Johnson-Cook yield stress Ajc of the seed copper in uniaxial strain
+and plot the family of stress-strain curves (longitudinal stress -sxx against the compression 1 - F11).
+
+    PYTHONPATH=build/python /usr/bin/python3 examples/sweep_s1_ajc.py -o sweep_s1_ajc.png
+
+Runs headless (matplotlib's Agg backend); --check exits 1 unless the PNG was written.
+"""
+import argparse
+import os
+import pathlib
+import sys
+
+import matplotlib
+matplotlib.use("Agg")  # headless: no display needed
+import matplotlib.pyplot as plt
+import numpy as np
+
+import mgdriver
+
+HERE = pathlib.Path(__file__).resolve().parent
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--path", default=str(HERE.parent / "paths" / "copper_uniaxial_strain_1e3.path"))
+    ap.add_argument("-o", "--output", default="sweep_s1_ajc.png")
+    ap.add_argument("--s1", default="1.3:1.7:5", help="S1 values, START:STOP:COUNT")
+    ap.add_argument("--ajc", default="60:120:3", help="Ajc values (MPa), START:STOP:COUNT")
+    ap.add_argument("--check", action="store_true", help="exit 1 unless the PNG is written")
+    a = ap.parse_args()
+
+    if os.path.exists(a.output):
+        os.remove(a.output)  # --check must see this run's figure
+    s = mgdriver.sweep(a.path, {"S1": a.s1, "Ajc": a.ajc}, keep_runs=True)
+    if s.failed:
+        print("failed members:", s.columns["reason"][~s.ok], file=sys.stderr)
+        return 1
+    s1_values = np.unique(s.values[:, 0])
+    ajc_values = np.unique(s.values[:, 1])
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(s1_values)))
+    styles = ["-", "--", ":", "-."]
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for (s1, ajc), run in zip(s.values, s.runs):
+        i, j = np.searchsorted(s1_values, s1), np.searchsorted(ajc_values, ajc)
+        ax.plot(1.0 - run["F11"], -run["sxx_MPa"] / 1e3, color=colors[i], ls=styles[j % len(styles)], lw=1.2,
+                label="S1 = %.2f" % s1 if j == 0 else None)
+    for j, ajc in enumerate(ajc_values):
+        ax.plot([], [], color="gray", ls=styles[j % len(styles)], label="Ajc = %g MPa" % ajc)
+    ax.set_xlabel("compression 1 - F11")
+    ax.set_ylabel("longitudinal stress -sxx (GPa)")
+    ax.set_title("Seed copper, uniaxial strain at 1e3 /s: %d members (S1 x Ajc)" % len(s))
+    ax.legend(fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(a.output, dpi=120)
+    print("wrote %s (%d members, peak -sxx %.3g..%.3g GPa)"
+          % (a.output, len(s), s.columns["peak_abs_sxx_MPa"].min() / 1e3, s.columns["peak_abs_sxx_MPa"].max() / 1e3))
+    if a.check and not (os.path.isfile(a.output) and os.path.getsize(a.output) > 10000):
+        print("no PNG written", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
