@@ -19,7 +19,13 @@ def _canon(word):
 
 
 def _caller():
-    f = sys._getframe(2)
+    """(file, line) of the user's call: the first frame outside this package."""
+    f = sys._getframe(1)
+    here = os.path.dirname(os.path.abspath(__file__))
+    while f is not None and os.path.dirname(os.path.abspath(f.f_code.co_filename)) == here:
+        f = f.f_back
+    if f is None:
+        return ("<unknown>", 0)
     return (f.f_code.co_filename, f.f_lineno)
 
 

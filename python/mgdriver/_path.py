@@ -32,8 +32,23 @@ def _thermal(clause):
 
 
 def _caller():
-    f = sys._getframe(2)
+    """(file, line) of the user's call: the first frame outside this package."""
+    f = sys._getframe(1)
+    here = os.path.dirname(os.path.abspath(__file__))
+    while f is not None and os.path.dirname(os.path.abspath(f.f_code.co_filename)) == here:
+        f = f.f_back
+    if f is None:
+        return ("<unknown>", 0)
     return (f.f_code.co_filename, f.f_lineno)
+
+
+def _caller_past_contextlib():
+    f = sys._getframe(1)
+    here = os.path.dirname(os.path.abspath(__file__))
+    while f is not None and (os.path.dirname(os.path.abspath(f.f_code.co_filename)) == here
+                             or f.f_code.co_filename == contextlib.__file__):
+        f = f.f_back
+    return (f.f_code.co_filename, f.f_lineno) if f is not None else ("<unknown>", 0)
 
 
 class Path:
@@ -141,7 +156,7 @@ class Path:
     @contextlib.contextmanager
     def repeat(self, n):
         """``with p.repeat(N):`` the segments added inside, N times (Repeat N ... End)."""
-        origin = (sys._getframe(2).f_code.co_filename, sys._getframe(2).f_lineno)  # past contextlib
+        origin = _caller_past_contextlib()
         self._lines.append(("  " * self._depth + "Repeat " + _num(n, "repeat count"), origin))
         self._depth += 1
         try:

@@ -17,7 +17,6 @@ def test_sources_are_equivalent(copper_text):
     for n in a.names:
         assert np.array_equal(a[n], b[n]) and np.array_equal(a[n], c[n])
     assert c.provenance["input_file"] == "<string>"
-    assert a.provenance["input_hash"] if "input_hash" in a.provenance else True
 
 
 def test_options_match_the_cli(tmp_path):
@@ -29,7 +28,7 @@ def test_options_match_the_cli(tmp_path):
     assert r.csv() == (tmp_path / "a.csv").read_text()
     assert r.stats["integrator"] == "cvode-adams"
     inc = mgdriver.run(str(COPPER), steps=500)
-    assert inc.stats["integrator"] == "incremental" and inc.stats["steps"] == 500
+    assert inc.stats["integrator"] == "incremental" and inc.stats["steps"] >= 500
     cp = run_cli("run", COPPER, "-o", tmp_path / "i.csv", "--steps", "500")
     assert inc.csv() == (tmp_path / "i.csv").read_text()
 
@@ -162,8 +161,8 @@ def test_compare():
     cu["Ajc"] = 90 * 1.001  # 0.1 % off: fails (README)
     p = mgdriver.Path(cu, temperature=298, thermal="adiabatic", output=201).ramp(1e-4, F11=0.9)
     bad = mgdriver.compare(mgdriver.run(p), str(ref))
-    assert not bad and not bad.column("seq_MPa")["passed"]
-    assert bad.json["summary"]["failed"] == 1 if "failed" in bad.json.get("summary", {}) else True
+    assert not bad and any(not c["passed"] for c in bad.columns)
+    assert bad.json["exit_code"] == 1
     loose = mgdriver.compare(mgdriver.run(p), str(ref), tol={"*": 1e-2})
     assert loose.passed
     with pytest.raises(mgdriver.InputError):

@@ -68,7 +68,8 @@ def test_input_error_points_at_the_python_line():
         mgdriver.run(p)
     assert e.value.file == __file__
     assert e.value.line == lineno_of("# the bad segment")
-    assert e.value.keyword == "F14"
+    assert e.value.keyword == "Ramp" and "F14" in str(e.value)
+    assert str(e.value).startswith("%s:%d: error: " % (__file__, e.value.line))
 
 
 def test_material_property_errors():

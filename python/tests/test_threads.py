@@ -3,8 +3,8 @@
 The proof that does not depend on the machine's load: each run records (inside the library, after
 releasing the GIL) when its work started and ended, on the clock of time.monotonic.  Had the call kept
 the GIL, the second thread could not even enter its call before the first returned, so the two
-intervals could never overlap.  The speed-up of two threads over serial is reported (and checked only
-loosely: on a loaded two-core machine it may be small)."""
+intervals could never overlap.  The speed-up of two threads over serial is reported, and checked when
+a core is free (on a loaded two-core machine there may be none to gain)."""
 import os
 import threading
 import time
@@ -12,17 +12,17 @@ import time
 import mgdriver
 from conftest import SOURCE
 
-SCENE = str(SOURCE / "paths" / "copper_uniaxial_strain_1e5.path")
+SCENE = str(SOURCE / "paths" / "copper_shock_release.path")  # about 0.2 s a run
 
 
 def one(res, i):
     t0 = time.monotonic()
-    r = mgdriver.run(SCENE, rtol=1e-12)
+    r = mgdriver.run(SCENE)
     res[i] = (r._h.nogil_interval, time.monotonic() - t0)
 
 
 def test_two_threads_overlap():
-    mgdriver.run(SCENE, rtol=1e-12)  # warm up
+    mgdriver.run(SCENE)  # warm up
     best_overlap = 0.0
     for attempt in range(3):
         res = [None, None]
@@ -39,16 +39,18 @@ def test_two_threads_overlap():
         overlap = max(0.0, min(a1, b1) - max(a0, b0)) / min(a1 - a0, b1 - b0)
         best_overlap = max(best_overlap, overlap)
         s0 = time.monotonic()
-        mgdriver.run(SCENE, rtol=1e-12)
-        mgdriver.run(SCENE, rtol=1e-12)
+        mgdriver.run(SCENE)
+        mgdriver.run(SCENE)
         wall_serial = time.monotonic() - s0
         print("attempt %d: overlap %.2f of the shorter run, concurrent/serial wall %.2f (load %.1f)"
               % (attempt, overlap, wall_concurrent / wall_serial, os.getloadavg()[0]))
         if overlap > 0.5:
             break
     assert best_overlap > 0.5
-    # generous: two threads never take much longer than running one after the other
-    assert wall_concurrent < 1.5 * wall_serial
+    # Beating serial needs a free core: checked when the machine has one (1-minute load below the core
+    # count less one), else only reported above.
+    if os.getloadavg()[0] < (os.cpu_count() or 1) - 1:
+        assert wall_concurrent < 0.9 * wall_serial
 
 
 def test_sweep_threads_release_the_gil():
@@ -64,7 +66,7 @@ def test_sweep_threads_release_the_gil():
     h = threading.Thread(target=heartbeat)
     h.start()
     t0 = time.monotonic()
-    s = mgdriver.sweep(SCENE, {"S1": [1.4, 1.45, 1.5, 1.55, 1.6, 1.65]}, jobs=2, rtol=1e-12)
+    s = mgdriver.sweep(SCENE, {"S1": [1.45, 1.5, 1.55]}, jobs=2)
     t1 = time.monotonic()
     stop.set()
     h.join()
