@@ -41,18 +41,25 @@ def main():
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(s1_values)))
     styles = ["-", "--", ":", "-."]
 
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.8))
     for (s1, ajc), run in zip(s.values, s.runs):
         i, j = np.searchsorted(s1_values, s1), np.searchsorted(ajc_values, ajc)
-        ax.plot(1.0 - run["F11"], -run["sxx_MPa"] / 1e3, color=colors[i], ls=styles[j % len(styles)], lw=1.2,
-                label="S1 = %.2f" % s1 if j == 0 else None)
+        style = dict(color=colors[i], ls=styles[j % len(styles)], lw=1.2)
+        eta = 1.0 - run["F11"]
+        ax.plot(eta, -run["sxx_MPa"] / 1e3, label="S1 = %.2f" % s1 if j == 0 else None, **style)
+        bx.plot(eta, run["seq_MPa"], **style)
     for j, ajc in enumerate(ajc_values):
         ax.plot([], [], color="gray", ls=styles[j % len(styles)], label="Ajc = %g MPa" % ajc)
     ax.set_xlabel("compression 1 - F11")
     ax.set_ylabel("longitudinal stress -sxx (GPa)")
-    ax.set_title("Seed copper, uniaxial strain at 1e3 /s: %d members (S1 x Ajc)" % len(s))
+    ax.set_title("pressure and strength: S1 fans out")
     ax.legend(fontsize=8, ncol=2)
-    ax.grid(alpha=0.3)
+    bx.set_xlabel("compression 1 - F11")
+    bx.set_ylabel("von Mises stress seq (MPa)")
+    bx.set_title("flow stress: Ajc shifts it, S1 hardly")
+    for a_ in (ax, bx):
+        a_.grid(alpha=0.3)
+    fig.suptitle("Seed copper, uniaxial strain at 1e3 /s: %d members (S1 x Ajc)" % len(s))
     fig.tight_layout()
     fig.savefig(a.output, dpi=120)
     print("wrote %s (%d members, peak -sxx %.3g..%.3g GPa)"
