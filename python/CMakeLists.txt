@@ -19,7 +19,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 set(MGD_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
-pybind11_add_module(mgdriver_python MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimisation or stripping (the module is one small file; LTO only slows its link).
+pybind11_add_module(mgdriver_python MODULE NO_EXTRAS src/module.cpp)
 target_link_libraries(mgdriver_python PRIVATE mgd)
 target_compile_options(mgdriver_python PRIVATE ${MGD_WARNINGS})
 set_target_properties(mgdriver_python PROPERTIES OUTPUT_NAME _core

@@ -11,7 +11,7 @@ A *path* argument is a path file (str or os.PathLike), path text (a str holding 
 raises ``RunError`` (time, segment, partial result).  Long calls release the GIL.
 """
 
-from ._errors import InputError, RunError
+from ._errors import InputError, InputWarning, RunError
 from ._api import run, check, sweep, compare, Result, SweepResult, CompareResult
 from ._material import Material
 from ._path import Path
@@ -20,4 +20,4 @@ from . import _core
 __version__ = _core.version()
 
 __all__ = ["run", "check", "sweep", "compare", "Result", "SweepResult", "CompareResult", "Material", "Path",
-           "InputError", "RunError", "__version__"]
+           "InputError", "InputWarning", "RunError", "__version__"]

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _core
 from ._errors import InputError, RunError
-from ._source import as_source, relocate
+from ._source import as_source, relocate, located, warn
 
 
 def _call(src, fn, *args):
@@ -37,12 +37,13 @@ class Result:
     the CLI writes; ``write(file)`` writes it and its provenance sidecar as ``mgdriver run -o file`` does.
     """
 
-    __slots__ = ("_h", "_columns", "_prov")
+    __slots__ = ("_h", "_columns", "_prov", "_src")
 
-    def __init__(self, handle):
+    def __init__(self, handle, src=None):
         self._h = handle
         self._columns = None
         self._prov = None
+        self._src = src
 
     @property
     def ok(self):
@@ -89,7 +90,11 @@ class Result:
 
     @property
     def warnings(self):
-        return list(self._h.warnings())
+        out = []
+        for file, line, msg in self._h.warnings():
+            file, line = located(self._src, file, line)
+            out.append((("%s:%d: " % (file, line)) if file and line else ("%s: " % file if file else ""), msg))
+        return out
 
     def csv(self):
         """The CSV text ``mgdriver run`` writes for this run."""
@@ -113,11 +118,13 @@ _TIME = re.compile(r"\bt = ([-+0-9.eE]+) s")
 _SEGMENT = re.compile(r"\bsegment (\d+)")
 
 
-def _run_error(h):
+def _run_error(h, src):
     msg = h.failure
+    if src is not None and src.origins is not None:  # "(Ramp, line 12)" of generated text -> the Python line
+        msg = re.sub(r"\bline (\d+)\)", lambda m: "%s:%d)" % located(src, src.name, int(m.group(1))), msg)
     t = _TIME.search(msg)
     s = _SEGMENT.search(msg)
-    res = Result(h)
+    res = Result(h, src)
     time = float(t.group(1)) if t else None
     segment = int(s.group(1)) if s else h.last_segment()
     return RunError("run failed: " + msg, time, segment, res)
@@ -138,15 +145,19 @@ def run(path, *, integrator=None, rtol=None, atol=None, steps=None, columns=None
     cols = [] if columns is None else ([columns] if isinstance(columns, str) else list(columns))
     h = _call(src, _core.run, src.source, src.name, src.is_text, integrator or "", _opt(rtol, float),
               _opt(atol, float), _opt(steps, int), cols, bool(no_skip))
+    w = h.warnings()
+    if w:
+        warn(src, w)
     if not h.ok:
-        raise _run_error(h)
-    return Result(h)
+        raise _run_error(h, src)
+    return Result(h, src)
 
 
 def check(path):
-    """Parse and validate a scene as ``mgdriver check`` does; returns its warnings as (where, message)."""
+    """Parse and validate a scene as ``mgdriver check`` does (InputError if it is bad); returns its
+    warnings as (where, message), also issued as InputWarning."""
     src = as_source(path)
-    return list(_call(src, _core.check, src.source, src.name, src.is_text))
+    return warn(src, _call(src, _core.check, src.source, src.name, src.is_text))
 
 
 def _param_spec(name, v):

@@ -15,6 +15,11 @@ class InputError(ValueError):
         self.detail = detail if detail is not None else message
 
 
+class InputWarning(UserWarning):
+    """A warning about the input that does not stop a run (the CLI prints it on stderr), e.g. the
+    deprecated alias S0, or E, nu, alpha that the material ignores.  Issued with warnings.warn."""
+
+
 class RunError(RuntimeError):
     """The integration stopped (the CLI's exit code 1).
 

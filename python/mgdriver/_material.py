@@ -95,7 +95,10 @@ class Material:
             raise InputError("%s:%s: error: %s%s" % (file, line, kw, e.detail), file, line, e.keyword,
                              e.detail) from None
         self._info = blocks[0]
-        self._warnings = warnings
+        self._warnings = []
+        for _, line, msg in warnings:  # (file, line, message) of the block alone -> the line's origin
+            file, n = self._origins[line - 1] if 1 <= line <= len(self._origins) else self._origins[0]
+            self._warnings.append(("%s:%d: " % (file, n), msg))
 
     @property
     def text(self):
@@ -114,6 +117,7 @@ class Material:
 
     @property
     def warnings(self):
+        """The parser's warnings about the block, as (where, message); a run issues them as InputWarning."""
         return list(self._warnings)
 
     def _commands(self, key):

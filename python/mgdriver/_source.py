@@ -2,8 +2,9 @@
 parser's error locations back to where the user wrote the line."""
 
 import os
+import warnings
 
-from ._errors import InputError
+from ._errors import InputError, InputWarning
 
 
 class Source:
@@ -44,3 +45,21 @@ def relocate(err, src):
     kw = "'%s': " % err.keyword if err.keyword else ""
     new = InputError("%s:%s: error: %s%s" % (file, line, kw, err.detail), file, line, err.keyword, err.detail)
     return new
+
+
+def located(src, file, line):
+    """(file, line) of a location in the library's input, re-pointed like relocate."""
+    if src is not None and src.origins is not None and file == src.name and line and 1 <= line <= len(src.origins):
+        return src.origins[line - 1]
+    return file, line
+
+
+def warn(src, triples, stacklevel=3):
+    """The input's warnings, as the CLI prints them, issued as InputWarning; returns (where, message) pairs."""
+    out = []
+    for file, line, msg in triples:
+        file, line = located(src, file, line)
+        where = ("%s:%d: " % (file, line)) if file and line else ("%s: " % file if file else "")
+        out.append((where, msg))
+        warnings.warn(where + "warning: " + msg, InputWarning, stacklevel=stacklevel)
+    return out

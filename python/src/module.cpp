@@ -157,9 +157,10 @@ std::shared_ptr<RunHandle> runScene(const std::string& source, const std::string
   return h;
 }
 
-std::vector<std::pair<std::string, std::string>> sceneWarnings(const mgd::Scene& s) {
-  std::vector<std::pair<std::string, std::string>> w;
-  for (const auto& x : s.warnings) w.emplace_back(mgd::formatLoc(x.loc), x.message);
+/// The input's warnings as (file, line, message); line 0: not from a line.
+std::vector<std::tuple<std::string, int, std::string>> sceneWarnings(const mgd::Scene& s) {
+  std::vector<std::tuple<std::string, int, std::string>> w;
+  for (const auto& x : s.warnings) w.emplace_back(x.loc.file, x.loc.line, x.message);
   return w;
 }
 
@@ -405,7 +406,7 @@ PYBIND11_MODULE(_core, m) {
         py::gil_scoped_release nogil;
         return sceneWarnings(sceneOf(source, name, isText));
       },
-      "Parse and validate a scene; its warnings as (where, message).");
+      "Parse and validate a scene; its warnings as (file, line, message).");
 
   m.def(
       "sweep",
@@ -462,7 +463,7 @@ PYBIND11_MODULE(_core, m) {
           out.append(d);
         }
         py::list w;
-        for (const auto& x : warnings) w.append(py::make_tuple(mgd::formatLoc(x.loc), x.message));
+        for (const auto& x : warnings) w.append(py::make_tuple(x.loc.file, x.loc.line, x.message));
         return py::make_tuple(out, w);
       },
       "The material blocks of a text, parsed and validated.");

@@ -167,3 +167,18 @@ def test_compare():
     assert loose.passed
     with pytest.raises(mgdriver.InputError):
         mgdriver.compare(r, str(ref), tol={"sxx_Mpa": 1e-3})
+
+
+def test_check_and_each(tmp_path, copper_text):
+    assert mgdriver.check(str(COPPER)) == []
+    with pytest.raises(mgdriver.InputError) as e:
+        mgdriver.check(copper_text.replace("Tmjc 1356", "Tmjc 200"))
+    assert e.value.keyword is not None and e.value.line is not None
+    s = mgdriver.sweep(copper_text, {"S1": [1.4, 1.5]}, each=tmp_path / "each")
+    assert s.runs is None
+    files = sorted(p.name for p in (tmp_path / "each").iterdir())
+    assert files == ["member_000000.csv", "member_000001.csv"]
+    cu = mgdriver.Material.from_text(copper_text)
+    cu["S1"] = 1.4
+    one = mgdriver.run(mgdriver.Path(cu, temperature=298, thermal="adiabatic", output=201).ramp(1e-4, F11=0.9))
+    assert (tmp_path / "each" / "member_000000.csv").read_text() == one.csv()

@@ -119,3 +119,26 @@ def test_type_errors():
     with pytest.raises(mgdriver.InputError):
         cu["S1"] = "abc"
     assert cu["S1"] == 1.5
+
+
+def test_input_warnings(copper_text):
+    text = copper_text.replace("  S1 1.5", "  S0 1.5")
+    with pytest.warns(mgdriver.InputWarning, match=r"<string>:5: warning: .*S0"):
+        r = mgdriver.run(text)
+    assert r.warnings and r.warnings[0][0] == "<string>:5: "
+    assert mgdriver.run(copper_text.replace("  S1 1.5", "  S0 1.5").replace("S0", "S1")).warnings == []
+    cu = mgdriver.Material.from_text(copper_text)
+    cu["S0"] = 1.5  # deprecated alias
+    assert cu.warnings[0][0] == "%s:%d: " % (__file__, lineno_of("# deprecated alias"))
+    assert cu["S1"] == 1.5
+
+
+def test_run_error_of_a_python_path_names_the_python_line():
+    cu = mgdriver.Material.from_text(FAIL_TEXT)
+    p = mgdriver.Path(cu, output="every")
+    p.ramp(1e-3, F11=1.2)
+    p.ramp(1e-3, F11=3)  # fails
+    with pytest.raises(mgdriver.RunError) as e:
+        mgdriver.run(p, steps=3)
+    assert e.value.segment == 2
+    assert "segment 2 (Ramp, %s:%d)" % (__file__, lineno_of("# fails")) in str(e.value)
