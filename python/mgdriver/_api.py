@@ -165,7 +165,12 @@ def _param_spec(name, v):
         raise InputError("'params': a parameter name must be a non-empty string", keyword="params",
                          detail="a parameter name must be a non-empty string")
     if isinstance(v, str):
-        return "%s=%s" % (name, v)
+        spec = "%s=%s" % (name, v)
+        try:
+            _core.parse_param(spec)  # as --param reads it; the error names the parameter
+        except InputError as e:
+            raise InputError("params[%r]: %s" % (name, e.detail), keyword=name, detail=e.detail) from None
+        return spec
     vals = np.atleast_1d(np.asarray(v, dtype=float))
     if vals.ndim != 1 or vals.size == 0:
         raise InputError("'%s': expected a list of values or 'START:STOP:COUNT'" % name, keyword=name,

@@ -420,6 +420,8 @@ PYBIND11_MODULE(_core, m) {
       });
 
   m.def("compare", &compareImpl);
+  m.def("parse_param", [](const std::string& spec) { return mgd::parseSweepParam(spec).values; },
+        "The values of one --param NAME=SPEC, as mgdriver sweep reads it.");
 
   m.def(
       "materials",

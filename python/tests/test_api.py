@@ -145,6 +145,9 @@ def test_sweep_lhs_and_errors(tmp_path):
     with pytest.raises(mgdriver.InputError) as e:
         mgdriver.sweep(str(COPPER), {"S11": [1.4]})
     assert e.value.keyword == "S11" and "S1" in str(e.value)
+    with pytest.raises(mgdriver.InputError) as e:
+        mgdriver.sweep(str(COPPER), {"Ajc": "80:100"})
+    assert e.value.keyword == "Ajc" and "START:STOP:COUNT" in str(e.value)
     # a bad value fails its member only
     s = mgdriver.sweep(str(COPPER), {"rho": [8.96, -1.0]})
     assert s.failed == 1 and s.columns["status"].tolist() == ["ok", "failed"] and "rho" in s.columns["reason"][1]
