@@ -55,7 +55,17 @@ def main():
     over = statistics.median(outside)
     print("copper 1e3 /s run: library %.3g ms a call (median of %d)" % (lib * 1e3, a.calls))
     print("per-call overhead (in the same call): %.2f %% of the run  [target <= 5 %%]" % (100 * over / lib))
-    print("mgdriver.run / library loop (medians, interleaved): %.3f"
+    h = r._h  # the Python side alone: a Result over a finished run, its columns, final and stats read
+    py_side = []
+    for _ in range(200):
+        t0 = time.perf_counter()
+        rr = mgdriver.Result(h)
+        _ = rr.columns["sxx_MPa"], rr.final, rr.stats
+        py_side.append(time.perf_counter() - t0)
+    print("  of which the Python side (Result, columns, final, stats): %.2f %%; the rest is releasing and "
+          "re-taking the GIL (thread scheduling: grows with the machine's load, %.1f now)"
+          % (100 * statistics.median(py_side) / lib, os.getloadavg()[0]))
+    print("mgdriver.run / library loop (medians, interleaved; noisy on a loaded machine): %.3f"
           % (statistics.median(py_total) / statistics.median(native)))
 
     # ---------------------------------------------------------------- 2. 400-member sweep
