@@ -4,7 +4,7 @@ The proof that does not depend on the machine's load: each run records (inside t
 releasing the GIL) when its work started and ended, on the clock of time.monotonic.  Had the call kept
 the GIL, the second thread could not even enter its call before the first returned, so the two
 intervals could never overlap.  The speed-up of two threads over serial is reported, and checked when
-a core is free (on a loaded two-core machine there may be none to gain)."""
+the threads got two cores (on a loaded two-core machine there may be none to gain)."""
 import os
 import threading
 import time
@@ -27,12 +27,13 @@ def test_two_threads_overlap():
     for attempt in range(3):
         res = [None, None]
         ts = [threading.Thread(target=one, args=(res, i)) for i in range(2)]
-        w0 = time.monotonic()
+        w0, c0 = time.monotonic(), time.process_time()
         for t in ts:
             t.start()
         for t in ts:
             t.join()
         wall_concurrent = time.monotonic() - w0
+        cores = (time.process_time() - c0) / wall_concurrent  # CPU seconds per second: > 1 is parallel
         (a0, a1), _ = res[0]
         (b0, b1), _ = res[1]
         assert a0 <= a1 and b0 <= b1
@@ -42,14 +43,14 @@ def test_two_threads_overlap():
         mgdriver.run(SCENE)
         mgdriver.run(SCENE)
         wall_serial = time.monotonic() - s0
-        print("attempt %d: overlap %.2f of the shorter run, concurrent/serial wall %.2f (load %.1f)"
-              % (attempt, overlap, wall_concurrent / wall_serial, os.getloadavg()[0]))
+        print("attempt %d: overlap %.2f of the shorter run, %.2f cores busy, concurrent/serial wall %.2f (load %.1f)"
+              % (attempt, overlap, cores, wall_concurrent / wall_serial, os.getloadavg()[0]))
         if overlap > 0.5:
             break
     assert best_overlap > 0.5
-    # Beating serial needs a free core: checked when the machine has one (1-minute load below the core
-    # count less one), else only reported above.
-    if os.getloadavg()[0] < (os.cpu_count() or 1) - 1:
+    # Beating serial needs a second core: when the two threads did get two (CPU time over wall above 1.5,
+    # impossible with the GIL held), the concurrent runs must also take clearly less than serial ones.
+    if cores > 1.5:
         assert wall_concurrent < 0.9 * wall_serial
 
 
