@@ -479,6 +479,22 @@ Table tableOf(const mgd::RunResult& r) {
   return t;
 }
 
+/// The same with p from the row's own (J, U), p = p(J, U) (SPEC §3.1), and the normal stresses s - p: the
+/// consistent state of an `incremental` row.  Its CSV p is from U at the start of the step ending at the
+/// row, and the step ending at an output time can be any fraction of a regular step (output times are
+/// extra step ends), so the lag is not a smooth function of N and defeats the extrapolation (case 016:
+/// incremental's row p ~2.4e-6 off at 1e4, 2e4 and 4e4 steps, while its consistent p converges to the
+/// reference, which the independent solver reference/independent/mgref.py confirms to 3e-10).
+Table consistentTableOf(const mgd::RunResult& r, const mgd::MieGruneisen& eos) {
+  Table t;
+  for (const auto& row : r.rows) {
+    const auto& s = row.state;
+    const double p = eos.pressure(s.J(), s.U);
+    t.push_back({(s.s(0, 0) - p) * 1e-6, (s.s(1, 1) - p) * 1e-6, p * 1e-6, s.U, s.T, s.alpha});
+  }
+  return t;
+}
+
 bool finiteState(const mgd::PointState& s) {
   return s.F.allFinite() && s.s.allFinite() && std::isfinite(s.p) && std::isfinite(s.U) && std::isfinite(s.T) &&
          std::isfinite(s.alpha) && s.Be.allFinite() && std::isfinite(s.q) && std::isfinite(s.phi);
@@ -772,7 +788,9 @@ Result check(const std::string& text, const std::string& name, const std::string
         }
         if (ladder[level].wallSeconds > kIncrementalMaxSeconds) return res;  // too slow for the next level
       }
-      const Table xa = tableOf(ladder[0].result), xb = tableOf(ladder[1].result), xc = tableOf(ladder[2].result);
+      const mgd::MieGruneisen& eos = scene.material().eos;
+      const Table xa = consistentTableOf(ladder[0].result, eos), xb = consistentTableOf(ladder[1].result, eos),
+                  xc = consistentTableOf(ladder[2].result, eos);
       Table xinf = xc;
       for (std::size_t i = 0; i < xinf.size(); ++i)
         for (std::size_t c = 0; c < 6; ++c) xinf[i][c] = 2.0 * xc[i][c] - xb[i][c];
