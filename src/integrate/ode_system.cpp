@@ -206,8 +206,14 @@ double OdeSystem::consistencyRate(PlasticMode mode, double t, const double* y, c
   const double alpha = alphaOf(y);
   const double w = xi ? std::pow(alpha, 1.0 - xiN_) / xiN_ : 1.0;
   const double g0 = gapRate(0.0, 0.0);
-  const double g1 = xi ? gapRate(w, 1.0) : gapRate(1.0, 0.0);
-  const double slope = g1 - g0;  // < 0: flow relaxes the stress faster than it hardens
+  // The slope from a probe rate of the size of the answer (the path's deviatoric strain rate, at least
+  // 1 /s): with a unit probe, g1 - g0 = 3G x 1 /s is lost in g0 = 3G x edot at high rates (physics-fuzz
+  // case 005: edot 4e8 /s, the slope to 6e-8 only, seq noisy by 1e-6 of sigma_y and the step chattering
+  // between the surface invariant's rejections and yield onset).
+  const Mat3 Dd = dev(k.D);
+  const double probe = std::max(std::sqrt(2.0 / 3.0 * ddot(Dd, Dd)), 1.0);
+  const double g1 = xi ? gapRate(w * probe, probe) : gapRate(probe, 0.0);
+  const double slope = (g1 - g0) / probe;  // < 0: flow relaxes the stress faster than it hardens
   if (!(slope < 0.0)) return 0.0;
   const double tau = std::max(kSurfaceRelaxation * (plan_.tEnd() - plan_.tStart()), 1e-300);
   const double drift = (seq - flowStress(law, fa)) / tau;
