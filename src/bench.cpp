@@ -136,8 +136,11 @@ int runSweepBench(const BenchOptions& bo, std::string& log) {
                                             parseSweepParam("Ajc=80:100:" + std::to_string(n))};
     return std::make_pair(params, sweepMembers(params, SweepSampling::Grid, 0, 0));
   };
+  std::ostringstream csv;  // -o: one row per timed sweep
+  csv << "members,jobs,repeats,median_wall_s\n";
   auto timeSweep = [&](int n, int jobs) {
     const auto [params, m] = members(n);
+    std::fprintf(stderr, "bench --sweep: %d members, --jobs %d, %d repeats ...\n", n * n, jobs, bo.repeats);
     std::vector<double> walls;
     for (int r = 0; r < bo.repeats; ++r) {
       SweepOptions so;
@@ -149,6 +152,7 @@ int runSweepBench(const BenchOptions& bo, std::string& log) {
       if (sum.failed) L << "  (" << sum.failed << " members failed)\n";
     }
     std::sort(walls.begin(), walls.end());
+    csv << n * n << "," << jobs << "," << bo.repeats << "," << fmt("%.6g", walls[walls.size() / 2]) << "\n";
     return walls[walls.size() / 2];
   };
   const double t1 = timeSweep(20, 1), t2 = timeSweep(20, 2);
@@ -159,6 +163,10 @@ int runSweepBench(const BenchOptions& bo, std::string& log) {
   L << "  linearity (--jobs 2): 100 members " << fmt("%.3f", a) << " s, 196 members " << fmt("%.3f", b) << " s, 400 members "
     << fmt("%.3f", c) << " s; per member " << fmt("%.2f", a / 100 * 1e3) << ", " << fmt("%.2f", b / 196 * 1e3) << ", "
     << fmt("%.2f", c / 400 * 1e3) << " ms\n";
+  if (bo.outputGiven) {
+    writeFileAtomically(bo.output, csv.str());
+    L << "  wrote " << bo.output << "\n";
+  }
   log = L.str();
   return t1 / t2 >= 1.6 ? 0 : 1;
 }
@@ -178,6 +186,9 @@ int runBench(const BenchOptions& bo, std::string& log) {
   else
     for (int e = 2; e <= 11; ++e) rtolLadder.push_back(std::pow(10.0, -e));  // 1e-12 is the reference
   bool targetOk = true;
+  // --quick: the median of 3 (not 5) repeats per setting.
+  const int repeats = bo.quick ? std::min(bo.repeats, 3) : bo.repeats;
+  const std::size_t runsPerScene = stepsLadder.size() + sundials.size() * rtolLadder.size();
 
   for (const auto& def : benchScenes()) {
     const std::string file = bo.pathsDir + "/" + def.name + ".path";
@@ -217,8 +228,12 @@ int runBench(const BenchOptions& bo, std::string& log) {
     }
     L << def.name << ": reference = " << refNote << "\n";
 
+    std::size_t done = 0;
     auto record = [&](const std::string& integ, const std::string& setting, const RunOptions& o) {
-      const Timed t = timedRun(scene, o, bo.repeats);
+      // progress: one line per setting, so a slow scene (the shock's) shows where it is
+      std::fprintf(stderr, "bench: %s: %s %s (%zu/%zu)\n", def.name.c_str(), integ.c_str(), setting.c_str(), ++done,
+                   runsPerScene);
+      const Timed t = timedRun(scene, o, repeats);
       const double err = t.result.ok ? benchError(tableOf(t.result), ref) : std::numeric_limits<double>::infinity();
       rows.push_back({def.name, integ, setting, err, t.medianWall, t.result.stats.steps, t.result.stats.rhsEvals});
     };
@@ -242,12 +257,14 @@ int runBench(const BenchOptions& bo, std::string& log) {
     const RunOptions dflt;  // the default integrator and tolerances
     RunOptions noskip = dflt;
     noskip.noSkip = true;
-    const Timed ts = timedRun(scene, dflt, bo.repeats), tn = timedRun(scene, noskip, bo.repeats);
+    const Timed ts = timedRun(scene, dflt, repeats), tn = timedRun(scene, noskip, repeats);
     const double diff = benchError(tableOf(ts.result), tableOf(tn.result));
     skipCsv << def.name << ",cvode-bdf," << ts.medianWall << "," << tn.medianWall << "," << tn.medianWall / ts.medianWall
             << "," << diff << "\n";
-    L << "  skip rules: " << fmt("%.3g", tn.medianWall / ts.medianWall) << "x faster than --no-skip, results differ by "
-      << fmt("%.2e", diff) << "\n";
+    const double gain = tn.medianWall / ts.medianWall;
+    L << "  skip rules: " << fmt("%.3g", ts.medianWall * 1e3) << " ms, --no-skip " << fmt("%.3g", tn.medianWall * 1e3)
+      << " ms: " << (gain >= 1.0 ? fmt("%.3g", gain) + "x faster" : fmt("%.3g", 1.0 / gain) + "x slower")
+      << " with the skip rules, results differ by " << fmt("%.2e", diff) << "\n";
   }
 
   // CSV.
@@ -265,6 +282,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
   // Summary: fastest run at error <= 1e-6 per scene and integrator; the speed target on copper.
   L << "\nfastest run with error <= " << fmt("%.0e", kTargetError) << " (median wall time):\n";
   std::map<std::string, double> bestByIntegrator;
+  std::map<std::string, std::string> missedBy;  // the scenes where an integrator has no run at error <= 1e-6
   for (const auto& def : benchScenes()) {
     double bestInc = std::numeric_limits<double>::infinity(), bestSun = bestInc;
     std::string bestSunName;
@@ -275,9 +293,14 @@ int runBench(const BenchOptions& bo, std::string& log) {
     }
     for (const auto& integ : sundials) {
       double b = std::numeric_limits<double>::infinity();
+      bool ran = false;
       for (const auto& r : rows)
-        if (r.scene == def.name && r.integrator == integ && r.error <= kTargetError) b = std::min(b, r.wall_s);
+        if (r.scene == def.name && r.integrator == integ) {
+          ran = true;
+          if (r.error <= kTargetError) b = std::min(b, r.wall_s);
+        }
       bestByIntegrator[integ] += b;
+      if (!std::isfinite(b)) missedBy[integ] += (missedBy[integ].empty() ? "" : ", ") + def.name + (ran ? "" : " (not run)");
     }
     L << "  " << def.name << ": SUNDIALS " << bestSunName << " " << fmt("%.3g", bestSun * 1e3) << " ms; incremental "
       << (std::isfinite(bestInc) ? fmt("%.3g", bestInc * 1e3) + " ms"
@@ -289,8 +312,14 @@ int runBench(const BenchOptions& bo, std::string& log) {
       targetOk = false;
   }
   L << "sum over scenes of each SUNDIALS integrator's fastest run at error <= 1e-6:\n";
-  for (const auto& [integ, t] : bestByIntegrator)
-    L << "  " << integ << ": " << (std::isfinite(t) ? fmt("%.4g", t * 1e3) + " ms" : std::string("does not reach 1e-6 on every scene")) << "\n";
+  for (const auto& [integ, t] : bestByIntegrator) {
+    std::string settings;
+    for (double rt : rtolLadder) settings += (settings.empty() ? "" : ", ") + fmt("%.0e", rt);
+    L << "  " << integ << ": "
+      << (std::isfinite(t) ? fmt("%.4g", t * 1e3) + " ms"
+                           : "no sum: no run at rtol " + settings + " reaches error 1e-6 on " + missedBy[integ])
+      << "\n";
+  }
   // Tolerance proportionality: error / rtol of every run that reported ok (issue 8 item 1).
   auto worstRatio = [&](const std::string& integ, double rt) {
     const std::string setting = fmt("%.0e", rt);

@@ -5,11 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <random>
 #include <sstream>
 #include <thread>
+
+#include <unistd.h>
 
 #include "mgd/integrate/driver.hpp"
 #include "mgd/io/csv.hpp"
@@ -39,6 +42,24 @@ std::string fmt17(double v) {
   return b;
 }
 
+/// The shortest decimal that reads back as v (1.4, not 1.3999999999999999): parameter values.
+std::string fmtShort(double v) {
+  char b[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, v == 0.0 ? 0.0 : v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
+
+/// v rounded to 15 significant digits: START + i (STOP - START)/(COUNT - 1) lands on the decimal a
+/// user means (1.34, not 1.3400000000000001) when it is within round-off of one.
+double snap15(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.15g", v);
+  return std::strtod(b, nullptr);
+}
+
 /// "F11".."F33" for row-major index 0..8 (built without operator+ on temporaries: GCC 12's
 /// -Wrestrict false positive, GCC bug 105329).
 std::string fName(int c) {
@@ -62,10 +83,14 @@ std::string csvQuote(const std::string& s) {
 
 }  // namespace
 
-SweepParam parseSweepParam(const std::string& spec) {
+SweepParam parseSweepParam(const std::string& spec) { return parseSweepParam(spec, SweepSampling::Grid); }
+
+SweepParam parseSweepParam(const std::string& spec, SweepSampling sampling) {
+  const bool lhs = sampling == SweepSampling::LatinHypercube;
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
-    throw InputError({}, "--param", "expected NAME=START:STOP:COUNT or NAME=v1,v2,..., got '" + spec + "'");
+    throw InputError({}, "--param", lhs ? "expected NAME=LO:HI (a range; --count N sets the members), got '" + spec + "'"
+                                        : "expected NAME=START:STOP:COUNT or NAME=v1,v2,..., got '" + spec + "'");
   SweepParam p;
   p.name = spec.substr(0, eq);
   const std::string v = spec.substr(eq + 1);
@@ -74,6 +99,16 @@ SweepParam parseSweepParam(const std::string& spec) {
     std::stringstream ss(v);
     std::string part;
     while (std::getline(ss, part, ':')) parts.push_back(part);
+    if (lhs) {  // a Latin hypercube samples a range; its member count is --count, not a per-parameter COUNT
+      if (parts.size() == 3)
+        throw InputError({}, "--param", "under --sample lhs a parameter is a range NAME=LO:HI and --count N sets the "
+                                        "number of members; drop ':" + parts[2] + "' from '" + spec + "'");
+      if (parts.size() != 2) throw InputError({}, "--param", "expected NAME=LO:HI (--sample lhs) in '" + spec + "'");
+      p.lo = number(parts[0], spec);
+      p.hi = number(parts[1], spec);
+      if (!(p.hi > p.lo)) throw InputError({}, "--param", "the range needs LO < HI in '" + spec + "'");
+      return p;
+    }
     if (parts.size() != 3) throw InputError({}, "--param", "expected START:STOP:COUNT in '" + spec + "'");
     p.lo = number(parts[0], spec);
     p.hi = number(parts[1], spec);
@@ -81,8 +116,12 @@ SweepParam parseSweepParam(const std::string& spec) {
     if (c < 1 || c != std::floor(c) || c > 1e7) throw InputError({}, "--param", "COUNT must be a whole number >= 1 in '" + spec + "'");
     const long n = static_cast<long>(c);
     for (long i = 0; i < n; ++i)
-      p.values.push_back(n == 1 ? p.lo : p.lo + (p.hi - p.lo) * static_cast<double>(i) / static_cast<double>(n - 1));
+      p.values.push_back(n == 1 ? p.lo
+                                : snap15(p.lo + (p.hi - p.lo) * static_cast<double>(i) / static_cast<double>(n - 1)));
   } else {
+    if (lhs)
+      throw InputError({}, "--param", "a value list cannot be Latin-hypercube sampled (it is not a range): give "
+                                      "NAME=LO:HI, or use --sample grid for the values '" + spec + "'");
     std::stringstream ss(v);
     std::string part;
     while (std::getline(ss, part, ',')) p.values.push_back(number(part, spec));
@@ -173,6 +212,8 @@ Scene applySweepMember(const Scene& base, const std::vector<SweepParam>& params,
       if (iequals(what, "duration")) {
         if (!(v > 0.0)) throw InputError({}, name, "a duration must be > 0 s");
         seg.duration = v;
+        seg.rateForm = Segment::RateForm::None;  // a duration given replaces one from a rate or target
+        seg.untilComponent = -1;
         continue;
       }
       if (iequals(what, "shock")) {
@@ -201,6 +242,7 @@ Scene applySweepMember(const Scene& base, const std::vector<SweepParam>& params,
                                      suggestion(name, sweepParameterNames(s)));
   }
   if (mat) validateMaterial(*mat);
+  resolveRateDurations(s);  // a changed target changes the duration of a Ramp by rate
   validateScene(s);
   return s;
 }
@@ -215,7 +257,12 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
   for (const auto& p : params) h += "," + p.name;
   h += ",status,reason";
   for (std::size_t c = 0; c < nState; ++c) h += "," + cols[c];
-  h += ",peak_abs_sxx_MPa,peak_p_MPa,peak_T_K,final_alpha,wall_s";
+  h += ",peak_abs_sxx_MPa,peak_p_MPa,peak_T_K,final_alpha";
+  // Each shock's Us and up (Us_m_s_1, up_m_s_1, ... in path order): a Hugoniot from a sweep.
+  std::size_t nShocks = 0;
+  for (const auto& seg : base.path.segments) nShocks += seg.kind == SegmentKind::Shock ? 1 : 0;
+  for (std::size_t k = 1; k <= nShocks; ++k) h += ",Us_m_s_" + std::to_string(k) + ",up_m_s_" + std::to_string(k);
+  h += ",wall_s";
   if (opt.estimateError) h += ",error_estimate";
   sum.header = h;
   sum.rows.assign(members.size(), std::string());
@@ -224,14 +271,17 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
     for (std::size_t i = 0; i < members.size(); ++i) mine.push_back(i);
   if (!opt.eachDir.empty()) std::filesystem::create_directories(opt.eachDir);
 
+  std::vector<char> okOf(members.size(), 0);  // per member, by its one worker: 0 no file, 1 ok, 2 partial
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<long> failed{0};
   std::mutex progressMutex;
+  const bool tty = ::isatty(::fileno(stderr)) == 1;
+  auto lastLine = std::chrono::steady_clock::now();
   auto worker = [&]() {
     for (std::size_t w = next++; w < mine.size(); w = next++) {
       const std::size_t i = mine[w];
       std::string row = std::to_string(i);
-      for (double v : members[i]) cell(row, fmt17(v));
+      for (double v : members[i]) cell(row, fmtShort(v));
       const auto t0 = std::chrono::steady_clock::now();
       std::string status = "ok", reason, estimate;
       RunResult res;
@@ -248,6 +298,7 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
           char name[64];
           std::snprintf(name, sizeof name, "/member_%06zu%s.csv", i, res.ok ? "" : ".partial");
           writeFileAtomically(opt.eachDir + name, renderCsv(res.rows, s.path.hasShocks(), rep.physics.columns));
+          okOf[i] = res.ok ? 1 : 2;
         }
       } catch (const std::exception& e) {
         status = "failed";
@@ -269,6 +320,14 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
       } else {
         for (std::size_t c = 0; c < nState + 4; ++c) row += ",";
       }
+      std::size_t shocksSeen = 0;  // a failed member leaves the shocks it did not reach empty
+      for (const auto& r : res.rows)
+        if (r.shock && shocksSeen < nShocks) {
+          cell(row, fmt17(r.Us));
+          cell(row, fmt17(r.up));
+          ++shocksSeen;
+        }
+      for (; shocksSeen < nShocks; ++shocksSeen) row += ",,";
       char wb[32];
       std::snprintf(wb, sizeof wb, ",%.6g", wall);
       row += wb;
@@ -278,8 +337,14 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
       const std::size_t d = ++done;
       if (opt.progress && (d % 10 == 0 || d == mine.size())) {
         std::lock_guard<std::mutex> lock(progressMutex);
-        std::fprintf(stderr, "\rsweep: %zu/%zu members done", d, mine.size());
-        if (d == mine.size()) std::fprintf(stderr, "\n");
+        if (tty) {  // one line redrawn in place
+          std::fprintf(stderr, "\rsweep: %zu/%zu members done", d, mine.size());
+          if (d == mine.size()) std::fprintf(stderr, "\n");
+        } else if (d == mine.size() || std::chrono::steady_clock::now() - lastLine > std::chrono::seconds(5)) {
+          // a log: whole lines, at most one per 5 s and the last
+          std::fprintf(stderr, "sweep: %zu/%zu members done\n", d, mine.size());
+          lastLine = std::chrono::steady_clock::now();
+        }
       }
     }
   };
@@ -290,6 +355,26 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
   worker();
   for (auto& t : pool) t.join();
   sum.failed = failed;
+  if (!opt.eachDir.empty()) {
+    // DIR/members.csv: which file holds which member and its parameter values (`plot DIR` overlays
+    // them with a legend of the values).  Under MPI each rank lists its own: members.partK.csv, K its
+    // first member.
+    std::string index = "member,file,status";
+    for (const auto& p : params) cell(index, p.name);
+    index += '\n';
+    for (std::size_t i : mine) {
+      char name[80];
+      if (okOf[i] == 0) std::snprintf(name, sizeof name, "%zu,,failed", i);  // failed before any row
+      else std::snprintf(name, sizeof name, "%zu,member_%06zu%s.csv,%s", i, i, okOf[i] == 1 ? "" : ".partial",
+                         okOf[i] == 1 ? "ok" : "failed");
+      index += name;
+      for (double v : members[i]) cell(index, fmtShort(v));
+      index += '\n';
+    }
+    const std::string file = mine.size() == members.size() ? "/members.csv"
+                                                           : "/members.part" + std::to_string(mine.front()) + ".csv";
+    writeFileAtomically(opt.eachDir + file, index);
+  }
   return sum;
 }
 

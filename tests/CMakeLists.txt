@@ -38,6 +38,10 @@ foreach(path ${MGD_SHIPPED_SCENES})
   add_test(NAME verify.${scene} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_scene.sh $<TARGET_FILE:mgdriver>
            ${PROJECT_SOURCE_DIR} ${scene})
 endforeach()
+# Everyday use (issue 15): the material library checked and run (materials/), Include and
+# MGD_MATERIAL_PATH, rates, the friction points, domain warnings, sweeps of shocks, the sweep overlay plot.
+add_test(NAME materials.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_materials.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.everyday COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_everyday.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_verify_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes

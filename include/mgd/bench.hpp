@@ -14,8 +14,9 @@ struct BenchOptions {
   std::string pathsDir = "paths";  ///< where the shipped scenes are
   std::string output = "bench.csv";
   std::string plotDir;             ///< work-precision SVGs (empty: next to the output)
-  bool quick = false;              ///< 3 settings per integrator (ctest)
+  bool quick = false;              ///< 3 settings per integrator, median of 3 repeats (ctest)
   int repeats = 5;
+  bool outputGiven = false;        ///< -o given: bench --sweep writes its timings there too
 };
 
 struct BenchRow {

@@ -20,10 +20,13 @@ struct SweepParam {
   double lo = 0.0, hi = 0.0;    ///< range (lhs)
 };
 
-/// Parse one --param; throws InputError naming the option.
-SweepParam parseSweepParam(const std::string& spec);
-
 enum class SweepSampling { Grid, LatinHypercube };
+
+/// Parse one --param; throws InputError naming the option.  Grid: NAME=START:STOP:COUNT (values
+/// rounded to 15 significant digits) or NAME=v1,v2,...; Latin hypercube: NAME=LO:HI only (the member
+/// count is --count; a COUNT or a value list is an error rather than quietly ignored or taken as a range).
+SweepParam parseSweepParam(const std::string& spec, SweepSampling sampling);
+SweepParam parseSweepParam(const std::string& spec);  ///< grid
 
 /// Member parameter values: grid = product (last parameter fastest); lhs = `count` members, one per
 /// stratum of every range, strata permuted with std::mt19937_64(seed).

@@ -34,6 +34,11 @@ constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
 
+bool knownIntegrator(const std::string& name) {
+  const auto names = mgd::integratorNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 void printWarnings(const mgd::Scene& s) {
   for (const auto& w : s.warnings) std::cerr << mgd::formatLoc(w.loc) << "warning: " << w.message << "\n";
 }
@@ -119,10 +124,14 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   if (estimate && rep.result.ok) rep.errorEstimate = mgd::estimateError(scene, rep.options, rep);
   if (stats) printStats(rep);
   const std::string prov = mgd::provenancePathFor(out);
+  // Where the result leaves the model's domain (warnings, not errors): the path's targets, then the rows.
+  std::vector<mgd::Warning> domain = mgd::pathDomainWarnings(scene);
+  for (auto& w : mgd::resultDomainWarnings(scene, rep.result.rows)) domain.push_back(std::move(w));
   if (!rep.result.ok) {
     const std::string partial = partialPathFor(out);
     mgd::writeCsvAtomically(partial, rep.result.rows, scene.path.hasShocks(), rep.physics.columns);
-    mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial));
+    mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial, domain));
+    for (const auto& w : domain) std::cerr << mgd::formatLoc(w.loc) << "warning: " << w.message << "\n";
     std::cerr << "mgdriver: run failed: " << rep.result.failure << "\n"
               << "mgdriver: the " << rep.result.rows.size() << " rows computed until then are in '" << partial
               << "'; '" << out << "' was not written\n";
@@ -132,9 +141,10 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   const auto w0 = std::chrono::steady_clock::now();
   tm.bytes = mgd::writeCsvAtomically(out, rep.result.rows, scene.path.hasShocks(), rep.physics.columns);
   tm.writeSeconds = since(w0);
-  mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out));
+  mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out, domain));
   tm.wallSeconds = since(t0);
   printSummary(rep, out, tm);
+  for (const auto& w : domain) std::printf("warning: %s%s\n", mgd::formatLoc(w.loc).c_str(), w.message.c_str());
   return kExitOk;
 }
 
@@ -404,11 +414,13 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
 #endif
   const mgd::Scene scene = mgd::loadScene(c.pathFile);
   if (rank == 0) printWarnings(scene);
-  std::vector<mgd::SweepParam> params;
-  for (const auto& p : c.params) params.push_back(mgd::parseSweepParam(p));
   const bool lhs = c.sample == "lhs";
   if (!lhs && c.sample != "grid")
     throw mgd::InputError({}, "--sample", "expected grid or lhs, got '" + c.sample + "'");
+  if (!lhs && c.count > 0) throw mgd::InputError({}, "--count", "goes with --sample lhs (a grid's size is the product of the COUNTs)");
+  std::vector<mgd::SweepParam> params;
+  for (const auto& p : c.params)
+    params.push_back(mgd::parseSweepParam(p, lhs ? mgd::SweepSampling::LatinHypercube : mgd::SweepSampling::Grid));
   if (lhs && c.count < 1) throw mgd::InputError({}, "--count", "--sample lhs needs --count N >= 1");
   const auto members = mgd::sweepMembers(params, lhs ? mgd::SweepSampling::LatinHypercube : mgd::SweepSampling::Grid,
                                          c.count, c.seed);
@@ -591,15 +603,17 @@ int runMain(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "Work-precision report of every integrator on the bench scenes");
   mgd::BenchOptions benchOpt;
   bench->add_option("-o,--output", benchOpt.output, "bench CSV")->capture_default_str();
-  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator (about 20 s)");
+  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator, median of 3 repeats");
   bool sweepBench = false;
-  bench->add_flag("--sweep", sweepBench, "instead: the sweep scaling bench (400 members, 1 vs 2 threads)");
+  bench->add_flag("--sweep", sweepBench, "instead: the sweep scaling bench (400 members, 1 vs 2 threads); with -o "
+                                        "its timings as CSV (members, jobs, repeats, median_wall_s)");
   bench->add_option("--paths", benchOpt.pathsDir, "folder of the shipped scenes (default: ./paths, else the source tree's)");
   bench->add_option("--plots", benchOpt.plotDir, "folder for the work-precision SVGs (default: next to the CSV)");
 
   auto* plot = app.add_subcommand("plot", "Draw a run's columns over its reference into an SVG (needs gnuplot-nox)");
   std::string plotRun, plotRef, plotOut, plotPreset = "stress-strain";
-  plot->add_option("RUN", plotRun, "run CSV")->required();
+  plot->add_option("RUN", plotRun, "run CSV, or a sweep's --each folder: every member overlaid, the legend giving its "
+                                   "swept values (from the folder's members.csv)")->required();
   plot->add_option("REFERENCE", plotRef, "reference CSV (optional; e.g. reference/converged/SCENE.csv)");
   plot->add_option("--preset", plotPreset, "stress-strain, p-J, T-t or Us-up (Us-up draws the Marsh 1980 points "
                                            "given as REFERENCE reference/hugoniot/copper_marsh1980.csv)")
@@ -659,6 +673,18 @@ int runMain(int argc, char** argv) {
   verify->add_flag("--no-lagged-pressure", vc.notLagged, "the rows are consistent states (override the provenance)")
       ->excludes(lagFlag);
 
+  // An unknown first word is an unknown subcommand (CLI11 alone says only "A subcommand is required").
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const auto* sc : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sc->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      std::cerr << "mgdriver: error: unknown subcommand '" << argv[1] << "'" << mgd::suggestion(argv[1], names)
+                << "; expected one of " << list << " (mgdriver --help)\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -675,6 +701,18 @@ int runMain(int argc, char** argv) {
   try {
     if (steps > 0) opt.steps = steps;
     opt.integratorGiven = integOpt->count() > 0;
+    if ((*run || *sweep) && !knownIntegrator(opt.integrator)) {
+      std::string list;
+      for (const auto& n : mgd::integratorNames()) list += (list.empty() ? "" : ", ") + n;
+      throw mgd::InputError({}, "--integrator", "unknown integrator '" + opt.integrator + "'" +
+                                                    mgd::suggestion(opt.integrator, mgd::integratorNames()) +
+                                                    "; expected one of " + list);
+    }
+    if (steps > 0 && opt.integratorGiven && opt.integrator != "incremental")
+      throw mgd::InputError({}, "--steps",
+                            "sets the step count of --integrator incremental (the fixed-step scheme) only; " +
+                                opt.integrator + " chooses its own steps from --rtol and --atol (drop --steps, or "
+                                                 "use --integrator incremental)");
     if (steps > 0 && !opt.integratorGiven) {  // --steps means the fixed-step scheme
       opt.integrator = "incremental";
       opt.integratorGiven = true;
@@ -686,18 +724,24 @@ int runMain(int argc, char** argv) {
     if (*bench) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
         benchOpt.pathsDir = std::string(MGD_SOURCE_DIR) + "/paths";
+      benchOpt.outputGiven = bench->count("-o") > 0;
       std::string log;
       const int rc = sweepBench ? mgd::runSweepBench(benchOpt, log) : mgd::runBench(benchOpt, log);
       std::cout << log;
       return rc == 0 ? kExitOk : kExitFailed;
     }
     if (*plot) {
+      std::error_code dirEc;
+      const bool sweepDir = std::filesystem::is_directory(plotRun, dirEc);  // a sweep's --each folder
       if (plotOut.empty()) {
-        const std::string stem = plotRun.size() > 4 && plotRun.substr(plotRun.size() - 4) == ".csv"
-                                     ? plotRun.substr(0, plotRun.size() - 4) : plotRun;
+        std::string stem = plotRun.size() > 4 && plotRun.substr(plotRun.size() - 4) == ".csv"
+                               ? plotRun.substr(0, plotRun.size() - 4) : plotRun;
+        while (sweepDir && stem.size() > 1 && stem.back() == '/') stem.pop_back();  // each/ -> each.PRESET.svg
         plotOut = stem + "." + (plotX.empty() ? plotPreset : plotY + "-" + plotX) + ".svg";
       }
       try {
+        const std::string sweepFolder = sweepDir ? plotRun : std::string{};
+        if (sweepDir) plotRun = mgd::firstSweepMemberFile(sweepFolder);
         mgd::PlotSpec spec;
         if (!plotX.empty() || !plotY.empty()) {
           if (plotX.empty() || plotY.empty()) throw std::invalid_argument("--x and --y go together");
@@ -711,16 +755,19 @@ int runMain(int argc, char** argv) {
             r.xColumn = plotX;
             r.yColumn = plotY;
             r.style = mgd::PlotSeries::Style::Points;
+            r.title = "reference: " + std::filesystem::path(plotRef).stem().string();
             spec.series.push_back(r);
           }
           mgd::PlotSeries ours;
           ours.file = plotRun;
           ours.xColumn = plotX;
           ours.yColumn = plotY;
+          ours.title = "run: " + std::filesystem::path(plotRun).stem().string();  // never the reference's name
           spec.series.push_back(ours);
         } else {
           spec = mgd::presetPlot(plotPreset, plotRun, plotRef, plotOut);
         }
+        if (sweepDir) spec = mgd::sweepOverlayPlot(sweepFolder, spec);
         const std::string warnings = mgd::renderPlot(spec);
         if (!warnings.empty()) std::cerr << warnings;
       } catch (const std::invalid_argument& e) {

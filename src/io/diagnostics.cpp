@@ -50,6 +50,12 @@ std::string nearestWord(std::string_view word, const std::vector<std::string>& c
   // Keywords are short: no suggestion for long words (the edit distance is quadratic in the length).
   constexpr std::size_t kMaxWord = 64;
   if (word.size() > kMaxWord) return {};
+  // A name written without its unit suffix ('sxx' for 'sxx_MPa', 'p' for 'p_MPa'): the edit distance
+  // is the suffix's length, too far for the rule below, but the intent is plain.
+  if (!word.empty())
+    for (const auto& c : candidates)
+      if (c.size() > word.size() + 1 && c[word.size()] == '_' && iequals(std::string_view(c).substr(0, word.size()), word))
+        return c;
   std::string best;
   std::size_t bestD = std::string::npos;
   const std::size_t limit0 = std::max<std::size_t>(2, word.size() / 3);

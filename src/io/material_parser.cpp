@@ -222,11 +222,15 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
             throw InputError(c.loc, c.keyword,
                              "the " + std::string(h.name) + " law is not available in this version of mgdriver");
         }
-      if (!known || !makeHardening(law, m.hardening))
+      if (!known || !makeHardening(law, m.hardening)) {
+        std::string expected;  // every law hardeningNames() knows, so the list cannot fall behind
+        const auto& all = hardeningNames();
+        for (std::size_t h = 0; h < all.size(); ++h)
+          expected += std::string(h == 0 ? "" : h + 1 == all.size() ? " or " : ", ") + std::string(all[h].name) +
+                      " (" + std::to_string(all[h].number) + ")";
         throw InputError(c.loc, c.keyword,
-                         "unknown hardening law '" + law +
-                             "'; expected Linear (1), Nonlinear (2), JohnsonCook (3) or Nonlinear2 (6)" +
-                             suggestion(law, names));
+                         "unknown hardening law '" + law + "'; expected " + expected + suggestion(law, names));
+      }
       hardeningSeen = true;
       continue;
     }

@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cmath>
 #include <sstream>
+#include <cstdlib>
+#include <filesystem>
 
 #include "mgd/units.hpp"
 
@@ -22,10 +24,13 @@ const std::vector<std::pair<std::string, std::string>>& pathHelp() {
       {"Steps", "Steps N: incremental step count for the whole path (default 10000; --steps overrides)"},
       {"Output", "Output every | Output rows N | Output times t1 t2 ...: which states become CSV rows"},
       {"Rotation", "Rotation RATE [axis x|y|z]: superpose a rigid rotation at RATE rad/s on the whole path"},
-      {"Ramp", "Ramp DURATION {Fij v | sij v} [thermal MODE [v]]: F components linear in time to targets; "
-               "a Cauchy stress target sij (MPa) frees the matching F component (mixed control)"},
+      {"Ramp", "Ramp DURATION|rate R|erate R {Fij v | sij v} [thermal MODE [v]]: F components linear in time to "
+               "targets; a Cauchy stress target sij (MPa) frees the matching F component (mixed control); 'rate R' "
+               "takes the duration a true strain rate R (1/s) needs, 'erate R' an engineering rate"},
       {"Hold", "Hold DURATION {sij v} [thermal MODE [v]]: F fixed for a time (stress targets free components)"},
-      {"Velgrad", "Velgrad DURATION Lij v ... [thermal MODE [v]]: constant velocity gradient L (1/s)"},
+      {"Velgrad", "Velgrad DURATION|until Fij V  Lij v ... [thermal MODE [v]]: constant velocity gradient L (1/s) "
+                  "for DURATION s, or until F component Fij reaches V"},
+      {"Include", "Include \"FILE\": read FILE's commands here (relative to this file, else MGD_MATERIAL_PATH)"},
       {"Shock", "Shock eta V | up V | stress V [rise T]: Rankine-Hugoniot jump in uniaxial strain along x to a "
                 "compression eta, particle velocity up (m/s) or longitudinal stress (MPa), over rise time T (s)"},
       {"Table", "Table FILE.csv [thermal MODE [v]]: F(t) (and T(t)) from a CSV with columns t_s, Fij..., T_K"},
@@ -193,6 +198,25 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
     }
     s.duration = s.tableTime.back();
     a = 1;
+  } else if (s.kind == SegmentKind::Ramp && !c.args.empty() &&
+             (iequals(c.args[0].text, "rate") || iequals(c.args[0].text, "erate"))) {
+    // 'Ramp rate R Fij V': the duration a constant true strain rate R takes from the start F to the
+    // targets; 'Ramp erate R ...': at the engineering rate R = |dFij/dt| (resolveRateDurations).
+    s.rateForm = iequals(c.args[0].text, "rate") ? Segment::RateForm::True : Segment::RateForm::Engineering;
+    if (c.args.size() < 2) throw InputError(c.loc, kw, "'" + c.args[0].text + "' needs a strain rate (1/s)");
+    s.rate = parseNumber(c.args[1], c, "the strain rate (1/s)");
+    if (!(s.rate > 0.0)) throw InputError(c.loc, kw, "the strain rate must be > 0 /s (the targets give the direction)");
+    s.duration = 1.0;  // until resolved
+    a = 2;
+  } else if (s.kind == SegmentKind::Velgrad && !c.args.empty() && iequals(c.args[0].text, "until")) {
+    // 'Velgrad until Fij V L...': the duration is the first time F(t)_ij = exp(L t) F0 reaches V.
+    if (c.args.size() < 3) throw InputError(c.loc, kw, "expected 'Velgrad until Fij VALUE Lij RATE ...'");
+    s.untilComponent = parseFComponent(c.args[1].text, 'f');
+    if (s.untilComponent < 0)
+      throw InputError(c.loc, kw, "expected an F component (F11..F33) after 'until', got '" + c.args[1].text + "'");
+    s.untilValue = parseNumber(c.args[2], c, "the target of " + c.args[1].text);
+    s.duration = 1.0;  // until resolved
+    a = 3;
   } else {
     if (c.args.empty())
       throw InputError(c.loc, kw, "expected a duration in seconds first, e.g. '" + kw + " 1e-4" +
@@ -210,6 +234,9 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
       ThermalSpec th;
       bool rate = false;
       a = parseThermalClause(c, a, th, true, &rate);
+      if (rate && (s.rateForm != Segment::RateForm::None || s.untilComponent >= 0))
+        throw InputError(c.loc, kw, "'thermal heatrate' needs a duration given in seconds (this one comes from a rate "
+                                    "or target); use 'thermal heating Q' (J/kg over the segment)");
       if (rate) th.heat *= s.duration;  // W/kg -> J/kg over the segment
       if (!std::isfinite(th.heat)) throw InputError(c.loc, kw, "the heat supplied over the segment is too large");
       s.thermal = th;
@@ -263,6 +290,11 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
                        std::string("'") + kStressNames[j] + "' and the F component it frees are both prescribed");
   if (s.kind == SegmentKind::Ramp && !anyTarget)
     throw InputError(c.loc, kw, "a Ramp needs at least one F or stress target (use Hold to keep F fixed)");
+  if (s.rateForm != Segment::RateForm::None &&
+      std::none_of(s.Ftarget.begin(), s.Ftarget.end(), [](const auto& v) { return v.has_value(); }))
+    throw InputError(c.loc, kw, "a Ramp by 'rate' needs an F target (Fij VALUE) to take its duration from");
+  if (s.untilComponent >= 0 && givenL.empty())
+    throw InputError(c.loc, kw, "'Velgrad until' needs the velocity gradient (Lij RATE ...)");
   return s;
 }
 
@@ -451,6 +483,97 @@ double minDetLinear(const Mat3& FA, const Mat3& FB) {
 
 }  // namespace
 
+void resolveRateDurations(Scene& scene) {
+  PathSpec& p = scene.path;
+  Mat3 F = Mat3::Identity();
+  std::array<bool, 9> known;  // F component known before the run at the current segment's start
+  known.fill(true);
+  const auto allKnown = [&] { return std::all_of(known.begin(), known.end(), [](bool b) { return b; }); };
+  double t = 0.0;
+  for (std::size_t k = 0; k < p.segments.size(); ++k) {
+    Segment& seg = p.segments[k];
+    if (seg.kind == SegmentKind::Reset) {
+      F = Mat3::Identity();
+      known.fill(true);
+    }
+    if (seg.rateForm != Segment::RateForm::None) {
+      double d = 0.0;
+      for (int c = 0; c < 9; ++c) {
+        const auto& target = seg.Ftarget[static_cast<std::size_t>(c)];
+        if (!target) continue;
+        const std::string name = fComponentName(c);
+        if (!known[static_cast<std::size_t>(c)])
+          throw InputError(seg.loc, seg.keyword, "'rate' needs " + name + " at the segment's start, which the material's "
+                                                 "response sets (after stress control or a shock); give a duration");
+        const double F0 = F(c / 3, c % 3), F1 = *target;
+        const bool diagonal = c % 4 == 0;
+        if (seg.rateForm == Segment::RateForm::True && diagonal) {
+          if (!(F0 > 0.0 && F1 > 0.0))
+            throw InputError(seg.loc, seg.keyword, "a true strain rate needs " + name + " > 0 at the start and the target");
+          d = std::max(d, std::abs(std::log(F1 / F0)) / seg.rate);
+        } else {  // engineering form, and the shear components (F12 ...) in both forms: |dFij/dt| = rate
+          d = std::max(d, std::abs(F1 - F0) / seg.rate);
+        }
+      }
+      if (!(d > 0.0) || !std::isfinite(d))
+        throw InputError(seg.loc, seg.keyword, "the F targets equal the start values: a rate gives no duration (use Hold)");
+      seg.duration = d;
+    }
+    if (seg.untilComponent >= 0) {
+      const int c = seg.untilComponent;
+      const std::string name = fComponentName(c);
+      if (!allKnown())
+        throw InputError(seg.loc, seg.keyword, "'until' needs F at the segment's start, which the material's response "
+                                               "sets (after stress control or a shock); give a duration");
+      const double F0 = F(c / 3, c % 3), V = seg.untilValue;
+      const double rate0 = (seg.L * F)(c / 3, c % 3);
+      if (V == F0) throw InputError(seg.loc, seg.keyword, name + " is already at the target: no duration");
+      if (!(rate0 != 0.0) || (V - F0) * rate0 < 0.0)
+        throw InputError(seg.loc, seg.keyword, "L moves " + name + " away from (or not toward) the target " +
+                                                   std::to_string(V) + " at the segment's start");
+      // The first crossing: march in steps of tau0/32 (tau0 the linear estimate) up to 64 tau0, then bisect.
+      const double tau0 = std::abs(V - F0) / std::abs(rate0);
+      Segment probe = seg;
+      probe.duration = 65.0 * tau0;
+      const SegmentPlan plan(probe, p.thermal, F, Mat3::Zero(), p.T0, 0.0);
+      const auto g = [&](double tau) { return plan.Fprescribed(tau)(c / 3, c % 3) - V; };
+      const double g0 = g(0.0);
+      double lo = 0.0, hi = -1.0;
+      for (int step = 1; step <= 32 * 64; ++step) {
+        const double tau = tau0 * step / 32.0;
+        if (g(tau) * g0 <= 0.0) {
+          hi = tau;
+          break;
+        }
+        lo = tau;
+      }
+      if (hi < 0.0)
+        throw InputError(seg.loc, seg.keyword, name + " does not reach the target within 64 times the linear estimate "
+                                                      "|target - start| / |(L F)ij|; give a duration");
+      for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (g(mid) * g0 <= 0.0 ? hi : lo) = mid;
+      }
+      seg.duration = hi;
+    }
+    // Advance the start F and what is known of it.
+    if (seg.kind == SegmentKind::Shock) {
+      if (seg.shockBy == ShockTarget::Eta && allKnown() && F.determinant() > 0.0)
+        F(0, 0) *= (1.0 - seg.shockValue) / F.determinant();
+      else
+        known[0] = false;
+    } else {
+      const bool wasAll = allKnown();
+      const SegmentPlan plan(p, k, F, Mat3::Zero(), p.T0, t);
+      const Mat3 Fend = plan.Fprescribed(t + seg.duration);
+      for (int c : plan.freeComponents()) known[static_cast<std::size_t>(c)] = false;
+      if (seg.kind == SegmentKind::Velgrad && !wasAll) known.fill(false);
+      F = Fend;
+    }
+    t += seg.duration;
+  }
+}
+
 /// Checks that need both the material and the path.
 void validateScene(const Scene& s) {
   const MaterialSpec& m = s.material();
@@ -547,13 +670,121 @@ const MaterialSpec& Scene::material() const {
 
 std::vector<std::pair<std::string, std::string>> pathKeywordHelp() { return pathHelp(); }
 
+Scene parseCommands(const std::vector<Command>& cmds, const std::string& text, const std::string& fileName);
+
+namespace {
+
+constexpr int kMaxIncludeDepth = 32;
+
+std::string dirOf(const std::string& file) {
+  const auto slash = file.find_last_of('/');
+  return slash == std::string::npos ? std::string{} : file.substr(0, slash);
+}
+
+/// "a.path:3 includes b.mat, b.mat:1 includes c.mat": the chain of Include lines, outermost first.
+std::string chainWords(const std::vector<Command>& chain) {
+  std::string w;
+  for (const auto& c : chain)
+    w += (w.empty() ? "" : ", ") + formatLoc(c.loc).substr(0, formatLoc(c.loc).size() - 2) + " includes '" +
+         (c.args.empty() ? std::string{} : c.args[0].text) + "'";
+  return w;
+}
+
+/// Where `Include NAME` on a line of `from` finds NAME: NAME itself if absolute; else relative to the
+/// including file's folder, then to each folder of MGD_MATERIAL_PATH (':'-separated), first found wins.
+/// Returns "" if none exists; `tried` lists the candidates in order.
+std::string resolveInclude(const std::string& name, const std::string& from, std::vector<std::string>& tried) {
+  std::error_code ec;
+  auto found = [&](const std::string& cand) {
+    tried.push_back(cand);
+    return std::filesystem::is_regular_file(cand, ec);
+  };
+  if (!name.empty() && name[0] == '/') return found(name) ? name : std::string{};
+  const std::string dir = dirOf(from);
+  const std::string local = dir.empty() ? name : dir + "/" + name;
+  if (found(local)) return local;
+  if (const char* env = std::getenv("MGD_MATERIAL_PATH")) {
+    const std::string path = env;
+    std::size_t start = 0;
+    while (start <= path.size()) {
+      std::size_t end = path.find(':', start);
+      if (end == std::string::npos) end = path.size();
+      if (end > start) {
+        const std::string cand = path.substr(start, end - start) + "/" + name;
+        if (found(cand)) return cand;
+      }
+      start = end + 1;
+    }
+  }
+  return {};
+}
+
+/// cmds with every `Include "FILE"` replaced by FILE's commands (recursively); `chain` holds the
+/// Include commands being expanded (outermost first), `open` their files' canonical paths (the
+/// including file first).  Included files' texts are appended to `included` (name, bytes).
+void expandIncludes(const std::vector<Command>& cmds, std::vector<Command>& out, std::vector<Command>& chain,
+                    std::vector<std::string>& open, std::vector<std::pair<std::string, std::string>>& included,
+                    std::vector<std::pair<std::string, std::string>>& from) {
+  for (const Command& c : cmds) {
+    if (!iequals(c.keyword, "Include")) {
+      out.push_back(c);
+      continue;
+    }
+    chain.push_back(c);
+    const std::string via = chain.size() > 1 ? " (include chain: " + chainWords(chain) + ")" : std::string{};
+    if (c.args.size() != 1 || c.args[0].text.empty())
+      throw InputError(c.loc, c.keyword, "expected one file name, e.g. Include \"materials/copper.mat\"" + via);
+    if (static_cast<int>(chain.size()) > kMaxIncludeDepth)
+      throw InputError(c.loc, c.keyword, "includes nest deeper than " + std::to_string(kMaxIncludeDepth) + via);
+    std::vector<std::string> tried;
+    const std::string file = resolveInclude(c.args[0].text, c.loc.file, tried);
+    if (file.empty()) {
+      std::string where;
+      for (const auto& t : tried) where += (where.empty() ? "" : ", ") + t;
+      throw InputError(c.loc, c.keyword,
+                       "cannot find '" + c.args[0].text + "' (looked for " + where +
+                           (std::getenv("MGD_MATERIAL_PATH") ? "" : "; MGD_MATERIAL_PATH is not set") + ")" +
+                           (chain.size() > 1 ? via : " (include chain: " + chainWords(chain) + ")"));
+    }
+    std::error_code ec;
+    const std::string canon = std::filesystem::weakly_canonical(file, ec).string();
+    if (std::find(open.begin(), open.end(), canon) != open.end())
+      throw InputError(c.loc, c.keyword, "include loop: " + chainWords(chain) + ", which is already open");
+    const std::string text = readTextFile(file);
+    included.emplace_back(file, text);
+    from.emplace_back(file, chainWords(chain));
+    open.push_back(canon);
+    expandIncludes(lexCommands(text, file), out, chain, open, included, from);
+    open.pop_back();
+    chain.pop_back();
+  }
+}
+
+}  // namespace
+
 Scene parseScene(const std::string& text, const std::string& fileName) {
+  std::vector<Command> chain, cmds;
+  std::vector<std::string> open;
+  std::vector<std::pair<std::string, std::string>> included, from;
+  std::error_code ec;
+  open.push_back(std::filesystem::weakly_canonical(fileName, ec).string());
+  expandIncludes(lexCommands(text, fileName), cmds, chain, open, included, from);
+  try {
+    Scene s = parseCommands(cmds, text, fileName);
+    s.includes = included;
+    return s;
+  } catch (const InputError& e) {
+    // An error inside an included file: say how it was reached.
+    for (const auto& [file, via] : from)
+      if (e.where().file == file) throw InputError(e.where(), e.keyword(), e.detail() + " (include chain: " + via + ")");
+    throw;
+  }
+}
+
+Scene parseCommands(const std::vector<Command>& cmds, const std::string& text, const std::string& fileName) {
   Scene s;
-  const auto slash = fileName.find_last_of('/');
-  const std::string baseDir = slash == std::string::npos ? std::string{} : fileName.substr(0, slash);
   s.file = fileName;
   s.text = text;
-  const std::vector<Command> cmds = lexCommands(text, fileName);
   bool havePath = false;
   for (std::size_t i = 0; i < cmds.size();) {
     const Command& c = cmds[i];
@@ -566,7 +797,7 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
       s.materials.push_back(std::move(m));
     } else if (iequals(c.keyword, "Path")) {
       if (havePath) throw InputError(c.loc, c.keyword, "a path file holds one path; this is the second");
-      s.path = parsePathBlock(cmds, i, baseDir);
+      s.path = parsePathBlock(cmds, i, dirOf(c.loc.file));
       havePath = true;
     } else {
       std::vector<std::string> blockWords = keywordsOf(pathHelp());
@@ -575,8 +806,8 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
                                            [&](const std::string& k) { return iequals(k, c.keyword); });
       throw InputError(c.loc, c.keyword,
                        inBlockWord ? "is only valid inside a Material or Path block"
-                                   : "unknown command; a path file holds 'Material' blocks and one 'Path' block" +
-                                         suggestion(c.keyword, {"Material", "Path"}));
+                                   : "unknown command; a path file holds 'Material' blocks, 'Include \"FILE\"' lines "
+                                     "and one 'Path' block" + suggestion(c.keyword, {"Material", "Path", "Include"}));
     }
   }
   if (s.materials.empty()) throw InputError({fileName, 0}, "Material", "the file defines no material");
@@ -596,6 +827,9 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
   if (!found)
     throw InputError(s.path.loc, "Path", "no material with id '" + s.path.materialId + "' in this file" +
                                              suggestion(s.path.materialId, ids));
+  resolveRateDurations(s);
+  if (!std::isfinite(s.path.duration()))
+    throw InputError(s.path.loc, "Path", "the segment durations add up to more than a finite time");
   validateScene(s);
   return s;
 }

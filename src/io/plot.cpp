@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -140,9 +141,12 @@ std::vector<std::string> splitHeader(std::string line) {
 
 std::vector<std::string> readHeader(const std::string& file) {
   std::ifstream f(file);
-  if (!f) throw std::runtime_error("plot: cannot read '" + file + "': " + std::strerror(errno));
+  // A file that is missing, a folder or empty is bad input (exit 2), not a failed drawing.
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw std::invalid_argument("plot: '" + file + "' is a folder; expected a CSV file");
+  if (!f) throw std::invalid_argument("plot: cannot read '" + file + "': " + std::strerror(errno));
   std::string line;
-  if (!std::getline(f, line)) throw std::runtime_error("plot: '" + file + "' is empty (no header row)");
+  if (!std::getline(f, line)) throw std::invalid_argument("plot: '" + file + "' is empty (no header row)");
   return splitHeader(line);
 }
 
@@ -383,6 +387,78 @@ PlotSpec presetPlot(const std::string& preset, const std::string& runCsv, const 
   run.yOffset = a.y.front().offset;
   run.style = a.runStyle;
   spec.series.push_back(run);  // drawn last: on top of the reference
+  return spec;
+}
+
+namespace {
+
+struct SweepMemberEntry {
+  std::string file, title;
+  bool ok = true;
+};
+
+/// Every member of DIR/members*.csv, in member order.
+std::vector<SweepMemberEntry> sweepMemberEntries(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw std::invalid_argument("plot: '" + dir + "' is not a folder");
+  std::vector<std::string> indexFiles;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("members", 0) == 0 && e.path().extension() == ".csv") indexFiles.push_back(e.path().string());
+  }
+  if (indexFiles.empty())
+    throw std::invalid_argument("plot: '" + dir + "' holds no members.csv (a folder written by `mgdriver sweep --each " +
+                                dir + "` has one)");
+  std::vector<std::pair<long, SweepMemberEntry>> all;
+  for (const auto& idx : indexFiles) {
+    std::ifstream f(idx);
+    std::string line;
+    if (!std::getline(f, line)) throw std::invalid_argument("plot: '" + idx + "' is empty");
+    const auto header = splitHeader(line);
+    if (header.size() < 3 || header[0] != "member" || header[1] != "file" || header[2] != "status")
+      throw std::invalid_argument("plot: " + idx + ":1: expected the header member,file,status,PARAM...");
+    int lineNo = 1;
+    while (std::getline(f, line)) {
+      ++lineNo;
+      if (trimmed(line).empty()) continue;
+      const auto cells = splitHeader(line);
+      if (cells.size() != header.size())
+        throw std::invalid_argument("plot: " + idx + ":" + std::to_string(lineNo) + ": expected " +
+                                    std::to_string(header.size()) + " cells, got " + std::to_string(cells.size()));
+      if (cells[1].empty()) continue;  // failed before any row: nothing to draw
+      SweepMemberEntry m;
+      m.file = (fs::path(dir) / cells[1]).string();
+      m.ok = cells[2] == "ok";
+      for (std::size_t k = 3; k < cells.size(); ++k) m.title += (k > 3 ? ", " : "") + header[k] + "=" + cells[k];
+      if (m.title.empty()) m.title = "member " + cells[0];
+      if (!m.ok) m.title += " (failed)";
+      all.emplace_back(std::strtol(cells[0].c_str(), nullptr, 10), m);
+    }
+  }
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<SweepMemberEntry> out;
+  for (auto& [i, m] : all) out.push_back(std::move(m));
+  if (out.empty()) throw std::invalid_argument("plot: the sweep in '" + dir + "' has no member with a CSV");
+  return out;
+}
+
+}  // namespace
+
+std::string firstSweepMemberFile(const std::string& dir) { return sweepMemberEntries(dir).front().file; }
+
+PlotSpec sweepOverlayPlot(const std::string& dir, const PlotSpec& single) {
+  if (single.series.empty()) throw std::invalid_argument("plot: nothing to draw (no series)");
+  PlotSpec spec = single;
+  const PlotSeries templ = spec.series.back();
+  spec.series.pop_back();
+  for (const auto& m : sweepMemberEntries(dir)) {
+    PlotSeries s = templ;
+    s.file = m.file;
+    s.title = m.title;
+    spec.series.push_back(s);
+  }
+  const auto colon = single.title.find(": ");  // "stress-strain: member_000000" -> "stress-strain: sweep DIR"
+  spec.title = (colon == std::string::npos ? single.title : single.title.substr(0, colon)) + ": sweep " + dir;
   return spec;
 }
 

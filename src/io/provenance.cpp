@@ -30,7 +30,8 @@ std::string provenancePathFor(const std::string& csvPath) {
   return csvPath + ".provenance.json";
 }
 
-std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::string& csvPath) {
+std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::string& csvPath,
+                           const std::vector<Warning>& domainWarnings) {
   const RunResult& r = rep.result;
   std::ostringstream o;
   o.precision(17);
@@ -38,6 +39,11 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"mgdriver_version\": " << jsonQuoted(std::string(mgdriverVersion())) << ",\n";
   o << "  \"input_file\": " << jsonQuoted(scene.file) << ",\n";
   o << "  \"input_fnv1a64\": " << jsonQuoted(fnv1a64Hex(scene.text)) << ",\n";
+  o << "  \"includes\": [";
+  for (std::size_t i = 0; i < scene.includes.size(); ++i)
+    o << (i ? ", " : "") << "{\"file\": " << jsonQuoted(scene.includes[i].first)
+      << ", \"fnv1a64\": " << jsonQuoted(fnv1a64Hex(scene.includes[i].second)) << "}";
+  o << "],\n";
   o << "  \"output_csv\": " << jsonQuoted(csvPath) << ",\n";
   o << "  \"material\": " << jsonQuoted(scene.material().id) << ",\n";
   o << "  \"material_type\": " << jsonQuoted(std::string(materialTypeName(scene.material().type))) << ",\n";
@@ -88,6 +94,9 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"warnings\": [";
   for (std::size_t i = 0; i < scene.warnings.size(); ++i)
     o << (i ? ", " : "") << jsonQuoted(formatLoc(scene.warnings[i].loc) + scene.warnings[i].message);
+  for (std::size_t i = 0; i < domainWarnings.size(); ++i)
+    o << (i || !scene.warnings.empty() ? ", " : "")
+      << jsonQuoted(formatLoc(domainWarnings[i].loc) + domainWarnings[i].message);
   o << "]\n}\n";
   return o.str();
 }

@@ -220,8 +220,9 @@ TEST(PlotPreset, ReferenceColumnsAreChosenFromItsHeader) {
   EXPECT_EQ(pj.series.at(0).xColumn, "F11");
   EXPECT_EQ(pj.series.at(1).xColumn, "J");
   EXPECT_THROW(mgd::presetPlot("Us-up", "run.csv", nairn.string(), "us.svg"), std::invalid_argument);
+  // A missing reference is bad input (invalid_argument: `plot` exits 2), not a failed drawing.
   EXPECT_THROW(mgd::presetPlot("T-t", "run.csv", (dir.path() / "absent.csv").string(), "t.svg"),
-               std::runtime_error);
+               std::invalid_argument);
 }
 
 TEST(PlotPreset, UnknownPresetListsTheValidOnes) {

@@ -42,8 +42,8 @@ bool gnuplotAvailable();
 /// redrawn with `gnuplot out.gp`), checks that every series' file has its columns, runs gnuplot
 /// on a temporary output name and renames the result onto spec.output (an existing output is
 /// replaced only by a complete new one).  Returns gnuplot's warnings (its stderr; usually empty).
-/// Throws std::invalid_argument as gnuplotScript, std::runtime_error if a CSV file or column is
-/// missing, if gnuplot is not installed (the message says to install gnuplot-nox) or if it fails
+/// Throws std::invalid_argument as gnuplotScript and if a CSV file is missing, a folder or empty or a
+/// column is missing (bad input), std::runtime_error if gnuplot is not installed (the message says to install gnuplot-nox) or if it fails
 /// (the message includes its stderr).
 std::string renderPlot(const PlotSpec& spec);
 
@@ -58,8 +58,19 @@ const std::vector<std::string>& plotPresetNames();
 ///                  Marsh (1980) copper data, is scaled to m/s)
 /// The reference's header is read to choose its columns.  Throws std::invalid_argument for an
 /// unknown preset (the message lists the valid ones) or a reference without the needed columns,
-/// std::runtime_error if the reference cannot be read.
+/// std::invalid_argument too if the reference cannot be read.
 PlotSpec presetPlot(const std::string& preset, const std::string& runCsv,
                     const std::string& referenceCsv, const std::string& output);
+
+/// `plot DIR` on a sweep's --each folder: every member listed in DIR/members*.csv (written by
+/// `sweep --each`) drawn as the last series of `single` is (its columns, scales and style), titled by
+/// the member's swept values ("S1=1.4, Ajc=90"); the series of `single` before its last (a reference)
+/// stay first.  Members that failed are drawn from their partial CSV, marked "(failed)"; a member
+/// with no file is left out.  Throws std::invalid_argument if DIR has no members.csv or it is malformed.
+PlotSpec sweepOverlayPlot(const std::string& dir, const PlotSpec& single);
+
+/// The first member file listed in DIR/members*.csv (a template for sweepOverlayPlot); throws
+/// std::invalid_argument as sweepOverlayPlot.
+std::string firstSweepMemberFile(const std::string& dir);
 
 }  // namespace mgd

@@ -15,8 +15,10 @@ std::string fnv1a64Hex(const std::string& bytes);
 /// mgdriver's version string.
 std::string_view mgdriverVersion();
 
-/// The JSON document.
-std::string provenanceJson(const Scene& scene, const RunReport& report, const std::string& csvPath);
+/// The JSON document.  domainWarnings (mgd/check.hpp: where the result leaves the model's domain) are
+/// listed in "warnings" after the input's own.
+std::string provenanceJson(const Scene& scene, const RunReport& report, const std::string& csvPath,
+                           const std::vector<Warning>& domainWarnings = {});
 
 /// Where the sidecar of a CSV goes: "out.csv" -> "out.provenance.json".
 std::string provenancePathFor(const std::string& csvPath);

@@ -53,6 +53,13 @@ struct Segment {
   std::vector<double> tableTemperature;        ///< empty: no T column
   std::string tableFile;
   std::optional<ThermalSpec> thermal;           ///< per-segment override
+  /// Ramp given by a rate instead of a duration ('Ramp rate R Fij V', true strain rate; 'Ramp erate R
+  /// Fij V', engineering) and Velgrad given by a target ('Velgrad until Fij V L...'): the duration is
+  /// derived from the start F (resolveRateDurations, io/scene.hpp).
+  enum class RateForm { None, True, Engineering } rateForm = RateForm::None;
+  double rate = 0.0;                            ///< 1/s
+  int untilComponent = -1;                      ///< Velgrad until: row-major F component, or -1
+  double untilValue = 0.0;
 };
 
 struct OutputControl {
