@@ -142,9 +142,10 @@ fi
 "$MGD" plot nothere.csv >out.txt 2>&1; check "plot a missing file: exit 2" 2 $? "nothere.csv" out.txt
 "$MGD" plot "$SRC/paths" >out.txt 2>&1; check "plot a folder without members.csv: exit 2" 2 $? "holds no members.csv" out.txt
 printf 't_s,sxx_MPa\n0,0\n1,0\n' >zero.csv
-printf 't_s,sxx_MPa\n0,0\n1,1e-300\n' >tiny.csv
-"$MGD" compare tiny.csv zero.csv >out.txt 2>&1; check "compare against a zero column" 0 $?
-lacks "compare against a zero column: no huge relative figure" "e+2[0-9][0-9]" out.txt
+printf 't_s,sxx_MPa\n0,0\n1,1e-3\n' >tiny.csv
+# max|b| = 0: the scaled figure is max|a - b| itself (1e-3 MPa > atol 1e-4 MPa fails), never a ratio to 0.
+"$MGD" compare tiny.csv zero.csv >out.txt 2>&1; check "compare against a zero column" 1 $? "scaled 0.001 " out.txt
+lacks "compare against a zero column: no huge relative figure" "e+[0-9][0-9]" out.txt
 
 # ---- Domain warnings (item 4): warnings, exit 0, in the summary and the provenance.
 dom() {  # dom NAME SEGMENT-LINES PATTERN
@@ -158,7 +159,12 @@ dom "compression limit" '  Ramp 1e-4 F11 0.38' "at t = 9.7e-05 s eta = 0.6.* wit
 # Prescribed T: 298 -> 1500 K over 1e-3 s passes Tmjc = 1356 K at t = 1e-3 (1058/1202) = 8.802e-4 s: the
 # first output row past it is t = 8.9e-4 s.
 dom "melt" '  Hold 1e-3 thermal temperature 1500' "at t = 0.00089 s T = .* past the melt temperature Tmjc = 1356"
-dom "stress target beyond the fit" '  Ramp 1e-5 F11 0.99 syy -1e12' "stress target syy = -1e+12 MPa is beyond what the EOS fit can mean"
+# A stress target beyond the fit: `check` says so before any run (and exits 0: a warning).
+{ echo "$mat"; printf 'Path "copper"\n  Ramp 1e-5 F11 0.99 syy -1e12\nDone\n'; } >far.path
+"$MGD" check far.path >out.txt 2>&1
+check "stress target beyond the fit (check)" 0 $? "warning: far.path:[0-9]*: domain: the stress target syy = -1e+12 MPa is beyond what the EOS fit can mean" out.txt
+# A shock to up = 4500 m/s > C0: p = rho0 (C0 + S1 up) up = 430 GPa > p_fit (hydrodynamic estimate).
+dom "shock beyond the fit" '  Shock up 4500' "MPa is beyond what the EOS fit can mean: p > p_fit"
 # p_fit = rho0 C0^2 (1 + S1) = 8960 * 3933^2 * 2.5 Pa = 346490 MPa (computed here).
 pfit=$(awk 'BEGIN { printf "%.4g", 8960 * 3933 * 3933 * 2.5 * 1e-6 }')
 check "the fit rule's number" 0 0 "p_fit = rho0 C0^2 (1 + S1) = $pfit MPa" out.txt
