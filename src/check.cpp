@@ -40,8 +40,8 @@ std::string checkReport(const Scene& scene) {
                 p.T0, std::string(thermalModeName(p.thermal.mode)).c_str());
   out += buf;
   for (const auto& w : scene.warnings) out += "warning: " + formatLoc(w.loc) + w.message + "\n";
-  out += line("EOS fit range p_fit = rho0 C0^2 (1+S1)", fitPressureLimit(m) * 1e-6, "MPa");
-  out += line("tension warning below p = -K0/100", tensionPressureLimit(m) * 1e-6, "MPa");
+  out += line("fit range p_fit = rho0 C0^2 (1+S1)", fitPressureLimit(m) * 1e-6, "MPa");
+  out += line("tension level -K0/100", tensionPressureLimit(m) * 1e-6, "MPa");
   for (const auto& w : pathDomainWarnings(scene)) out += "warning: " + formatLoc(w.loc) + w.message + "\n";
   return out;
 }

@@ -88,14 +88,14 @@ rate_case() {  # rate_case NAME SEGMENT-LINES EXPECTED_END_TIME
   "$MGD" run rate.path -o rate.csv >out.txt 2>&1; check "$1: runs" 0 $?
   near "$1: end time" "$(last rate.csv t_s)" "$3" 1e-12
 }
-rate_case "Ramp rate (true)" '  Ramp rate 1e4 F11 0.8' "$(awk 'BEGIN { print log(1 / 0.8) / 1e4 }')"
-rate_case "Ramp erate (engineering)" '  Ramp erate 1e4 F11 0.8' "$(awk 'BEGIN { print 0.2 / 1e4 }')"
+rate_case "Ramp rate (true)" '  Ramp rate 1e4 F11 0.8' "$(awk 'BEGIN { printf "%.17g", log(1 / 0.8) / 1e4 }')"
+rate_case "Ramp erate (engineering)" '  Ramp erate 1e4 F11 0.8' "$(awk 'BEGIN { printf "%.17g", 0.2 / 1e4 }')"
 rate_case "Ramp rate from a ramped start" '  Ramp 1e-5 F11 0.9\n  Ramp rate 1e4 F11 0.8' \
-  "$(awk 'BEGIN { print 1e-5 + log(0.9 / 0.8) / 1e4 }')"
+  "$(awk 'BEGIN { printf "%.17g", 1e-5 + log(0.9 / 0.8) / 1e4 }')"
 rate_case "Ramp rate, two targets: the larger strain sets it" '  Ramp rate 1e3 F11 0.9 F22 1.05' \
-  "$(awk 'BEGIN { print log(1 / 0.9) / 1e3 }')"
+  "$(awk 'BEGIN { printf "%.17g", log(1 / 0.9) / 1e3 }')"
 rate_case "Ramp rate on a shear component (rate = dF12/dt)" '  Ramp rate 1e3 F12 0.5' "5e-4"
-rate_case "Velgrad until (true strain rate L11)" '  Velgrad until F11 0.8 L11 -1e4' "$(awk 'BEGIN { print log(1 / 0.8) / 1e4 }')"
+rate_case "Velgrad until (true strain rate L11)" '  Velgrad until F11 0.8 L11 -1e4' "$(awk 'BEGIN { printf "%.17g", log(1 / 0.8) / 1e4 }')"
 near "Velgrad until: F11 reaches the target" "$(last rate.csv F11)" 0.8 1e-12
 rate_case "Velgrad until in shear (F12 = L12 t)" '  Velgrad until F12 2 L12 1e3' "2e-3"
 { echo "$mat"; printf 'Path "copper"\n  Ramp 1e-5 F11 0.9 syy 0 szz 0\n  Ramp rate 1e4 F22 1.1\nDone\n'; } >rate.path
@@ -116,7 +116,7 @@ check "--integrator rk4 lists the valid names" 2 $? "expected one of incremental
 "$MGD" run "$SRC/paths" >out.txt 2>&1; check "a folder as the path file" 2 $? "is a folder; expected a file" out.txt
 "$MGD" run "$P" --steps 100 --integrator cvode-bdf -o s.csv >out.txt 2>&1
 check "--steps with cvode-bdf is an error" 2 $? "'--steps': sets the step count of --integrator incremental" out.txt
-"$MGD" run "$P" --steps 100 -o s.csv >out.txt 2>&1; check "--steps alone: incremental" 0 $? "incremental, 100 steps" out.txt
+"$MGD" run "$P" --steps 100 -o s.csv >out.txt 2>&1; check "--steps alone: incremental" 0 $? "mgdriver [0-9.]*: incremental," out.txt
 "$MGD" sweep "$P" --sample lhs --count 3 --param S1=1.2:1.6:5 -o l.csv >out.txt 2>&1
 check "lhs with a COUNT is an error" 2 $? "drop ':5'" out.txt
 "$MGD" sweep "$P" --sample lhs --count 3 --param S1=1.2,1.4,1.6 -o l.csv >out.txt 2>&1

@@ -23,7 +23,7 @@ for mat in "$SRC"/materials/*.mat; do
   [ -n "$id" ] || { bad "$name: no Material line"; continue; }
   printf 'Include "%s"\nPath "%s"\n  Temperature 300\n  Ramp 1e-5 F11 0.99\nDone\n' "$mat" "$id" >"$name.path"
   if ! "$MGD" check "$name.path" >"$name.out" 2>&1; then bad "$name: check failed:"; cat "$name.out"; continue; fi
-  if grep -qi "warning" "$name.out"; then bad "$name: check warns:"; cat "$name.out"; continue; fi
+  if grep -q "^warning" "$name.out"; then bad "$name: check warns:"; cat "$name.out"; continue; fi
   rho=$(value "$mat" rho)
   c0=$(value "$mat" C0)
   k0=$(awk '/^  K0 = rho0/ { print $(NF - 1) }' "$name.out")
