@@ -229,10 +229,12 @@ int runBench(const BenchOptions& bo, std::string& log) {
     L << def.name << ": reference = " << refNote << "\n";
 
     std::size_t done = 0;
+    const bool dirkSkipped = bo.quick && def.name == "copper_shock_release";  // as below
+    const std::size_t runsHere = runsPerScene - (dirkSkipped ? rtolLadder.size() : 0);
     auto record = [&](const std::string& integ, const std::string& setting, const RunOptions& o) {
       // progress: one line per setting, so a slow scene (the shock's) shows where it is
       std::fprintf(stderr, "bench: %s: %s %s (%zu/%zu)\n", def.name.c_str(), integ.c_str(), setting.c_str(), ++done,
-                   runsPerScene);
+                   runsHere);
       const Timed t = timedRun(scene, o, repeats);
       const double err = t.result.ok ? benchError(tableOf(t.result), ref) : std::numeric_limits<double>::infinity();
       rows.push_back({def.name, integ, setting, err, t.medianWall, t.result.stats.steps, t.result.stats.rhsEvals});
@@ -283,6 +285,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
   L << "\nfastest run with error <= " << fmt("%.0e", kTargetError) << " (median wall time):\n";
   std::map<std::string, double> bestByIntegrator;
   std::map<std::string, std::string> missedBy;  // the scenes where an integrator has no run at error <= 1e-6
+  std::map<std::string, std::string> notRunOn;  // the scenes --quick does not run it on
   for (const auto& def : benchScenes()) {
     double bestInc = std::numeric_limits<double>::infinity(), bestSun = bestInc;
     std::string bestSunName;
@@ -300,7 +303,8 @@ int runBench(const BenchOptions& bo, std::string& log) {
           if (r.error <= kTargetError) b = std::min(b, r.wall_s);
         }
       bestByIntegrator[integ] += b;
-      if (!std::isfinite(b)) missedBy[integ] += (missedBy[integ].empty() ? "" : ", ") + def.name + (ran ? "" : " (not run)");
+      std::string& list = ran ? missedBy[integ] : notRunOn[integ];
+      if (!std::isfinite(b)) list += (list.empty() ? "" : ", ") + def.name;
     }
     L << "  " << def.name << ": SUNDIALS " << bestSunName << " " << fmt("%.3g", bestSun * 1e3) << " ms; incremental "
       << (std::isfinite(bestInc) ? fmt("%.3g", bestInc * 1e3) + " ms"
@@ -315,10 +319,12 @@ int runBench(const BenchOptions& bo, std::string& log) {
   for (const auto& [integ, t] : bestByIntegrator) {
     std::string settings;
     for (double rt : rtolLadder) settings += (settings.empty() ? "" : ", ") + fmt("%.0e", rt);
-    L << "  " << integ << ": "
-      << (std::isfinite(t) ? fmt("%.4g", t * 1e3) + " ms"
-                           : "no sum: no run at rtol " + settings + " reaches error 1e-6 on " + missedBy[integ])
-      << "\n";
+    L << "  " << integ << ": ";
+    if (std::isfinite(t)) L << fmt("%.4g", t * 1e3) << " ms";
+    else L << "no sum:";
+    if (!missedBy[integ].empty()) L << " does not reach error 1e-6 at rtol " << settings << " on " << missedBy[integ] << ";";
+    if (!notRunOn[integ].empty()) L << " not run on " << notRunOn[integ] << " (--quick);";
+    L << "\n";
   }
   // Tolerance proportionality: error / rtol of every run that reported ok (issue 8 item 1).
   auto worstRatio = [&](const std::string& integ, double rt) {

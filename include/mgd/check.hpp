@@ -19,7 +19,7 @@ std::string checkReport(const Scene& scene);
 //  * melt: T at or above Johnson-Cook's Tmjc (the flow stress is 0 there; the first output row past it);
 //  * fit range: a stress target, a shock stress or a pressure above p_fit = rho0 C0^2 (1 + S1), the
 //    Hugoniot pressure of the linear Us-up fit at up = C0, about where the shock data such fits are
-//    made from end (e.g. Marsh 1980 copper: to 366 GPa; the seed copper's p_fit is 347 GPa);
+//    made from end (e.g. Marsh 1980 copper: to 366 GPa; the seed copper's p_fit is 346 GPa);
 //  * tension: p below -K0/100 (1 % volumetric tension), where the linear tension branch of the EOS
 //    has no cavitation or spall.
 
