@@ -22,6 +22,7 @@ add_executable(mgd_tests
   unit/test_error_estimate.cpp
   verification/test_features.cpp
   unit/test_check.cpp
+  unit/test_everyday.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})
