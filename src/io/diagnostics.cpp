@@ -52,9 +52,12 @@ std::string nearestWord(std::string_view word, const std::vector<std::string>& c
   if (word.size() > kMaxWord) return {};
   // A name written without its unit suffix ('sxx' for 'sxx_MPa', 'p' for 'p_MPa'): the edit distance
   // is the suffix's length, too far for the rule below, but the intent is plain.
-  if (!word.empty())
+  // The same case first ('T' -> 'T_K', not 't_s'), then any case.
+  for (const bool exactCase : {true, false})
     for (const auto& c : candidates)
-      if (c.size() > word.size() + 1 && c[word.size()] == '_' && iequals(std::string_view(c).substr(0, word.size()), word))
+      if (!word.empty() && c.size() > word.size() + 1 && c[word.size()] == '_' &&
+          (exactCase ? std::string_view(c).substr(0, word.size()) == word
+                     : iequals(std::string_view(c).substr(0, word.size()), word)))
         return c;
   std::string best;
   std::size_t bestD = std::string::npos;

@@ -498,6 +498,7 @@ void resolveRateDurations(Scene& scene) {
     }
     if (seg.rateForm != Segment::RateForm::None) {
       double d = 0.0;
+      std::string startWords;  // "F11 0.9 -> 0.8" for the message below
       for (int c = 0; c < 9; ++c) {
         const auto& target = seg.Ftarget[static_cast<std::size_t>(c)];
         if (!target) continue;
@@ -506,6 +507,9 @@ void resolveRateDurations(Scene& scene) {
           throw InputError(seg.loc, seg.keyword, "'rate' needs " + name + " at the segment's start, which the material's "
                                                  "response sets (after stress control or a shock); give a duration");
         const double F0 = F(c / 3, c % 3), F1 = *target;
+        std::ostringstream w;
+        w << (startWords.empty() ? "" : ", ") << name << " " << F0 << " -> " << F1;
+        startWords += w.str();
         const bool diagonal = c % 4 == 0;
         if (seg.rateForm == Segment::RateForm::True && diagonal) {
           if (!(F0 > 0.0 && F1 > 0.0))
@@ -516,7 +520,8 @@ void resolveRateDurations(Scene& scene) {
         }
       }
       if (!(d > 0.0) || !std::isfinite(d))
-        throw InputError(seg.loc, seg.keyword, "the F targets equal the start values: a rate gives no duration (use Hold)");
+        throw InputError(seg.loc, seg.keyword, "the F targets equal the start values (" + startWords +
+                                                   "): a rate gives no duration (use Hold)");
       seg.duration = d;
     }
     if (seg.untilComponent >= 0) {
