@@ -56,15 +56,11 @@ std::string partialPathFor(const std::string& out) {
 
 void printStats(const mgd::RunReport& rep) {
   const auto& st = rep.result.stats;
-  // As in the provenance: a SUNDIALS run that yielded but counted no plastic steps did not count them.
-  const bool uncounted = rep.result.integrator != "incremental" && st.plasticSteps == 0 && !rep.result.rows.empty() &&
-                         rep.result.rows.back().state.alpha > 0.0;
-  const std::string plastic = uncounted ? std::string("not counted by this integrator") : std::to_string(st.plasticSteps);
   std::fprintf(stderr,
                "stats (%s): steps %ld, rhs evals %ld, jacobian evals %ld, error-test failures %ld, "
-               "convergence failures %ld, events %ld, plastic steps %s\n",
+               "convergence failures %ld, events %ld, plastic steps %ld\n",
                rep.result.integrator.c_str(), st.steps, st.rhsEvals, st.jacEvals, st.errTestFails, st.convFails,
-               st.events, plastic.c_str());
+               st.events, st.plasticSteps);
   const auto& iv = rep.result.invariants;
   std::fprintf(stderr,
                "invariants (largest residuals): seq over sigma_y %.3g, off the surface while flowing %.3g, alpha "

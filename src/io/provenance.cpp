@@ -60,14 +60,7 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"stats\": {\"steps\": " << r.stats.steps << ", \"rhs_evals\": " << r.stats.rhsEvals
     << ", \"jac_evals\": " << r.stats.jacEvals << ", \"err_test_fails\": " << r.stats.errTestFails
     << ", \"conv_fails\": " << r.stats.convFails << ", \"events\": " << r.stats.events
-    << ", \"plastic_steps\": ";
-  // The SUNDIALS integrators do not count plastic steps (yet): a 0 from them beside a final alpha > 0
-  // would say the point never yielded, so it is written null (not counted) instead.
-  const bool uncounted = r.integrator != "incremental" && r.stats.plasticSteps == 0 && !r.rows.empty() &&
-                         r.rows.back().state.alpha > 0.0;
-  if (uncounted) o << "null";
-  else o << r.stats.plasticSteps;
-  o << "},\n";
+    << ", \"plastic_steps\": " << r.stats.plasticSteps << "},\n";
   const InvariantResiduals& iv = r.invariants;
   o << "  \"invariants\": {\"seq_over_sigma_y\": " << iv.yieldExcess << ", \"surface_distance\": " << iv.surfaceDistance
     << ", \"alpha_decrease\": " << iv.alphaDecrease << ", \"phi_decrease_J_kg\": " << iv.dissipationDecrease

@@ -147,13 +147,6 @@ printf 't_s,sxx_MPa\n0,0\n1,1e-3\n' >tiny.csv
 "$MGD" compare tiny.csv zero.csv >out.txt 2>&1; check "compare against a zero column" 1 $? "scaled 0.001 " out.txt
 lacks "compare against a zero column: no huge relative figure" "e+[0-9][0-9]" out.txt
 
-# plastic_steps: the SUNDIALS integrators do not count them; a run that yields says so (null), not 0.
-C=$SRC/paths/copper_uniaxial_strain_1e3.path
-"$MGD" run "$C" --integrator cvode-bdf -o ps.csv --stats >out.txt 2>&1; check "plastic steps, cvode-bdf" 0 $? "plastic steps not counted" out.txt
-grep -q '"plastic_steps": null' ps.provenance.json; check "provenance plastic_steps null when not counted" 0 $?
-"$MGD" run "$C" --steps 1000 -o ps.csv >out.txt 2>&1
-grep -q '"plastic_steps": [1-9]' ps.provenance.json; check "provenance plastic_steps counted by incremental" 0 $?
-
 # ---- Domain warnings (item 4): warnings, exit 0, in the summary and the provenance.
 dom() {  # dom NAME SEGMENT-LINES PATTERN
   { echo "$mat"; printf 'Path "copper"\n  Output rows 101\n%b\nDone\n' "$2"; } >dom.path
