@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <variant>
+#include <optional>
 
 namespace mgd {
 
@@ -82,7 +82,7 @@ std::vector<Warning> pathDomainWarnings(const Scene& scene) {
 std::vector<Warning> resultDomainWarnings(const Scene& scene, const std::vector<OutputRow>& rows) {
   const MaterialSpec& m = scene.material();
   const double etaMax = m.eos.etaMax(), pFit = fitPressureLimit(m), pTension = tensionPressureLimit(m);
-  const auto* jc = std::get_if<JohnsonCookHardening>(&m.hardening);
+  const std::optional<double> Tm = meltOnset(m.hardening, 0.0);  // none for a law that does not melt
   std::vector<Warning> out;
   bool nearLimit = false, melted = false, pastFit = false, tension = false;
   const SourceLoc where{scene.file, 0};
@@ -95,10 +95,10 @@ std::vector<Warning> resultDomainWarnings(const Scene& scene, const std::vector<
                                 " is within 10 % of the compression limit eta_max = " + num(etaMax) + " (p = " +
                                 num(s.p * 1e-6) + " MPa): the EOS's denominator nears 0, p grows without bound"});
     }
-    if (!melted && jc && s.T >= jc->Tm) {
+    if (!melted && Tm && s.T >= *Tm) {
       melted = true;
       out.push_back({where, "domain: at t = " + num(s.t) + " s T = " + num(s.T) +
-                                " K is past the melt temperature Tmjc = " + num(jc->Tm) +
+                                " K is past the melt temperature Tm = " + num(*Tm) +
                                 " K (first output row past it): the flow stress is 0, the solid model no longer applies"});
     }
     if (!pastFit && s.p > pFit) {

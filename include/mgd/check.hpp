@@ -16,7 +16,8 @@ std::string checkReport(const Scene& scene);
 // ---- Where a result leaves the model's domain: warnings, not errors (README "Domain warnings").
 //  * compression: eta within 10 % of the compression limit (eta >= 0.9 eta_max), where the EOS's
 //    denominator 1 - S1 eta - S2 eta^2 - S3 eta^3 heads to 0 and p grows without bound;
-//  * melt: T at or above Johnson-Cook's Tmjc (the flow stress is 0 there; the first output row past it);
+//  * melt: T at or above the law's melt temperature (meltOnset: Johnson-Cook's Tmjc; the flow stress is 0
+//    there; the first output row past it);
 //  * fit range: a stress target, a shock stress or a pressure above p_fit = rho0 C0^2 (1 + S1), the
 //    Hugoniot pressure of the linear Us-up fit at up = C0, about where the shock data such fits are
 //    made from end (e.g. Marsh 1980 copper: to 366 GPa; the seed copper's p_fit is 346 GPa);

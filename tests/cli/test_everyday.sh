@@ -147,6 +147,10 @@ printf 't_s,sxx_MPa\n0,0\n1,1e-3\n' >tiny.csv
 "$MGD" compare tiny.csv zero.csv >out.txt 2>&1; check "compare against a zero column" 1 $? "scaled 0.001 " out.txt
 lacks "compare against a zero column: no huge relative figure" "e+[0-9][0-9]" out.txt
 
+# plastic_steps of a SUNDIALS run that yields: counted (it was 0).
+"$MGD" run "$SRC/paths/copper_uniaxial_strain_1e3.path" -o ps.csv >out.txt 2>&1
+grep -q '"plastic_steps": [1-9]' ps.provenance.json; check "provenance plastic_steps > 0 for cvode-bdf" 0 $?
+
 # ---- Domain warnings (item 4): warnings, exit 0, in the summary and the provenance.
 dom() {  # dom NAME SEGMENT-LINES PATTERN
   { echo "$mat"; printf 'Path "copper"\n  Output rows 101\n%b\nDone\n' "$2"; } >dom.path
@@ -158,7 +162,7 @@ dom() {  # dom NAME SEGMENT-LINES PATTERN
 dom "compression limit" '  Ramp 1e-4 F11 0.38' "at t = 9.7e-05 s eta = 0.6.* within 10 % of the compression limit"
 # Prescribed T: 298 -> 1500 K over 1e-3 s passes Tmjc = 1356 K at t = 1e-3 (1058/1202) = 8.802e-4 s: the
 # first output row past it is t = 8.9e-4 s.
-dom "melt" '  Hold 1e-3 thermal temperature 1500' "at t = 0.00089 s T = .* past the melt temperature Tmjc = 1356"
+dom "melt" '  Hold 1e-3 thermal temperature 1500' "at t = 0.00089 s T = .* past the melt temperature Tm = 1356"
 # A stress target beyond the fit: `check` says so before any run (and exits 0: a warning).
 { echo "$mat"; printf 'Path "copper"\n  Ramp 1e-5 F11 0.99 syy -1e12\nDone\n'; } >far.path
 "$MGD" check far.path >out.txt 2>&1
