@@ -160,12 +160,14 @@ def check(path):
     return warn(src, _call(src, _core.check, src.source, src.name, src.is_text))
 
 
-def _param_spec(name, v):
+def _param_spec(name, v, lhs=False):
     if not isinstance(name, str) or not name:
         raise InputError("'params': a parameter name must be a non-empty string", keyword="params",
                          detail="a parameter name must be a non-empty string")
     if isinstance(v, str):
         spec = "%s=%s" % (name, v)
+        if lhs:
+            return spec  # LO:HI, read by the sweep itself as --sample lhs reads it
         try:
             _core.parse_param(spec)  # as --param reads it; the error names the parameter
         except InputError as e:
@@ -175,6 +177,11 @@ def _param_spec(name, v):
     if vals.ndim != 1 or vals.size == 0:
         raise InputError("'%s': expected a list of values or 'START:STOP:COUNT'" % name, keyword=name,
                          detail="expected a list of values or 'START:STOP:COUNT'")
+    if lhs:  # a Latin hypercube samples a range: (LO, HI), as the CLI's NAME=LO:HI
+        if vals.size != 2:
+            raise InputError("'%s': a Latin hypercube samples a range: give (LO, HI)" % name, keyword=name,
+                             detail="a Latin hypercube samples a range: give (LO, HI)")
+        return "%s=%r:%r" % (name, float(vals[0]), float(vals[1]))
     return "%s=%s" % (name, ",".join(repr(float(x)) for x in vals))
 
 
@@ -234,7 +241,7 @@ def sweep(path, params, *, sample="grid", count=None, seed=1, jobs=None, integra
     params: dict NAME -> values (a list or array) or 'START:STOP:COUNT'; NAME is a material property by
     its input keyword in input units (S1, Ajc, ...), Temperature, or segK.duration / segK.Fij /
     segK.sij / segK.shock.  sample: 'grid' (the product, last parameter fastest) or 'lhs' (a seeded Latin
-    hypercube of ``count`` members over the ranges).  keep_runs: also keep every member's Result
+    hypercube of ``count`` members over the ranges, each given as (LO, HI) or 'LO:HI').  keep_runs: also keep every member's Result
     (``.runs``); each: a folder for every member's CSV (as --each).  Returns a SweepResult; a failing
     member never stops the others (its status is 'failed', its reason the message).
     """
@@ -242,7 +249,7 @@ def sweep(path, params, *, sample="grid", count=None, seed=1, jobs=None, integra
     if not isinstance(params, dict) or not params:
         raise InputError("'params': expected a dict NAME -> values", keyword="params",
                          detail="expected a dict NAME -> values")
-    specs = [_param_spec(k, v) for k, v in params.items()]
+    specs = [_param_spec(k, v, lhs=(sample == "lhs")) for k, v in params.items()]
     out = _call(src, _core.sweep, src.source, src.name, src.is_text, specs, sample, int(count or 0), int(seed),
                 int(jobs or 0), integrator or "", _opt(rtol, float), _opt(atol, float), _opt(steps, int),
                 bool(keep_runs), os.fspath(each) if each else "")

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mgd/check.hpp"
 #include "mgd/integrate/driver.hpp"
 #include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
@@ -157,6 +158,14 @@ std::shared_ptr<RunHandle> runScene(const std::string& source, const std::string
   return h;
 }
 
+/// Where the result leaves the model's domain, as `mgdriver run` lists them in its provenance: the
+/// path's targets, then the rows (check.hpp).
+std::vector<mgd::Warning> domainWarnings(const RunHandle& h) {
+  std::vector<mgd::Warning> d = mgd::pathDomainWarnings(*h.scene);
+  for (auto& w : mgd::resultDomainWarnings(*h.scene, h.report.result.rows)) d.push_back(std::move(w));
+  return d;
+}
+
 /// The input's warnings as (file, line, message); line 0: not from a line.
 std::vector<std::tuple<std::string, int, std::string>> sceneWarnings(const mgd::Scene& s) {
   std::vector<std::tuple<std::string, int, std::string>> w;
@@ -181,10 +190,11 @@ SweepOut runSweep(const std::string& source, const std::string& name, bool isTex
   SweepOut out;
   py::gil_scoped_release nogil;
   const mgd::Scene scene = sceneOf(source, name, isText);
-  std::vector<mgd::SweepParam> params;
-  for (const auto& p : paramSpecs) params.push_back(mgd::parseSweepParam(p));
   const bool lhs = sample == "lhs";
   if (!lhs && sample != "grid") throw mgd::InputError({}, "sample", "expected 'grid' or 'lhs', got '" + sample + "'");
+  std::vector<mgd::SweepParam> params;
+  for (const auto& p : paramSpecs)
+    params.push_back(mgd::parseSweepParam(p, lhs ? mgd::SweepSampling::LatinHypercube : mgd::SweepSampling::Grid));
   if (lhs && count < 1) throw mgd::InputError({}, "count", "sample='lhs' needs count >= 1");
   out.members = mgd::sweepMembers(params, lhs ? mgd::SweepSampling::LatinHypercube : mgd::SweepSampling::Grid, count, seed);
   // As `mgdriver sweep` (src/cli/main.cpp, cmdSweep): a bad parameter name fails once, before any run;
@@ -374,7 +384,7 @@ PYBIND11_MODULE(_core, m) {
       .def("stats", &statsDict)
       .def("warnings", [](const RunHandle& h) { return sceneWarnings(*h.scene); })
       .def("provenance_json", [](const RunHandle& h, const std::string& csvPath) {
-        return mgd::provenanceJson(*h.scene, h.report, csvPath);
+        return mgd::provenanceJson(*h.scene, h.report, csvPath, domainWarnings(h));
       })
       .def("csv", [](const RunHandle& h) {
         return mgd::renderCsv(h.report.result.rows, h.shocks, h.report.physics.columns);
@@ -382,7 +392,8 @@ PYBIND11_MODULE(_core, m) {
       .def("write", [](const RunHandle& h, const std::string& csvPath) {
         py::gil_scoped_release nogil;
         mgd::writeCsvAtomically(csvPath, h.report.result.rows, h.shocks, h.report.physics.columns);
-        mgd::writeFileAtomically(mgd::provenancePathFor(csvPath), mgd::provenanceJson(*h.scene, h.report, csvPath));
+        mgd::writeFileAtomically(mgd::provenancePathFor(csvPath),
+                                 mgd::provenanceJson(*h.scene, h.report, csvPath, domainWarnings(h)));
       })
       .def("last_segment", [](const RunHandle& h) -> py::object {
         const auto& rows = h.report.result.rows;

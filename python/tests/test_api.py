@@ -136,7 +136,7 @@ def test_sweep_equals_the_cli(tmp_path):
 
 def test_sweep_lhs_and_errors(tmp_path):
     s = mgdriver.sweep(str(COPPER), {"S1": [1.4, 1.6], "Ajc": [80, 100]}, sample="lhs", count=4, seed=7)
-    cp = run_cli("sweep", COPPER, "--param", "S1=1.4,1.6", "--param", "Ajc=80,100", "--sample", "lhs",
+    cp = run_cli("sweep", COPPER, "--param", "S1=1.4:1.6", "--param", "Ajc=80:100", "--sample", "lhs",
                  "--count", "4", "--seed", "7", "-o", tmp_path / "l.csv")
     assert cp.returncode == 0
     with open(tmp_path / "l.csv", newline="") as f:
@@ -180,7 +180,7 @@ def test_check_and_each(tmp_path, copper_text):
     s = mgdriver.sweep(copper_text, {"S1": [1.4, 1.5]}, each=tmp_path / "each")
     assert s.runs is None
     files = sorted(p.name for p in (tmp_path / "each").iterdir())
-    assert files == ["member_000000.csv", "member_000001.csv"]
+    assert files == ["member_000000.csv", "member_000001.csv", "members.csv"]
     cu = mgdriver.Material.from_text(copper_text)
     cu["S1"] = 1.4
     one = mgdriver.run(mgdriver.Path(cu, temperature=298, thermal="adiabatic", output=201).ramp(1e-4, F11=0.9))
