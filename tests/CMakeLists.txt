@@ -12,6 +12,7 @@ add_executable(mgd_tests
   verification/test_incremental_order.cpp
   regression/test_hugoniot.cpp
   regression/test_nairnmpm.cpp
+  regression/test_nairnmpm2015.cpp
   unit/test_sweep.cpp
   unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp

@@ -133,8 +133,8 @@ PointState MGEOSModel::initialState() const {
   return s;
 }
 
-StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, double dt, const ThermalStep& th,
-                                       PointState& out) const {
+StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const Mat3& dFincIn, bool usavgPass,
+                                      double dt, double Tthermo, PointState& out, PassResult& r) const {
   const MieGruneisen& eos = spec_.eos;
   const double rho0 = eos.rho0;
   const double G = spec_.G;
@@ -150,7 +150,7 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   // (README of reference/nairnmpm; test NairnMPM2015Data.*). It then takes F_{n+1} = dF F_n, Delta F =
   // F_{n+1} - F_n, J = det F_{n+1}, and its elastic strain becomes F_{n+1} - I - (plastic increment).
   // So F_2015 = F - D with D_{n+1} = dF D_n + d eps_p, carried here in plasticStrain.
-  const Mat3 dFinc = elasticOnlyF ? Mat3(F1 * n.F.inverse()) : Mat3::Identity();  // dF of the step
+  const Mat3 dFinc = elasticOnlyF ? dFincIn : Mat3::Identity();  // dF of the step (or of the USAVG pass)
   const Mat3 Fn = elasticOnlyF ? Mat3(n.F - n.plasticStrain) : n.F;
   const Mat3 F1m = elasticOnlyF ? Mat3(dFinc * Fn) : F1;
   const double Jn = Fn.determinant();
@@ -246,6 +246,9 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   } else if (elasticOnlyF) {
     // nairnCompat: plasticStrain holds F - F_2015 (the part the 2015 code's F leaves out), carried by dF.
     out.plasticStrain = dFinc * n.plasticStrain + 1.5 * dAlpha * flowDir;
+    // A USAVG pass's dF is the MPM's, not the motion's: the difference F1 - dF F0 (the 2015 code's
+    // kinematic drift, O(dt^2) per step) is part of what its F leaves out.
+    if (usavgPass) out.plasticStrain += F1 - dFinc * n.F;
   } else {
     out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
   }
@@ -256,7 +259,8 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   out.p = elasticOnlyF ? p1 * J1 / Jend : p1;
 
   // Mechanical work per unit initial mass (SPEC §3.2), trapezoidal in the step.
-  double dWork = 0.0;
+  double& dWork = r.dWork;
+  dWork = 0.0;
   if (deltaF) {
     // NairnMPM: -Pbar delV with P = J p/rho0, delV = 1 - Jn/J1; deviatoric 1/2 (tau_n + tau_1):dEps/rho0.
     const double delV = 1.0 - Jn / J1;
@@ -267,7 +271,8 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   }
 
   // Dissipation (SPEC §3.3).
-  double dPhi = 0.0;
+  double& dPhi = r.dPhi;
+  dPhi = 0.0;
   if (dAlpha > 0.0) {
     FlowArgs virgin{0.0, out.alphaRate, n.T, p1, J1};
     if (spec_.taylorQuinney) {
@@ -283,15 +288,75 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     }
   }
 
+  // Thermoelastic part of the temperature: -gamma0 T dJ (the page's -J T gamma0 dV/V).
+  r.dTthermoelastic = -eos.gamma0 * Tthermo * (J1 - Jn);
+  return {};
+}
+
+StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, double dt, const ThermalStep& th,
+                                       PointState& out) const {
+  const bool hyper = spec_.type == MaterialType::HEMGEOS;
+  const NairnConventions& nc = spec_.nairnCompat;
+  PassResult r;
+  double dTthermoelastic = 0.0;
+  bool lagged = false;  // the adiabatic USAVG temperature (below) is already in out.T
+  if (hyper || !nc.usavg) {
+    const Mat3 dFinc = (!hyper && nc.elasticOnlyF) ? Mat3(F1 * n.F.inverse()) : Mat3::Identity();
+    const StepStatus st = mechanicalPass(n, F1, dFinc, false, dt, n.T, out, r);
+    if (!st.ok()) return st;
+    dTthermoelastic = r.dTthermoelastic;
+  } else {
+    // nairnCompat usavg (the 2015 code's USAVG step, 262e8c33 NairnMPM.cpp strainTimestep = dt/2,
+    // UpdateStrainsFirstTask / UpdateStrainsLastTask): two passes of dt/2. Both use the grid velocity
+    // gradient at the step start, which for a prescribed motion is L = (F1 - F0) F0^-1 / dt (exact for
+    // a Ramp), through the 2-term series dF = I + L dt/2 + (L dt/2)^2/2 (DefGradTerms 2); the first pass
+    // ends at dF F0, the second at the motion's F1. The JC temperature is the step start's in both
+    // (JohnsonCook::GetCopyOfHardeningProps reads pPreviousTemperature before the update), U is the one
+    // after the first pass. Adiabatic: the heat of the previous step's second pass and of this step's
+    // first pass reach T between the passes (UpdateParticlesTask); the second pass's thermoelastic term
+    // uses that T and its own heat waits for the next step (pendingHeatK): the 2015 archive's T.
+    const Mat3 dL = (F1 - n.F) * n.F.inverse() * 0.5;
+    const Mat3 dFp = Mat3::Identity() + dL + 0.5 * dL * dL;
+    const Mat3 Fa = dFp * n.F;
+    const bool adiabatic = !th.Uend && th.mode == ThermalMode::Adiabatic && temperatureActive_;
+    const double Cv0 = spec_.Cv;
+    PointState a;
+    PassResult ra;
+    StepStatus st = mechanicalPass(n, Fa, dFp, true, 0.5 * dt, n.T, a, ra);
+    if (!st.ok()) return st;
+    a.U = n.U + ra.dWork;  // the second pass's pressure uses the energy after the first
+    double Tmid = n.T;
+    if (adiabatic) Tmid = n.T + n.pendingHeatK + ra.dTthermoelastic + ra.dPhi / Cv0;
+    PointState b;
+    PassResult rb;
+    st = mechanicalPass(a, F1, dFp, true, 0.5 * dt, Tmid, b, rb);
+    if (!st.ok()) return st;
+    out = b;
+    out.t = n.t + dt;
+    out.alphaRate = (b.alpha - n.alpha) / dt;
+    r.dWork = ra.dWork + rb.dWork;
+    r.dPhi = ra.dPhi + rb.dPhi;
+    dTthermoelastic = ra.dTthermoelastic + rb.dTthermoelastic;
+    out.pendingHeatK = 0.0;
+    if (adiabatic) {
+      out.T = Tmid;
+      out.pendingHeatK = rb.dTthermoelastic + rb.dPhi / Cv0;
+      lagged = true;
+    }
+  }
+  const double dWork = r.dWork;
+  const double dPhi = r.dPhi;
+
   // Temperature: thermoelastic part -gamma0 T dJ (the page's -J T gamma0 dV/V), then heat (SPEC §3.3-3.4).
   const double Cv = spec_.Cv;
-  const double dTthermoelastic = -eos.gamma0 * n.T * (J1 - Jn);
   double dQ = 0.0;
   if (th.Uend) {
     dQ = *th.Uend - (n.U + dWork);
     out.T = n.T + dTthermoelastic + (dPhi + dQ) / Cv;
   } else switch (th.mode) {
-    case ThermalMode::Adiabatic: out.T = n.T + dTthermoelastic + dPhi / Cv; break;
+    case ThermalMode::Adiabatic:
+      if (!lagged) out.T = n.T + dTthermoelastic + dPhi / Cv;
+      break;
     case ThermalMode::Isothermal:
       out.T = n.T;
       dQ = -Cv * dTthermoelastic - dPhi;

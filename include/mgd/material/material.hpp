@@ -25,11 +25,15 @@ struct NairnConventions {
   bool returnMap = false;        ///< NairnMPM's safe Newton that stops short (notes §3.1), laws without a closed form
   bool dissipation = false;      ///< lambda (s_stored : n) - dalpha [K(alpha1) - K(0)] (notes §3.1, §4.3)
   bool tension = false;          ///< HEMGEOS: UJOption 0 by default and no energy term in tension (notes §7.11)
+  /// MGEOS: the 2015 code's USAVG step (262e8c33 UpdateStrainsFirst/Last): two half-step passes, both with
+  /// the step-start velocity gradient L = (F1 - F0) F0^-1 / dt as dF = I + L dt/2 + (L dt/2)^2/2, the JC
+  /// temperature of the step start in both, and (adiabatic) the second pass's heat reaching T a step later.
+  bool usavg = false;
 
   bool any() const {
-    return kirchhoff || strainIncrement || elasticOnlyF || rateFloor || returnMap || dissipation || tension;
+    return kirchhoff || strainIncrement || elasticOnlyF || rateFloor || returnMap || dissipation || tension || usavg;
   }
-  static NairnConventions all() { return {true, true, true, true, true, true, true}; }
+  static NairnConventions all() { return {true, true, true, true, true, true, true, true}; }
 };
 
 std::string_view materialTypeName(MaterialType t);

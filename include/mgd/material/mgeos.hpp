@@ -62,6 +62,18 @@ class MGEOSModel {
                              PointState& out) const;
 
  private:
+  /// What one mechanical update leaves for the thermal part of the step.
+  struct PassResult {
+    double dWork = 0.0;            ///< mechanical work, J/kg
+    double dPhi = 0.0;             ///< dissipation, J/kg
+    double dTthermoelastic = 0.0;  ///< -gamma0 T (J1 - J0) with the T given
+  };
+  /// The mechanical part of one update from n to the motion's F1 over dt (all but T, U, q and phi).
+  /// dFinc: the increment applied to the 2015 F under elasticOnlyF (F1 F0^-1 unless a USAVG pass);
+  /// Tthermo: the temperature of the thermoelastic term.
+  StepStatus mechanicalPass(const PointState& n, const Mat3& F1, const Mat3& dFinc, bool usavgPass, double dt,
+                            double Tthermo, PointState& out, PassResult& r) const;
+
   MaterialSpec spec_;
   HardeningLaw law_;
   double Tref_;

@@ -21,6 +21,9 @@ struct PointState {
   double q = 0.0;                       ///< cumulative heat supplied, J/kg (U = work + q)
   /// HEMGEOSMaterial: isochoric elastic left Cauchy-Green tensor Be_bar = J^(-2/3) Fe Fe^T (det = 1).
   Mat3 Be = Mat3::Identity();
+  /// nairnCompat (MGEOS, usavg, adiabatic): the temperature rise of the step's second half-step pass,
+  /// which the 2015 code adds to T only in the next step's particle update (its archived T lags it), K.
+  double pendingHeatK = 0.0;
 
   double J() const { return F.determinant(); }
   Mat3 sigma() const { return s - p * Mat3::Identity(); }
