@@ -118,7 +118,8 @@ Agreement compare(const std::string& material) {
     }
     // The 2015 code runs USAVG (MPMMethod 2): two half-step strain updates per step, and the heat of
     // the second one enters T in the next step's particle update, so its archived T lags by half a
-    // step. Our T half a step earlier (mean of steps k-1 and k):
+    // step. nairnCompat (usavg) reproduces that lag; our T half a step earlier (mean of steps k-1 and
+    // k) is therefore further from the archive than our T itself:
     if (k > 0) {
       const double Thalf = 0.5 * (rows[k - 1].state.T + s.T);
       a.Thalf = std::max(a.Thalf, std::abs(Thalf - leg.at(r, "T_K")) / (hi[2] - lo[2]));
@@ -136,8 +137,9 @@ void report(const std::string& name, const Agreement& a) {
               a.alphaFinal);
 }
 
-/// Every archived row within 1e-3 on p, seq, T and alpha; the residual T difference is the half-step
-/// archive lag (smaller half a step earlier).
+/// Every archived row within 1e-3 on p, seq, T and alpha (NairnMPM2015Algorithm.* in
+/// test_nairnmpm2015.cpp holds every column to 1e-4); the archive's half-step T lag is reproduced (our T
+/// half a step earlier is further from it).
 void expectEveryRowWithin1e3(const std::string& material, const std::string& name) {
   const Agreement a = compare(material);
   report(name, a);
@@ -146,7 +148,7 @@ void expectEveryRowWithin1e3(const std::string& material, const std::string& nam
   EXPECT_LE(a.seq, 1e-3);
   EXPECT_LE(a.T, 1e-3);
   EXPECT_LE(a.alpha, 1e-3);
-  EXPECT_LT(a.Thalf, a.T);
+  EXPECT_LT(a.T, a.Thalf);
 }
 
 TEST(NairnMPM2015, CopperJohnsonCookEveryRowWithin1e3) { expectEveryRowWithin1e3("copper", "copper (JohnsonCook)"); }
@@ -650,8 +652,9 @@ const ReadmeRow kReadmeTable[] = {
       {240.52, 0.06864, 365.611, kNoEffect},
       {99.21, 0.03948, kNoEffect, 358.358}}},
     {"tension", {kSame, kSame, kSame}},
+    {"usavg", {{240.44, 0.06857, 365.740, kNoEffect}, kSame, {99.21, 0.03948, 929.44, 358.406}}},
     {"all",
-     {{270.13, 0.06723, 365.882, kNoEffect},
+     {{270.12, 0.06723, 365.878, kNoEffect},
       {242.50, 0.06623, 365.608, kNoEffect},
       {107.25, 0.03777, 915.78, kNoEffect}}},
 };
@@ -689,7 +692,7 @@ TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
   const One ones[] = {{"kirchhoff", &NC::kirchhoff},     {"strainIncrement", &NC::strainIncrement},
                       {"elasticOnlyF", &NC::elasticOnlyF}, {"rateFloor", &NC::rateFloor},
                       {"returnMap", &NC::returnMap},     {"dissipation", &NC::dissipation},
-                      {"tension", &NC::tension}};
+                      {"tension", &NC::tension},         {"usavg", &NC::usavg}};
   struct Case {
     const char* material;
     const char* type;
@@ -730,7 +733,7 @@ TEST(NairnConventions, EffectOfEachOnTheShippedPaths) {
       if (name == "dissipation") {
         EXPECT_NE(f.T, spec.T) << what;
       }
-      if (name == "tension" || (hyper && (name == "strainIncrement" || name == "elasticOnlyF"))) {
+      if (name == "tension" || (hyper && (name == "strainIncrement" || name == "elasticOnlyF" || name == "usavg"))) {
         // no effect: compression only / conventions of the hypoelastic code
         EXPECT_EQ(f.seq, spec.seq) << what;
         EXPECT_EQ(f.p, spec.p) << what;
