@@ -1,5 +1,20 @@
 #!/usr/bin/python3
-"""Prototype of the 2015 MGSCGL/IsoPlasticity single-point update as read from 262e8c33 (scratch)."""
+"""The single-point update of NairnMPM 262e8c33 (2015) for MGEOSMaterial (its MGSCGLMaterial), transcribed
+from the reading of its source (README.md here): an independent check of nairnCompat, sharing no code
+with mgdriver or NairnMPM.
+
+Per MPM step (USAVG, dt): two passes of dt/2, both with the grid velocity gradient L(t_n) of the step
+start; per pass dF = I + L h + (L h)^2/2, F = dF (I + eps_e) (the 2015 F leaves the plastic strain out),
+MG pressure P = J (K x + gamma0 e) with e the work so far, hypoelastic trial tau'/rho0 += 2G dev(Delta F),
+yield on ||tau'|| against sqrt(2/3) K(alpha, rate 0) (JC: rate factor floored at 0.5), the safe Newton
+of HardeningLawBase::SolveForLambdaBracketed (or Linear's closed form), dissipation
+lambda tau':n - lambda sqrt(2/3) (K(alpha1) - K(0)); T: JC at the step-start T, thermoelastic
+-gamma0 T J delV, and the heat of both the previous step's second pass and this step's first pass added
+between the passes (the archive's T). Archived Cauchy stress = rho0/det(I + eps_e) (tau'/rho0 - P I).
+
+Usage: legacy2015_point.py CASE   (CASE: copper_1e3, pmma_1e3, copper_1e5, copper_unload_1e4,
+pmma_nonlinear_unload_1e4): prints max |this - 2015 archive| / range per column.
+"""
 import math, sys, csv
 import numpy as np
 
@@ -33,6 +48,16 @@ class JC:
         ep = dal/(dt*s.ep0)
         t2 = 1 + s.C*math.log(ep) if ep > s.edotMin else s.eminTerm
         return s.B*alp**s.n*t2*s.Tt
+
+class Nonlin:
+    """yield (1 + Khard alpha)^nhard (NonlinearHardening), safe Newton as JC."""
+    closed = False
+    def __init__(s, rho, y, Kh, nh):
+        s.yld = y*1e6/rho; s.b = Kh; s.n = nh
+    def props(s, T): pass
+    def K(s, alp, dal, dt): return s.yld*(1 + s.b*alp)**s.n
+    def Kp(s, alp, dal, dt): return 2/3*s.yld*s.b*s.n*(1 + s.b*alp)**(s.n - 1)
+    def Kinc(s, alp, dal, dt): return s.K(alp, dal, dt) - s.yld
 
 class Lin:
     closed = True
@@ -142,38 +167,31 @@ def compare(rows, ref, cols=("p_MPa","seq_MPa","sxx_MPa","T_K","alpha","work_J_p
         worst = max((abs(byk[int(r['step'])][c] - float(r[c])), int(r['step'])) for r in rr if int(r['step']) in byk)
         print(f"{c:14s} max|d|/range {worst[0]/rng:.2e} at step {worst[1]}")
 
-if __name__ == "__main__":
-    case = sys.argv[1]
-    if case == "cu1e3":
-        m = dict(COPPER, law=JC(8960, 90, 292, 0.31, 0.025, 1, 1356, 1.09, 298))
-        r = 1e3; rows = run(m, lambda t: np.diag([-r/(1-r*t), 0, 0]), 1e-8, 10001)
-        compare(rows, "/tmp/nairn2015/runs/cu1e3/out.csv")
-    if case == "cu1e5":
-        m = dict(COPPER, law=JC(8960, 90, 292, 0.31, 0.025, 1, 1356, 1.09, 298))
-        r = 1e5; rows = run(m, lambda t: np.diag([-r/(1-r*t), 0, 0]), 1e-8, 101)
-        compare(rows, "/tmp/nairn2015/runs/cu1e5/out.csv")
-    if case == "pm1e3":
-        m = dict(PMMA, law=Lin(1180, 40, 1500))
-        r = 1e3; rows = run(m, lambda t: np.diag([-r/(1-r*t), 0, 0]), 1e-8, 10001)
-        compare(rows, "/tmp/nairn2015/runs/pm1e3/out.csv")
-
-def detail(rows, ref, cols, stride):
-    byk = {r['step']: r for r in rows}
-    rr = list(csv.DictReader(open(ref)))
-    for r in rr[::stride]:
-        k = int(r['step'])
-        print(k, " ".join(f"{c}={byk[k][c]-float(r[c]):+.3e}" for c in cols))
 
 def Lkink(r, tk, Fmin):
+    """F11 = 1 - r t to Fmin at tk, then Fmin + r (t - tk); the step starting at tk unloads."""
     def L(t):
         if t < tk - 5e-9: return np.diag([-r/(1-r*t), 0, 0])
         return np.diag([r/(Fmin + r*(t-tk)), 0, 0])
     return L
-if __name__ == "__main__" and sys.argv[1] == "cuun":
-    m = dict(COPPER, law=JC(8960, 90, 292, 0.31, 0.025, 1, 1356, 1.09, 298))
-    rows = run(m, Lkink(1e4, 1e-5, 0.9), 1e-8, 1201)
-    compare(rows, "/tmp/nairn2015/runs/cuun/out.csv")
-if __name__ == "__main__" and sys.argv[1] == "cu1e5n":
-    m = dict(COPPER, law=JC(8960, 90, 292, 0.31, 0.025, 1, 1356, 1.09, 298))
-    r = 1e5; rows = run(m, lambda t: np.diag([-r/(1-r*t), 0, 0]), 1e-8, 101)
-    compare(rows, "/tmp/nairn2015/runs/cu1e5n/out.csv")
+
+def ramp(r):
+    return lambda t: np.diag([-r/(1-r*t), 0, 0])
+
+if __name__ == "__main__":
+    import os
+    here = os.path.dirname(os.path.abspath(__file__))
+    cu = lambda: dict(COPPER, law=JC(8960, 90, 292, 0.31, 0.025, 1, 1356, 1.09, 298))
+    cases = {
+        "copper_1e3": (cu, ramp(1e3), 10001, "copper_uniaxial_strain_dt1e-8"),
+        "pmma_1e3": (lambda: dict(PMMA, law=Lin(1180, 40, 1500)), ramp(1e3), 10001, "pmma_uniaxial_strain_dt1e-8"),
+        "copper_1e5": (cu, ramp(1e5), 101, "copper_uniaxial_strain_1e5_dt1e-8"),
+        "copper_unload_1e4": (cu, Lkink(1e4, 1e-5, 0.9), 1201, "copper_unload_1e4_dt1e-8"),
+        "pmma_nonlinear_unload_1e4": (lambda: dict(PMMA, law=Nonlin(1180, 40, 190, 0.3)), Lkink(1e4, 1e-5, 0.9), 1501,
+                                      "pmma_nonlinear_unload_1e4_dt1e-8"),
+    }
+    if len(sys.argv) != 2 or sys.argv[1] not in cases:
+        raise SystemExit(__doc__)
+    mat, L, n, ref = cases[sys.argv[1]]
+    rows = run(mat(), L, 1e-8, n)
+    compare(rows, os.path.join(here, f"nairnmpm_legacy_262e8c33_{ref}.csv"))
