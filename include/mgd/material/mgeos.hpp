@@ -2,7 +2,8 @@
 // plasticity on the Cauchy deviator (Jaumann rate, Hughes-Winget rotation), energy and temperature
 // laws, and NairnMPM's explicit per-step update (SPEC §5 `incremental`).  With nairnCompat the update
 // follows NairnMPM's own conventions instead (Kirchhoff-based deviator and yield, Delta F strain
-// increments, the JC rate floor; notes/nairnmpm-implementation.md §2.2-2.3).
+// increments, the JC rate floor; notes/nairnmpm-implementation.md §2.2-2.3; for MGEOS the 2015 code's
+// USAVG step of two half-step passes, README "Agreement with the 2015 code").
 #pragma once
 
 #include <optional>
