@@ -288,8 +288,10 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
     }
   }
 
-  // Thermoelastic part of the temperature: -gamma0 T dJ (the page's -J T gamma0 dV/V).
-  r.dTthermoelastic = -eos.gamma0 * Tthermo * (J1 - Jn);
+  // Thermoelastic part of the temperature: -gamma0 T dJ (the page's -J T gamma0 dV/V), with the step
+  // start's T but in a USAVG step's second pass (Tthermo).
+  const double dTthermoelastic = -eos.gamma0 * n.T * (J1 - Jn);
+  r.dTthermoelastic = Tthermo == n.T ? dTthermoelastic : -eos.gamma0 * Tthermo * (J1 - Jn);
   return {};
 }
 
