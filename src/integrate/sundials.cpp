@@ -26,7 +26,7 @@ namespace {
 constexpr long kMaxSolverSteps = 2000000;  ///< per segment: a hang becomes a clear failure
 constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
-constexpr double kMixedControlRtolFactor = 0.1;  ///< see integrateSegment
+constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
@@ -342,7 +342,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   Problem pb(sys, y);
   // Under stress control the stresses carry the free F components' error amplified by K0/sigma (a
   // weak or nearly stress-free state: 100-500x rtol at every rtol, physics-fuzz cases 004 and 009, the
-  // Hugoniot's releases): such segments are integrated kMixedControlRtolFactor tighter.
+  // Hugoniot's releases): such segments are integrated 1/kMixedControlRtolFactor tighter (10x held them
+  // while CVODE stopped at every row; 30x since it steps freely: case 009, 134 -> 28 rtol at 1e-6).
   const double tighten = sys.mixedControl() ? kMixedControlRtolFactor : 1.0;
   OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
   solver.setStopTime(tEnd);
