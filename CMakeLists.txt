@@ -61,6 +61,7 @@ add_library(mgd
   src/check.cpp
   src/bench.cpp
   src/sweep.cpp
+  src/hugoniot.cpp
   src/verify.cpp
 )
 add_library(mgdriver::mgd ALIAS mgd)

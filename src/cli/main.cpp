@@ -15,6 +15,7 @@
 
 #include "mgd/bench.hpp"
 #include "mgd/check.hpp"
+#include "mgd/hugoniot.hpp"
 #include "mgd/integrate/driver.hpp"
 #include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
@@ -396,6 +397,102 @@ struct SweepCli {
 
 /// Members are split over MPI ranks round-robin (member i on rank i mod size); rank 0 gathers the
 /// rows and writes the summary, identical to a single-process run's but for wall_s.
+struct HugoniotCli {
+  std::string file, material, up, stress, eta, data, output = "hugoniot.csv";
+  bool strengthless = false, single = false, release = false;
+  double reshock = 0.0, rise = 1e-9;
+  int jobs = 0;
+};
+
+/// A:B:N -> (A, B, N); A, B finite, N >= 1 (N = 1: A alone, B must equal A).
+void parseRange(const std::string& text, const char* option, double scale, mgd::HugoniotOptions& o) {
+  const auto c1 = text.find(':'), c2 = text.find(':', c1 == std::string::npos ? c1 : c1 + 1);
+  auto bad = [&](const std::string& why) {
+    return mgd::InputError({}, option, "expected A:B:N (from A to B in N points), got '" + text + "'" + why);
+  };
+  if (c1 == std::string::npos || c2 == std::string::npos) throw bad("");
+  double a = 0, b = 0;
+  long n = 0;
+  try {
+    std::size_t k = 0;
+    const std::string sa = text.substr(0, c1), sb = text.substr(c1 + 1, c2 - c1 - 1), sn = text.substr(c2 + 1);
+    a = std::stod(sa, &k);
+    if (k != sa.size()) throw bad("");
+    b = std::stod(sb, &k);
+    if (k != sb.size()) throw bad("");
+    n = std::stol(sn, &k);
+    if (k != sn.size()) throw bad("");
+  } catch (const std::logic_error&) {
+    throw bad("");
+  }
+  if (!(std::isfinite(a) && std::isfinite(b)) || !(a > 0.0) || !(b >= a)) throw bad(": need 0 < A <= B");
+  if (n < 1 || n > 100000) throw bad(": need 1 <= N <= 100000");
+  if (n == 1 && b != a) throw bad(": one point (N = 1) needs A = B");
+  o.from = a * scale;
+  o.to = b * scale;
+  o.count = n;
+}
+
+int cmdHugoniot(const HugoniotCli& c, const mgd::RunOptions& run) {
+  mgd::HugoniotOptions o;
+  o.run = run;
+  const int given = !c.up.empty() + !c.stress.empty() + !c.eta.empty();
+  if (given != 1) throw mgd::InputError({}, "--up", "give exactly one of --up A:B:N (m/s), --stress A:B:N (MPa), --eta A:B:N");
+  if (!c.up.empty()) {
+    o.by = mgd::ShockTarget::ParticleVelocity;
+    parseRange(c.up, "--up", 1.0, o);
+  } else if (!c.stress.empty()) {
+    o.by = mgd::ShockTarget::LongitudinalStress;
+    parseRange(c.stress, "--stress", 1e6, o);
+  } else {
+    o.by = mgd::ShockTarget::Eta;
+    parseRange(c.eta, "--eta", 1.0, o);
+    if (!(o.to < 1.0)) throw mgd::InputError({}, "--eta", "the compressions must be below 1");
+  }
+  if (c.reshock != 0.0) {
+    if (!(c.reshock > 1.0)) throw mgd::InputError({}, "--reshock", "FACTOR must exceed 1 (the reshock target is FACTOR x the shock's)");
+    o.reshock = c.reshock;
+  }
+  o.strengthless = c.strengthless;
+  o.single = c.single;
+  o.release = c.release;
+  o.rise = c.rise;
+  o.jobs = c.jobs;
+  const mgd::Scene scene = mgd::hugoniotScene(c.file, c.material);
+  printWarnings(scene);
+  std::vector<std::pair<double, double>> data;
+  if (!c.data.empty()) data = mgd::readUsUpData(c.data);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto pts = mgd::computeHugoniot(scene, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  mgd::writeFileAtomically(c.output, mgd::renderHugoniotCsv(pts, o));
+  std::size_t failed = 0, split = 0;
+  for (const auto& p : pts) {
+    failed += !p.ok;
+    split += p.ok && p.split;
+  }
+  std::printf("hugoniot of '%s'%s: %zu points (%zu split into an elastic precursor and a plastic shock, %zu failed) "
+              "in %.3g s -> %s\n",
+              scene.material().id.c_str(), c.strengthless ? " (strengthless)" : "", pts.size(), split, failed, wall,
+              c.output.c_str());
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+    if (pts[i].ok && pts[i + 1].ok && pts[i].melt == 0 && pts[i + 1].melt == 1)
+      std::printf("melt: T reaches the melt temperature between points %zu and %zu: p %.6g .. %.6g MPa, T %.6g .. %.6g K\n",
+                  i + 1, i + 2, pts[i].shock.p * 1e-6, pts[i + 1].shock.p * 1e-6, pts[i].shock.T, pts[i + 1].shock.T);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!pts[i].ok) std::fprintf(stderr, "point %zu (target %.6g): %s\n", i + 1, pts[i].target, pts[i].message.c_str());
+  if (!data.empty()) {
+    const auto r = mgd::dataResiduals(pts, data);
+    std::printf("data %s: %zu points inside the computed up range (%zu outside); the data's own line Us = %.1f + %.4f up, "
+                "scatter %.2f m/s; residual (data - model) rms %.2f m/s, mean %.2f m/s; chi2 %.1f (%zu dof, 99 %% "
+                "quantile %.1f)",
+                c.data.c_str(), r.n, r.outside, r.fitA, r.fitB, r.scatter, r.rms, r.mean, r.chi2, r.n, r.chi2q99);
+    if (r.nLow) std::printf("; below the highest split point: %zu points, rms %.2f m/s", r.nLow, r.rmsLow);
+    std::printf("\n");
+  }
+  return failed ? kExitFailed : kExitOk;
+}
+
 int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   int rank = 0, size = 1;
 #ifdef MGD_WITH_MPI
@@ -629,6 +726,34 @@ int runMain(int argc, char** argv) {
                   "add an error_estimate column: each member's estimated global error (max over columns of "
                   "max |err| / max |value|, from a second run at a tighter setting, as run --estimate-error)");
 
+  auto* hugoniot = app.add_subcommand(
+      "hugoniot",
+      "The principal Hugoniot of a material: one Rankine-Hugoniot shock from rest per point (the engine of the path "
+      "language's Shock: an elastic precursor and a plastic shock below overdrive), as CSV; optionally each state's "
+      "release to zero longitudinal stress, a reshock, and residuals against measured Us-up data");
+  HugoniotCli hc;
+  hugoniot->add_option("MATERIAL_OR_PATH", hc.file, "a file with Material blocks (and optionally a Path: its "
+                                                     "material and Temperature are used)")->required();
+  hugoniot->add_option("--material", hc.material, "the material id (a file with several)");
+  hugoniot->add_option("--up", hc.up, "particle velocities A:B:N, m/s");
+  hugoniot->add_option("--stress", hc.stress, "longitudinal stresses A:B:N, MPa");
+  hugoniot->add_option("--eta", hc.eta, "compressions eta = 1 - J, A:B:N");
+  hugoniot->add_flag("--strengthless", hc.strengthless, "G = 0: the hydrodynamic Hugoniot");
+  hugoniot->add_flag("--single", hc.single, "one jump per point even below overdrive (no elastic precursor)");
+  hugoniot->add_flag("--release", hc.release,
+                     "add each state's release to zero longitudinal stress: end state, free-surface velocity u_fs and "
+                     "u_fs / (2 up), residual temperature");
+  hugoniot->add_option("--reshock", hc.reshock, "add a reshock from each state to FACTOR x its target (same quantity; FACTOR > 1)");
+  hugoniot->add_option("--rise", hc.rise, "shock rise time, s (rate-dependent hardening)")->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  hugoniot->add_option("--data", hc.data, "measured Us-up CSV (Marsh format: Up_km_s, Us_km_s; or up_m_s, Us_m_s): "
+                                          "print the residuals against the computed Us(up)");
+  hugoniot->add_option("-o,--output", hc.output, "output CSV")->capture_default_str();
+  hugoniot->add_option("--jobs", hc.jobs, "threads over points (default: all cores)")->check(CLI::Range(1, 4096));
+  hugoniot->add_option("--integrator", opt.integrator, "integrator of the shock rises and releases")->capture_default_str();
+  hugoniot->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
+  hugoniot->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(CLI::PositiveNumber);
+
   auto* verify = app.add_subcommand(
       "verify",
       "Re-check a finished RUN.csv against the model's invariants: p = EOS(J, U) (eos), U - U0 - int (J/rho0) "
@@ -683,6 +808,7 @@ int runMain(int argc, char** argv) {
     if (*check) return cmdCheck(checkFile);
     if (*verify) return cmdVerify(vc, verifyOpt);
     if (*sweep) return cmdSweep(sw, opt);
+    if (*hugoniot) return cmdHugoniot(hc, opt);
     if (*bench) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
         benchOpt.pathsDir = std::string(MGD_SOURCE_DIR) + "/paths";

@@ -85,12 +85,13 @@ RunResult IncrementalIntegrator::run(const MGEOSModel& model, const PathSpec& pa
     const SegmentPlan plan(path, k, Fbase0, sigBase0, state.T, tSegStart);
 
     if (seg.kind == SegmentKind::Shock) {
-      ShockResult sr = shockJump(model, plan, rot, state, up, incrementalRise(model, plan, rot, state, nSeg[k], res.stats));
+      ShockResult sr = shockJump(model, plan, rot, state, up, incrementalRise(model, rot, nSeg[k], res.stats),
+                                 opt.precursors.get());
       if (!sr.ok) return fail(tSegEnd, sr.message);
-      state = sr.state;
-      state.t = tSegEnd;
+      appendShockRows(res.rows, sr, k, tSegEnd);
+      if (sr.split) res.notes.push_back(splitNote(path, k, sr));
+      state = res.rows.back().state;
       up = sr.up;
-      res.rows.push_back({state, k, true, sr.Us, sr.up});
       out.takeUpTo(tSegEnd);  // rows inside the rise time are not output: the shock row stands for them
       tSegStart = tSegEnd;
       continue;

@@ -1,6 +1,7 @@
 #include "mgd/integrate/shock.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -20,12 +21,10 @@ constexpr double kTargetAcceptRel = 1e-8;
 constexpr int kMaxIterations = 80;
 }  // namespace
 
-RiseRunner incrementalRise(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rot,
-                           const PointState& s0, long M, IntegratorStats& stats) {
-  return [&model, &plan, &rot, s0, M, &stats](double J1, const std::optional<RayleighLine>& line, PointState& end,
-                                               std::string& why) {
+RiseRunner incrementalRise(const MGEOSModel& model, const RigidRotation& rot, long M, IntegratorStats& stats) {
+  return [&model, &rot, M, &stats](const PointState& s0, double t0, double t1, double J1,
+                                   const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
     const double rho0 = model.eos().rho0;
-    const double t0 = plan.tStart(), t1 = plan.tEnd();
     const Mat3 Fb0 = rot.R(t0).transpose() * s0.F;
     const double J0 = Fb0.determinant();
     PointState s = s0, next;
@@ -55,11 +54,24 @@ RiseRunner incrementalRise(const MGEOSModel& model, const SegmentPlan& plan, con
   };
 }
 
-ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rot, const PointState& s0,
-                      double up0, const RiseRunner& rise) {
-  const Segment& seg = plan.segment();
+namespace {
+
+struct Target {
+  ShockTarget by = ShockTarget::Eta;
+  double value = 0.0;
+};
+
+/// One Rankine-Hugoniot jump from s0 (particle velocity up0) over [t0, t1] to the target.
+ShockResult singleJump(const MGEOSModel& model, const Target& target, const RigidRotation& rot, const PointState& s0,
+                       double up0, double t0, double t1, const RiseRunner& riseFrom) {
+  auto rise = [&](double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
+    return riseFrom(s0, t0, t1, J1, line, end, why);
+  };
+  struct {
+    ShockTarget shockBy;
+    double shockValue;
+  } seg{target.by, target.value};
   const double rho0 = model.eos().rho0;
-  const double t0 = plan.tStart(), t1 = plan.tEnd();
   const Mat3 Fb0 = rot.R(t0).transpose() * s0.F;
   const double J0 = Fb0.determinant();
   const Mat3 sigB0 = rot.R(t0).transpose() * s0.sigma() * rot.R(t0);
@@ -243,6 +255,200 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
   }
   if (std::abs(bestF) <= kTargetAcceptRel * std::abs(seg.shockValue)) return finish(bestJ, bestEnd, bestSig);
   return failed("the search for the shocked volume did not converge");
+}
+
+/// The same material state seen at time t instead of state.t (a rigid rotation of the path frame).
+PointState movedTo(const PointState& s, const RigidRotation& rot, double t) {
+  PointState m = s;
+  const Mat3 Q = rot.R(t) * rot.R(s.t).transpose();
+  m.F = Q * s.F;
+  m.s = Q * s.s * Q.transpose();
+  m.plasticStrain = Q * s.plasticStrain * Q.transpose();
+  m.Be = Q * s.Be * Q.transpose();
+  m.t = t;
+  return m;
+}
+
+double longitudinalStress(const RigidRotation& rot, const PointState& s) {
+  const Mat3 R = rot.R(s.t);
+  return -(R.transpose() * s.sigma() * R)(0, 0);
+}
+
+double baseJ(const RigidRotation& rot, const PointState& s) { return (rot.R(s.t).transpose() * s.F).determinant(); }
+
+/// The compression (relative to the state ahead, J0) of the hydrodynamic Hugoniot at the target: a first
+/// estimate of the jump (Us = C0 + S1 up relative to the state ahead, or P_H(eta) = target - sigma_L0).
+double hydroEtaEstimate(const MieGruneisen& e, const Target& target, double J0, double sigL0, double up0) {
+  if (target.by == ShockTarget::Eta) return std::max(1e-12, (J0 - (1.0 - target.value)) / J0);
+  if (target.by == ShockTarget::ParticleVelocity) {
+    const double dup = std::max(target.value - up0, 0.0);
+    return dup / (e.C0 + e.S1 * dup);
+  }
+  double lo = 0.0, hi = std::min(0.999 * e.etaMax(), 0.999);
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (e.hugoniotPressure(mid) < target.value - sigL0 ? lo : hi) = mid;
+  }
+  return std::max(1e-12, 0.5 * (lo + hi));
+}
+
+}  // namespace
+
+ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& rot, const PointState& s0, double up0,
+                                  double t0, double t1, const RiseRunner& rise) {
+  ElasticPrecursor h;
+  if (!(model.spec().G > 0.0) || isElasticOnly(model.hardening())) return h;
+  const double rho0 = model.eos().rho0;
+  const double J0 = baseJ(rot, s0), sigL0 = longitudinalStress(rot, s0);
+  const double Jmin = std::max(J0 * (1.0 - 0.999 * model.eos().etaMax()), 1e-3);
+  // Does the adiabatic uniaxial-strain rise from s0 to J flow plastically?  The elastic part of the
+  // rise does not depend on its duration (the yield test of an elastic state has no plastic rate).
+  bool failed = false;
+  auto flows = [&](double J) {
+    PointState e;
+    std::string why;
+    if (!rise(s0, t0, t1, J, std::nullopt, e, why)) failed = true;
+    return e.alpha > s0.alpha;
+  };
+  double Jel = J0, Jpl = 0.0, dJ = 1e-6 * J0;
+  for (int i = 0; i < 30 && Jpl == 0.0; ++i, dJ *= 3.0) {
+    const double J = std::max(Jmin, J0 - dJ);
+    if (flows(J)) Jpl = J;
+    else Jel = J;
+    if (failed || J == Jmin) break;
+  }
+  if (failed || Jpl == 0.0) return h;  // elastic up to the compression limit: one wave
+  while (Jel - Jpl > 1e-13 * J0 && !failed) {
+    const double mid = 0.5 * (Jel + Jpl);
+    (flows(mid) ? Jpl : Jel) = mid;
+  }
+  if (failed || J0 - Jel <= 1e-10 * J0) return h;  // at yield already (a shocked state): no elastic range
+  // The precursor: the Rankine-Hugoniot jump to the last elastic compression.  Its Rayleigh-line heat
+  // raises T a little above the adiabat's; if that makes a temperature-dependent yield flow, back off.
+  for (int k = 0; k < 8; ++k) {
+    const ShockResult r = singleJump(model, Target{ShockTarget::Eta, 1.0 - Jel}, rot, s0, up0, t0, t1, rise);
+    if (!r.ok) return h;
+    if (r.state.alpha <= s0.alpha) {
+      h.ok = true;
+      h.state = r.state;
+      h.J = Jel;
+      h.sigL = longitudinalStress(rot, r.state);
+      h.UL = std::sqrt((h.sigL - sigL0) / (rho0 * (J0 - Jel)));
+      h.Us = r.Us;
+      h.up = r.up;
+      return h;
+    }
+    Jel = J0 - (J0 - Jel) * (1.0 - 1e-6 * std::pow(10.0, k));
+  }
+  return h;
+}
+
+ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rot, const PointState& s0,
+                      double up0, const RiseRunner& rise, PrecursorCache* cache) {
+  const Segment& seg = plan.segment();
+  const Target target{seg.shockBy, seg.shockValue};
+  const double t0 = plan.tStart(), t1 = plan.tEnd();
+  auto single = [&] { return singleJump(model, target, rot, s0, up0, t0, t1, rise); };
+  if (seg.shockSingle) return single();
+  std::optional<ElasticPrecursor> known = cache ? cache->find(s0, up0, t0, t1) : std::nullopt;
+  if (!known) {
+    known = elasticPrecursor(model, rot, s0, up0, t0, t1, rise);
+    if (cache) cache->store(s0, up0, t0, t1, *known);
+  }
+  const ElasticPrecursor& H = *known;
+  if (!H.ok) return single();
+  const double rho0 = model.eos().rho0;
+  const double J0 = baseJ(rot, s0), sigL0 = longitudinalStress(rot, s0);
+  const bool elastic = (target.by == ShockTarget::Eta && 1.0 - target.value >= H.J) ||
+                       (target.by == ShockTarget::ParticleVelocity && target.value <= H.up) ||
+                       (target.by == ShockTarget::LongitudinalStress && target.value <= H.sigL);
+  if (elastic) {  // within the elastic range: the precursor alone
+    ShockResult r = single();
+    r.UsElastic = H.Us;
+    return r;
+  }
+  const double etaEst = hydroEtaEstimate(model.eos(), target, J0, sigL0, up0);
+  // A single jump is the solution when its Lagrangian speed reaches the precursor's (overdriven).
+  auto overdriven = [&](const ShockResult& r) {
+    const double J1 = baseJ(rot, r.state), sL1 = longitudinalStress(rot, r.state);
+    return std::sqrt((sL1 - sigL0) / (rho0 * (J0 - J1))) >= H.UL;
+  };
+  auto twoWaves = [&]() {
+    // The rise time shared in proportion to the compressions (the single jump's strain rate): the
+    // plastic wave's share depends on J1, so iterate (J1 moves little from the estimate's).
+    double frac = std::clamp((J0 - H.J) / (J0 * etaEst), 1e-6, 1.0 - 1e-6);
+    ShockResult out;
+    for (int pass = 0; pass < 4; ++pass) {
+      const double tP = t0 + frac * (t1 - t0);
+      const PointState ahead = movedTo(H.state, rot, tP);
+      out = singleJump(model, target, rot, ahead, H.up, tP, t1, rise);
+      if (!out.ok) return out;
+      out.precursor = ahead;
+      const double fracNew = std::clamp((J0 - H.J) / (J0 - baseJ(rot, out.state)), 1e-6, 1.0 - 1e-6);
+      if (std::abs(fracNew - frac) <= 1e-4 * frac) break;  // the rate differs by < 1e-4 of the single jump's
+      frac = fracNew;
+    }
+    out.split = true;
+    out.UsPrecursor = H.Us;
+    out.upPrecursor = H.up;
+    out.UsElastic = H.Us;
+    return out;
+  };
+  auto splitValid = [&](const ShockResult& r) {
+    const double J1 = baseJ(rot, r.state), sL1 = longitudinalStress(rot, r.state);
+    return std::sqrt((sL1 - H.sigL) / (rho0 * (H.J - J1))) < H.UL;
+  };
+  // Try first what the hydrodynamic estimate suggests, then the other.
+  const double ULest = std::sqrt(std::max(0.0, model.eos().hugoniotPressure(etaEst)) / (rho0 * etaEst));
+  if (ULest < H.UL) {
+    ShockResult r = twoWaves();
+    if (!r.ok || splitValid(r)) return r;
+    r = single();
+    r.UsElastic = H.Us;
+    return r;
+  }
+  ShockResult r = single();
+  r.UsElastic = H.Us;
+  if (!r.ok || overdriven(r)) return r;
+  return twoWaves();
+}
+
+namespace {
+bool sameState(const PointState& a, const PointState& b) {
+  return a.F == b.F && a.s == b.s && a.p == b.p && a.U == b.U && a.T == b.T && a.alpha == b.alpha &&
+         a.alphaRate == b.alphaRate && a.plasticStrain == b.plasticStrain && a.phi == b.phi && a.q == b.q &&
+         a.Be == b.Be && a.t == b.t;
+}
+}  // namespace
+
+std::optional<ElasticPrecursor> PrecursorCache::find(const PointState& ahead, double up, double t0, double t1) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& e : entries_)
+    if (e.up == up && e.t0 == t0 && e.t1 == t1 && sameState(e.ahead, ahead)) return e.p;
+  return std::nullopt;
+}
+
+void PrecursorCache::store(const PointState& ahead, double up, double t0, double t1, const ElasticPrecursor& p) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (entries_.size() < 64) entries_.push_back({ahead, up, t0, t1, p});
+}
+
+std::string splitNote(const PathSpec& path, std::size_t k, const ShockResult& sr) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "shock split: %s: an elastic precursor to the Hugoniot elastic limit (Us %.10g m/s, up %.10g m/s, "
+                "sigma_L %.10g MPa, eta %.10g) and a plastic shock from it (Us %.10g m/s, up %.10g m/s); "
+                "'Shock ... single' makes it one jump",
+                segmentLabel(path, k).c_str(), sr.UsPrecursor, sr.upPrecursor,
+                -(sr.precursor.sigma()(0, 0)) * 1e-6, 1.0 - sr.precursor.J(), sr.Us, sr.up);
+  return buf;
+}
+
+void appendShockRows(std::vector<OutputRow>& rows, const ShockResult& sr, std::size_t k, double tEnd) {
+  if (sr.split) rows.push_back({sr.precursor, k, true, sr.UsPrecursor, sr.upPrecursor});
+  PointState end = sr.state;
+  end.t = tEnd;
+  rows.push_back({end, k, true, sr.Us, sr.up});
 }
 
 }  // namespace mgd

@@ -505,17 +505,17 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
     const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
     if (seg.kind == SegmentKind::Shock) {
       // The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
-      const Mat3 Fb0 = R0.transpose() * state.F;
-      const PointState ahead = state;
-      std::vector<std::unique_ptr<Segment>> keep;
-      RiseRunner rise = [&](double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
+      RiseRunner rise = [&](const PointState& ahead, double ta, double tb, double J1,
+                            const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
+        const Mat3 Ra = rot.R(ta);
+        const Mat3 Fb0 = Ra.transpose() * ahead.F;
         auto ramp = std::make_unique<Segment>();
         ramp->kind = SegmentKind::Ramp;
         ramp->keyword = "Shock";
-        ramp->duration = seg.duration;
+        ramp->duration = tb - ta;
         ramp->Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
         ramp->thermal = ThermalSpec{};
-        const SegmentPlan risePlan(*ramp, path.thermal, Fb0, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
+        const SegmentPlan risePlan(*ramp, path.thermal, Fb0, Ra.transpose() * ahead.sigma() * Ra, ahead.T, ta);
         OdeSystem sys(model, risePlan, rot);
         if (line) sys.setRayleigh(*line);
         // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
@@ -523,13 +523,13 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
         RunOptions riseOpt = opt;
         riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);
         riseOpt.atol = std::max(opt.effectiveAtol() * kRiseTolFactor, 1e-16);
-        const SegmentOutcome o = integrateSegment(method_, sys, ahead, tSegStart, tSegEnd, {}, false, D, riseOpt,
+        const SegmentOutcome o = integrateSegment(method_, sys, ahead, ta, tb, {}, false, D, riseOpt,
                                                   res.stats, res.invariants, [](const PointState&) {});
         if (!o.ok) why = o.message;
         end = o.end;
         return o.ok;
       };
-      const ShockResult sr = shockJump(model, plan, rot, state, up, rise);
+      const ShockResult sr = shockJump(model, plan, rot, state, up, rise, opt.precursors.get());
       if (!sr.ok) {
         res.ok = false;
         res.failure = segmentLabel(path, k) + ": " + sr.message;
@@ -539,10 +539,10 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
           res.failure += " (the tolerance is too loose for this path; tighten --rtol)";
         return res;
       }
-      state = sr.state;
-      state.t = tSegEnd;
+      appendShockRows(res.rows, sr, k, tSegEnd);
+      if (sr.split) res.notes.push_back(splitNote(path, k, sr));
+      state = res.rows.back().state;
       up = sr.up;
-      res.rows.push_back({state, k, true, sr.Us, sr.up});
       out.takeUpTo(tSegEnd);
       tSegStart = tSegEnd;
       continue;

@@ -26,7 +26,7 @@ const std::vector<std::pair<std::string, std::string>>& pathHelp() {
                "a Cauchy stress target sij (MPa) frees the matching F component (mixed control)"},
       {"Hold", "Hold DURATION {sij v} [thermal MODE [v]]: F fixed for a time (stress targets free components)"},
       {"Velgrad", "Velgrad DURATION Lij v ... [thermal MODE [v]]: constant velocity gradient L (1/s)"},
-      {"Shock", "Shock eta V | up V | stress V [rise T]: Rankine-Hugoniot jump in uniaxial strain along x to a "
+      {"Shock", "Shock eta V | up V | stress V [rise T] [single]: Rankine-Hugoniot jump in uniaxial strain along x to a "
                 "compression eta, particle velocity up (m/s) or longitudinal stress (MPa), over rise time T (s)"},
       {"Table", "Table FILE.csv [thermal MODE [v]]: F(t) (and T(t)) from a CSV with columns t_s, Fij..., T_K"},
       {"Reset", "Reset DURATION: a fresh sample (F = I, at rest, at the path temperature) replaces the point and holds"},
@@ -138,9 +138,11 @@ Segment parseSegment(const Command& c, const std::string& baseDir) {
       } else if (iequals(c.args[a].text, "rise")) {
         s.duration = parseNumber(c.args[++a], c, "the rise time (s)");
         if (!(s.duration > 0.0)) throw InputError(c.loc, kw, "the rise time must be > 0 s");
+      } else if (iequals(c.args[a].text, "single")) {
+        s.shockSingle = true;
       } else {
-        throw InputError(c.loc, kw, "unexpected '" + c.args[a].text + "'; expected 'rise T'" +
-                                        suggestion(c.args[a].text, {"rise"}));
+        throw InputError(c.loc, kw, "unexpected '" + c.args[a].text + "'; expected 'rise T' or 'single'" +
+                                        suggestion(c.args[a].text, {"rise", "single"}));
       }
     }
     return s;

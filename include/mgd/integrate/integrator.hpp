@@ -21,6 +21,8 @@ inline constexpr double kDefaultRtol = 1e-10;
 /// of each state's natural scale), so a tighter rtol is not held back by a fixed floor (issue 8, G).
 inline constexpr double kAtolPerRtol = 1e-3;
 
+class PrecursorCache;
+
 struct RunOptions {
   std::string integrator = kDefaultIntegrator;
   std::optional<long> steps;   ///< incremental: total step count (overrides the path's Steps)
@@ -30,6 +32,9 @@ struct RunOptions {
   bool noSkip = false;         ///< integrate every part of the physics (SPEC §5 skip rules off)
   bool integratorGiven = false;  ///< the user chose the integrator (else nairnCompat picks incremental)
   std::vector<std::string> columns;  ///< output columns (empty: all)
+  /// Elastic precursors of Shock segments computed so far (shared by runs of one material and
+  /// integrator: the hugoniot command); null: none kept.
+  std::shared_ptr<PrecursorCache> precursors;
 };
 
 /// Default incremental step count for a whole path when neither the path nor the CLI sets one.

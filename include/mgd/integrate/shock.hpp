@@ -1,15 +1,26 @@
 // Shock segments (SPEC §3.6): a jump in uniaxial strain along x (path frame) from the current state
 // to a target compression eta, particle velocity up or longitudinal stress sigma_L = -sigma_xx.
-// The end state satisfies the Rankine-Hugoniot conditions with sigma_L, deviator included:
+// Each wave's end state satisfies the Rankine-Hugoniot conditions with sigma_L, deviator included,
+// relative to the state just ahead of it:
 //   mass and momentum:  sigma_L1 - sigma_L0 = rho0 U_L^2 (J0 - J1),  up1 - up0 = U_L (J0 - J1)
 //   energy:             U1 - U0 = (sigma_L0 + sigma_L1)(J0 - J1) / (2 rho0)
 // with U_L the Lagrangian shock speed (from rest: U_L = Us and J1 = 1 - up/Us).  The material is
 // driven along F11 over the rise time while heat keeps U on the Rayleigh line, so the end state
 // lies on the Rayleigh line by construction; sigma_L1 is found by a secant iteration.  The rise
 // itself is integrated by the run's integrator (a RiseRunner).
+//
+// Two-wave structure: with strength, a shock whose plastic wave would be slower than the elastic
+// precursor (U_L of the plastic wave below U_L of the jump to the Hugoniot elastic limit) splits
+// into an elastic precursor to the HEL state (the last elastic state of the uniaxial-strain jump
+// from the state ahead) and a plastic shock from that state.  The rise time is shared between the
+// two waves in proportion to their compressions (J0 - J_HEL, J_HEL - J1), so the strain rate is the
+// one of the single jump and the two descriptions meet at the overdrive point, where both waves have
+// the same speed.  `Shock ... single` keeps one jump whatever the strength.
 #pragma once
 
 #include <functional>
+#include <mutex>
+#include <vector>
 #include <optional>
 #include <string>
 
@@ -23,21 +34,68 @@ inline constexpr long kShockMinSteps = 200;
 struct ShockResult {
   bool ok = true;
   std::string message;
-  PointState state;
-  double Us = 0.0;  ///< lab-frame shock velocity, m/s (material ahead moving at up0)
-  double up = 0.0;  ///< particle velocity behind the shock, m/s
+  PointState state;   ///< behind the (last) wave; state.t is the end of the rise
+  double Us = 0.0;    ///< lab-frame speed of the (last: plastic) wave, m/s (material ahead moving at up0)
+  double up = 0.0;    ///< particle velocity behind it, m/s
+  /// Split into an elastic precursor and a plastic shock: the precursor's end state (the HEL state;
+  /// precursor.t is the time inside the rise when it is reached), speed and particle velocity.
+  bool split = false;
+  PointState precursor;
+  double UsPrecursor = 0.0, upPrecursor = 0.0;
+  /// Speed of the elastic precursor the wave was compared with (0 when none was computed: single,
+  /// strengthless, elastic-only, or no elastic range ahead).
+  double UsElastic = 0.0;
 };
 
-/// Drive the point in uniaxial strain along x from `ahead` to J1 over the rise time: adiabatically
-/// without a Rayleigh line, else with U on it.  The end state must have p = p(J1, U1).
-using RiseRunner =
-    std::function<bool(double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why)>;
+/// Drive the point in uniaxial strain along x from `ahead` (at time t0) to J1 at time t1:
+/// adiabatically without a Rayleigh line, else with U on it.  The end state must have p = p(J1, U1).
+using RiseRunner = std::function<bool(const PointState& ahead, double t0, double t1, double J1,
+                                      const std::optional<RayleighLine>& line, PointState& end, std::string& why)>;
 
+/// The state of the jump from `ahead` to the Hugoniot elastic limit (the last elastic state), and
+/// the precursor's speeds; ok = false when there is no elastic range (no strength, elastic-only
+/// material, or the state ahead already at yield in compression).
+struct ElasticPrecursor {
+  bool ok = false;
+  PointState state;
+  double J = 1.0, sigL = 0.0;
+  double UL = 0.0;  ///< Lagrangian speed
+  double Us = 0.0, up = 0.0;  ///< lab-frame speed and particle velocity behind it
+};
+ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& rotation, const PointState& ahead,
+                                  double upAhead, double t0, double t1, const RiseRunner& rise);
+
+/// Precursors already computed, for runs of one material with one integrator (the hugoniot command
+/// shares one between its points: every shock from rest has the same precursor).  An entry is used
+/// only for exactly the same state ahead, particle velocity and rise interval.  Thread-safe.
+class PrecursorCache {
+ public:
+  std::optional<ElasticPrecursor> find(const PointState& ahead, double upAhead, double t0, double t1) const;
+  void store(const PointState& ahead, double upAhead, double t0, double t1, const ElasticPrecursor& p);
+
+ private:
+  struct Entry {
+    PointState ahead;
+    double up, t0, t1;
+    ElasticPrecursor p;
+  };
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+/// The shock segment of `plan` from `ahead` (at particle velocity upAhead): one jump, or an elastic
+/// precursor and a plastic shock (above).  `cache` (may be null): RunOptions::precursors.
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
-                      const PointState& ahead, double upAhead, const RiseRunner& rise);
+                      const PointState& ahead, double upAhead, const RiseRunner& rise, PrecursorCache* cache = nullptr);
 
-/// The rise integrated with `subSteps` incremental steps.
-RiseRunner incrementalRise(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
-                           const PointState& ahead, long subSteps, IntegratorStats& stats);
+/// The rise integrated with `subSteps` incremental steps (per wave).
+RiseRunner incrementalRise(const MGEOSModel& model, const RigidRotation& rotation, long subSteps,
+                           IntegratorStats& stats);
+
+/// The CSV rows of a shock segment k ending at time tEnd: the precursor's (when split) and the last wave's.
+/// The provenance note of a split shock (segment k of path).
+std::string splitNote(const PathSpec& path, std::size_t k, const ShockResult& shock);
+
+void appendShockRows(std::vector<OutputRow>& rows, const ShockResult& shock, std::size_t k, double tEnd);
 
 }  // namespace mgd

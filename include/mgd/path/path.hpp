@@ -46,6 +46,7 @@ struct Segment {
   Mat3 L = Mat3::Zero();                        ///< Velgrad: constant velocity gradient, 1/s
   ShockTarget shockBy = ShockTarget::Eta;       ///< Shock: what the target is
   double shockValue = 0.0;                      ///< eta, up (m/s) or sigma_L (Pa)
+  bool shockSingle = false;                     ///< Shock: one jump even below overdrive (no precursor split)
   // Table: F(t) (and T(t)) piecewise linear between rows; times relative to the segment start.
   std::vector<double> tableTime;
   std::vector<std::array<double, 9>> tableF;
