@@ -143,8 +143,12 @@ Gap classify(const PathSpec& path, const Timeline& tl, const Data& d, std::size_
   const bool atEnd = d.t[i] >= tl.end[a] - tl.tol;  // row i is the end of its segment
   // The second row ends a shock segment whose start state is row i?
   if (kind(b) == SegmentKind::Shock) {
-    const bool endRow = d.t[i + 1] >= tl.end[b] - tl.tol;
-    const bool startKnown = (a == b && d.t[i] <= tl.start[b] + tl.tol) ||
+    // A split shock (elastic precursor, then plastic wave) has two shock rows in its segment: the
+    // precursor's row (inside the rise) ends the first jump and starts the second.
+    const bool shockRow = d.hasShock && !std::isnan(d.Us[i + 1]);
+    const bool precursorAhead = a == b && d.hasShock && !std::isnan(d.Us[i]);
+    const bool endRow = d.t[i + 1] >= tl.end[b] - tl.tol || shockRow;
+    const bool startKnown = (a == b && d.t[i] <= tl.start[b] + tl.tol) || precursorAhead ||
                             (a + 1 == b && (atEnd || kind(a) == SegmentKind::Reset));
     if (endRow && startKnown) return Gap::Shock;
     for (std::size_t k = a + 1; k <= b; ++k)
@@ -556,7 +560,10 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     std::vector<double> rate(m, 0.0);
     std::vector<bool> rateOk(m, false), grows(m, false);
     for (std::size_t i = 0; i < m; ++i) {
-      const double dt = gap[i] == Gap::Shock ? path.segments[d.seg[i + 1]].duration : d.t[i + 1] - d.t[i];
+      // A shock's: its rise time (the part of it this jump took when the shock split into two waves).
+      const bool splitPart = gap[i] == Gap::Shock && d.hasShock &&
+                             (!std::isnan(d.Us[i]) && d.seg[i] == d.seg[i + 1] ? true : d.t[i + 1] < tl.end[d.seg[i + 1]] - tl.tol);
+      const double dt = gap[i] == Gap::Shock && !splitPart ? path.segments[d.seg[i + 1]].duration : d.t[i + 1] - d.t[i];
       if (gap[i] == Gap::Reset || gap[i] == Gap::Unresolved || !(dt > tl.tol)) continue;  // repeated rows
       const double da = d.alpha[i + 1] - d.alpha[i];
       if (std::isnan(da)) continue;

@@ -137,6 +137,17 @@ if(MGD_PYTHON3)
   add_test(NAME validation.mgref_reproduces
            COMMAND ${MGD_PYTHON3} ${PROJECT_SOURCE_DIR}/reference/independent/generate.py --check
                    copper_uniaxial_strain_1e3)
+  # Two-wave shocks and `mgdriver hugoniot` (issue 16, tests/validation/hugoniot_physics.py): the HEL and the
+  # plastic wave against a closed-form RH solve, continuity at overdrive; the strengthless Hugoniot, its
+  # release (isentrope quadrature), reshock and melt; Marsh (1980) with and without the split.
+  foreach(mode twowave hydro marsh)
+    add_test(NAME validation.hugoniot_${mode}
+             COMMAND ${MGD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/hugoniot_physics.py $<TARGET_FILE:mgdriver>
+                     ${PROJECT_SOURCE_DIR} ${mode})
+    set_tests_properties(validation.hugoniot_${mode} PROPERTIES LABELS validation)
+  endforeach()
+  add_test(NAME cli.hugoniot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hugoniot_cli.sh $<TARGET_FILE:mgdriver>
+                                     ${PROJECT_SOURCE_DIR})
   set_tests_properties(validation.shock_hydro_reshock_release validation.hugoniot_marsh1980_chi2
                        validation.mgref_reproduces PROPERTIES LABELS validation)
 endif()

@@ -458,6 +458,9 @@ int cmdHugoniot(const HugoniotCli& c, const mgd::RunOptions& run) {
   o.release = c.release;
   o.rise = c.rise;
   o.jobs = c.jobs;
+  if (!mgd::makeIntegrator(run.integrator))
+    throw mgd::InputError({}, "--integrator", "unknown integrator '" + run.integrator + "'" +
+                                                  mgd::suggestion(run.integrator, mgd::integratorNames()));
   const mgd::Scene scene = mgd::hugoniotScene(c.file, c.material);
   printWarnings(scene);
   std::vector<std::pair<double, double>> data;

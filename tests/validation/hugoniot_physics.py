@@ -299,9 +299,13 @@ def marsh(mgd, src):
     with open(hf, "w") as fh:
         fh.write(JC)
     data = os.path.join(src, "reference", "hugoniot", "copper_marsh1980.csv")
+    with open(data) as fh:
+        shots = [(float(r["Up_km_s"]) * 1e3, float(r["Us_km_s"]) * 1e3) for r in csv.DictReader(fh)]
     rc = 0
+    curves, upc = {}, 0.0
     for mode in ("split", "single"):
-        rows, out = run(mgd, ["hugoniot", hf, "--up", "200:3000:15", "--data", data] + (["--single"] if mode == "single" else []))
+        extra = ["--single"] if mode == "single" else []
+        rows, out = run(mgd, ["hugoniot", hf, "--up", "200:3000:15", "--data", data] + extra)
         print(mode + ": " + out.strip().replace("\n", "\n  "))
         line = [l for l in out.splitlines() if l.startswith("data ")][0]
         chi2 = float(line.split("chi2 ")[1].split()[0])
@@ -309,6 +313,38 @@ def marsh(mgd, src):
         if not chi2 < q99:
             print("FAILED (%s): chi2 %.1f >= the 99 %% quantile %.1f" % (mode, chi2, q99))
             rc = 1
+        low, _ = run(mgd, ["hugoniot", hf, "--up", "200:700:11"] + extra)  # the split region, 50 m/s apart
+        pts = sorted({(float(r["up_m_s"]), float(r["Us_m_s"])) for r in rows + low})
+        curves[mode] = pts
+        if mode == "split":
+            upc = max(float(r["up_m_s"]) for r in low if r["split"] == "1")
+
+    def model(pts, u):
+        j = 1
+        while j + 1 < len(pts) and pts[j][0] < u:
+            j += 1
+        (a, b), (c, e) = pts[j - 1], pts[j]
+        return b + (e - b) * (u - a) / (c - a)
+    # the data's scatter about their own line over the window
+    print("Marsh (1980) copper against the seed copper's Hugoniot (residual = data - model, m/s); split up to %.0f m/s:" % upc)
+    print("  %-22s %4s %9s %9s %10s %10s %9s" % ("window (up, m/s)", "n", "rms split", "rms one", "mean split",
+                                                 "mean one", "scatter"))
+    for lo, hi in ((200.0, upc), (200.0, 3000.0)):
+        w = [(u, s) for u, s in shots if lo <= u <= hi]
+        n = len(w)
+        sx = sum(u for u, _ in w)
+        sy = sum(s for _, s in w)
+        sxx = sum(u * u for u, _ in w)
+        sxy = sum(u * s for u, s in w)
+        b = (n * sxy - sx * sy) / (n * sxx - sx * sx)
+        a = (sy - b * sx) / n
+        scat = math.sqrt(sum((s - a - b * u) ** 2 for u, s in w) / (n - 2))
+        stats = []
+        for mode in ("split", "single"):
+            res = [s - model(curves[mode], u) for u, s in w]
+            stats.append((math.sqrt(sum(r * r for r in res) / n), sum(res) / n))
+        print("  %-22s %4d %9.2f %9.2f %10.2f %10.2f %9.2f" % ("%.0f - %.0f" % (lo, hi), n, stats[0][0], stats[1][0],
+                                                             stats[0][1], stats[1][1], scat))
     return rc
 
 

@@ -331,12 +331,13 @@ TEST(FeatureShock, StressTargetLandsOnTheHugoniot) {
 }
 
 TEST(FeatureShock, StressTargetWithStrengthIncludesTheDeviator) {
-  // Perfectly plastic Y = 120 MPa: behind the shock s_xx = -2Y/3, so sigma_L = p + 2Y/3 with p from the
+  // One jump (single: below overdrive the default is a precursor and a plastic wave, tests/validation/hugoniot_physics.py
+  // twowave).  Perfectly plastic Y = 120 MPa: behind the shock s_xx = -2Y/3, so sigma_L = p + 2Y/3 with p from the
   // EOS at (J1, U1) and U1 = sigma_L (1 - J1)/(2 rho0).  J1 solved here by bisection on the seed EOS.
   const double sigma = 20e9, Y = 120e6;
   // rtol 1e-6: the end state is closed exactly whatever the rise's accuracy (0.1 s instead of 9 s at the
   // default 1e-10, where every trial jump of the stress-target search integrates a plastic rise).
-  const auto r = run(copper("48000", " hardening Linear\n yield 120\n") + "Path\n Output rows 2\n Shock stress 20000\nDone\n",
+  const auto r = run(copper("48000", " hardening Linear\n yield 120\n") + "Path\n Output rows 2\n Shock stress 20000 single\nDone\n",
                      mgd::kDefaultIntegrator, 1e-6);
   const auto sh = shockRows(r);
   ASSERT_EQ(sh.size(), 1u);

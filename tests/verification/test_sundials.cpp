@@ -391,7 +391,7 @@ TEST_P(SundialsShock, RankineHugoniotFromRest) {
   // conditions (tests/data/README.md §5a, SPEC §3.6) hold to round-off on the shock row whatever the rise's accuracy:
   // sigma_L = -sxx = rho0 Us up and J = 1 - up/Us to 1e-12 relative, U = up^2/2 to 1e-10 relative
   // (measured <= 3.3e-16 for all five).
-  const auto r = run(kSeedCopper + "Path\n Shock up 500\nDone\n", GetParam(), 1e-6, 1e-9);
+  const auto r = run(kSeedCopper + "Path\n Shock up 500 single\nDone\n", GetParam(), 1e-6, 1e-9);  // one jump (below overdrive the default splits)
   expectConsistentRows(r);
   int shocks = 0;
   for (const auto& row : r.rows) {
