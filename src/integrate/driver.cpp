@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "mgd/integrate/shock.hpp"
+
 namespace mgd {
 
 RunReport runScene(const Scene& scene, const RunOptions& given) {
@@ -21,6 +23,8 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
                                              suggestion(options.integrator, integratorNames()));
   MGEOSModel model(scene.material(), scene.path.T0);
+  // Shocks from the same state (a Hugoniot made of Reset and Shock segments) share their elastic precursor.
+  if (!options.precursors) options.precursors = std::make_shared<PrecursorCache>();
   RunReport rep;
   rep.options = options;
   rep.physics = planPhysics(scene, options.columns, options.noSkip);

@@ -23,6 +23,7 @@ std::string g(double v) {
 
 RunOptions refinedOptions(const RunOptions& used, const RunResult& first, bool& richardson) {
   RunOptions o = used;
+  o.precursors.reset();  // the tighter run computes its own shock precursors
   o.integrator = first.integrator.empty() ? used.integrator : first.integrator;
   o.integratorGiven = true;
   richardson = o.integrator == "incremental";

@@ -350,7 +350,7 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
   const double t0 = plan.tStart(), t1 = plan.tEnd();
   auto single = [&] { return singleJump(model, target, rot, s0, up0, t0, t1, rise); };
   if (seg.shockSingle) return single();
-  std::optional<ElasticPrecursor> known = cache ? cache->find(s0, up0, t0, t1) : std::nullopt;
+  std::optional<ElasticPrecursor> known = cache ? cache->find(s0, up0, t0, t1, rot.rate != 0.0) : std::nullopt;
   if (!known) {
     known = elasticPrecursor(model, rot, s0, up0, t0, t1, rise);
     if (cache) cache->store(s0, up0, t0, t1, *known);
@@ -421,10 +421,18 @@ bool sameState(const PointState& a, const PointState& b) {
 }
 }  // namespace
 
-std::optional<ElasticPrecursor> PrecursorCache::find(const PointState& ahead, double up, double t0, double t1) const {
+std::optional<ElasticPrecursor> PrecursorCache::find(const PointState& ahead, double up, double t0, double t1,
+                                                     bool timeMatters) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& e : entries_)
-    if (e.up == up && e.t0 == t0 && e.t1 == t1 && sameState(e.ahead, ahead)) return e.p;
+  PointState a = ahead;
+  for (const auto& e : entries_) {
+    if (!timeMatters) a.t = e.ahead.t;  // no rotation: the same state at another time has the same precursor
+    if (e.up == up && e.t1 - e.t0 == t1 - t0 && (!timeMatters || e.t0 == t0) && sameState(e.ahead, a)) {
+      ElasticPrecursor p = e.p;
+      p.state.t += t0 - e.t0;
+      return p;
+    }
+  }
   return std::nullopt;
 }
 

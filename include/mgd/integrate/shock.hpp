@@ -67,10 +67,12 @@ ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& 
 
 /// Precursors already computed, for runs of one material with one integrator (the hugoniot command
 /// shares one between its points: every shock from rest has the same precursor).  An entry is used
-/// only for exactly the same state ahead, particle velocity and rise interval.  Thread-safe.
+/// only for exactly the same state ahead, particle velocity and rise time (and start time, when
+/// timeMatters: a rotating path frame).  Thread-safe.
 class PrecursorCache {
  public:
-  std::optional<ElasticPrecursor> find(const PointState& ahead, double upAhead, double t0, double t1) const;
+  std::optional<ElasticPrecursor> find(const PointState& ahead, double upAhead, double t0, double t1,
+                                       bool timeMatters) const;
   void store(const PointState& ahead, double upAhead, double t0, double t1, const ElasticPrecursor& p);
 
  private:
