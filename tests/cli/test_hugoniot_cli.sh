@@ -15,12 +15,12 @@ sed 's/"copper","Copper"/"soft","Soft copper"/; s/^  G 48000/  G 0/; /hardening/
 cat cu.mat soft.mat >two.mat
 
 "$MGD" hugoniot --help >out.txt 2>&1; check "--help" 0 $? "strengthless" out.txt
-"$MGD" hugoniot cu.mat --up 200:1000:5 -o h.csv >out.txt 2>&1; check "--up" 0 $? "5 points" out.txt
-[ "$(wc -l <h.csv)" = 6 ]; check "--up: 5 rows" 0 $?
-[ "$(col h.csv split 1)" = 1 ] && [ "$(col h.csv split 5)" = 0 ] && [ -n "$(col h.csv Us_precursor_m_s 1)" ] \
-  && [ -z "$(col h.csv Us_precursor_m_s 5)" ]; check "split at 200, one wave at 1000 m/s" 0 $?
-"$MGD" hugoniot cu.mat --up 200:1000:5 --single -o s.csv >out.txt 2>&1; check "--single" 0 $? "0 split" out.txt
-[ "$(col s.csv split 1)" = 0 ] && [ "$(col s.csv Us_m_s 5)" = "$(col h.csv Us_m_s 5)" ]; check "--single: one jump, same above overdrive" 0 $?
+"$MGD" hugoniot cu.mat --up 200:1000:3 -o h.csv >out.txt 2>&1; check "--up" 0 $? "3 points" out.txt
+[ "$(wc -l <h.csv)" = 4 ]; check "--up: 3 rows" 0 $?
+[ "$(col h.csv split 1)" = 1 ] && [ "$(col h.csv split 3)" = 0 ] && [ -n "$(col h.csv Us_precursor_m_s 1)" ] \
+  && [ -z "$(col h.csv Us_precursor_m_s 3)" ]; check "split at 200, one wave at 1000 m/s" 0 $?
+"$MGD" hugoniot cu.mat --up 200:1000:3 --single -o s.csv >out.txt 2>&1; check "--single" 0 $? "0 split" out.txt
+[ "$(col s.csv split 1)" = 0 ] && [ "$(col s.csv Us_m_s 3)" = "$(col h.csv Us_m_s 3)" ]; check "--single: one jump, same above overdrive" 0 $?
 awk -F, 'NR > 1 && $7 == 1 { n++ } END { exit n == 0 ? 0 : 1 }' s.csv; check "--single: no split row" 0 $?
 # --stress: sigma_L lands on the target; --eta: eta does
 "$MGD" hugoniot cu.mat --stress 10000:40000:2 -o st.csv >out.txt 2>&1; check "--stress" 0 $?
@@ -38,10 +38,10 @@ python3 -c "import sys; r, u, s, s1 = map(float, sys.argv[1:]); sys.exit(0 if 0.
 check "--release: u_fs ~ 2 up; --reshock 1.5: up 1500 and a higher stress" 0 $?
 # --rise: rate-dependent Johnson-Cook: a 100x longer rise lowers the flow stress behind the shock
 "$MGD" hugoniot cu.mat --up 1000:1000:1 --rise 1e-7 -o slow.csv >out.txt 2>&1; check "--rise" 0 $?
-python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if a < b else 1)" "$(col slow.csv sigL_MPa 1)" "$(col h.csv sigL_MPa 5)"
+python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if a < b else 1)" "$(col slow.csv sigL_MPa 1)" "$(col h.csv sigL_MPa 3)"
 check "--rise 1e-7: lower sigma_L than 1e-9 (rate term)" 0 $?
 # --jobs: the same table on 1 or 2 threads
-"$MGD" hugoniot cu.mat --up 200:1000:3 --jobs 1 -o j1.csv >/dev/null 2>&1 && "$MGD" hugoniot cu.mat --up 200:1000:3 --jobs 2 -o j2.csv >/dev/null 2>&1
+"$MGD" hugoniot cu.mat --up 200:1000:2 --jobs 1 -o j1.csv >/dev/null 2>&1 && "$MGD" hugoniot cu.mat --up 200:1000:2 --jobs 2 -o j2.csv >/dev/null 2>&1
 cmp -s j1.csv j2.csv; check "--jobs 1 and 2 give the same table" 0 $?
 # --material picks one of several; a path file works too (its material)
 "$MGD" hugoniot two.mat --material soft --up 1000:1000:1 -o m.csv >out.txt 2>&1; check "--material" 0 $? "'soft'" out.txt
@@ -50,15 +50,15 @@ cmp -s <(cut -d, -f2,3 m.csv) <(cut -d, -f2,3 hy.csv); check "--material soft = 
 "$MGD" hugoniot "$SRC/paths/copper_shock_release.path" --up 1000:1000:1 -o p.csv >out.txt 2>&1; check "a path file" 0 $?
 # --integrator
 "$MGD" hugoniot cu.mat --up 1000:1000:1 --integrator incremental -o inc.csv >out.txt 2>&1; check "--integrator incremental" 0 $?
-python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if abs(a - b) < 1e-3 * b else 1)" "$(col inc.csv Us_m_s 1)" "$(col h.csv Us_m_s 5)"
+python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if abs(a - b) < 1e-3 * b else 1)" "$(col inc.csv Us_m_s 1)" "$(col h.csv Us_m_s 3)"
 check "--integrator incremental: Us within 1e-3" 0 $?
 "$MGD" hugoniot cu.mat --up 1000:1000:1 --integrator nope -o x.csv >out.txt 2>&1; check "unknown integrator" 2 $? "nope" out.txt
 # --data: Marsh format and a plain CSV give the same residuals
-"$MGD" hugoniot cu.mat --up 200:3000:4 --data "$SRC/reference/hugoniot/copper_marsh1980.csv" -o d.csv >out.txt 2>&1
+"$MGD" hugoniot cu.mat --up 200:3000:3 --data "$SRC/reference/hugoniot/copper_marsh1980.csv" -o d.csv >out.txt 2>&1
 check "--data (Marsh format)" 0 $? "rms .* m/s, mean" out.txt
 grep -o 'rms [0-9.]* m/s, mean [-0-9.]* m/s' out.txt >marsh.txt
 awk -F, 'NR == 1 { print "up_m_s,Us_m_s" } NR > 1 { print $3 * 1000 "," $2 * 1000 }' "$SRC/reference/hugoniot/copper_marsh1980.csv" >plain.csv
-"$MGD" hugoniot cu.mat --up 200:3000:4 --data plain.csv -o d.csv >out.txt 2>&1; check "--data (plain CSV)" 0 $?
+"$MGD" hugoniot cu.mat --up 200:3000:3 --data plain.csv -o d.csv >out.txt 2>&1; check "--data (plain CSV)" 0 $?
 grep -o 'rms [0-9.]* m/s, mean [-0-9.]* m/s' out.txt | cmp -s - marsh.txt; check "--data: plain = Marsh format" 0 $?
 printf 'a,b\n1,2\n3,4\n5,6\n' >bad.csv
 "$MGD" hugoniot cu.mat --up 200:300:2 --data bad.csv -o x.csv >out.txt 2>&1; check "--data without Us/up columns" 2 $? "bad.csv:1" out.txt

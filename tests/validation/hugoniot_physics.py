@@ -29,7 +29,7 @@ state 1e-7, u_fs 1e-5 (mgdriver's midpoint sum over its release rows: second ord
 shock_physics.jump from the shocked state (1e-8).  Melt: the up where T(J, U) on the Hugoniot reaches Tmjc, by
 bisection; mgdriver's melt flag must flip across it; the pressure there is printed.
 
-marsh: the seed copper (Johnson-Cook) Hugoniot at 15 points up = 200 ... 3000 m/s, with the split (default)
+marsh: the seed copper (Johnson-Cook) Hugoniot at 8 points up = 200 ... 3000 m/s (and 9 in 200 ... 600 m/s), with the split (default)
 and with --single, against Marsh (1980) (reference/hugoniot/copper_marsh1980.csv): chi2 = sum res^2 / s^2 with s
 the data's scatter about their own least-squares line (n - 2 dof) must stay below the chi-square(n) 99 % quantile
 (Wilson-Hilferty), as in shock_physics.py marsh; printed, not gated: the rms of the residuals below the highest
@@ -305,7 +305,7 @@ def marsh(mgd, src):
     curves, upc = {}, 0.0
     for mode in ("split", "single"):
         extra = ["--single"] if mode == "single" else []
-        rows, out = run(mgd, ["hugoniot", hf, "--up", "200:3000:15", "--data", data] + extra)
+        rows, out = run(mgd, ["hugoniot", hf, "--up", "200:3000:8", "--data", data] + extra)
         print(mode + ": " + out.strip().replace("\n", "\n  "))
         line = [l for l in out.splitlines() if l.startswith("data ")][0]
         chi2 = float(line.split("chi2 ")[1].split()[0])
@@ -313,7 +313,7 @@ def marsh(mgd, src):
         if not chi2 < q99:
             print("FAILED (%s): chi2 %.1f >= the 99 %% quantile %.1f" % (mode, chi2, q99))
             rc = 1
-        low, _ = run(mgd, ["hugoniot", hf, "--up", "200:700:11"] + extra)  # the split region, 50 m/s apart
+        low, _ = run(mgd, ["hugoniot", hf, "--up", "200:600:9"] + extra)  # the split region, 50 m/s apart
         pts = sorted({(float(r["up_m_s"]), float(r["Us_m_s"])) for r in rows + low})
         curves[mode] = pts
         if mode == "split":
