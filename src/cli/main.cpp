@@ -65,6 +65,10 @@ void printStats(const mgd::RunReport& rep) {
                iv.yieldExcess, iv.surfaceDistance, iv.alphaDecrease, iv.dissipationDecrease, iv.plasticJump,
                iv.dissipationMismatch, iv.stressTarget, iv.rejected);
   for (const auto& n : rep.result.notes) std::fprintf(stderr, "  %s\n", n.c_str());
+  const auto& ev = rep.result.events;
+  std::fprintf(stderr, "events (%zu%s):\n", ev.events.size() + static_cast<std::size_t>(ev.unlisted),
+               ev.unlisted ? (", the first " + std::to_string(ev.events.size()) + " listed").c_str() : "");
+  for (const auto& e : ev.events) std::fprintf(stderr, "  t = %-12.6g s  segment %zu  %s\n", e.t, e.segment + 1, e.name.c_str());
 }
 
 /// Where the wall time of `run` went (measured by the command, from the start to the last file written).
@@ -625,10 +629,10 @@ int runMain(int argc, char** argv) {
   run->add_option("PATHFILE", pathFile, "path file (material blocks + one Path block)")->required();
   run->add_option("-o,--output", out, "output CSV (default: PATHFILE's name with .csv, in the current folder)");
   bool stats = false;
-  auto* integOpt = run->add_option("--integrator", opt.integrator,
-                  "integrator: cvode-bdf, cvode-adams, arkode-erk, arkode-dirk (SUNDIALS, error "
-                  "controlled) or incremental (NairnMPM's explicit update, fixed steps)")
-      ->capture_default_str();
+  std::string integratorHelp = "integrator:";
+  for (const auto& e : mgd::integratorTable())
+    integratorHelp += std::string("\n  ") + std::string(e.name) + ": " + std::string(e.summary);
+  auto* integOpt = run->add_option("--integrator", opt.integrator, integratorHelp)->capture_default_str();
   run->add_flag("--stats", stats, "print integrator statistics and the physics decisions on stderr");
   bool estimate = false;
   run->add_flag("--estimate-error", estimate,

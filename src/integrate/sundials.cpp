@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "mgd/integrate/ode_system.hpp"
+#include "mgd/integrate/path_driver.hpp"
 #include "mgd/integrate/shock.hpp"
 
 namespace mgd {
@@ -128,6 +129,7 @@ class OdeSolver {
     }
     if (LS_) SUNLinSolFree(LS_);
     if (A_) SUNMatDestroy(A_);
+    if (dky_) N_VDestroy(dky_);
     N_VDestroy(abstol_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
@@ -142,6 +144,20 @@ class OdeSolver {
   }
   /// Copy a modified full state back into the integrator's vector.
   void store() { pb_.compress(pb_.y, N_VGetArrayPointer(y_)); }
+
+  /// Whether rows inside a step come from the solver's own interpolant rather than from a step landing on
+  /// them: CVODE's Nordsieck array is the method's own polynomial (CVodeGetDky), as accurate as the steps;
+  /// ARKODE's Hermite dense output is far less accurate than its steps, so ARKODE lands on every row.
+  bool interpolatesRows() const { return isCvode(); }
+  /// The full state at t inside the last step (interpolatesRows() only); y() is left as it was.
+  std::vector<double> at(double t) {
+    if (!dky_) dky_ = N_VNew_Serial(n_, ctx_);
+    CVodeGetDky(mem_, t, 0, dky_);
+    std::vector<double> full(pb_.y);
+    const double* z = N_VGetArrayPointer(dky_);
+    for (std::size_t i = 0; i < pb_.active.size(); ++i) full[static_cast<std::size_t>(pb_.active[i])] = z[i];
+    return full;
+  }
 
   void setStopTime(double t) {
     tStop_ = t;
@@ -286,7 +302,7 @@ class OdeSolver {
   Problem& pb_;
   int n_;
   SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr, abstol_ = nullptr;
+  N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver LS_ = nullptr;
   void* mem_ = nullptr;
@@ -301,11 +317,6 @@ class OdeSolver {
 /// each accepted step the model's
 /// invariants are checked (OdeSystem::checkStep) and a step that violates one is redone from the last
 /// good state with a smaller maximum step, the mode re-selected there.
-struct SegmentOutcome {
-  bool ok = true;
-  std::string message;
-  PointState end;
-};
 
 /// Consecutive rejections of one step before the run fails, and the factor each cuts hmax by.
 constexpr int kMaxRejections = 25;
@@ -316,12 +327,18 @@ constexpr int kStepsToRelax = 20;
 template <class Emit>
 SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& start, double tStart, double tEnd,
                                 const std::vector<double>& outT, bool every, double D, const RunOptions& opt,
-                                IntegratorStats& stats, InvariantResiduals& inv, Emit&& emit) {
+                                IntegratorStats& stats, InvariantResiduals& inv, EventLog* log, std::size_t seg,
+                                Emit&& emit) {
   SegmentOutcome out;
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
   sys.setTolerance(opt.rtol, opt.effectiveAtol());
   if (sys.selectMode(tStart, y.data())) ++stats.events;
+  auto observe = [&](double t) {
+    if (!log) return;
+    log->observe(t, seg, isFlowing(sys.mode()), sys.mode() == PlasticMode::Melted);
+  };
+  observe(tStart);
   Problem pb(sys, y);
   // Under stress control the stresses carry the free F components' error amplified by K0/sigma (a
   // weak or nearly stress-free state: 100-500x rtol at every rtol, physics-fuzz cases 004 and 009, the
@@ -352,9 +369,12 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     return out;
   };
   while (t < tEnd - merge) {
-    // Land on the next output time (a stop time): every row is an accepted, checked step, never an
-    // interpolant (ARKODE's Hermite dense output is far less accurate than its steps).
-    double tStopNow = (!every && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
+    // ARKODE lands on the next output time (a stop time): each of its rows is an accepted, checked step,
+    // never an interpolant (its Hermite dense output is far less accurate than its steps). CVODE steps
+    // freely and its rows inside a step come from its own interpolating polynomial, so the steps, and the
+    // rows at common times, do not depend on the Output schedule (issue F of #8).
+    const bool landOnRows = !every && !solver.interpolatesRows();
+    double tStopNow = (landOnRows && next < outT.size() && outT[next] < tEnd - merge) ? outT[next] : tEnd;
     while (nextBreak < breaks.size() && breaks[nextBreak] <= t + merge) ++nextBreak;
     if (nextBreak < breaks.size()) tStopNow = std::min(tStopNow, breaks[nextBreak]);
     solver.setStopTime(tStopNow);
@@ -411,10 +431,15 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     inv.merge(stepRes);
     rejections = 0;
     if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
-    // The row at a requested time the step landed on.
+    // The rows at requested times within the step (tGood, tr]: the step's end where it landed on one,
+    // else the solver's interpolant (CVODE only; ARKODE lands on every row).
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
         if (std::abs(outT[next] - tr) <= merge) emit(sys.unpack(solver.y(), tr));
+        else if (solver.interpolatesRows()) {
+          const std::vector<double> yRow = solver.at(outT[next]);
+          emit(sys.unpack(yRow.data(), outT[next]));
+        }
         ++next;
       }
     }
@@ -443,9 +468,11 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t));
     if (t > tGood) hLast = t - tGood;
+    if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
     yGood.assign(solver.y(), solver.y() + yGood.size());
     modeGood = sys.mode();
+    observe(t);
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
@@ -453,17 +480,63 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   return out;
 }
 
-}  // namespace
+/// The SUNDIALS family's side of the path driver: each segment its own OdeSystem and solver.
+class SundialsAdvancer final : public SegmentAdvancer {
+ public:
+  explicit SundialsAdvancer(OdeMethod method) : method_(method) {}
 
-std::string_view SundialsIntegrator::name() const {
-  switch (method_) {
-    case OdeMethod::CvodeBdf: return "cvode-bdf";
-    case OdeMethod::CvodeAdams: return "cvode-adams";
-    case OdeMethod::ArkodeErk: return "arkode-erk";
-    case OdeMethod::ArkodeDirk: return "arkode-dirk";
+  SegmentOutcome advance(const SegmentContext& c, const PointState& start, const Emit& emit) override {
+    OdeSystem sys(c.model, c.plan, c.rotation);
+    return integrateSegment(method_, sys, start, c.tStart, c.tEnd, c.out.times(), c.out.every(), c.path.duration(), c.opt,
+                            c.result.stats, c.result.invariants, &c.result.events, c.index, emit);
   }
-  return "?";
-}
+
+  /// The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
+  RiseRunner rise(const SegmentContext& c, const PointState& /*ahead: each call gives its own*/) override {
+    return [this, &c](const PointState& ahead, double ta, double tb, double J1, const std::optional<RayleighLine>& line,
+                      PointState& end, std::string& why) {
+      const Mat3 Ra = c.rotation.R(ta);
+      const Mat3 Fb0 = Ra.transpose() * ahead.F;
+      const Mat3 sigB0 = Ra.transpose() * ahead.sigma() * Ra;
+      Segment ramp;
+      ramp.kind = SegmentKind::Ramp;
+      ramp.keyword = "Shock";
+      ramp.duration = tb - ta;
+      ramp.Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
+      ramp.thermal = ThermalSpec{};
+      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, ta);
+      OdeSystem sys(c.model, risePlan, c.rotation);
+      if (line) sys.setRayleigh(*line);
+      // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
+      // so the iteration converges well below the requested accuracy.
+      RunOptions riseOpt = c.opt;
+      riseOpt.rtol = std::max(c.opt.rtol * kRiseTolFactor, 1e-13);
+      riseOpt.atol = std::max(c.opt.effectiveAtol() * kRiseTolFactor, 1e-16);
+      // (the rise is the jump's construction, not a history: its mode changes are no events)
+      const SegmentOutcome o = integrateSegment(method_, sys, ahead, ta, tb, {}, false, c.path.duration(), riseOpt,
+                                                c.result.stats, c.result.invariants, nullptr, c.index,
+                                                [](const PointState&) {});
+      if (!o.ok) why = o.message;
+      end = o.end;
+      return o.ok;
+    };
+  }
+
+  /// The jump iterates on rises integrated at the path's tolerance: at a loose one they are too noisy
+  /// for the iteration to settle.
+  std::string shockAdvice(const std::string& message) const override {
+    return rtol_ >= kLooseRtol && message.find("too loose") == std::string::npos
+               ? " (the tolerance is too loose for this path; tighten --rtol)"
+               : "";
+  }
+  void setRtol(double rtol) { rtol_ = rtol; }
+
+ private:
+  OdeMethod method_;
+  double rtol_ = 0.0;
+};
+
+}  // namespace
 
 RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt) const {
   RunResult res;
@@ -481,87 +554,9 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
                   std::string(name()).c_str(), opt.rtol, opt.effectiveAtol());
     res.notes.push_back(note);
   }
-  const double D = path.duration();
-  OutputSchedule out(path);
-  const bool every = out.every();
-  const std::vector<double>& outT = out.times();
-  const RigidRotation noRotation;
-  const RigidRotation& rot = path.rotation ? *path.rotation : noRotation;
-
-  PointState state = model.initialState();
-  double up = 0.0;
-  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
-  double tSegStart = 0.0;
-  for (std::size_t k = 0; k < path.segments.size(); ++k) {
-    const Segment& seg = path.segments[k];
-    const double tSegEnd = tSegStart + seg.duration;
-    if (seg.kind == SegmentKind::Reset) {
-      state = model.initialState();
-      state.t = tSegStart;
-      state.F = rot.R(tSegStart);
-      up = 0.0;
-    }
-    const Mat3 R0 = rot.R(tSegStart);
-    const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
-    if (seg.kind == SegmentKind::Shock) {
-      // The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
-      RiseRunner rise = [&](const PointState& ahead, double ta, double tb, double J1,
-                            const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
-        const Mat3 Ra = rot.R(ta);
-        const Mat3 Fb0 = Ra.transpose() * ahead.F;
-        auto ramp = std::make_unique<Segment>();
-        ramp->kind = SegmentKind::Ramp;
-        ramp->keyword = "Shock";
-        ramp->duration = tb - ta;
-        ramp->Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
-        ramp->thermal = ThermalSpec{};
-        const SegmentPlan risePlan(*ramp, path.thermal, Fb0, Ra.transpose() * ahead.sigma() * Ra, ahead.T, ta);
-        OdeSystem sys(model, risePlan, rot);
-        if (line) sys.setRayleigh(*line);
-        // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
-        // so the iteration converges well below the requested accuracy.
-        RunOptions riseOpt = opt;
-        riseOpt.rtol = std::max(opt.rtol * kRiseTolFactor, 1e-13);
-        riseOpt.atol = std::max(opt.effectiveAtol() * kRiseTolFactor, 1e-16);
-        const SegmentOutcome o = integrateSegment(method_, sys, ahead, ta, tb, {}, false, D, riseOpt,
-                                                  res.stats, res.invariants, [](const PointState&) {});
-        if (!o.ok) why = o.message;
-        end = o.end;
-        return o.ok;
-      };
-      const ShockResult sr = shockJump(model, plan, rot, state, up, rise, opt.precursors.get());
-      if (!sr.ok) {
-        res.ok = false;
-        res.failure = segmentLabel(path, k) + ": " + sr.message;
-        // The jump iterates on rises integrated at the path's tolerance: at a loose one they are too
-        // noisy for the iteration to settle.
-        if (opt.rtol >= kLooseRtol && res.failure.find("too loose") == std::string::npos)
-          res.failure += " (the tolerance is too loose for this path; tighten --rtol)";
-        return res;
-      }
-      appendShockRows(res.rows, sr, k, tSegEnd);
-      if (sr.split) res.notes.push_back(splitNote(path, k, sr));
-      state = res.rows.back().state;
-      up = sr.up;
-      out.takeUpTo(tSegEnd);
-      tSegStart = tSegEnd;
-      continue;
-    }
-    OdeSystem sys(model, plan, rot);
-    const SegmentOutcome o = integrateSegment(method_, sys, state, tSegStart, tSegEnd, outT, every, D, opt, res.stats, res.invariants,
-                                              [&](const PointState& s) { res.rows.push_back({s, k}); });
-    if (!o.ok) {
-      res.ok = false;
-      res.failure = segmentLabel(path, k) + ", " + o.message;
-      res.stepsUsed = res.stats.steps;
-      return res;
-    }
-    state = o.end;
-    out.skipBefore(tSegEnd);  // emitted inside the segment
-    if (every || out.takeUpTo(tSegEnd)) res.rows.push_back({state, k});
-    tSegStart = tSegEnd;
-  }
-  res.stepsUsed = res.stats.steps;
+  SundialsAdvancer advancer(method_);
+  advancer.setRtol(opt.rtol);
+  drivePath(model, path, opt, advancer, res);
   return res;
 }
 
