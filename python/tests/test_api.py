@@ -96,7 +96,8 @@ def test_path_builder_is_the_path_language(tmp_path):
     cp = run_cli("run", f, "-o", tmp_path / "built.csv")
     assert cp.returncode == 0, cp.stderr
     assert r.csv() == (tmp_path / "built.csv").read_text()
-    assert "Us_m_s" in r.names and np.isfinite(r["Us_m_s"]).sum() == 1
+    # up = 300 m/s is below overdrive for this copper: an elastic precursor row and the plastic wave's
+    assert "Us_m_s" in r.names and np.isfinite(r["Us_m_s"]).sum() == 2
 
 
 def test_shipped_scene_rebuilt_in_python():

@@ -725,15 +725,20 @@ TEST(FeatureEvents, YieldUnloadReyieldAtClosedFormTimes) {
   }
 }
 
-// A shock is an event at its row's time; the material yields in it (the jump exceeds the HEL).
+// A shock is an event at its row's time; the material yields in it (the jump exceeds the HEL).  Up = 200 m/s
+// is below overdrive: the shock splits, and the precursor is an event at its own row's time before it.
 TEST(FeatureEvents, ShockAndYieldInTheJump) {
   const auto r = run(copper("48000", " hardening \"Linear\"\n yield 100\n Ep 0\n") +
                      "Path\n Output rows 11\n Shock up 200\n Hold 1e-6\nDone\n");
-  ASSERT_GE(r.events.events.size(), 3u);
-  const auto shockRow = std::find_if(r.rows.begin(), r.rows.end(), [](const auto& row) { return row.shock; });
-  ASSERT_NE(shockRow, r.rows.end());
-  EXPECT_EQ(r.events.events[0].name, "shock");
-  EXPECT_EQ(r.events.events[0].t, shockRow->state.t);
-  EXPECT_EQ(r.events.events[1].name, "yield onset");
-  EXPECT_EQ(r.events.events[2].name, "segment end");
+  ASSERT_GE(r.events.events.size(), 4u);
+  std::vector<double> shockTimes;
+  for (const auto& row : r.rows)
+    if (row.shock) shockTimes.push_back(row.state.t);
+  ASSERT_EQ(shockTimes.size(), 2u);
+  EXPECT_EQ(r.events.events[0].name, "shock precursor");
+  EXPECT_EQ(r.events.events[0].t, shockTimes[0]);
+  EXPECT_EQ(r.events.events[1].name, "shock");
+  EXPECT_EQ(r.events.events[1].t, shockTimes[1]);
+  EXPECT_EQ(r.events.events[2].name, "yield onset");
+  EXPECT_EQ(r.events.events[3].name, "segment end");
 }
