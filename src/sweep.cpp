@@ -322,12 +322,16 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
         for (std::size_t c = 0; c < nState + 4; ++c) row += ",";
       }
       std::size_t shocksSeen = 0;  // a failed member leaves the shocks it did not reach empty
-      for (const auto& r : res.rows)
-        if (r.shock && shocksSeen < nShocks) {
+      for (std::size_t i = 0; i < res.rows.size(); ++i) {
+        const auto& r = res.rows[i];
+        // A shock split into an elastic precursor and a plastic wave has two rows: the segment's last is its wave.
+        const bool precursor = i + 1 < res.rows.size() && res.rows[i + 1].shock && res.rows[i + 1].segment == r.segment;
+        if (r.shock && !precursor && shocksSeen < nShocks) {
           cell(row, fmt17(r.Us));
           cell(row, fmt17(r.up));
           ++shocksSeen;
         }
+      }
       for (; shocksSeen < nShocks; ++shocksSeen) row += ",,";
       char wb[32];
       std::snprintf(wb, sizeof wb, ",%.6g", wall);

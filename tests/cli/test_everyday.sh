@@ -185,7 +185,8 @@ check "sweep of shocks" 0 $?
 head -1 shocks.csv | grep -q ",final_alpha,Us_m_s_1,up_m_s_1,Us_m_s_2,up_m_s_2,wall_s$"; check "shock columns in the header" 0 $?
 near "up_m_s_1 is the shock's target" "$(col shocks.csv up_m_s_1 1)" 500 1e-12
 near "up_m_s_2 is the second shock's target" "$(col shocks.csv up_m_s_2 2)" 1000 1e-12
-us_csv=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "Us_m_s") c = i } NR > 1 && $c != "" { print $c; exit }' shockeach/member_000000.csv)
+# (up 500 m/s splits into an elastic precursor row and the plastic wave's row: the second shock row is the wave)
+us_csv=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "Us_m_s") c = i } NR > 1 && $c != "" && ++n == 2 { print $c; exit }' shockeach/member_000000.csv)
 [ -n "$us_csv" ] && [ "$(col shocks.csv Us_m_s_1 1)" = "$us_csv" ]; check "Us_m_s_1 = the member CSV's shock row" 0 $?
 # Us near the seed's linear fit C0 + S1 up (strength adds a few per cent at 500 m/s).
 near "Us_m_s_1 near C0 + S1 up" "$(col shocks.csv Us_m_s_1 1)" "$(awk 'BEGIN { print 3933 + 1.5 * 500 }')" 0.03
