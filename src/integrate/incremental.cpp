@@ -105,7 +105,8 @@ class IncrementalAdvancer final : public SegmentAdvancer {
   }
 
   RiseRunner rise(const SegmentContext& c, const PointState& ahead) override {
-    return incrementalRise(c.model, c.plan, c.rotation, ahead, nSeg_[c.index], c.result.stats);
+    (void)ahead;  // the runner starts from the state it is given (a split shock's plastic wave: the HEL state)
+    return incrementalRise(c.model, c.rotation, nSeg_[c.index], c.result.stats);
   }
 
  private:

@@ -29,8 +29,9 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
     const SegmentContext c{model, path, opt, rot, k, plan, tSegStart, tSegEnd, out, res};
 
     if (seg.kind == SegmentKind::Shock) {
-      // SPEC §3.6: one row, the jump's end state; rows inside the rise time are not output.
-      const ShockResult sr = shockJump(model, plan, rot, state, up, advancer.rise(c, state));
+      // SPEC §3.6: one row, the jump's end state (two when it splits into an elastic precursor and a
+      // plastic wave: the precursor's row first); rows inside the rise time are not output.
+      const ShockResult sr = shockJump(model, plan, rot, state, up, advancer.rise(c, state), opt.precursors.get());
       if (!sr.ok) {
         res.ok = false;
         res.failure = segmentLabel(path, k) + ": " + sr.message + advancer.shockAdvice(sr.message);
@@ -38,10 +39,13 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
         return;
       }
       const double alphaAhead = state.alpha;
-      state = sr.state;
-      state.t = tSegEnd;
+      appendShockRows(res.rows, sr, k, tSegEnd);
+      if (sr.split) {
+        res.notes.push_back(splitNote(path, k, sr));
+        res.events.add(sr.precursor.t, k, "shock precursor");
+      }
+      state = res.rows.back().state;
       up = sr.up;
-      res.rows.push_back({state, k, true, sr.Us, sr.up});
       res.events.add(tSegEnd, k, "shock");
       res.events.observe(tSegEnd, k, state.alpha > alphaAhead, model.melted(state.T));
       res.events.add(tSegEnd, k, "segment end");

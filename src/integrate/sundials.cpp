@@ -493,20 +493,19 @@ class SundialsAdvancer final : public SegmentAdvancer {
   }
 
   /// The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
-  RiseRunner rise(const SegmentContext& c, const PointState& ahead) override {
-    const Mat3 R0 = c.rotation.R(c.tStart);
-    const Mat3 Fb0 = R0.transpose() * ahead.F;
-    const Mat3 sigB0 = R0.transpose() * ahead.sigma() * R0;
-    const Segment& seg = c.path.segments[c.index];
-    return [this, &c, &seg, ahead, Fb0, sigB0](double J1, const std::optional<RayleighLine>& line, PointState& end,
-                                               std::string& why) {
+  RiseRunner rise(const SegmentContext& c, const PointState& /*ahead: each call gives its own*/) override {
+    return [this, &c](const PointState& ahead, double ta, double tb, double J1, const std::optional<RayleighLine>& line,
+                      PointState& end, std::string& why) {
+      const Mat3 Ra = c.rotation.R(ta);
+      const Mat3 Fb0 = Ra.transpose() * ahead.F;
+      const Mat3 sigB0 = Ra.transpose() * ahead.sigma() * Ra;
       Segment ramp;
       ramp.kind = SegmentKind::Ramp;
       ramp.keyword = "Shock";
-      ramp.duration = seg.duration;
+      ramp.duration = tb - ta;
       ramp.Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
       ramp.thermal = ThermalSpec{};
-      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, c.tStart);
+      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, ta);
       OdeSystem sys(c.model, risePlan, c.rotation);
       if (line) sys.setRayleigh(*line);
       // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
@@ -515,7 +514,7 @@ class SundialsAdvancer final : public SegmentAdvancer {
       riseOpt.rtol = std::max(c.opt.rtol * kRiseTolFactor, 1e-13);
       riseOpt.atol = std::max(c.opt.effectiveAtol() * kRiseTolFactor, 1e-16);
       // (the rise is the jump's construction, not a history: its mode changes are no events)
-      const SegmentOutcome o = integrateSegment(method_, sys, ahead, c.tStart, c.tEnd, {}, false, c.path.duration(), riseOpt,
+      const SegmentOutcome o = integrateSegment(method_, sys, ahead, ta, tb, {}, false, c.path.duration(), riseOpt,
                                                 c.result.stats, c.result.invariants, nullptr, c.index,
                                                 [](const PointState&) {});
       if (!o.ok) why = o.message;

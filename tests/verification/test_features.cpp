@@ -332,12 +332,13 @@ TEST(FeatureShock, StressTargetLandsOnTheHugoniot) {
 }
 
 TEST(FeatureShock, StressTargetWithStrengthIncludesTheDeviator) {
-  // Perfectly plastic Y = 120 MPa: behind the shock s_xx = -2Y/3, so sigma_L = p + 2Y/3 with p from the
+  // One jump (single: below overdrive the default is a precursor and a plastic wave, tests/validation/hugoniot_physics.py
+  // twowave).  Perfectly plastic Y = 120 MPa: behind the shock s_xx = -2Y/3, so sigma_L = p + 2Y/3 with p from the
   // EOS at (J1, U1) and U1 = sigma_L (1 - J1)/(2 rho0).  J1 solved here by bisection on the seed EOS.
   const double sigma = 20e9, Y = 120e6;
   // rtol 1e-6: the end state is closed exactly whatever the rise's accuracy (0.1 s instead of 9 s at the
   // default 1e-10, where every trial jump of the stress-target search integrates a plastic rise).
-  const auto r = run(copper("48000", " hardening Linear\n yield 120\n") + "Path\n Output rows 2\n Shock stress 20000\nDone\n",
+  const auto r = run(copper("48000", " hardening Linear\n yield 120\n") + "Path\n Output rows 2\n Shock stress 20000 single\nDone\n",
                      mgd::kDefaultIntegrator, 1e-6);
   const auto sh = shockRows(r);
   ASSERT_EQ(sh.size(), 1u);
@@ -724,15 +725,20 @@ TEST(FeatureEvents, YieldUnloadReyieldAtClosedFormTimes) {
   }
 }
 
-// A shock is an event at its row's time; the material yields in it (the jump exceeds the HEL).
+// A shock is an event at its row's time; the material yields in it (the jump exceeds the HEL).  Up = 200 m/s
+// is below overdrive: the shock splits, and the precursor is an event at its own row's time before it.
 TEST(FeatureEvents, ShockAndYieldInTheJump) {
   const auto r = run(copper("48000", " hardening \"Linear\"\n yield 100\n Ep 0\n") +
                      "Path\n Output rows 11\n Shock up 200\n Hold 1e-6\nDone\n");
-  ASSERT_GE(r.events.events.size(), 3u);
-  const auto shockRow = std::find_if(r.rows.begin(), r.rows.end(), [](const auto& row) { return row.shock; });
-  ASSERT_NE(shockRow, r.rows.end());
-  EXPECT_EQ(r.events.events[0].name, "shock");
-  EXPECT_EQ(r.events.events[0].t, shockRow->state.t);
-  EXPECT_EQ(r.events.events[1].name, "yield onset");
-  EXPECT_EQ(r.events.events[2].name, "segment end");
+  ASSERT_GE(r.events.events.size(), 4u);
+  std::vector<double> shockTimes;
+  for (const auto& row : r.rows)
+    if (row.shock) shockTimes.push_back(row.state.t);
+  ASSERT_EQ(shockTimes.size(), 2u);
+  EXPECT_EQ(r.events.events[0].name, "shock precursor");
+  EXPECT_EQ(r.events.events[0].t, shockTimes[0]);
+  EXPECT_EQ(r.events.events[1].name, "shock");
+  EXPECT_EQ(r.events.events[1].t, shockTimes[1]);
+  EXPECT_EQ(r.events.events[2].name, "yield onset");
+  EXPECT_EQ(r.events.events[3].name, "segment end");
 }
