@@ -1,6 +1,7 @@
 #include "mgd/hardening/hardening.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -204,26 +205,41 @@ std::string JohnsonCookHardening::validate() const {
 }
 
 // ------------------------------------------------------------------ registry
+namespace {
+/// Each alternative of the HardeningLaw variant that is a NairnMPM law (nairnNumber > 0), in variant order.
+template <class F, std::size_t... I>
+void forEachLaw(F&& f, std::index_sequence<I...>) {
+  (f(std::in_place_type<std::variant_alternative_t<I, HardeningLaw>>), ...);
+}
+template <class F>
+void forEachLaw(F&& f) {
+  forEachLaw(std::forward<F>(f), std::make_index_sequence<std::variant_size_v<HardeningLaw>>{});
+}
+}  // namespace
+
 const std::vector<HardeningName>& hardeningNames() {
-  static const std::vector<HardeningName> names = {
-      {"Linear", 1, true},  {"Nonlinear", 2, true}, {"JohnsonCook", 3, true},
-      {"SCGL", 4, true},    {"SL", 5, true},        {"Nonlinear2", 6, true},
-  };
+  // Generated from the variant's members: a new law is its header plus its line in HardeningLaw.
+  static const std::vector<HardeningName> names = [] {
+    std::vector<HardeningName> v;
+    forEachLaw([&]<class L>(std::in_place_type_t<L>) {
+      if constexpr (L::nairnNumber > 0) v.push_back({L::name, L::nairnNumber, true});
+    });
+    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.number < b.number; });
+    return v;
+  }();
   return names;
 }
 
 bool makeHardening(std::string_view key, HardeningLaw& out) {
-  std::string_view name;
-  for (const auto& h : hardeningNames())
-    if (iequals(h.name, key) || key == std::to_string(h.number)) name = h.name;
-  if (name == "Linear") out = LinearHardening{};
-  else if (name == "Nonlinear") out = NonlinearHardening{};
-  else if (name == "Nonlinear2") out = Nonlinear2Hardening{};
-  else if (name == "JohnsonCook") out = JohnsonCookHardening{};
-  else if (name == "SCGL") out = SCGLHardening{};
-  else if (name == "SL") out = SLHardening{};
-  else return false;
-  return true;
+  bool found = false;
+  forEachLaw([&]<class L>(std::in_place_type_t<L>) {
+    if constexpr (L::nairnNumber > 0)
+      if (!found && (iequals(L::name, key) || key == std::to_string(L::nairnNumber))) {
+        out = L{};
+        found = true;
+      }
+  });
+  return found;
 }
 
 std::string_view hardeningName(const HardeningLaw& law) {

@@ -19,6 +19,7 @@ namespace mgd {
 /// No hardening line: the material never yields.
 struct ElasticOnly {
   static constexpr std::string_view name = "none";
+  static constexpr int nairnNumber = 0;  ///< NairnMPM's law number (0: not one of its laws)
   double flowStress(const FlowArgs&) const;
   FlowSlopes slopes(const FlowArgs&) const { return {}; }
   double initialYield() const;

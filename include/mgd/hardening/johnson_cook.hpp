@@ -15,6 +15,7 @@ namespace mgd {
 
 struct JohnsonCookHardening {
   static constexpr std::string_view name = "JohnsonCook";
+  static constexpr int nairnNumber = 3;  ///< NairnMPM's law number (0: not one of its laws)
   double A = 1e50;     ///< Ajc, Pa
   double B = 0.0;      ///< Bjc, Pa
   double n = 1.0;      ///< njc

@@ -10,6 +10,7 @@ namespace mgd {
 
 struct LinearHardening {
   static constexpr std::string_view name = "Linear";
+  static constexpr int nairnNumber = 1;  ///< NairnMPM's law number (0: not one of its laws)
   double yield = 1e50;  ///< initial yield stress, Pa (NairnMPM default: never yields)
   double Ep = -1.0;     ///< plastic modulus, Pa; < 0 means "not given" (then Khard is used)
   double Khard = 0.0;   ///< dimensionless slope, used when Ep is not given

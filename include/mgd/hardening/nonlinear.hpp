@@ -12,6 +12,7 @@ namespace mgd {
 
 struct NonlinearHardening {
   static constexpr std::string_view name = "Nonlinear";
+  static constexpr int nairnNumber = 2;  ///< NairnMPM's law number (0: not one of its laws)
   double yield = 1e50;
   double Khard = 0.0;
   double nhard = 1.0;
@@ -28,6 +29,7 @@ struct NonlinearHardening {
 
 struct Nonlinear2Hardening {
   static constexpr std::string_view name = "Nonlinear2";
+  static constexpr int nairnNumber = 6;  ///< NairnMPM's law number (0: not one of its laws)
   double yield = 1e50;
   double Khard = 0.0;
   double nhard = 1.0;

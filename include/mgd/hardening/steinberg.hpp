@@ -56,6 +56,7 @@ struct SteinbergCommon {
 
 struct SCGLHardening : SteinbergCommon {
   static constexpr std::string_view name = "SCGL";
+  static constexpr int nairnNumber = 4;  ///< NairnMPM's law number (0: not one of its laws)
 
   double flowStress(const FlowArgs& a) const;
   FlowSlopes slopes(const FlowArgs& a) const;
@@ -69,6 +70,7 @@ struct SCGLHardening : SteinbergCommon {
 
 struct SLHardening : SteinbergCommon {
   static constexpr std::string_view name = "SL";
+  static constexpr int nairnNumber = 5;  ///< NairnMPM's law number (0: not one of its laws)
   /// NairnMPM's lower bound of Y_T, as a fraction of Y_P.
   static constexpr double kYTminFraction = 1e-5;
 
