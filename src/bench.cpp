@@ -130,6 +130,7 @@ std::string fmt(const char* f, double v) {
 
 int runSweepBench(const BenchOptions& bo, std::string& log) {
   std::ostringstream L;
+  const int repeats = bo.quick ? 1 : bo.repeats;
   const Scene scene = loadScene(bo.pathsDir + "/copper_uniaxial_strain_1e3.path");
   auto members = [&](int n) {  // n x n grid over S1 and Ajc
     const std::vector<SweepParam> params = {parseSweepParam("S1=1.4:1.6:" + std::to_string(n)),
@@ -140,9 +141,9 @@ int runSweepBench(const BenchOptions& bo, std::string& log) {
   csv << "members,jobs,repeats,median_wall_s\n";
   auto timeSweep = [&](int n, int jobs) {
     const auto [params, m] = members(n);
-    std::fprintf(stderr, "bench --sweep: %d members, --jobs %d, %d repeats ...\n", n * n, jobs, bo.repeats);
+    std::fprintf(stderr, "bench --sweep: %d members, --jobs %d, %d repeats ...\n", n * n, jobs, repeats);
     std::vector<double> walls;
-    for (int r = 0; r < bo.repeats; ++r) {
+    for (int r = 0; r < repeats; ++r) {
       SweepOptions so;
       so.jobs = jobs;
       so.progress = false;
@@ -152,23 +153,27 @@ int runSweepBench(const BenchOptions& bo, std::string& log) {
       if (sum.failed) L << "  (" << sum.failed << " members failed)\n";
     }
     std::sort(walls.begin(), walls.end());
-    csv << n * n << "," << jobs << "," << bo.repeats << "," << fmt("%.6g", walls[walls.size() / 2]) << "\n";
+    csv << n * n << "," << jobs << "," << repeats << "," << fmt("%.6g", walls[walls.size() / 2]) << "\n";
     return walls[walls.size() / 2];
   };
-  const double t1 = timeSweep(20, 1), t2 = timeSweep(20, 2);
-  L << "sweep of 400 members (copper_uniaxial_strain_1e3, S1 x Ajc grid), median of " << bo.repeats << ":\n"
+  // --quick: a smoke run of the same machinery (16, 4 and 9 members), no speed-up gate (ctest bench.sweep_quick).
+  const int nBig = bo.quick ? 4 : 20, nA = bo.quick ? 2 : 10, nB = bo.quick ? 3 : 14;
+  const double t1 = timeSweep(nBig, 1), t2 = timeSweep(nBig, 2);
+  L << "sweep of " << nBig * nBig << " members (copper_uniaxial_strain_1e3, S1 x Ajc grid), median of " << repeats
+    << ":\n"
     << "  --jobs 1: " << fmt("%.3f", t1) << " s, --jobs 2: " << fmt("%.3f", t2) << " s, speed-up " << fmt("%.2f", t1 / t2)
-    << " (target >= 1.6 on 2 cores)\n";
-  const double a = timeSweep(10, 2), b = timeSweep(14, 2), c = t2;  // 100, 196, 400 members
-  L << "  linearity (--jobs 2): 100 members " << fmt("%.3f", a) << " s, 196 members " << fmt("%.3f", b) << " s, 400 members "
-    << fmt("%.3f", c) << " s; per member " << fmt("%.2f", a / 100 * 1e3) << ", " << fmt("%.2f", b / 196 * 1e3) << ", "
-    << fmt("%.2f", c / 400 * 1e3) << " ms\n";
+    << (bo.quick ? " (--quick: not gated)\n" : " (target >= 1.6 on 2 cores)\n");
+  const double a = timeSweep(nA, 2), b = timeSweep(nB, 2), c = t2;
+  L << "  linearity (--jobs 2): " << nA * nA << " members " << fmt("%.3f", a) << " s, " << nB * nB << " members "
+    << fmt("%.3f", b) << " s, " << nBig * nBig << " members " << fmt("%.3f", c) << " s; per member "
+    << fmt("%.2f", a / (nA * nA) * 1e3) << ", " << fmt("%.2f", b / (nB * nB) * 1e3) << ", "
+    << fmt("%.2f", c / (nBig * nBig) * 1e3) << " ms\n";
   if (bo.outputGiven) {
     writeFileAtomically(bo.output, csv.str());
     L << "  wrote " << bo.output << "\n";
   }
   log = L.str();
-  return t1 / t2 >= 1.6 ? 0 : 1;
+  return bo.quick || t1 / t2 >= 1.6 ? 0 : 1;
 }
 
 int runBench(const BenchOptions& bo, std::string& log) {

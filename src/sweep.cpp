@@ -322,10 +322,10 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
         for (std::size_t c = 0; c < nState + 4; ++c) row += ",";
       }
       std::size_t shocksSeen = 0;  // a failed member leaves the shocks it did not reach empty
-      for (std::size_t i = 0; i < res.rows.size(); ++i) {
-        const auto& r = res.rows[i];
+      for (std::size_t k = 0; k < res.rows.size(); ++k) {
+        const auto& r = res.rows[k];
         // A shock split into an elastic precursor and a plastic wave has two rows: the segment's last is its wave.
-        const bool precursor = i + 1 < res.rows.size() && res.rows[i + 1].shock && res.rows[i + 1].segment == r.segment;
+        const bool precursor = k + 1 < res.rows.size() && res.rows[k + 1].shock && res.rows[k + 1].segment == r.segment;
         if (r.shock && !precursor && shocksSeen < nShocks) {
           cell(row, fmt17(r.Us));
           cell(row, fmt17(r.up));

@@ -64,10 +64,11 @@ add_test(NAME regression.folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regress
 add_test(NAME cli.compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare_cli.sh $<TARGET_FILE:mgdriver>
          ${PROJECT_SOURCE_DIR})
 
-# The work-precision bench in its quick form (about 20 s here): it fails if a reference is not agreed
+# The work-precision bench in its quick form (about 40 s here): it fails if a reference is not agreed
 # by two integrators or if the speed target on the copper scenes is missed.
-add_test(NAME bench.quick COMMAND $<TARGET_FILE:mgdriver> bench --quick --paths ${PROJECT_SOURCE_DIR}/paths
-         -o ${CMAKE_CURRENT_BINARY_DIR}/bench-quick.csv)
+# (tests/cli/test_bench_cli.sh: the run, its progress and summary messages, and bench --sweep --quick -o)
+add_test(NAME bench.quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench_cli.sh $<TARGET_FILE:mgdriver>
+                                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench.quick PROPERTIES TIMEOUT 300 LABELS bench)
 
 # Numerical stress suite (issue "Robustness" item 3): compression-limit approach, shocks, step-count

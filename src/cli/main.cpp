@@ -707,7 +707,8 @@ int runMain(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "Work-precision report of every integrator on the bench scenes");
   mgd::BenchOptions benchOpt;
   bench->add_option("-o,--output", benchOpt.output, "bench CSV")->capture_default_str();
-  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator, median of 3 repeats");
+  bench->add_flag("--quick", benchOpt.quick, "3 settings per integrator, median of 3 repeats; with --sweep a smoke run "
+                                          "(16, 4 and 9 members, one repeat, no speed-up gate)");
   bool sweepBench = false;
   bench->add_flag("--sweep", sweepBench, "instead: the sweep scaling bench (400 members, 1 vs 2 threads); with -o "
                                         "its timings as CSV (members, jobs, repeats, median_wall_s)");
