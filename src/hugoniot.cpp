@@ -1,3 +1,4 @@
+#include <cctype>
 #include "mgd/hugoniot.hpp"
 
 #include <algorithm>
@@ -5,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <regex>
 #include <thread>
 
 #include "mgd/hardening/johnson_cook.hpp"
@@ -125,12 +125,31 @@ void num(std::string& out, double v) {
   out += buf;
 }
 
+/// Whether a line of the text starts (after blanks) with the word Path, any case, followed by a blank, a
+/// quote or the line's end: the file has a path block.
+bool hasPathLine(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    std::size_t j = i;
+    while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+    if (j + 4 <= text.size()) {
+      std::string w = text.substr(j, 4);
+      for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      const char after = j + 4 < text.size() ? text[j + 4] : '\n';
+      if (w == "path" && (after == ' ' || after == '\t' || after == '"' || after == '\r' || after == '\n')) return true;
+    }
+    const std::size_t nl = text.find('\n', i);
+    if (nl == std::string::npos) break;
+    i = nl + 1;
+  }
+  return false;
+}
+
 }  // namespace
 
 Scene hugoniotScene(const std::string& file, const std::string& materialId) {
   std::string text = readTextFile(file);
-  static const std::regex pathLine(R"((^|\n)[ \t]*[Pp][Aa][Tt][Hh]([ \t"]|\r?\n|$))");
-  const bool hasPath = std::regex_search(text, pathLine);
+  const bool hasPath = hasPathLine(text);
   Scene sc;
   if (!hasPath) {
     // A materials file: a path block naming the material is appended (its segments are replaced per point).
