@@ -7,21 +7,7 @@
 set -u
 MGD=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-pass=0
-fail=0
-check() {  # check NAME EXPECTED_CODE ACTUAL_CODE [grep-pattern file]
-  local name=$1 want=$2 got=$3
-  if [ "$want" != "$got" ]; then
-    echo "FAIL: $name: exit code $got, expected $want"; [ -f out.txt ] && head -5 out.txt; fail=$((fail + 1)); return
-  fi
-  if [ $# -ge 5 ] && ! grep -q -- "$4" "$5"; then
-    echo "FAIL: $name: output lacks '$4':"; cat "$5"; fail=$((fail + 1)); return
-  fi
-  pass=$((pass + 1))
-}
+. "$SRC/tests/cli/harness.sh"  # scratch folder, pass/fail counters, check NAME WANT GOT [PATTERN FILE]
 lacks() {  # lacks NAME pattern file
   if grep -q -- "$2" "$3"; then echo "FAIL: $1: output has '$2':"; cat "$3"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
 }

@@ -6,11 +6,7 @@
 set -u
 MGD=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-pass=0
-fail=0
+. "$SRC/tests/cli/harness.sh"  # scratch folder, pass/fail counters
 ok() { pass=$((pass + 1)); }
 bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
 
