@@ -693,10 +693,18 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     }
     // The step's plastic increment is one its end rates allow (catches a blow-up inside one step).
     if (t1 > t0) {
-      const Eigen::VectorXd v0 = freeRates(mode_, t0, y0, ok);
-      const Kinematics k0 = kinematics(t0, y0, ok ? v0 : Eigen::VectorXd::Zero(v0.size()));
-      double x0 = 0.0, f0 = 0.0;
-      const double rate0 = plasticRate(mode_, t0, y0, k0, x0, f0);
+      // The step-start values are the last accepted step's end values when the step continues it.
+      const int n = size();
+      const bool cached = stepEnd_.valid && stepEnd_.t == t0 && stepEnd_.mode == mode_ &&
+                          static_cast<int>(stepEnd_.y.size()) == n && std::equal(y0, y0 + n, stepEnd_.y.begin());
+      double rate0 = stepEnd_.rate, c0 = stepEnd_.c;
+      if (!cached) {
+        const Eigen::VectorXd v0 = freeRates(mode_, t0, y0, ok);
+        const Kinematics k0 = kinematics(t0, y0, ok ? v0 : Eigen::VectorXd::Zero(v0.size()));
+        double x0 = 0.0, f0 = 0.0;
+        rate0 = plasticRate(mode_, t0, y0, k0, x0, f0);
+        c0 = dissipationPerAlpha(y0, k0, f0);
+      }
       const double allowed = 10.0 * std::max({rate0, rate1, 0.0}) * (t1 - t0) + eps * std::max(a1, 1e-9);
       const double jump = a1 - a0;
       report("plastic increment within the step's rates", jump > 0.0 ? jump / allowed : 0.0, 1.0, res.plasticJump);
@@ -705,7 +713,8 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
       // kDissipationSlack for a c that is not monotone over the step). alpha (carried as xi = alpha^n
       // for n < 1) and phi are integrated separately, so this catches an alpha that runs ahead of its
       // own rate (physics-fuzz case 015: alpha 2.3x off at rtol 1e-4 with phi right).
-      const double c0 = dissipationPerAlpha(y0, k0, f0), c1 = dissipationPerAlpha(y1, k1, flowRate);
+      const double c1 = dissipationPerAlpha(y1, k1, flowRate);
+      stepEnd_ = {true, t1, mode_, std::vector<double>(y1, y1 + n), rate1, c1};
       const double dphi = y1[kPhi] - y0[kPhi];
       const double noise = rtol * std::abs(y1[kPhi]) + phiNoise_;
       if (jump > 0.0 && c0 > 0.0 && c1 > 0.0) {

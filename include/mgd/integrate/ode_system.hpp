@@ -195,6 +195,15 @@ class OdeSystem {
   double invariantTol_ = 1e-6;
   double phiNoise_ = 0.0;     ///< J/kg: phi's absolute tolerance, 10x (the integrator's noise on it)
   std::vector<ModeEvent> events_[5];
+  /// checkStep's end-of-step plastic rate and dissipation per unit alpha, the next step's start values.
+  struct StepEnd {
+    bool valid = false;
+    double t = 0.0;
+    PlasticMode mode = PlasticMode::Elastic;
+    std::vector<double> y;
+    double rate = 0.0, c = 0.0;
+  };
+  mutable StepEnd stepEnd_;
 };
 
 }  // namespace mgd
