@@ -131,9 +131,7 @@ PointState OdeSystem::unpack(const double* y, double t) const {
 }
 
 double OdeSystem::dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const {
-  const MaterialSpec& m = model_.spec();
-  if (m.taylorQuinney) return *m.taylorQuinney * (J / model_.eos().rho0) * seq;
-  return (J / model_.eos().rho0) * flowStress(model_.hardening(), FlowArgs{0.0, flowRate, T, p, J});
+  return model_.dissipationPerAlpha(J, T, p, seq, flowRate);
 }
 
 double OdeSystem::dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const {
@@ -311,29 +309,17 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   // SPEC §3.3: phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot, or beta seq alphaDot (TaylorQuinney).
   const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(k.J, T, p, seq, flowRate) * adot : 0.0;
   const double work = (k.J / rho0) * (ddot(s, k.D) - p * k.D.trace());
-  double qdot = 0.0;
-  double Tdot = 0.0;
   const double Tthermoelastic = -gamma0 * T * k.Jdot;
-  if (hasRayleigh_) {
-    qdot = rayleigh_.sigma(k.J) * (-k.Jdot) / rho0 - work;
-    Tdot = Tthermoelastic + (phidot + qdot) / Cv;
-  } else {
-    switch (plan_.effectiveThermalMode()) {
-      case ThermalMode::Adiabatic: Tdot = Tthermoelastic + phidot / Cv; break;
-      case ThermalMode::PrescribedHeating:
-        qdot = plan_.heatRate();
-        Tdot = Tthermoelastic + (phidot + qdot) / Cv;
-        break;
-      case ThermalMode::Isothermal:
-        qdot = -Cv * Tthermoelastic - phidot;
-        Tdot = 0.0;
-        break;
-      case ThermalMode::PrescribedTemperature:
-        Tdot = plan_.temperatureRate(t);
-        qdot = Cv * (Tdot - Tthermoelastic) - phidot;
-        break;
-    }
-  }
+  // The heat balance per unit time (thermal.hpp heatBalance, shared with incremental); the Rayleigh line of
+  // a shock prescribes the heat.
+  const ThermalMode mode = hasRayleigh_ ? ThermalMode::PrescribedHeating : plan_.effectiveThermalMode();
+  double heat = 0.0, Tprescribed = 0.0;
+  if (hasRayleigh_) heat = rayleigh_.sigma(k.J) * (-k.Jdot) / rho0 - work;
+  else if (mode == ThermalMode::PrescribedHeating) heat = plan_.heatRate();
+  else if (mode == ThermalMode::PrescribedTemperature) Tprescribed = plan_.temperatureRate(t);
+  const HeatBalance balance = heatBalance(mode, Cv, 0.0, Tthermoelastic, phidot, heat, Tprescribed);
+  const double qdot = balance.Q;
+  double Tdot = balance.T;
   if (!model_.temperatureActive()) Tdot = 0.0;
   r.phidot = phidot;
   r.qdot = qdot;

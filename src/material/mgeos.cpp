@@ -127,6 +127,12 @@ MGEOSModel::MGEOSModel(const MaterialSpec& spec, double Tref)
   if (auto* jc = std::get_if<JohnsonCookHardening>(&law_)) jc->nairnRateFloor = spec.nairnCompat.rateFloor;
 }
 
+double MGEOSModel::dissipationPerAlpha(double J, double T, double p, double seq, double rate) const {
+  const double rho0 = spec_.eos.rho0;
+  if (spec_.taylorQuinney) return *spec_.taylorQuinney * (J / rho0) * seq;
+  return (J / rho0) * flowStress(law_, FlowArgs{0.0, rate, T, p, J});
+}
+
 PointState MGEOSModel::initialState() const {
   PointState s;
   s.T = Tref_;
@@ -270,21 +276,20 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
     dWork = -0.5 * (n.p + p1) * (J1 - Jn) / rho0 + 0.5 * ddot(Jn * n.s + J1 * out.s, dDdev) / rho0;
   }
 
-  // Dissipation (SPEC §3.3).
+  // Dissipation (SPEC §3.3): the rule both integrator families use (dissipationPerAlpha), but under
+  // nairnCompat's dissipation convention (incremental only).
   double& dPhi = r.dPhi;
   dPhi = 0.0;
   if (dAlpha > 0.0) {
-    FlowArgs virgin{0.0, out.alphaRate, n.T, p1, J1};
-    if (spec_.taylorQuinney) {
-      dPhi = *spec_.taylorQuinney * (J1 / rho0) * vonMises(out.s) * dAlpha;
-    } else if (nc.dissipation) {
+    if (nc.dissipation && !spec_.taylorQuinney) {
       // notes §3.1, §4.3: lambda (s_stored : n) - d alpha [K(alpha_1) - K(0)], K at the step's rate, with
       // s_stored = tau'/rho0 (2015: the Kirchhoff deviator it carries; HEAD: J times the Cauchy one).
       const double seqStored = tauDeviator ? vonMises(devEnd) : J1 * vonMises(devEnd);
       dPhi = dAlpha / rho0 *
-             (seqStored - flowStress(law_, {out.alpha, out.alphaRate, n.T, p1, J1}) + flowStress(law_, virgin));
+             (seqStored - flowStress(law_, {out.alpha, out.alphaRate, n.T, p1, J1}) +
+              flowStress(law_, {0.0, out.alphaRate, n.T, p1, J1}));
     } else {
-      dPhi = J1 / rho0 * flowStress(law_, virgin) * dAlpha;
+      dPhi = dissipationPerAlpha(J1, n.T, p1, vonMises(out.s), out.alphaRate) * dAlpha;
     }
   }
 
@@ -349,29 +354,13 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
   const double dWork = r.dWork;
   const double dPhi = r.dPhi;
 
-  // Temperature: thermoelastic part -gamma0 T dJ (the page's -J T gamma0 dV/V), then heat (SPEC §3.3-3.4).
-  const double Cv = spec_.Cv;
-  double dQ = 0.0;
-  if (th.Uend) {
-    dQ = *th.Uend - (n.U + dWork);
-    out.T = n.T + dTthermoelastic + (dPhi + dQ) / Cv;
-  } else switch (th.mode) {
-    case ThermalMode::Adiabatic:
-      if (!lagged) out.T = n.T + dTthermoelastic + dPhi / Cv;
-      break;
-    case ThermalMode::Isothermal:
-      out.T = n.T;
-      dQ = -Cv * dTthermoelastic - dPhi;
-      break;
-    case ThermalMode::PrescribedTemperature:
-      out.T = th.Tend;
-      dQ = Cv * (th.Tend - n.T - dTthermoelastic) - dPhi;
-      break;
-    case ThermalMode::PrescribedHeating:
-      dQ = th.heat;
-      out.T = n.T + dTthermoelastic + (dPhi + dQ) / Cv;
-      break;
-  }
+  // Temperature: thermoelastic part -gamma0 T dJ (the page's -J T gamma0 dV/V), then heat (SPEC §3.3-3.4,
+  // thermal.hpp heatBalance); Uend (the Rayleigh line of a shock) prescribes the heat that brings U there.
+  const ThermalMode mode = th.Uend ? ThermalMode::PrescribedHeating : th.mode;
+  const double heat = th.Uend ? *th.Uend - (n.U + dWork) : th.heat;
+  const HeatBalance balance = heatBalance(mode, spec_.Cv, n.T, dTthermoelastic, dPhi, heat, th.Tend);
+  if (!lagged) out.T = balance.T;
+  const double dQ = balance.Q;
   if (!temperatureActive_) out.T = n.T;
   out.U = n.U + dWork + dQ;
   out.q = n.q + dQ;

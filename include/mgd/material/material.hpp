@@ -33,7 +33,10 @@ struct NairnConventions {
   bool any() const {
     return kirchhoff || strainIncrement || elasticOnlyF || rateFloor || returnMap || dissipation || tension || usavg;
   }
-  static NairnConventions all() { return {true, true, true, true, true, true, true, true}; }
+  static NairnConventions all() {
+    return {.kirchhoff = true, .strainIncrement = true, .elasticOnlyF = true, .rateFloor = true,
+            .returnMap = true, .dissipation = true, .tension = true, .usavg = true};
+  }
 };
 
 std::string_view materialTypeName(MaterialType t);

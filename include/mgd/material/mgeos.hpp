@@ -64,6 +64,10 @@ class MGEOSModel {
   bool temperatureActive() const { return temperatureActive_; }
   bool deviatoricActive() const { return deviatoricActive_; }
 
+  /// Dissipation per unit alpha (SPEC §3.3), the rule of both integrator families: phi' = c alphaDot with
+  /// c = (J/rho0) sigma_y(0; rate, T, p, J) (the plastic power less the energy stored by hardening), or
+  /// beta (J/rho0) seq with a Taylor-Quinney fraction beta.
+  double dissipationPerAlpha(double J, double T, double p, double seq, double rate) const;
   /// One explicit step from state n to the prescribed F at t + dt (SPEC §5 incremental).
   StepStatus incrementalStep(const PointState& n, const Mat3& Fnext, double dt, const ThermalStep& th,
                              PointState& out) const;

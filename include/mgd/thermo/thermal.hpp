@@ -23,4 +23,25 @@ struct ThermalStep {
   std::optional<double> Uend;
 };
 
+/// The heat balance of every thermal mode (SPEC §3.3-3.4), the one rule of both integrator families:
+///   Cv (T1 - T0) = Cv dT_thermoelastic + dphi + dQ,
+/// over a step (T0 the start temperature, increments; T1 the end temperature) or per unit time (T0 = 0,
+/// rates; T1 is then T').  A mode prescribes the heat (Adiabatic: dQ = 0; PrescribedHeating: dQ = heat,
+/// also the Rayleigh-line heat of a shock) or the temperature (Isothermal: T1 = T0; PrescribedTemperature:
+/// T1 = Tprescribed), and the other follows.
+struct HeatBalance {
+  double T;  ///< T1 (or T')
+  double Q;  ///< dQ (or Q')
+};
+inline HeatBalance heatBalance(ThermalMode mode, double Cv, double T0, double dTthermoelastic, double dPhi,
+                               double heat, double Tprescribed) {
+  switch (mode) {
+    case ThermalMode::Adiabatic: return {T0 + dTthermoelastic + dPhi / Cv, 0.0};
+    case ThermalMode::PrescribedHeating: return {T0 + dTthermoelastic + (dPhi + heat) / Cv, heat};
+    case ThermalMode::Isothermal: return {T0, -Cv * dTthermoelastic - dPhi};
+    case ThermalMode::PrescribedTemperature: return {Tprescribed, Cv * (Tprescribed - T0 - dTthermoelastic) - dPhi};
+  }
+  return {T0, 0.0};
+}
+
 }  // namespace mgd
