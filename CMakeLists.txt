@@ -40,7 +40,9 @@ if(MGD_WERROR)
 endif()
 
 # ---------------------------------------------------------------- the physics library
-add_library(mgd
+# The sources by layer (README "Layout"); tests/CMakeLists.txt compiles the first two again with the
+# test law (mgd_testlaw).
+set(MGD_CORE_SOURCES
   src/eos/mie_gruneisen.cpp
   src/hardening/hardening.cpp
   src/hardening/steinberg.cpp
@@ -58,6 +60,8 @@ add_library(mgd
   src/integrate/path_driver.cpp
   src/integrate/error_estimate.cpp
   src/integrate/physics_plan.cpp
+)
+set(MGD_IO_SOURCES
   src/io/diagnostics.cpp
   src/io/lexer.cpp
   src/io/material_parser.cpp
@@ -67,12 +71,18 @@ add_library(mgd
   src/io/provenance.cpp
   src/io/json.cpp
   src/io/plot.cpp
+)
+set(MGD_APP_SOURCES
   src/check.cpp
   src/bench.cpp
   src/sweep.cpp
   src/hugoniot.cpp
   src/verify.cpp
 )
+list(TRANSFORM MGD_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+list(TRANSFORM MGD_IO_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+list(TRANSFORM MGD_APP_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+add_library(mgd ${MGD_CORE_SOURCES} ${MGD_IO_SOURCES} ${MGD_APP_SOURCES})
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 #include <cctype>
+#include <climits>
+#include <type_traits>
 #include <cmath>
 #include <limits>
 
@@ -206,7 +208,7 @@ std::string JohnsonCookHardening::validate() const {
 
 // ------------------------------------------------------------------ registry
 namespace {
-/// Each alternative of the HardeningLaw variant that is a NairnMPM law (nairnNumber > 0), in variant order.
+/// Each alternative of the HardeningLaw variant, in variant order.
 template <class F, std::size_t... I>
 void forEachLaw(F&& f, std::index_sequence<I...>) {
   (f(std::in_place_type<std::variant_alternative_t<I, HardeningLaw>>), ...);
@@ -222,9 +224,12 @@ const std::vector<HardeningName>& hardeningNames() {
   static const std::vector<HardeningName> names = [] {
     std::vector<HardeningName> v;
     forEachLaw([&]<class L>(std::in_place_type_t<L>) {
-      if constexpr (L::nairnNumber > 0) v.push_back({L::name, L::nairnNumber, true});
+      if constexpr (!std::is_same_v<L, ElasticOnly>) v.push_back({L::name, L::nairnNumber, true});
     });
-    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.number < b.number; });
+    // NairnMPM's numbers in order, then the named-only laws (number 0) in variant order.
+    std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+      return (a.number == 0 ? INT_MAX : a.number) < (b.number == 0 ? INT_MAX : b.number);
+    });
     return v;
   }();
   return names;
@@ -233,8 +238,8 @@ const std::vector<HardeningName>& hardeningNames() {
 bool makeHardening(std::string_view key, HardeningLaw& out) {
   bool found = false;
   forEachLaw([&]<class L>(std::in_place_type_t<L>) {
-    if constexpr (L::nairnNumber > 0)
-      if (!found && (iequals(L::name, key) || key == std::to_string(L::nairnNumber))) {
+    if constexpr (!std::is_same_v<L, ElasticOnly>)
+      if (!found && (iequals(L::name, key) || (L::nairnNumber > 0 && key == std::to_string(L::nairnNumber)))) {
         out = L{};
         found = true;
       }

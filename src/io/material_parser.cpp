@@ -216,7 +216,7 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
       const std::string& law = c.args[0].text;
       bool known = false;
       for (const auto& h : hardeningNames())
-        if (iequals(h.name, law) || law == std::to_string(h.number)) {
+        if (iequals(h.name, law) || (h.number > 0 && law == std::to_string(h.number))) {
           known = true;
           if (!h.available)
             throw InputError(c.loc, c.keyword,
@@ -227,7 +227,7 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
         const auto& all = hardeningNames();
         for (std::size_t h = 0; h < all.size(); ++h)
           expected += std::string(h == 0 ? "" : h + 1 == all.size() ? " or " : ", ") + std::string(all[h].name) +
-                      " (" + std::to_string(all[h].number) + ")";
+                      (all[h].number > 0 ? " (" + std::to_string(all[h].number) + ")" : "");
         throw InputError(c.loc, c.keyword,
                          "unknown hardening law '" + law + "'; expected " + expected + suggestion(law, names));
       }

@@ -13,6 +13,9 @@
 #include "mgd/hardening/linear.hpp"
 #include "mgd/hardening/nonlinear.hpp"
 #include "mgd/hardening/steinberg.hpp"
+#ifdef MGD_TEST_LAW  // the test build's library only (tests/CMakeLists.txt, mgd_testlaw): tests/unit/test_law.hpp
+#include "test_law.hpp"
+#endif
 
 namespace mgd {
 
@@ -29,10 +32,18 @@ struct ElasticOnly {
   std::string validate() const { return {}; }
 };
 
+/// The laws.  A new law is its header (a value type with the members of the laws above; the optional
+/// capabilities below are found with `requires`) plus its line here: the law table, the material
+/// keywords and the typed checks of every law (tests/unit/test_law_slopes.cpp) follow from this list.
 using HardeningLaw = std::variant<ElasticOnly, LinearHardening, NonlinearHardening,
-                                  Nonlinear2Hardening, JohnsonCookHardening, SCGLHardening, SLHardening>;
+                                  Nonlinear2Hardening, JohnsonCookHardening, SCGLHardening, SLHardening
+#ifdef MGD_TEST_LAW
+                                  , VoceTestHardening
+#endif
+                                  >;
 
-/// NairnMPM's law table: name and number (notes §3).
+/// The law table: name and NairnMPM's number (notes §3); 0 for a law that is not one of NairnMPM's
+/// (named only, listed after the numbered ones).
 struct HardeningName {
   std::string_view name;
   int number;
