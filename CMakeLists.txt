@@ -56,19 +56,19 @@ set(MGD_CORE_SOURCES
   src/integrate/shock.cpp
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
-  src/integrate/driver.cpp
+  src/run/driver.cpp
   src/integrate/path_driver.cpp
-  src/integrate/error_estimate.cpp
-  src/integrate/physics_plan.cpp
+  src/run/error_estimate.cpp
+  src/run/physics_plan.cpp
 )
 set(MGD_IO_SOURCES
-  src/io/diagnostics.cpp
+  src/diagnostics.cpp
   src/io/lexer.cpp
   src/io/material_parser.cpp
   src/io/path_parser.cpp
   src/io/csv.cpp
   src/io/compare.cpp
-  src/io/provenance.cpp
+  src/run/provenance.cpp
   src/io/json.cpp
   src/io/plot.cpp
 )

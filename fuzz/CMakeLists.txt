@@ -29,7 +29,7 @@ get_filename_component(MGD_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 # The sources the three readers reach (lexer, material and path parsers with the scene checks, CSV
 # reader and comparison) and what those reference: no integrators, so no SUNDIALS.
 set(MGD_FUZZ_LIBRARY_SOURCES
-  ${MGD_ROOT}/src/io/diagnostics.cpp
+  ${MGD_ROOT}/src/diagnostics.cpp
   ${MGD_ROOT}/src/io/lexer.cpp
   ${MGD_ROOT}/src/io/material_parser.cpp
   ${MGD_ROOT}/src/io/path_parser.cpp

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd_fuzz {
 

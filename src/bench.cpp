@@ -10,7 +10,7 @@
 #include <map>
 #include <sstream>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/plot.hpp"
 #include "mgd/io/scene.hpp"

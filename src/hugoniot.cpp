@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "mgd/hardening/johnson_cook.hpp"
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/integrate/shock.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/lexer.hpp"

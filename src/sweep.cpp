@@ -14,7 +14,7 @@
 
 #include <unistd.h>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/material_parser.hpp"
 #include "mgd/units.hpp"

@@ -11,7 +11,7 @@
 
 #include "mgd/integrate/integrator.hpp"
 #include "mgd/io/lexer.hpp"
-#include "mgd/io/provenance.hpp"
+#include "mgd/run/provenance.hpp"
 #include "mgd/material/mgeos.hpp"
 
 namespace mgd {

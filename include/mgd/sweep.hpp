@@ -13,7 +13,7 @@
 
 namespace mgd {
 
-struct RunReport;  // mgd/integrate/driver.hpp
+struct RunReport;  // mgd/run/driver.hpp
 
 /// --param NAME=START:STOP:COUNT or NAME=v1,v2,...
 struct SweepParam {

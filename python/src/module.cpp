@@ -20,12 +20,12 @@
 #include <vector>
 
 #include "mgd/check.hpp"
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/material_parser.hpp"
-#include "mgd/io/provenance.hpp"
+#include "mgd/run/provenance.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/sweep.hpp"
 

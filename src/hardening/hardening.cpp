@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/units.hpp"
 
 namespace mgd {

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd {
 

@@ -16,7 +16,7 @@
 #include <stdexcept>
 
 #include "mgd/io/csv.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd {
 

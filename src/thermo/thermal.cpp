@@ -1,6 +1,6 @@
 #include "mgd/thermo/thermal.hpp"
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd {
 

@@ -47,9 +47,9 @@
 #include <string>
 #include <vector>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/integrate/integrator.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace {

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/scene.hpp"

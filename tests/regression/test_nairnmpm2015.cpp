@@ -22,7 +22,7 @@
 #include <cstdio>
 #include <string>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/scene.hpp"

@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "mgd/eos/mie_gruneisen.hpp"
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace {

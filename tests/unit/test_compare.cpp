@@ -18,7 +18,7 @@
 
 #include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/io/lexer.hpp"
 
 namespace {

@@ -7,8 +7,8 @@
 #include <map>
 #include <string>
 
-#include "mgd/integrate/driver.hpp"
-#include "mgd/integrate/error_estimate.hpp"
+#include "mgd/run/driver.hpp"
+#include "mgd/run/error_estimate.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/sweep.hpp"
 

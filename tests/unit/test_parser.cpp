@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "mgd/hardening/hardening.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/material/material.hpp"
 #include "mgd/path/path.hpp"

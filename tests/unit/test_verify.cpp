@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <string>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/verify.hpp"
 

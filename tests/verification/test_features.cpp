@@ -17,7 +17,7 @@
 #include <tuple>
 #include <vector>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace {

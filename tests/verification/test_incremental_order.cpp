@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <string>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/scene.hpp"
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <string>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace {

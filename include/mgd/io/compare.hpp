@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "mgd/io/csv.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd {
 

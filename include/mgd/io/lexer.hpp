@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd {
 

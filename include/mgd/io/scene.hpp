@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/material/material.hpp"
 #include "mgd/path/path.hpp"
 

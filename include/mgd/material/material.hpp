@@ -8,7 +8,7 @@
 
 #include "mgd/eos/mie_gruneisen.hpp"
 #include "mgd/hardening/hardening.hpp"
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 namespace mgd {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 #include "mgd/tensor.hpp"
 #include "mgd/thermo/thermal.hpp"
 

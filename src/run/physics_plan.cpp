@@ -1,4 +1,4 @@
-#include "mgd/integrate/physics_plan.hpp"
+#include "mgd/run/physics_plan.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 
 #include <chrono>
 

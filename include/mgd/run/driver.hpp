@@ -3,9 +3,9 @@
 
 #include <optional>
 
-#include "mgd/integrate/error_estimate.hpp"
+#include "mgd/run/error_estimate.hpp"
 #include "mgd/integrate/integrator.hpp"
-#include "mgd/integrate/physics_plan.hpp"
+#include "mgd/run/physics_plan.hpp"
 #include "mgd/io/scene.hpp"
 
 namespace mgd {

@@ -1,4 +1,4 @@
-#include "mgd/io/diagnostics.hpp"
+#include "mgd/diagnostics.hpp"
 
 #include <algorithm>
 #include <cctype>

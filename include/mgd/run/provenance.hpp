@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/json.hpp"
 
 namespace mgd {

@@ -1,4 +1,4 @@
-#include "mgd/io/provenance.hpp"
+#include "mgd/run/provenance.hpp"
 
 #include <cstdint>
 #include <cstdio>

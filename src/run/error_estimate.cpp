@@ -1,9 +1,9 @@
-#include "mgd/integrate/error_estimate.hpp"
+#include "mgd/run/error_estimate.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
-#include "mgd/integrate/driver.hpp"
+#include "mgd/run/driver.hpp"
 #include "mgd/io/compare.hpp"
 #include "mgd/io/csv.hpp"
 
