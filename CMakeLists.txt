@@ -39,10 +39,16 @@ if(MGD_WERROR)
   list(APPEND MGD_WARNINGS -Werror)
 endif()
 
-# ---------------------------------------------------------------- the physics library
-# The sources by layer (README "Layout"); tests/CMakeLists.txt compiles the first two again with the
-# test law (mgd_testlaw).
+# ---------------------------------------------------------------- the library, by layer
+# README "Layout": core (physics, paths, integrators) < io (parsers, CSV, compare, plot, JSON) < run
+# (runScene, the physics plan, the error estimate, the provenance) < apps (check, bench, sweep, hugoniot,
+# verify, beside the CLI).  Each layer is an object library; ctest `layers` (tests/layers/check_layers.py)
+# fails if a file includes a layer above its own, and `layers.core_links_alone` links the core's objects
+# without the other layers, so a core that calls into io does not link.  The installed library
+# (mgdriver::mgd, libmgdriver.a) holds all four; tests/CMakeLists.txt compiles core, io and run again
+# with the test law (mgd_testlaw).
 set(MGD_CORE_SOURCES
+  src/diagnostics.cpp
   src/eos/mie_gruneisen.cpp
   src/hardening/hardening.cpp
   src/hardening/steinberg.cpp
@@ -51,45 +57,53 @@ set(MGD_CORE_SOURCES
   src/material/mgeos.cpp
   src/path/path.cpp
   src/thermo/thermal.cpp
+  src/integrate/event_log.cpp
   src/integrate/incremental.cpp
   src/integrate/mixed_control.cpp
   src/integrate/shock.cpp
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
-  src/run/driver.cpp
   src/integrate/path_driver.cpp
-  src/run/error_estimate.cpp
-  src/run/physics_plan.cpp
 )
 set(MGD_IO_SOURCES
-  src/diagnostics.cpp
   src/io/lexer.cpp
   src/io/material_parser.cpp
   src/io/path_parser.cpp
   src/io/csv.cpp
   src/io/compare.cpp
-  src/run/provenance.cpp
   src/io/json.cpp
   src/io/plot.cpp
 )
-set(MGD_APP_SOURCES
+set(MGD_RUN_SOURCES
+  src/run/driver.cpp
+  src/run/physics_plan.cpp
+  src/run/error_estimate.cpp
+  src/run/provenance.cpp
+)
+set(MGD_APPS_SOURCES
   src/check.cpp
   src/bench.cpp
   src/sweep.cpp
   src/hugoniot.cpp
   src/verify.cpp
 )
-list(TRANSFORM MGD_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
-list(TRANSFORM MGD_IO_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
-list(TRANSFORM MGD_APP_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
-add_library(mgd ${MGD_CORE_SOURCES} ${MGD_IO_SOURCES} ${MGD_APP_SOURCES})
+foreach(layer core io run apps)
+  string(TOUPPER ${layer} LAYER)
+  list(TRANSFORM MGD_${LAYER}_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+  add_library(mgd_${layer} OBJECT ${MGD_${LAYER}_SOURCES})
+  target_include_directories(mgd_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(mgd_${layer} PRIVATE Eigen3::Eigen Threads::Threads SUNDIALS::cvode SUNDIALS::arkode
+                        SUNDIALS::nvecserial)
+  target_compile_options(mgd_${layer} PRIVATE ${MGD_WARNINGS})
+  set_target_properties(mgd_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endforeach()
+target_compile_definitions(mgd_run PRIVATE MGD_VERSION="${PROJECT_VERSION}")
+add_library(mgd $<TARGET_OBJECTS:mgd_core> $<TARGET_OBJECTS:mgd_io> $<TARGET_OBJECTS:mgd_run> $<TARGET_OBJECTS:mgd_apps>)
 add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mgd PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
-target_compile_options(mgd PRIVATE ${MGD_WARNINGS})
-target_compile_definitions(mgd PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)
 
 # ---------------------------------------------------------------- the thin executable

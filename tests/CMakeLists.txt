@@ -31,10 +31,10 @@ target_compile_definitions(mgd_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DI
 gtest_discover_tests(mgd_tests DISCOVERY_TIMEOUT 60)
 
 # The test law (issue 18 item 6): tests/unit/test_law.hpp, added to the HardeningLaw variant by its one
-# line under MGD_TEST_LAW.  Only this copy of the library (core and io, compiled again with MGD_TEST_LAW)
+# line under MGD_TEST_LAW.  Only this copy of the library (core, io and run, compiled again with MGD_TEST_LAW)
 # has it, so the shipped library and CLI do not offer it.  Its tests: the typed checks of every law in
 # the variant (values, slopes in every input, capabilities) and the test law through every integrator.
-add_library(mgd_testlaw STATIC ${MGD_CORE_SOURCES} ${MGD_IO_SOURCES})
+add_library(mgd_testlaw STATIC ${MGD_CORE_SOURCES} ${MGD_IO_SOURCES} ${MGD_RUN_SOURCES})
 target_include_directories(mgd_testlaw PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_compile_definitions(mgd_testlaw PUBLIC MGD_TEST_LAW PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mgd_testlaw PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
@@ -44,6 +44,16 @@ target_link_libraries(mgd_testlaw_tests PRIVATE mgd_testlaw GTest::gtest_main)
 target_compile_options(mgd_testlaw_tests PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd_testlaw_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(mgd_testlaw_tests DISCOVERY_TIMEOUT 60)
+
+# The layers (README "Layout"): no file includes a layer above its own, and the core's objects link
+# alone (a core that called into io, run or apps would leave undefined symbols).
+add_test(NAME layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
+add_executable(mgd_core_only layers/core_only.cpp $<TARGET_OBJECTS:mgd_core>)
+target_link_libraries(mgd_core_only PRIVATE Eigen3::Eigen Threads::Threads SUNDIALS::cvode SUNDIALS::arkode
+                      SUNDIALS::nvecserial)
+target_include_directories(mgd_core_only PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(mgd_core_only PRIVATE ${MGD_WARNINGS})
+add_test(NAME layers.core_links_alone COMMAND mgd_core_only)
 
 # Command-line contract: exit codes, help, atomic outputs.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 
 #include "mgd/material/hyperelastic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>

@@ -5,7 +5,7 @@
 // viscoplastic stress relaxes; uniaxial stress under mixed control) against cvode-bdf at rtol 1e-12:
 // every error-controlled integrator at its default tolerance within 1e-6, and `incremental` converging
 // to it at first order (the error falls 3.5..4.5x as the steps quadruple).  Error measure: max over rows
-// and over sxx, p, seq, T, alpha, U of |a - b| / max|b| (as tests/verification/test_laws_integrators.cpp).
+// and over sxx, p, seq, T, alpha, U of |a - b| / max|b| (scaled_error.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 
 #include "mgd/run/driver.hpp"
 #include "mgd/io/scene.hpp"
+#include "scaled_error.hpp"
 
 namespace {
 
@@ -68,25 +69,6 @@ std::string sci(double x) {
   return b;
 }
 
-double scaledError(const mgd::RunResult& a, const mgd::RunResult& b) {
-  using Get = double (*)(const mgd::PointState&);
-  const Get columns[] = {
-      [](const mgd::PointState& s) { return s.sigma()(0, 0); }, [](const mgd::PointState& s) { return s.p; },
-      [](const mgd::PointState& s) { return mgd::vonMises(s.s); }, [](const mgd::PointState& s) { return s.T; },
-      [](const mgd::PointState& s) { return s.alpha; },          [](const mgd::PointState& s) { return s.U; }};
-  EXPECT_EQ(a.rows.size(), b.rows.size());
-  double worst = 0.0;
-  for (Get f : columns) {
-    double scale = 0.0, diff = 0.0;
-    for (std::size_t i = 0; i < std::min(a.rows.size(), b.rows.size()); ++i) {
-      scale = std::max(scale, std::abs(f(b.rows[i].state)));
-      diff = std::max(diff, std::abs(f(a.rows[i].state) - f(b.rows[i].state)));
-    }
-    if (scale > 0.0) worst = std::max(worst, diff / scale);
-  }
-  return worst;
-}
-
 class TestLawEveryIntegrator : public ::testing::TestWithParam<int> {};
 
 TEST_P(TestLawEveryIntegrator, AgreesWithTheTightReference) {
@@ -103,7 +85,7 @@ TEST_P(TestLawEveryIntegrator, AgreesWithTheTightReference) {
     if (e.errorControlled) {
       const mgd::RunResult r = run(s, e.name, mgd::kDefaultRtol, -1.0);
       ASSERT_TRUE(r.ok) << e.name << ": " << r.failure;
-      const double err = scaledError(r, ref);
+      const double err = mgd::test::scaledError(r, ref);
       RecordProperty(std::string(e.name), sci(err));
       EXPECT_LT(err, 1e-6) << e.name << " on " << p.name;
     } else {
@@ -111,7 +93,7 @@ TEST_P(TestLawEveryIntegrator, AgreesWithTheTightReference) {
       const mgd::RunResult fine = run(s, e.name, mgd::kDefaultRtol, -1.0, 40000);
       ASSERT_TRUE(coarse.ok) << e.name << ": " << coarse.failure;
       ASSERT_TRUE(fine.ok) << e.name << ": " << fine.failure;
-      const double e1 = scaledError(coarse, ref), e4 = scaledError(fine, ref);
+      const double e1 = mgd::test::scaledError(coarse, ref), e4 = mgd::test::scaledError(fine, ref);
       RecordProperty(std::string(e.name) + "_10000", sci(e1));
       RecordProperty(std::string(e.name) + "_40000", sci(e4));
       EXPECT_LT(e1, 1e-2) << p.name;

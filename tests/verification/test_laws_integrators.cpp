@@ -3,7 +3,7 @@
 // `incremental` at N and 4N steps converges at first order to the error-controlled solution: the
 // error against cvode-bdf at rtol 1e-12 falls 4x (3.5..4.5) as the steps quadruple, and the default
 // integrator agrees with it to 1e-6.  Error measure: max over rows and over the columns sxx, p, seq,
-// T, alpha, U of |a - b| / max|b| (the measure of `mgdriver compare`'s "scaled").
+// T, alpha, U of |a - b| / max|b| (the measure of `mgdriver compare`'s "scaled", scaled_error.hpp).
 // Measured (N = 10000 -> 40000): SCGL 4.8e-5 -> 1.2e-5, SL 2.3e-4 -> 5.9e-5, Nonlinear 2.1e-5 ->
 // 5.2e-6, Nonlinear2 1.6e-6 -> 4.0e-7, HEMGEOS + JC 3.6e-5 -> 8.8e-6; default integrator <= 1.5e-7.
 #include <gtest/gtest.h>
@@ -16,6 +16,7 @@
 #include "mgd/run/driver.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/scene.hpp"
+#include "scaled_error.hpp"
 
 namespace {
 
@@ -33,25 +34,6 @@ mgd::RunResult run(const std::string& scene, const std::string& integrator, long
   return mgd::runScene(mgd::loadScene(file), opt).result;
 }
 
-double scaledError(const mgd::RunResult& a, const mgd::RunResult& b) {
-  using Get = double (*)(const mgd::PointState&);
-  const Get columns[] = {
-      [](const mgd::PointState& s) { return s.sigma()(0, 0); }, [](const mgd::PointState& s) { return s.p; },
-      [](const mgd::PointState& s) { return mgd::vonMises(s.s); }, [](const mgd::PointState& s) { return s.T; },
-      [](const mgd::PointState& s) { return s.alpha; },          [](const mgd::PointState& s) { return s.U; }};
-  EXPECT_EQ(a.rows.size(), b.rows.size());
-  double worst = 0.0;
-  for (Get f : columns) {
-    double scale = 0.0, diff = 0.0;
-    for (std::size_t i = 0; i < std::min(a.rows.size(), b.rows.size()); ++i) {
-      scale = std::max(scale, std::abs(f(b.rows[i].state)));
-      diff = std::max(diff, std::abs(f(a.rows[i].state) - f(b.rows[i].state)));
-    }
-    if (scale > 0.0) worst = std::max(worst, diff / scale);
-  }
-  return worst;
-}
-
 class LawIntegrators : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(LawIntegrators, IncrementalConvergesToTheErrorControlledSolution) {
@@ -60,12 +42,12 @@ TEST_P(LawIntegrators, IncrementalConvergesToTheErrorControlledSolution) {
   ASSERT_TRUE(ref.ok) << ref.failure;
   const mgd::RunResult deflt = run(scene, "");
   ASSERT_TRUE(deflt.ok) << deflt.failure;
-  const double eDefault = scaledError(deflt, ref);
+  const double eDefault = mgd::test::scaledError(deflt, ref);
   const mgd::RunResult coarse = run(scene, "incremental", 10000);
   const mgd::RunResult fine = run(scene, "incremental", 40000);
   ASSERT_TRUE(coarse.ok) << coarse.failure;
   ASSERT_TRUE(fine.ok) << fine.failure;
-  const double e1 = scaledError(coarse, ref), e4 = scaledError(fine, ref);
+  const double e1 = mgd::test::scaledError(coarse, ref), e4 = mgd::test::scaledError(fine, ref);
   RecordProperty("error_default", std::to_string(eDefault));
   RecordProperty("error_incremental_10000", std::to_string(e1));
   RecordProperty("error_incremental_40000", std::to_string(e4));
@@ -109,7 +91,7 @@ TEST(LawIntegratorsSL, RateRegimesAgree) {
     const mgd::RunResult rb = mgd::runScene(scene, b).result;
     ASSERT_TRUE(ra.ok) << rate << ": " << ra.failure;
     ASSERT_TRUE(rb.ok) << rate << ": " << rb.failure;
-    const double e = scaledError(rb, ra);
+    const double e = mgd::test::scaledError(rb, ra);
     RecordProperty("difference_rate_" + std::to_string(static_cast<long>(rate)), std::to_string(e));
     EXPECT_LT(e, 1e-4) << "total strain rate " << rate << " /s";
     EXPECT_GT(ra.rows.back().state.alpha, 0.05) << rate;
