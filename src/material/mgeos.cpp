@@ -74,6 +74,61 @@ double nairnLambda(const HardeningLaw& law, double sTrial, double G, const FlowA
   return lam;
 }
 
+/// The strain and spin increments of a step from Fn to F1 (SPEC §5): the midpoint velocity gradient
+/// dL = (F1 - Fn) Fmid^-1, or under nairnCompat's strainIncrement Delta F itself; Q the Hughes-Winget
+/// rotation of dL's spin.
+struct StepIncrements {
+  Mat3 dD, dDdev, Q;
+};
+StepIncrements strainIncrements(const Mat3& Fn, const Mat3& F1, bool deltaF) {
+  const Mat3 dF = F1 - Fn;
+  const Mat3 dL = deltaF ? dF : Mat3(dF * (0.5 * (F1 + Fn)).inverse());
+  StepIncrements inc;
+  inc.dD = sym(dL);
+  inc.dDdev = dev(inc.dD);
+  inc.Q = hughesWinget(skew(dL));
+  return inc;
+}
+
+/// Elastic predictor (SPEC §3.5): the trial deviator and the modulus of the radial return, seq = seqTrial -
+/// 3 Greturn dAlpha.  MGEOS: the Hughes-Winget-rotated start deviator devStart plus 2 G dev(dD).  HEMGEOS:
+/// Be_bar_trial = fbar Be_bar_n fbar^T with the isochoric relative deformation gradient fbar = (J1/Jn)^(-1/3)
+/// F1 Fn^-1 (Simo & Hughes Box 9.1) and s = G dev(Be_bar)/J; the return scales tau' by the same factor as
+/// Be_bar's deviator, with mu_bar = G tr(Be_bar_trial)/3, so on the Cauchy level Greturn = mu_bar/J1
+/// (NairnMPM HEAD, kirchhoffReturn: the Kirchhoff-level mu_bar on the Cauchy-level return, notes §4.3 step 8).
+struct ElasticTrial {
+  Mat3 s;
+  Mat3 Be;  ///< HEMGEOS: Be_bar_trial (identity for MGEOS)
+  double Greturn;
+};
+ElasticTrial elasticPredictor(bool hyper, bool kirchhoffReturn, const PointState& n, const Mat3& F1, double Jn,
+                              double J1, double Gn, const Mat3& devStart, const StepIncrements& inc) {
+  ElasticTrial t{Mat3::Zero(), Mat3::Identity(), Gn};
+  if (hyper) {
+    const Mat3 fbar = std::cbrt(Jn / J1) * (F1 * n.F.inverse());
+    t.Be = fbar * n.Be * fbar.transpose();
+    t.s = hyperelasticDeviator(t.Be, Gn, J1);
+    t.Greturn = Gn * t.Be.trace() / 3.0 / J1;
+    if (kirchhoffReturn) t.Greturn *= J1;
+  } else {
+    t.s = inc.Q * devStart * inc.Q.transpose() + 2.0 * Gn * inc.dDdev;
+  }
+  return t;
+}
+
+/// Mechanical work per unit initial mass over the step (SPEC §3.2), trapezoidal; under nairnCompat's
+/// strainIncrement NairnMPM's -Pbar delV with P = J p/rho0, delV = 1 - Jn/J1, and 1/2 (tau_n + tau_1):dEps/rho0.
+/// devEnd: the deviator the update carried (tau' under tauDeviator, else s); sEnd: the end Cauchy deviator.
+double stepWork(const PointState& n, double rho0, double Jn, double J1, double p1, const Mat3& devEnd, const Mat3& sEnd,
+                const StepIncrements& inc, bool deltaF, bool tauDeviator) {
+  if (deltaF) {
+    const double delV = 1.0 - Jn / J1;
+    const Mat3 tauEnd = tauDeviator ? devEnd : Mat3(J1 * devEnd);
+    return -0.5 * (Jn * n.p + J1 * p1) / rho0 * delV + 0.5 * ddot(Jn * n.s + tauEnd, inc.dD) / rho0;
+  }
+  return -0.5 * (n.p + p1) * (J1 - Jn) / rho0 + 0.5 * ddot(Jn * n.s + J1 * sEnd, inc.dDdev) / rho0;
+}
+
 }  // namespace
 
 ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G, const FlowArgs& atStart,
@@ -177,14 +232,9 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
   // Pressure from U at the start of the step (NairnMPM, SPEC §5): p and U of a row agree to O(dt).
   const double p1 = eos.pressure(J1, n.U);
 
-  // Strain and spin increments.
-  //   SPEC: midpoint velocity gradient dL = (F1 - Fn) Fmid^-1, deviatoric strain on the Cauchy deviator.
-  //   nairnCompat: Delta F itself is the strain increment and the deviator is Kirchhoff (tau' = J s).
-  const Mat3 dF = F1m - Fn;
-  const Mat3 dL = deltaF ? dF : Mat3(dF * (0.5 * (F1m + Fn)).inverse());
-  const Mat3 dD = sym(dL);
-  const Mat3 dDdev = dev(dD);
-  const Mat3 Q = hughesWinget(skew(dL));
+  // Strain and spin increments; the deviator carried is Cauchy's (SPEC) or Kirchhoff's (nairnCompat, tau' = J s).
+  const StepIncrements inc = strainIncrements(Fn, F1m, deltaF);
+  const Mat3& Q = inc.Q;
 
   const double Jscale_n = tauDeviator ? Jn : 1.0;  // deviator carried by the update: tau' or s
   const Mat3 devStart = Jscale_n * n.s;
@@ -193,22 +243,10 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
   // modulus G(p, T)/G0 of SCGL/SL at the same state.
   FlowArgs atStart{n.alpha, 0.0, n.T, p1, J1};
   const double Gn = G * shearRatio(law_, atStart);
-  Mat3 trial, BeTrial;
-  double Greturn = Gn;  // modulus of the radial return: seq = seqTrial - 3 Greturn dAlpha
-  if (hyper) {
-    // Elastic predictor: Be_bar_trial = fbar Be_bar_n fbar^T with the isochoric relative deformation
-    // gradient fbar = (J1/Jn)^(-1/3) F1 Fn^-1 (Simo & Hughes Box 9.1).  s = G dev(Be_bar)/J; the return
-    // scales tau' by the same factor as Be_bar's deviator, with mu_bar = G tr(Be_bar_trial)/3, so on the
-    // Cauchy level Greturn = mu_bar/J1.
-    const Mat3 fbar = std::cbrt(Jn / J1) * (F1 * n.F.inverse());
-    BeTrial = fbar * n.Be * fbar.transpose();
-    trial = hyperelasticDeviator(BeTrial, Gn, J1);
-    Greturn = Gn * BeTrial.trace() / 3.0 / J1;
-    // NairnMPM HEAD solves the Cauchy-level return with the Kirchhoff-level mu_bar (notes §4.3 step 8).
-    if (nc.kirchhoff) Greturn *= J1;
-  } else {
-    trial = Q * devStart * Q.transpose() + 2.0 * Gn * dDdev;
-  }
+  const ElasticTrial predicted = elasticPredictor(hyper, nc.kirchhoff, n, F1, Jn, J1, Gn, devStart, inc);
+  const Mat3& trial = predicted.s;
+  const Mat3& BeTrial = predicted.Be;
+  const double Greturn = predicted.Greturn;
   const double seqTrial = vonMises(trial);
 
   double dAlpha = 0.0;
@@ -265,17 +303,7 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
   out.s = tauDeviator ? Mat3(devEnd / Jend) : devEnd;
   out.p = elasticOnlyF ? p1 * J1 / Jend : p1;
 
-  // Mechanical work per unit initial mass (SPEC §3.2), trapezoidal in the step.
-  double& dWork = r.dWork;
-  dWork = 0.0;
-  if (deltaF) {
-    // NairnMPM: -Pbar delV with P = J p/rho0, delV = 1 - Jn/J1; deviatoric 1/2 (tau_n + tau_1):dEps/rho0.
-    const double delV = 1.0 - Jn / J1;
-    const Mat3 tauEnd = tauDeviator ? devEnd : Mat3(J1 * devEnd);
-    dWork = -0.5 * (Jn * n.p + J1 * p1) / rho0 * delV + 0.5 * ddot(Jn * n.s + tauEnd, dD) / rho0;
-  } else {
-    dWork = -0.5 * (n.p + p1) * (J1 - Jn) / rho0 + 0.5 * ddot(Jn * n.s + J1 * out.s, dDdev) / rho0;
-  }
+  r.dWork = stepWork(n, rho0, Jn, J1, p1, devEnd, out.s, inc, deltaF, tauDeviator);
 
   // Dissipation (SPEC §3.3): the rule both integrator families use (dissipationPerAlpha), but under
   // nairnCompat's dissipation convention (incremental only).
