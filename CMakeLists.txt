@@ -82,9 +82,16 @@ target_compile_options(mgd PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)
 
+# ---------------------------------------------------------------- calibration (mgdriver fit, issue 13)
+# A library of its own so that only the fit links Ceres Solver (Debian libceres-dev).
+find_package(Ceres REQUIRED)
+add_library(mgd_fit STATIC src/fit.cpp)
+target_link_libraries(mgd_fit PUBLIC mgd PRIVATE Ceres::ceres)
+target_compile_options(mgd_fit PRIVATE ${MGD_WARNINGS})
+
 # ---------------------------------------------------------------- the thin executable
 add_executable(mgdriver src/cli/main.cpp)
-target_link_libraries(mgdriver PRIVATE mgd CLI11::CLI11)
+target_link_libraries(mgdriver PRIVATE mgd mgd_fit CLI11::CLI11)
 if(MGD_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(mgdriver PRIVATE MPI::MPI_CXX)

@@ -77,6 +77,7 @@ HugoniotPoint onePoint(const Scene& base, const HugoniotOptions& opt, double tar
     if (rows[i].shock) last = i;
   if (last == rows.size()) return fail("shock", "no shock row");
   pt.shock = stateOf(rows[last]);
+  pt.dUs = rows[last].dUs;
   if (last > 0 && rows[last - 1].shock) {
     pt.split = true;
     pt.UsPrecursor = rows[last - 1].Us;

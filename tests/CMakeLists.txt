@@ -30,6 +30,16 @@ target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(mgd_tests DISCOVERY_TIMEOUT 60)
 
+# mgdriver fit (issue 13): synthetic recovery, Marsh copper against a least-squares line, NairnMPM HEAD's
+# copper (tests/unit/test_fit.cpp), and its command line, bad input and the README's example
+# (tests/cli/test_fit_cli.sh).  Its own executable: only the fit links Ceres.
+add_executable(mgd_fit_tests unit/test_fit.cpp)
+target_link_libraries(mgd_fit_tests PRIVATE mgd_fit GTest::gtest_main)
+target_compile_options(mgd_fit_tests PRIVATE ${MGD_WARNINGS})
+target_compile_definitions(mgd_fit_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(mgd_fit_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli.fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fit_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+
 # Command-line contract: exit codes, help, atomic outputs.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 

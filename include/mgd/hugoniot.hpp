@@ -49,6 +49,8 @@ struct HugoniotPoint {
   int melt = -1;     ///< T >= the melt temperature (Johnson-Cook Tmjc): 1 / 0; -1 when the law has none
   int reMelt = -1;
   double wallSeconds = 0.0;
+  /// d(Us)/d(parameter) of the (plastic) shock for RunOptions::sensitivities (issue 13; empty: none)
+  std::vector<double> dUs;
 };
 
 /// The scene a MATERIAL-or-PATH file gives (a materials-only file gets an empty path; materialId picks one).

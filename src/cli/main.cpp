@@ -15,6 +15,7 @@
 
 #include "mgd/bench.hpp"
 #include "mgd/check.hpp"
+#include "mgd/fit.hpp"
 #include "mgd/hugoniot.hpp"
 #include "mgd/integrate/driver.hpp"
 #include "mgd/io/compare.hpp"
@@ -748,6 +749,21 @@ int runMain(int argc, char** argv) {
                   "add an error_estimate column: each member's estimated global error (max over columns of "
                   "max |err| / max |value|, from a second run at a tighter setting, as run --estimate-error)");
 
+  // mgdriver fit (issue 13): calibration by bounded least squares (src/fit.cpp).
+  mgd::FitCliOptions fc;
+  std::string fitJacobian;
+  auto* fit = app.add_subcommand("fit", "Fit material parameters to curves and Us-up shock data (bounded least "
+                                        "squares, Ceres Levenberg-Marquardt): values, standard errors, correlations");
+  fit->add_option("FITFILE", fc.fitFile, "fit file: Parameter, Dataset curve|shock, ... lines (README \"Fitting\")")->required();
+  fit->add_option("-o,--output", fc.outDir, "folder for report.txt, material.mat and one data-vs-fit CSV per dataset "
+                                            "(default: FITFILE's name + _fit)");
+  fit->add_option("--plot", fc.plotDir, "draw each dataset's data and fit into this folder (gnuplot)");
+  fit->add_option("--jacobian", fitJacobian, "sensitivity (CVODES forward sensitivities), fd (finite differences) or "
+                                             "auto (sensitivity where the integrator has it; the default)");
+  fit->add_option("--max-iterations", fc.maxIterations, "Levenberg-Marquardt iterations (default: the file's, or 50)")
+      ->check(CLI::Range(1, 100000));
+  fit->add_option("--jobs", fc.jobs, "threads (default: all cores)")->check(CLI::Range(1, 4096));
+
   auto* hugoniot = app.add_subcommand(
       "hugoniot",
       "The principal Hugoniot of a material: one Rankine-Hugoniot shock from rest per point (the engine of the path "
@@ -855,6 +871,10 @@ int runMain(int argc, char** argv) {
     if (*verify) return cmdVerify(vc, verifyOpt);
     if (*sweep) return cmdSweep(sw, opt);
     if (*hugoniot) return cmdHugoniot(hc, opt);
+    if (*fit) {
+      if (!fitJacobian.empty()) fc.jacobian = mgd::parseJacobianSource(fitJacobian, {"--jacobian", 0});
+      return mgd::runFitCommand(fc);
+    }
     if (*bench) {
       if (!std::filesystem::is_directory(benchOpt.pathsDir) && bench->count("--paths") == 0)
         benchOpt.pathsDir = std::string(MGD_SOURCE_DIR) + "/paths";

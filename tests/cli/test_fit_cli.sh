@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# Command line of `mgdriver fit` (issue 13 items 2-4): its outputs, bad input (exit 2 with file:line or a clear
+# message), a fit that does not converge (exit 1, the best point's report kept), and the README's worked
+# example (README "Fitting").   Usage: test_fit_cli.sh MGDRIVER SOURCE_DIR
+set -u
+MGD=$1
+SRC=$2
+. "$SRC/tests/cli/harness.sh"
+
+# A cheap model: PMMA (Linear hardening) in uniaxial strain, 41 rows; its own run is the data.
+sed 's/Output rows 201/Output rows 41/' "$SRC/paths/pmma_uniaxial_strain_1e3.path" >pmma.path
+"$MGD" run pmma.path -o truth.csv >out.txt 2>&1; check "truth run" 0 $?
+fitfile() {  # fitfile NAME PARAMETER-LINES... : NAME.fit with those lines and the curve dataset
+  local name=$1; shift
+  printf '%s\n' "$@" >"$name.fit"
+  echo 'Dataset curve pmma.path truth.csv x=t_s y=seq_MPa' >>"$name.fit"
+}
+
+# A fit that works: outputs and the report's parts
+fitfile good 'Parameter yield 30 5:100' 'Parameter Ep 2000 100:5000' 'Rtol 1e-8'
+"$MGD" fit good.fit -o good_out >out.txt 2>&1; check "fit" 0 $? "converged" out.txt
+check "report: standard errors" 0 0 "std error" out.txt
+check "report: correlation" 0 0 "correlation" out.txt
+check "report: rms per dataset" 0 0 "rms (model - data)" out.txt
+check "report: iterations and model evaluations" 0 0 "model evaluations" out.txt
+check "material block: fitted yield line" 0 0 "^  yield 40" good_out/material.mat
+check "material block: ends with Done" 0 0 "^Done" good_out/material.mat
+check "data vs fit CSV" 0 0 "^t_s,seq_MPa,sigma,model,residual" good_out/1_truth.csv
+[ "$(wc -l <good_out/1_truth.csv)" = 42 ]; check "data vs fit CSV: 41 rows" 0 $?
+check "report.txt" 0 0 "converged" good_out/report.txt
+# the fitted block parses: a path with it runs
+{ cat good_out/material.mat; sed -n '/^Path/,$p' pmma.path; } >refit.path
+"$MGD" check refit.path >out.txt 2>&1; check "fitted block parses" 0 $?
+if command -v gnuplot >/dev/null; then
+  "$MGD" fit good.fit -o good_out --plot plots >out.txt 2>&1; check "--plot" 0 $? "wrote plots/1_truth.svg" out.txt
+  [ -s plots/1_truth.svg ]; check "--plot: the SVG" 0 $?
+fi
+
+# Bad input: exit 2 with file:line
+fitfile nokey 'Parameter yield 30 5:100' 'Parameter Epp 2000 100:5000'
+"$MGD" fit nokey.fit >out.txt 2>&1; check "parameter not in the material" 2 $? "nokey.fit:2: Epp" out.txt
+fitfile reversed 'Parameter yield 30 100:5'
+"$MGD" fit reversed.fit >out.txt 2>&1; check "reversed bounds" 2 $? "reversed.fit:1: yield.*reversed" out.txt
+fitfile outside 'Parameter yield 300 5:100'
+"$MGD" fit outside.fit >out.txt 2>&1; check "start outside the bounds" 2 $? "outside.fit:1: .*outside the bounds" out.txt
+printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=seq_MPa:nope\n' >nocol.fit
+"$MGD" fit nocol.fit >out.txt 2>&1; check "missing dataset column" 2 $? "nocol.fit:2: .*no column 'nope'" out.txt
+printf 't_s,seq_MPa\n' >empty.csv
+printf 'Parameter yield 30 5:100\nDataset curve pmma.path empty.csv x=t_s y=seq_MPa\n' >empty.fit
+"$MGD" fit empty.fit >out.txt 2>&1; check "empty dataset" 2 $? "empty.fit:2: .*no data points" out.txt
+printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=sxx\n' >badrun.fit
+"$MGD" fit badrun.fit >out.txt 2>&1; check "not a run column" 2 $? "badrun.fit:2: sxx.*sxx_MPa" out.txt
+printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=seq_MPa\nJacobian exact\n' >badjac.fit
+"$MGD" fit badjac.fit >out.txt 2>&1; check "unknown Jacobian" 2 $? "badjac.fit:3: .*sensitivity, fd or auto" out.txt
+# kCond is stored and unused at a single point: its Jacobian column is zero (rank 1 of 2)
+fitfile undetermined 'Parameter yield 30 5:100' 'Parameter kCond 0.2 0.01:10'
+"$MGD" fit undetermined.fit >out.txt 2>&1; check "undetermined parameter" 2 $? "undetermined.fit:2: kCond.*cannot determine kCond.*rank 1 of 2" out.txt
+# The incremental update has no sensitivities
+awk '/^Done/ && !d { print "  nairnCompat 1"; d = 1 } { print }' pmma.path >compat.path
+printf 'Parameter yield 30 5:100\nDataset curve compat.path truth.csv x=t_s y=seq_MPa\nJacobian sensitivity\n' >compat.fit
+"$MGD" fit compat.fit >out.txt 2>&1; check "sensitivity with nairnCompat" 2 $? "incremental update" out.txt
+
+# No convergence: exit 1, the best point's report and outputs kept
+"$MGD" fit good.fit --max-iterations 1 -o nc_out >out.txt 2>&1; check "no convergence" 1 $? "did not converge" out.txt
+check "no convergence: report" 0 0 "NOT converged" nc_out/report.txt
+[ -s nc_out/material.mat ] && [ -s nc_out/1_truth.csv ]; check "no convergence: outputs kept" 0 $?
+
+# The README's worked example (README "Fitting"), as written there
+cd "$SRC" || exit 2
+"$MGD" fit examples/fit/copper_nairnmpm_head.fit -o "$WORK/readme" >"$WORK/out.txt" 2>&1
+check "README example" 0 $? "converged" "$WORK/out.txt"
+cd "$WORK" || exit 2
+python3 - readme/report.txt <<'EOF' >out.txt 2>&1; check "README example: recovers 90, 292, 0.31 within 2 standard errors" 0 $?
+import re, sys
+text = open(sys.argv[1]).read()
+truth = {"Ajc": 90.0, "Bjc": 292.0, "njc": 0.31}
+for name, t in truth.items():
+    m = re.search(r"^\s+%s\s+(\S+)\s+(\S+)" % name, text, re.M)
+    v, se = float(m.group(1)), float(m.group(2))
+    print(name, v, se, abs(v - t) / se)
+    if not abs(v - t) <= 2 * se:
+        sys.exit(1)
+EOF
+
+echo "fit cli: $pass passed, $fail failed"
+[ "$fail" = 0 ]
