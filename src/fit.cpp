@@ -285,10 +285,12 @@ class Evaluator {
 
   /// Model values (length size()); with jac, d(model_i)/dp_j row-major.  Returns false and sets err on a
   /// failed run.
+  /// base: the model at p already computed (FD then runs only the perturbed vectors).
   bool evaluate(const std::vector<double>& p, std::vector<double>& model, std::vector<double>* jac,
-                JacobianSource src, EvalError& err) {
+                JacobianSource src, EvalError& err, const std::vector<double>* base = nullptr) {
     const std::size_t n = p.size();
     const bool fd = jac && src == JacobianSource::FiniteDifference;
+    if (!fd) base = nullptr;
     const bool sens = jac && src == JacobianSource::Sensitivity;
     // Parameter vectors: p, then p + h_j e_j (FD).
     std::vector<std::vector<double>> vec{p};
@@ -317,7 +319,8 @@ class Evaluator {
       std::size_t v, d, i;
     };
     std::vector<Task> tasks;
-    for (std::size_t v = 0; v < nv; ++v)
+    if (base) values[0] = *base;
+    for (std::size_t v = base ? 1 : 0; v < nv; ++v)
       for (std::size_t d = 0; d < nd; ++d) {
         const FitDataset& ds = spec_.datasets[d];
         if (ds.kind == FitDataset::Kind::Curve) tasks.push_back({v, d, 0});
@@ -355,7 +358,7 @@ class Evaluator {
     for (unsigned k = 1; k < nth; ++k) th.emplace_back(worker);
     worker();
     for (auto& t : th) t.join();
-    evaluations_ += static_cast<long>(nv);
+    evaluations_ += static_cast<long>(base ? nv - 1 : nv);
     if (jac) ++jacobians_;
     if (first) {
       err = *first;
@@ -522,10 +525,12 @@ class FitCost : public ceres::CostFunction {
     const std::size_t n = spec_.params.size();
     const std::vector<double> p(parameters[0], parameters[0] + n);
     const bool wantJ = jacobians && jacobians[0];
+    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &lastJ_);  // back at the last Jacobian's point
     if (!(p == lastP_ && (hasJ_ || !wantJ))) {
       EvalError err;
       std::vector<double> model, dmodel;
-      if (!ev_.evaluate(p, model, wantJ ? &dmodel : nullptr, src_, err)) {
+      const bool known = p == lastP_;  // the residuals are known: only the Jacobian's extra runs
+      if (!ev_.evaluate(p, model, wantJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr)) {
         lastError_ = err.what;
         return false;  // Ceres takes a shorter step
       }
@@ -539,15 +544,27 @@ class FitCost : public ceres::CostFunction {
     lastP_ = p;
     lastModel_ = model;
     hasJ_ = dmodel != nullptr;
-    if (dmodel) lastJ_ = *dmodel;
+    if (dmodel) {
+      lastJ_ = *dmodel;
+      jacP_ = p;
+      jacModel_ = model;
+    }
   }
   const std::string& lastError() const { return lastError_; }
+  /// The kept evaluation at p with its Jacobian, if there is one.
+  bool cached(const std::vector<double>& p, std::vector<double>& model, std::vector<double>& dmodel) const {
+    if (jacP_.empty() || p != jacP_) return false;
+    model = jacModel_;
+    dmodel = lastJ_;
+    return true;
+  }
 
  private:
   const FitSpec& spec_;
   Evaluator& ev_;
   JacobianSource src_;
   mutable std::vector<double> lastP_, lastModel_, lastJ_;
+  mutable std::vector<double> jacP_, jacModel_;  ///< the point of the last Jacobian (lastJ_) and its model
   mutable bool hasJ_ = false;
   mutable std::string lastError_;
 };
@@ -657,6 +674,9 @@ FitResult runFit(const FitSpec& spec) {
   so.parameter_tolerance = 1e-10;
   so.gradient_tolerance = 1e-14;
   so.num_threads = 1;  // our evaluator runs the datasets on threads
+  // No projected line search along the step (with bounds Ceres runs one, and it asks for the Jacobian at every
+  // candidate: n + 1 runs for a point that may be rejected); a step is still clamped onto the bounds.
+  so.max_num_line_search_step_size_iterations = 0;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
@@ -671,7 +691,7 @@ FitResult runFit(const FitSpec& spec) {
     res.message = "no convergence in " + std::to_string(spec.maxIterations) + " iterations (" + summary.message + ")";
 
   // At the best point: model, Jacobian, s^2 (J^T J)^-1.
-  if (!ev.evaluate(res.values, model, &dmodel, src, err)) {
+  if (!cost->cached(res.values, model, dmodel) && !ev.evaluate(res.values, model, &dmodel, src, err)) {
     res.converged = false;
     res.message += "; the model failed at the best point: " + err.what;
   } else {

@@ -23,7 +23,7 @@ check "report: standard errors" 0 0 "std error" out.txt
 check "report: correlation" 0 0 "correlation" out.txt
 check "report: rms per dataset" 0 0 "rms (model - data)" out.txt
 check "report: iterations and model evaluations" 0 0 "model evaluations" out.txt
-check "material block: fitted yield line" 0 0 "^  yield 40" good_out/material.mat
+check "material block: fitted yield line" 0 0 "^  yield [0-9.]*    # fitted, std error" good_out/material.mat
 check "material block: ends with Done" 0 0 "^Done" good_out/material.mat
 check "data vs fit CSV" 0 0 "^t_s,seq_MPa,sigma,model,residual" good_out/1_truth.csv
 [ "$(wc -l <good_out/1_truth.csv)" = 42 ]; check "data vs fit CSV: 41 rows" 0 $?
@@ -38,9 +38,9 @@ fi
 
 # Bad input: exit 2 with file:line
 fitfile nokey 'Parameter yield 30 5:100' 'Parameter Epp 2000 100:5000'
-"$MGD" fit nokey.fit >out.txt 2>&1; check "parameter not in the material" 2 $? "nokey.fit:2: Epp" out.txt
+"$MGD" fit nokey.fit >out.txt 2>&1; check "parameter not in the material" 2 $? "nokey.fit:2: error: 'Epp'.*did you mean 'Ep'" out.txt
 fitfile reversed 'Parameter yield 30 100:5'
-"$MGD" fit reversed.fit >out.txt 2>&1; check "reversed bounds" 2 $? "reversed.fit:1: yield.*reversed" out.txt
+"$MGD" fit reversed.fit >out.txt 2>&1; check "reversed bounds" 2 $? "reversed.fit:1: error: 'yield'.*reversed" out.txt
 fitfile outside 'Parameter yield 300 5:100'
 "$MGD" fit outside.fit >out.txt 2>&1; check "start outside the bounds" 2 $? "outside.fit:1: .*outside the bounds" out.txt
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=seq_MPa:nope\n' >nocol.fit
@@ -49,12 +49,12 @@ printf 't_s,seq_MPa\n' >empty.csv
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path empty.csv x=t_s y=seq_MPa\n' >empty.fit
 "$MGD" fit empty.fit >out.txt 2>&1; check "empty dataset" 2 $? "empty.fit:2: .*no data points" out.txt
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=sxx\n' >badrun.fit
-"$MGD" fit badrun.fit >out.txt 2>&1; check "not a run column" 2 $? "badrun.fit:2: sxx.*sxx_MPa" out.txt
+"$MGD" fit badrun.fit >out.txt 2>&1; check "not a run column" 2 $? "badrun.fit:2: error: 'sxx'.*sxx_MPa" out.txt
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=seq_MPa\nJacobian exact\n' >badjac.fit
 "$MGD" fit badjac.fit >out.txt 2>&1; check "unknown Jacobian" 2 $? "badjac.fit:3: .*sensitivity, fd or auto" out.txt
 # kCond is stored and unused at a single point: its Jacobian column is zero (rank 1 of 2)
 fitfile undetermined 'Parameter yield 30 5:100' 'Parameter kCond 0.2 0.01:10'
-"$MGD" fit undetermined.fit >out.txt 2>&1; check "undetermined parameter" 2 $? "undetermined.fit:2: kCond.*cannot determine kCond.*rank 1 of 2" out.txt
+"$MGD" fit undetermined.fit >out.txt 2>&1; check "undetermined parameter" 2 $? "undetermined.fit:2: error: 'kCond'.*cannot determine kCond.*rank 1 of 2" out.txt
 # The incremental update has no sensitivities
 awk '/^Done/ && !d { print "  nairnCompat 1"; d = 1 } { print }' pmma.path >compat.path
 printf 'Parameter yield 30 5:100\nDataset curve compat.path truth.csv x=t_s y=seq_MPa\nJacobian sensitivity\n' >compat.fit
@@ -65,12 +65,16 @@ printf 'Parameter yield 30 5:100\nDataset curve compat.path truth.csv x=t_s y=se
 check "no convergence: report" 0 0 "NOT converged" nc_out/report.txt
 [ -s nc_out/material.mat ] && [ -s nc_out/1_truth.csv ]; check "no convergence: outputs kept" 0 $?
 
-# The README's worked example (README "Fitting"), as written there
-cd "$SRC" || exit 2
-"$MGD" fit examples/fit/copper_nairnmpm_head.fit -o "$WORK/readme" >"$WORK/out.txt" 2>&1
-check "README example" 0 $? "converged" "$WORK/out.txt"
-cd "$WORK" || exit 2
-python3 - readme/report.txt <<'EOF' >out.txt 2>&1; check "README example: recovers 90, 292, 0.31 within 2 standard errors" 0 $?
+# The README's worked example (README "Fitting"): its command line read from the README and run as written, in
+# a folder that sees the repository's examples/, reference/, materials/ and paths/.
+for d in examples reference materials paths; do ln -s "$SRC/$d" "$d"; done
+cmd=$(grep -m1 '^    mgdriver fit examples/fit/' "$SRC/README.md" | sed 's/^    mgdriver //')
+[ -n "$cmd" ]; check "README example: found" 0 $?
+# shellcheck disable=SC2086
+"$MGD" $cmd >out.txt 2>&1; check "README example: $cmd" 0 $? "converged" out.txt
+if command -v gnuplot >/dev/null; then [ -s fit_plots/1_nairnmpm_head_copper_uniaxial_strain_dt1e-8.svg ]; check "README example: plot" 0 $?; fi
+cp out.txt readme.txt
+python3 - copper_nairnmpm_head_fit/report.txt <<'EOF' >out.txt 2>&1; check "README example: recovers 90, 292, 0.31 (3 standard errors, 2e-6)" 0 $?
 import re, sys
 text = open(sys.argv[1]).read()
 truth = {"Ajc": 90.0, "Bjc": 292.0, "njc": 0.31}
@@ -78,7 +82,7 @@ for name, t in truth.items():
     m = re.search(r"^\s+%s\s+(\S+)\s+(\S+)" % name, text, re.M)
     v, se = float(m.group(1)), float(m.group(2))
     print(name, v, se, abs(v - t) / se)
-    if not abs(v - t) <= 2 * se:
+    if not (abs(v - t) <= 3 * se and abs(v - t) <= 2e-6 * t):
         sys.exit(1)
 EOF
 

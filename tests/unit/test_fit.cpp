@@ -191,4 +191,55 @@ TEST(FitMarsh, StrengthlessEqualsLeastSquaresLine) {
   EXPECT_NEAR(r.stdErrors[1], L.seB, 1e-3 * L.seB);
 }
 
+// With the seed's strength (Johnson-Cook, G = 48 GPa, two waves below overdrive) the same shots give a lower
+// C0 and a higher S1: at a given up the strong material's Us is higher (sigma_L = rho0 Us up carries the
+// deviator, about 2Y/3 above p, a Us excess of ~(2Y/3)/(rho0 up) that fades with up), so the line through the
+// data must start lower and rise faster.  Measured: C0 -22.5 m/s (-2.1 standard errors), S1 +0.0099 (+1.5).
+// It takes about 80 s of CPU (1573 two-wave shocks at ~50 ms), so it is not in the default suite (its
+// ctest is listed as disabled); run it with
+//   build/tests/mgd_fit_tests --gtest_also_run_disabled_tests --gtest_filter='*Strength*'
+TEST(FitMarsh, DISABLED_StrengthLowersC0AndRaisesS1) {
+  const Line L = marshLine();
+  const std::string dir = scratch("marsh_strength");
+  std::string text = mgd::readTextFile(kSrc + "/examples/fit/copper_marsh.fit");
+  text.replace(text.find(" strengthless up="), 13, "");  // the Dataset line's option
+  for (const char* rel : {"../../materials/copper.mat", "../../reference/hugoniot/copper_marsh1980.csv"}) {
+    const auto at = text.find(rel);
+    text.replace(at, std::string(rel).size(), kSrc + "/" + std::string(rel).substr(6));
+  }
+  writeText(dir + "/strength.fit", text);
+  mgd::FitSpec spec = mgd::loadFitSpec(dir + "/strength.fit");
+  spec.jobs = 2;
+  const mgd::FitResult r = mgd::runFit(spec);
+  ASSERT_TRUE(r.converged) << r.message;
+  std::printf("%sstrengthless (least squares): C0 %.3f, S1 %.5f; with strength C0 moves by %+.3f m/s (%+.2f std "
+              "errors), S1 by %+.5f (%+.2f std errors)\n",
+              mgd::renderFitReport(spec, r).c_str(), L.A, L.B, r.values[0] - L.A, (r.values[0] - L.A) / r.stdErrors[0],
+              r.values[1] - L.B, (r.values[1] - L.B) / r.stdErrors[1]);
+  EXPECT_LT(r.values[0], L.A - 2 * r.stdErrors[0]);
+  EXPECT_GT(r.values[1], L.B);
+}
+
+// ---------------------------------------------------------------- (c) NairnMPM HEAD's copper
+// Ajc, Bjc, njc of HEMGEOSMaterial with nairnCompat (NairnMPM's incremental update, so FD Jacobians) fitted to
+// HEAD's archived history (seq_MPa against t_s, 201 rows) from a start 20 % off (the README's example): HEAD
+// ran with 90 MPa, 292 MPa, 0.31.  The residuals left (rms 4e-5 MPa) are not noise but a smooth discrepancy
+// between the two codes' discrete updates, so s^2 (J^T J)^-1 (independent errors) is small; measured: the
+// values within 3 of those standard errors and within 2e-6 relative.
+TEST(FitNairnMPM, HeadCopperRecoversJohnsonCook) {
+  mgd::FitSpec spec = mgd::loadFitSpec(kSrc + "/examples/fit/copper_nairnmpm_head.fit");
+  spec.jobs = 2;
+  const mgd::FitResult r = mgd::runFit(spec);
+  ASSERT_TRUE(r.converged) << r.message;
+  std::printf("%s", mgd::renderFitReport(spec, r).c_str());
+  EXPECT_EQ(r.jacobianUsed, mgd::JacobianSource::FiniteDifference);
+  const double truth[3] = {90.0, 292.0, 0.31};
+  for (int j = 0; j < 3; ++j) {
+    std::printf("%s: fitted - truth = %.3g (%.2f standard errors, %.2g relative)\n", spec.params[j].name.c_str(),
+                r.values[j] - truth[j], (r.values[j] - truth[j]) / r.stdErrors[j], (r.values[j] - truth[j]) / truth[j]);
+    EXPECT_LE(std::abs(r.values[j] - truth[j]), 3 * r.stdErrors[j]) << spec.params[j].name;
+    EXPECT_LE(std::abs(r.values[j] - truth[j]), 2e-6 * truth[j]) << spec.params[j].name;
+  }
+}
+
 }  // namespace
