@@ -530,7 +530,13 @@ class FitCost : public ceres::CostFunction {
       EvalError err;
       std::vector<double> model, dmodel;
       const bool known = p == lastP_;  // the residuals are known: only the Jacobian's extra runs
-      if (!ev_.evaluate(p, model, wantJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr)) {
+      bool ok = false;
+      try {  // nothing may be thrown through Ceres: a parameter value the material rejects is a failed step
+        ok = ev_.evaluate(p, model, wantJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr);
+      } catch (const std::exception& e) {
+        err.what = e.what();
+      }
+      if (!ok) {
         lastError_ = err.what;
         return false;  // Ceres takes a shorter step
       }

@@ -6,10 +6,10 @@ the 3-parameter Johnson-Cook fit (Ajc, Bjc, njc of HEMGEOSMaterial nairnCompat, 
 incremental update, so FD only) and the same 3 parameters of the seed copper on cvode-bdf against its converged
 reference (201 rows), each
 with `--jacobian fd` and `--jacobian sensitivity`, interleaved, REPEATS times (default 3).  Prints each wall time
-(median), iterations and model evaluations, and the ratio fd / sensitivity where both ran.  A build without
+and CPU time (medians), iterations and model evaluations, and the ratio fd / sensitivity where both ran.  A build without
 forward sensitivities, or a fit whose runs cannot have them (nairnCompat: the incremental update), says so
 (mgdriver exits 2 and its message is printed) instead of a time."""
-import os, re, statistics, subprocess, sys, tempfile, time
+import os, re, resource, statistics, subprocess, sys, tempfile, time
 
 args = [a for a in sys.argv[1:]]
 jobs = "2"
@@ -25,6 +25,7 @@ fits = [("Marsh C0,S1 (143 shots)", os.path.join(src, "examples", "fit", "copper
         ("JC cvode (201 rows)", os.path.join(src, "examples", "fit", "copper_jc_converged.fit"))]
 out = tempfile.mkdtemp()
 times = {}
+cpus = {}  # CPU seconds of the process: what the wall time would be on idle cores, times the threads' share
 info = {}
 for r in range(reps):
     for name, f in fits:
@@ -32,16 +33,20 @@ for r in range(reps):
             key = (name, jac)
             if info.get(key, "").startswith("exit 2"):
                 continue
+            c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             p = subprocess.run([mgd, "fit", f, "--jacobian", jac, "--jobs", jobs, "-o", os.path.join(out, "x")],
                                capture_output=True, text=True)
             wall = time.perf_counter() - t0
+            c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (c1.ru_utime + c1.ru_stime) - (c0.ru_utime + c0.ru_stime)
             if p.returncode != 0:
                 info[key] = "exit %d: %s" % (p.returncode, (p.stderr.strip().splitlines() or [""])[-1])
                 continue
             m = re.search(r"(\d+) iterations, (\d+) model evaluations", p.stdout)
             info[key] = "%s iterations, %s model evaluations" % (m.group(1), m.group(2)) if m else ""
             times.setdefault(key, []).append(wall)
+            cpus.setdefault(key, []).append(cpu)
 print("mgdriver fit, --jobs %s, median of %d (load average %.1f)" % (jobs, reps, os.getloadavg()[0]))
 for name, _ in fits:
     med = {}
@@ -49,7 +54,8 @@ for name, _ in fits:
         key = (name, jac)
         if key in times:
             med[jac] = statistics.median(times[key])
-            print("  %-28s --jacobian %-12s %7.3f s  (%s)" % (name, jac, med[jac], info.get(key, "")))
+            print("  %-28s --jacobian %-12s %7.3f s wall, %7.3f s CPU  (%s)" % (name, jac, med[jac],
+                                                                       statistics.median(cpus[key]), info.get(key, "")))
         else:
             print("  %-28s --jacobian %-12s    not run: %s" % (name, jac, info.get(key, "")))
     if len(med) == 2:

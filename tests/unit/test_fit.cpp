@@ -242,4 +242,61 @@ TEST(FitNairnMPM, HeadCopperRecoversJohnsonCook) {
   }
 }
 
+// ---------------------------------------------------------------- the two Jacobian sources
+// The same fit with finite-difference and with sensitivity Jacobians must reach the same optimum and report
+// the same standard errors.  Skipped where the build has no forward sensitivities (before issue 13 item 1).
+// The second case reads x = F22 in uniaxial stress, a state column that moves with the parameters: the
+// sensitivity path's chain rule dr/dp = dy/dp - (dy/dx)(dx/dp) against the finite differences'
+// re-interpolation.
+void compareJacobianSources(const std::string& fitFile) {
+  mgd::FitSpec spec = mgd::loadFitSpec(fitFile);
+  spec.jobs = 2;
+  spec.jacobian = mgd::JacobianSource::FiniteDifference;
+  const mgd::FitResult fd = mgd::runFit(spec);
+  spec.jacobian = mgd::JacobianSource::Sensitivity;
+  mgd::FitResult se;
+  try {
+    se = mgd::runFit(spec);
+  } catch (const mgd::InputError& e) {
+    if (std::string(e.what()).find("not available in this build") != std::string::npos)
+      GTEST_SKIP() << "no forward sensitivities in this build: " << e.what();
+    throw;
+  }
+  ASSERT_TRUE(fd.converged && se.converged) << fd.message << " / " << se.message;
+  EXPECT_EQ(se.jacobianUsed, mgd::JacobianSource::Sensitivity);
+  for (std::size_t j = 0; j < fd.values.size(); ++j) {
+    std::printf("%s: fd %.12g +- %.6g, sensitivity %.12g +- %.6g\n", spec.params[j].name.c_str(), fd.values[j],
+                fd.stdErrors[j], se.values[j], se.stdErrors[j]);
+    EXPECT_NEAR(se.values[j], fd.values[j], 1e-6 * std::abs(fd.values[j]) + 0.1 * fd.stdErrors[j]);
+    EXPECT_NEAR(se.stdErrors[j], fd.stdErrors[j], 1e-3 * fd.stdErrors[j]);
+  }
+}
+
+TEST(FitJacobian, SensitivityEqualsFiniteDifferencesOnTime) {
+  compareJacobianSources(kSrc + "/examples/fit/copper_jc_converged.fit");
+}
+
+TEST(FitJacobian, SensitivityEqualsFiniteDifferencesOnAStateColumn) {
+  const std::string dir = scratch("jacobian_state_x");
+  std::string text = mgd::readTextFile(kSrc + "/paths/pmma_nonlinear2_uniaxial_stress_1e3.path");
+  text.replace(text.find("Output rows 201"), 15, "Output rows 41");
+  writeText(dir + "/stress.path", text);
+  const auto rep = mgd::runScene(mgd::loadScene(dir + "/stress.path"), mgd::RunOptions{});
+  ASSERT_TRUE(rep.result.ok);
+  Gaussian g(7);
+  std::string csv = "F22,sxx_MPa\n";
+  char b[96];
+  // F22 grows from 1 (uniaxial compression); the last rows are left out, so the data stay inside the F22 range
+  // of runs at other parameter values
+  for (std::size_t i = 1; i + 4 < rep.result.rows.size(); ++i) {
+    const auto& st = rep.result.rows[i].state;
+    std::snprintf(b, sizeof b, "%.17g,%.17g\n", st.F(1, 1), st.sigma()(0, 0) * 1e-6 + 0.2 * g());
+    csv += b;
+  }
+  writeText(dir + "/data.csv", csv);
+  writeText(dir + "/state_x.fit", "Parameter yield 50 5:200\nParameter G 1200 200:5000\n"
+                                  "Dataset curve stress.path data.csv x=F22 y=sxx_MPa\n");
+  compareJacobianSources(dir + "/state_x.fit");
+}
+
 }  // namespace
