@@ -18,7 +18,10 @@ fitfile() {  # fitfile NAME PARAMETER-LINES... : NAME.fit with those lines and t
 
 # A fit that works: outputs and the report's parts
 fitfile good 'Parameter yield 30 5:100' 'Parameter Ep 2000 100:5000' 'Rtol 1e-8'
-"$MGD" fit good.fit -o good_out >out.txt 2>&1; check "fit" 0 $? "converged" out.txt
+plot=()
+command -v gnuplot >/dev/null && plot=(--plot plots)
+"$MGD" fit good.fit -o good_out "${plot[@]}" >out.txt 2>&1; check "fit" 0 $? "converged" out.txt
+cp out.txt good.txt
 check "report: standard errors" 0 0 "std error" out.txt
 check "report: correlation" 0 0 "correlation" out.txt
 check "report: rms per dataset" 0 0 "rms (model - data)" out.txt
@@ -31,8 +34,8 @@ check "report.txt" 0 0 "converged" good_out/report.txt
 # the fitted block parses: a path with it runs
 { cat good_out/material.mat; sed -n '/^Path/,$p' pmma.path; } >refit.path
 "$MGD" check refit.path >out.txt 2>&1; check "fitted block parses" 0 $?
-if command -v gnuplot >/dev/null; then
-  "$MGD" fit good.fit -o good_out --plot plots >out.txt 2>&1; check "--plot" 0 $? "wrote plots/1_truth.svg" out.txt
+if [ ${#plot[@]} -gt 0 ]; then
+  check "--plot" 0 0 "wrote plots/1_truth.svg" good.txt
   [ -s plots/1_truth.svg ]; check "--plot: the SVG" 0 $?
 fi
 

@@ -251,8 +251,6 @@ TEST(FitNairnMPM, HeadCopperRecoversJohnsonCook) {
 void compareJacobianSources(const std::string& fitFile) {
   mgd::FitSpec spec = mgd::loadFitSpec(fitFile);
   spec.jobs = 2;
-  spec.jacobian = mgd::JacobianSource::FiniteDifference;
-  const mgd::FitResult fd = mgd::runFit(spec);
   spec.jacobian = mgd::JacobianSource::Sensitivity;
   mgd::FitResult se;
   try {
@@ -262,6 +260,8 @@ void compareJacobianSources(const std::string& fitFile) {
       GTEST_SKIP() << "no forward sensitivities in this build: " << e.what();
     throw;
   }
+  spec.jacobian = mgd::JacobianSource::FiniteDifference;
+  const mgd::FitResult fd = mgd::runFit(spec);
   ASSERT_TRUE(fd.converged && se.converged) << fd.message << " / " << se.message;
   EXPECT_EQ(se.jacobianUsed, mgd::JacobianSource::Sensitivity);
   for (std::size_t j = 0; j < fd.values.size(); ++j) {
