@@ -39,6 +39,22 @@ if [ ${#plot[@]} -gt 0 ]; then
   [ -s plots/1_truth.svg ]; check "--plot: the SVG" 0 $?
 fi
 
+# Two datasets (the same data twice, weights 3 and 1): the same optimum as one, a residual vector of 82, and
+# the report and a CSV for each
+fitfile two 'Parameter yield 30 5:100' 'Parameter Ep 2000 100:5000' 'Rtol 1e-8'
+sed -i 's/y=seq_MPa$/y=seq_MPa weight=3/' two.fit
+echo 'Dataset curve pmma.path truth.csv x=t_s y=seq_MPa:seq_MPa' >>two.fit
+"$MGD" fit two.fit -o two_out >out.txt 2>&1; check "two datasets" 0 $? "82 residuals" out.txt
+check "two datasets: the second's rms" 0 0 "dataset 2 (curve truth.csv): 41 points" out.txt
+check "two datasets: weight" 0 0 "weight 3" out.txt
+[ -s two_out/1_truth.csv ] && [ -s two_out/2_truth.csv ]; check "two datasets: a CSV each" 0 $?
+python3 -c "
+import sys
+a = [l.split() for l in open('good_out/report.txt') if l.startswith('  yield ') or l.startswith('  Ep ')]
+b = [l.split() for l in open('two_out/report.txt') if l.startswith('  yield ') or l.startswith('  Ep ')]
+sys.exit(0 if all(abs(float(x[1]) - float(y[1])) <= 1e-6 * abs(float(x[1])) for x, y in zip(a, b)) else 1)"
+check "two datasets: the same optimum" 0 $?
+
 # Bad input: exit 2 with file:line
 fitfile nokey 'Parameter yield 30 5:100' 'Parameter Epp 2000 100:5000'
 "$MGD" fit nokey.fit >out.txt 2>&1; check "parameter not in the material" 2 $? "nokey.fit:2: error: 'Epp'.*did you mean 'Ep'" out.txt
