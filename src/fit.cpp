@@ -205,6 +205,10 @@ FitSpec loadFitSpec(const std::string& file) {
       for (const auto& q : spec.params)
         if (iequals(q.name, p.name)) throw InputError(c.loc, p.name, "given twice (first at line " + std::to_string(q.loc.line) + ")");
       spec.params.push_back(p);
+    } else if (k == "material") {
+      if (c.args.empty() || c.args.size() > 2) throw InputError(c.loc, c.keyword, "expected 'Material FILE [ID]'");
+      if (!spec.material.file.empty()) throw InputError(c.loc, c.keyword, "given twice");
+      spec.material = hugoniotScene(resolve(file, c.args[0].text), c.args.size() > 1 ? c.args[1].text : "");
     } else if (k == "dataset") {
       spec.datasets.push_back(parseDataset(c, file, spec.datasets.size()));
     } else if (k == "jacobian") {
@@ -226,11 +230,26 @@ FitSpec loadFitSpec(const std::string& file) {
       spec.maxIterations = static_cast<int>(parseCount(c.args[0], c, "iterations"));
     } else {
       throw InputError(c.loc, c.keyword, "unknown fit keyword" +
-                                             suggestion(c.keyword, {"Parameter", "Dataset", "Jacobian", "Integrator",
-                                                                    "Rtol", "MaxIterations"}) +
-                                             "; expected Parameter, Dataset, Jacobian, Integrator, Rtol, MaxIterations");
+                                             suggestion(c.keyword, {"Parameter", "Dataset", "Material", "Jacobian",
+                                                                    "Integrator", "Rtol", "MaxIterations"}) +
+                                             "; expected Parameter, Dataset, Material, Jacobian, Integrator, Rtol, "
+                                             "MaxIterations");
     }
   }
+  if (!spec.material.file.empty())  // every dataset drives the Material line's material, under its own id
+    for (auto& ds : spec.datasets) {
+      for (auto& m : ds.scene.materials)
+        if (m.id == ds.scene.path.materialId) {
+          const std::string id = m.id;
+          m = spec.material.material();
+          m.id = id;
+        }
+      try {
+        validateScene(ds.scene);
+      } catch (const InputError& e) {
+        throw InputError(ds.loc, "Material", ds.label + " with the Material line's material: " + e.detail());
+      }
+    }
   if (spec.params.empty()) throw InputError({file, 0}, "Parameter", "no parameter to fit (Parameter NAME START LO:HI)");
   if (spec.datasets.empty()) throw InputError({file, 0}, "Dataset", "no dataset (Dataset curve|shock ...)");
   // Every parameter must exist in every dataset's material (or be a path quantity): sweep's names.
@@ -783,7 +802,7 @@ std::string renderFitReport(const FitSpec& spec, const FitResult& res) {
 }
 
 std::string fittedMaterialBlock(const FitSpec& spec, const FitResult& res) {
-  const Scene& sc = spec.datasets.front().scene;
+  const Scene& sc = spec.material.file.empty() ? spec.datasets.front().scene : spec.material;
   const MaterialSpec& mat = sc.material();
   std::string text;
   if (mat.loc.file == sc.file) text = sc.text;

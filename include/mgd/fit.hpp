@@ -7,6 +7,8 @@
 //   Dataset curve PATHFILE DATA.csv x=RUNCOL[:DATACOL] y=RUNCOL[:DATACOL] [sigma=DATACOL] [weight=W]
 //   Dataset shock MATERIAL-or-PATH DATA.csv [strengthless] [single] [up=LO:HI] [sigma=DATACOL] [weight=W]
 //                 [material=ID]
+//   Material FILE [ID]                  every dataset drives this material (a file of Material blocks, or a
+//                                       path file's; ID picks one) instead of its own
 //   Jacobian sensitivity|fd|auto        how the Jacobian is computed (default auto, below)
 //   Integrator NAME, Rtol X             the runs' integrator and tolerance (defaults: run's)
 //   MaxIterations N                     Levenberg-Marquardt iterations (default 50)
@@ -57,6 +59,9 @@ struct FitSpec {
   std::string file;
   std::vector<FitParameter> params;
   std::vector<FitDataset> datasets;
+  /// `Material FILE [ID]`: the material every dataset drives instead of its own (hugoniotScene of FILE);
+  /// its block is the one the report prints fitted.  Empty file: each dataset keeps its own.
+  Scene material;
   JacobianSource jacobian = JacobianSource::Auto;
   RunOptions run;            ///< integrator and tolerances of every run
   int maxIterations = 50;
@@ -100,7 +105,7 @@ FitResult runFit(const FitSpec& spec);
 /// The human report: values, standard errors, correlations, rms per dataset, counts.
 std::string renderFitReport(const FitSpec& spec, const FitResult& res);
 
-/// The first dataset's Material block with the fitted values, ready to paste.
+/// The Material block (the Material line's, else the first dataset's) with the fitted values, ready to paste.
 std::string fittedMaterialBlock(const FitSpec& spec, const FitResult& res);
 
 /// Data against fit for one dataset: x, y, sigma, model, residual.

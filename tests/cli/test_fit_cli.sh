@@ -55,6 +55,15 @@ b = [l.split() for l in open('two_out/report.txt') if l.startswith('  yield ') o
 sys.exit(0 if all(abs(float(x[1]) - float(y[1])) <= 1e-6 * abs(float(x[1])) for x, y in zip(a, b)) else 1)"
 check "two datasets: the same optimum" 0 $?
 
+# Material FILE: the dataset drives that material (here PMMA with yield 55 MPa) and the report prints its block
+sed -n '/^Material/,/^Done/p' pmma.path | sed 's/^  yield 40/  yield 55/' >pmma55.mat
+fitfile withmat 'Parameter Ep 2000 100:5000' 'Material pmma55.mat'
+"$MGD" fit withmat.fit -o withmat_out >out.txt 2>&1; check "Material line" 0 $? "converged" out.txt
+check "Material line: its block, its yield" 0 0 "^  yield 55" withmat_out/material.mat
+check "Material line: the fitted Ep" 0 0 "^  Ep [0-9.]*    # fitted" withmat_out/material.mat
+printf 'Material nothere.mat\n' >>withmat.fit
+"$MGD" fit withmat.fit >out.txt 2>&1; check "Material line twice" 2 $? "withmat.fit:4: .*given twice" out.txt
+
 # Bad input: exit 2 with file:line
 fitfile nokey 'Parameter yield 30 5:100' 'Parameter Epp 2000 100:5000'
 "$MGD" fit nokey.fit >out.txt 2>&1; check "parameter not in the material" 2 $? "nokey.fit:2: error: 'Epp'.*did you mean 'Ep'" out.txt
