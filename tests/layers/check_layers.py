@@ -6,7 +6,7 @@ a file may include its own layer and the layers below it, never one above.
           units.hpp, diagnostics.hpp (where an input was written, the InputError)
     io    io/: lexer, parsers and the scene they make, CSV, compare, plot, JSON
     run   run/: runScene (driver), the physics plan, the error estimate, the provenance
-    apps  bench, check, sweep, hugoniot, verify and the CLI (src/cli/)
+    apps  bench, check, sweep, hugoniot, verify, fit and the CLI (src/cli/)
 
 Usage: check_layers.py SOURCE_DIR.  Exit 0 if every include points down or sideways, else 1 with one
 file:line per violation.  A file of include/ or src/ that belongs to no layer is a violation too (a new
@@ -18,7 +18,7 @@ from pathlib import Path
 LAYERS = ["core", "io", "run", "apps"]
 CORE_DIRS = {"eos", "hardening", "material", "path", "thermo", "integrate"}
 CORE_FILES = {"tensor", "units", "diagnostics"}
-APP_FILES = {"bench", "check", "sweep", "hugoniot", "verify"}
+APP_FILES = {"bench", "check", "sweep", "hugoniot", "verify", "fit"}
 
 
 def layer_of(rel):
