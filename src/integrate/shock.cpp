@@ -62,8 +62,10 @@ struct Target {
 };
 
 /// One Rankine-Hugoniot jump from s0 (particle velocity up0) over [t0, t1] to the target.
+/// guessJ: a first trial for J1 (velocity and stress targets; else the hydrodynamic estimate).
 ShockResult singleJump(const MGEOSModel& model, const Target& target, const RigidRotation& rot, const PointState& s0,
-                       double up0, double t0, double t1, const RiseRunner& riseFrom) {
+                       double up0, double t0, double t1, const RiseRunner& riseFrom,
+                       std::optional<double> guessJ = std::nullopt) {
   auto rise = [&](double J1, const std::optional<RayleighLine>& line, PointState& end, std::string& why) {
     return riseFrom(s0, t0, t1, J1, line, end, why);
   };
@@ -80,6 +82,21 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   auto longitudinal = [&](const PointState& s) { return -(R1.transpose() * s.sigma() * R1)(0, 0); };
 
   ShockResult out;
+  // Close the jump exactly: with the rise's deviator s and J1, the energy condition
+  // U1 = U0 + (sigL0 + sigL1)(J0 - J1)/(2 rho0) and sigL1 = -s_xx + p(J1, U1) are linear in U1.
+  // Returns sigma_L1.
+  auto close = [&](double J1, PointState& end) {
+    const MieGruneisen& e = model.eos();
+    const Mat3 sB = R1.transpose() * end.s * R1;
+    const double dJ = J0 - J1;
+    const double U1 = (s0.U + 0.5 * (sigL0 - sB(0, 0) + e.coldPressure(J1)) * dJ / rho0) /
+                      (1.0 - 0.5 * e.gamma0 * dJ);
+    end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
+    end.q += U1 - end.U;
+    end.U = U1;
+    end.p = e.pressure(J1, U1);
+    return longitudinal(end);
+  };
   // Solve sigma_L1 = sigma_L(end state) for a given J1: start from the adiabatic ramp's end stress
   // (the Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0),
   // one fixed-point step (the map is increasing: more Rayleigh energy, more pressure), then secant.
@@ -129,19 +146,8 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
       why = "the Rayleigh-line iteration for the shocked stress did not converge";
       return false;
     }
-    // Close the jump exactly: with the rise's deviator s and J1, the energy condition
-    // U1 = U0 + (sigL0 + sigL1)(J0 - J1)/(2 rho0) and sigL1 = -s_xx + p(J1, U1) are linear in U1.
-    const MieGruneisen& e = model.eos();
     end = bestEnd;
-    const Mat3 sB = R1.transpose() * end.s * R1;
-    const double dJ = J0 - J1;
-    const double U1 = (s0.U + 0.5 * (sigL0 - sB(0, 0) + e.coldPressure(J1)) * dJ / rho0) /
-                      (1.0 - 0.5 * e.gamma0 * dJ);
-    end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
-    end.q += U1 - end.U;
-    end.U = U1;
-    end.p = e.pressure(J1, U1);
-    sigL1 = longitudinal(end);
+    sigL1 = close(J1, end);
     solved.emplace_back(J1, sigL1);
     return true;
   };
@@ -170,9 +176,25 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
     if (!(sigL1 > sigL0)) return failed("the longitudinal stress does not rise across the jump");
     return finish(J1, end, sigL1);
   }
-  // Velocity or stress target: find J1 in (Jlo, J0) by bisection with secant steps (regula falsi, Illinois).
+  // Velocity or stress target: the target gives the end stress of the Rayleigh line for each trial J1,
+  // sigma_L1 = the target, or sigma_L1 = sigma_L0 + rho0 (up_target - up0)^2 / (J0 - J1) (mass and
+  // momentum), so one rise on that line and the exact closure measure the target's residual: at its root
+  // the closed end stress is the line's, the jump's condition and the target hold together (one rise per
+  // trial instead of the secant on sigma_L1 inside each trial).  A trial whose line the rise cannot follow
+  // (far from the root: the line's heat drives T to 0 or the rise fails) falls back to that secant.
+  auto lineEnd = [&](double J1) {
+    const double dup = seg.shockValue - up0;
+    return seg.shockBy == ShockTarget::LongitudinalStress ? seg.shockValue : sigL0 + rho0 * dup * dup / (J0 - J1);
+  };
   auto measure = [&](double J1, PointState& e, double& sL) -> double {
-    if (!jump(J1, e, sL, why)) return std::nan("");
+    std::string ignored;
+    const double sR = lineEnd(J1);
+    bool measured = false;
+    if (sR > sigL0 && std::isfinite(sR) && rise(J1, RayleighLine{J0, J1, sigL0, sR}, e, ignored)) {
+      sL = close(J1, e);
+      measured = sL > sigL0;
+    }
+    if (!measured && !jump(J1, e, sL, why)) return std::nan("");
     if (seg.shockBy == ShockTarget::LongitudinalStress) return sL - seg.shockValue;
     const double UL = std::sqrt(std::max(0.0, (sL - sigL0) / (rho0 * (J0 - J1))));
     return up0 + UL * (J0 - J1) - seg.shockValue;
@@ -181,11 +203,17 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   if (!(seg.shockValue > current))
     return failed("the target must exceed the current " +
                   std::string(seg.shockBy == ShockTarget::LongitudinalStress ? "longitudinal stress" : "particle velocity"));
-  // Bracket J1 around the hydrodynamic estimate (Us = C0 + S1 up relative to the state ahead, or
-  // P_H(eta) = target - sigma_L0), widening geometrically; extreme compressions are never visited.
   const double Jmin = std::max(1.0 - 0.999 * etaMax, 1e-3);
   if (!(Jmin < J0)) return failed("no compression range left before the compression limit");
+  const double Jtop = J0 * (1.0 - 1e-12);  // the least compression tried
+  // The first trial: the caller's guess, else the hydrodynamic Hugoniot relative to the state ahead
+  // (Us = C0 + S1 up, or P_H(eta) = target - sigma_L0); the second: a Newton step with that Hugoniot's slope.
   const MieGruneisen& e = model.eos();
+  auto hydroTarget = [&](double J) {  // the target quantity on that Hugoniot at J
+    const double eta = 1.0 - J / J0;
+    return seg.shockBy == ShockTarget::ParticleVelocity ? up0 + e.C0 * eta / (1.0 - e.S1 * eta)
+                                                        : sigL0 + e.hugoniotPressure(eta);
+  };
   double etaRel = 0.0;
   if (seg.shockBy == ShockTarget::ParticleVelocity) {
     const double dup = seg.shockValue - up0;
@@ -198,38 +226,17 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
     }
     etaRel = 0.5 * (lo + hi);
   }
-  double Jest = std::clamp(J0 * (1.0 - etaRel), Jmin, J0 * (1.0 - 1e-9));
-  double fest = measure(Jest, end, sigL1);
-  if (!std::isfinite(fest)) return failed(why);
-  double Jhi = J0, fhi = -std::abs(seg.shockValue - current), Jlo = Jmin, flo = 0.0;  // f(J0) < 0: no jump
-  (fest > 0.0 ? Jlo : Jhi) = Jest;
-  (fest > 0.0 ? flo : fhi) = fest;
-  double width = 0.1 * (J0 - Jest) + 1e-9;
-  for (int it = 0; (fest > 0.0 ? fhi >= 0.0 : flo <= 0.0) && it < 60; ++it, width *= 2.0) {
-    if (fest > 0.0) {  // too strong: try less compression
-      const double J = std::min(J0 * (1.0 - 1e-12), Jest + width);
-      const double f = measure(J, end, sigL1);
-      if (!std::isfinite(f)) return failed(why);
-      if (f > 0.0) { Jlo = J; flo = f; } else { Jhi = J; fhi = f; break; }
-    } else {           // too weak: more compression, not beyond the limit
-      const double J = std::max(Jmin, Jest - width);
-      const double f = measure(J, end, sigL1);
-      if (!std::isfinite(f)) return failed(why);
-      if (f < 0.0) { Jhi = J; fhi = f; } else { Jlo = J; flo = f; break; }
-      if (J == Jmin) break;
-    }
-  }
-  if (flo <= 0.0) {
-    std::ostringstream o;
-    o << "the target is beyond what the material reaches before the compression limit (eta = " << 1.0 - Jmin << ")";
-    return failed(o.str());
-  }
-  int side = 0;
+  double J = std::clamp(guessJ ? *guessJ : J0 * (1.0 - etaRel), Jmin, Jtop);
+  // Secant steps kept inside the bracket (Dekker): f > 0 (too strong) bounds J from below, f < 0 from
+  // above (f(J0) < 0: no jump); a step that leaves the half of the bracket next to the last trial bisects.
+  double Jlo = Jmin, Jhi = J0;
+  bool haveLo = false;
+  double Jprev = 0.0, fprev = 0.0;
+  bool havePrev = false;
   double bestJ = 0.0, bestF = std::numeric_limits<double>::infinity(), bestSig = 0.0;
   PointState bestEnd;
   int stalled = 0;
   for (int it = 0; it < 200; ++it) {
-    const double J = (Jlo * fhi - Jhi * flo) / (fhi - flo);
     const double f = measure(J, end, sigL1);
     if (!std::isfinite(f)) return failed(why);
     if (std::abs(f) < std::abs(bestF)) {
@@ -238,20 +245,37 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
     } else {
       ++stalled;
     }
-    if (std::abs(f) <= kTargetTolRel * std::abs(seg.shockValue) || Jhi - Jlo <= 1e-15) return finish(J, end, sigL1);
-    if (stalled >= 4 && std::abs(bestF) <= kTargetAcceptRel * std::abs(seg.shockValue))
-      return finish(bestJ, bestEnd, bestSig);
-    if (f > 0.0) {  // too strong: J too small
+    if (f > 0.0) {
       Jlo = J;
-      flo = f;
-      if (side == -1) fhi *= 0.5;
-      side = -1;
+      haveLo = true;
     } else {
       Jhi = J;
-      fhi = f;
-      if (side == 1) flo *= 0.5;
-      side = 1;
     }
+    if (std::abs(f) <= kTargetTolRel * std::abs(seg.shockValue) || (haveLo && Jhi - Jlo <= 1e-15))
+      return finish(J, end, sigL1);
+    if (stalled >= 2 && std::abs(bestF) <= kTargetAcceptRel * std::abs(seg.shockValue))
+      return finish(bestJ, bestEnd, bestSig);  // at the rise's noise level
+    if (!haveLo && J <= Jmin) break;            // still too weak at the compression limit
+    double slope = 0.0;
+    if (havePrev && J != Jprev) slope = (f - fprev) / (J - Jprev);
+    if (!(slope < 0.0)) slope = (hydroTarget(J * (1.0 + 1e-7)) - hydroTarget(J * (1.0 - 1e-7))) / (2e-7 * J);
+    double Jn = slope < 0.0 ? J - f / slope : 0.5 * (Jlo + Jhi);
+    if (haveLo) {
+      const double mid = 0.5 * (Jlo + Jhi);
+      if (!(Jn > std::min(J, mid) && Jn < std::max(J, mid))) Jn = mid;
+    } else {
+      Jn = std::clamp(Jn, Jmin, std::min(Jtop, Jhi));
+      if (Jn >= Jhi) Jn = 0.5 * (Jmin + Jhi);
+    }
+    Jprev = J;
+    fprev = f;
+    havePrev = true;
+    J = Jn;
+  }
+  if (!haveLo) {
+    std::ostringstream o;
+    o << "the target is beyond what the material reaches before the compression limit (eta = " << 1.0 - Jmin << ")";
+    return failed(o.str());
   }
   if (std::abs(bestF) <= kTargetAcceptRel * std::abs(seg.shockValue)) return finish(bestJ, bestEnd, bestSig);
   return failed("the search for the shocked volume did not converge");
@@ -378,13 +402,15 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
     // plastic wave's share depends on J1, so iterate (J1 moves little from the estimate's).
     double frac = std::clamp((J0 - H.J) / (J0 * etaEst), 1e-6, 1.0 - 1e-6);
     ShockResult out;
+    std::optional<double> guessJ;  // each pass starts from the last pass's J1
     for (int pass = 0; pass < 4; ++pass) {
       const double tP = t0 + frac * (t1 - t0);
       const PointState ahead = movedTo(H.state, rot, tP);
-      out = singleJump(model, target, rot, ahead, H.up, tP, t1, rise);
+      out = singleJump(model, target, rot, ahead, H.up, tP, t1, rise, guessJ);
       if (!out.ok) return out;
       out.precursor = ahead;
-      const double fracNew = std::clamp((J0 - H.J) / (J0 - baseJ(rot, out.state)), 1e-6, 1.0 - 1e-6);
+      guessJ = baseJ(rot, out.state);
+      const double fracNew = std::clamp((J0 - H.J) / (J0 - *guessJ), 1e-6, 1.0 - 1e-6);
       if (std::abs(fracNew - frac) <= 1e-4 * frac) break;  // the rate differs by < 1e-4 of the single jump's
       frac = fracNew;
     }
