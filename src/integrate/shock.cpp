@@ -19,6 +19,9 @@ constexpr double kJumpAcceptRel = 1e-7;
 constexpr double kTargetTolRel = 1e-12;
 constexpr double kTargetAcceptRel = 1e-8;
 constexpr int kMaxIterations = 80;
+/// The search for J1 ends without a last rise when the secant's J1 is this close (squared, relative to the
+/// compression) to its two trials: the interpolated end state is then off by about this (below).
+constexpr double kInterpolateDistance2 = 1e-12;
 }  // namespace
 
 RiseRunner incrementalRise(const MGEOSModel& model, const RigidRotation& rot, long M, IntegratorStats& stats) {
@@ -52,6 +55,20 @@ RiseRunner incrementalRise(const MGEOSModel& model, const RigidRotation& rot, lo
     end = s;
     return true;
   };
+}
+
+double hydroEtaEstimate(const MieGruneisen& e, ShockTarget by, double value, double J0, double sigL0, double up0) {
+  if (by == ShockTarget::Eta) return std::max(1e-12, (J0 - (1.0 - value)) / J0);
+  if (by == ShockTarget::ParticleVelocity) {
+    const double dup = std::max(value - up0, 0.0);
+    return dup / (e.C0 + e.S1 * dup);
+  }
+  double lo = 0.0, hi = std::min(0.999 * e.etaMax(), 0.999);
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (e.hugoniotPressure(mid) < value - sigL0 ? lo : hi) = mid;
+  }
+  return std::max(1e-12, 0.5 * (lo + hi));
 }
 
 namespace {
@@ -103,6 +120,27 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   // Solutions found so far (J1, sigma_L1): the search for J1 calls jump() repeatedly, and from the
   // second call on the first guess is extrapolated from them, saving most of the rise integrations.
   std::vector<std::pair<double, double>> solved;
+  // The end state at J1 = Ja + w (Jb - Ja) from the closed end states a and b at Ja and Jb: a + w (b - a)
+  // for every history component; F the uniaxial strain to J1 (as the rise makes it), Be_bar back to det 1.
+  auto interpolatedEnd = [&](const PointState& a, const PointState& b, double w, double J1) {
+    PointState m = a;
+    auto lerp = [w](const auto& x, const auto& y) { return x + w * (y - x); };
+    m.s = lerp(a.s, b.s);
+    m.U = lerp(a.U, b.U);
+    m.T = lerp(a.T, b.T);
+    m.alpha = lerp(a.alpha, b.alpha);
+    m.alphaRate = lerp(a.alphaRate, b.alphaRate);
+    m.plasticStrain = lerp(a.plasticStrain, b.plasticStrain);
+    m.phi = lerp(a.phi, b.phi);
+    m.q = lerp(a.q, b.q);
+    m.pendingHeatK = lerp(a.pendingHeatK, b.pendingHeatK);
+    m.Be = lerp(a.Be, b.Be);
+    m.Be /= std::cbrt(m.Be.determinant());
+    Mat3 Fb = Fb0;
+    Fb(0, 0) = Fb0(0, 0) * J1 / J0;
+    m.F = R1 * Fb;
+    return m;
+  };
   auto jump = [&](double J1, PointState& end, double& sigL1, std::string& why) -> bool {
     double xa = 0.0, ga = 0.0;
     bool started = false;
@@ -214,18 +252,7 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
     return seg.shockBy == ShockTarget::ParticleVelocity ? up0 + e.C0 * eta / (1.0 - e.S1 * eta)
                                                         : sigL0 + e.hugoniotPressure(eta);
   };
-  double etaRel = 0.0;
-  if (seg.shockBy == ShockTarget::ParticleVelocity) {
-    const double dup = seg.shockValue - up0;
-    etaRel = dup / (e.C0 + e.S1 * dup);
-  } else {
-    double lo = 0.0, hi = std::min(0.999 * etaMax, 0.999);
-    for (int it = 0; it < 100; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (e.hugoniotPressure(mid) < seg.shockValue - sigL0 ? lo : hi) = mid;
-    }
-    etaRel = 0.5 * (lo + hi);
-  }
+  const double etaRel = hydroEtaEstimate(e, seg.shockBy, seg.shockValue, J0, sigL0, up0);
   double J = std::clamp(guessJ ? *guessJ : J0 * (1.0 - etaRel), Jmin, Jtop);
   // Secant steps kept inside the bracket (Dekker): f > 0 (too strong) bounds J from below, f < 0 from
   // above (f(J0) < 0: no jump); a step that leaves the half of the bracket next to the last trial bisects.
@@ -233,6 +260,7 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   bool haveLo = false;
   double Jprev = 0.0, fprev = 0.0;
   bool havePrev = false;
+  PointState endPrev;
   double bestJ = 0.0, bestF = std::numeric_limits<double>::infinity(), bestSig = 0.0;
   PointState bestEnd;
   int stalled = 0;
@@ -257,8 +285,9 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
       return finish(bestJ, bestEnd, bestSig);  // at the rise's noise level
     if (!haveLo && J <= Jmin) break;            // still too weak at the compression limit
     double slope = 0.0;
-    if (havePrev && J != Jprev) slope = (f - fprev) / (J - Jprev);
-    if (!(slope < 0.0)) slope = (hydroTarget(J * (1.0 + 1e-7)) - hydroTarget(J * (1.0 - 1e-7))) / (2e-7 * J);
+    const bool secant = havePrev && J != Jprev && (f - fprev) / (J - Jprev) < 0.0;
+    if (secant) slope = (f - fprev) / (J - Jprev);
+    else slope = (hydroTarget(J * (1.0 + 1e-7)) - hydroTarget(J * (1.0 - 1e-7))) / (2e-7 * J);
     double Jn = slope < 0.0 ? J - f / slope : 0.5 * (Jlo + Jhi);
     if (haveLo) {
       const double mid = 0.5 * (Jlo + Jhi);
@@ -267,8 +296,22 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
       Jn = std::clamp(Jn, Jmin, std::min(Jtop, Jhi));
       if (Jn >= Jhi) Jn = 0.5 * (Jmin + Jhi);
     }
+    // The last step without a rise: when the secant's J1 is close to both trials (the product of its
+    // distances from them, in units of the compression, below kInterpolateDistance2), the closed end
+    // state there is the two trials' interpolated linearly (its error is of that product's order),
+    // closed exactly and accepted if it meets the target.
+    const double c = J0 - Jn;
+    if (secant && std::abs((Jn - J) * (Jn - Jprev)) <= kInterpolateDistance2 * c * c) {
+      PointState mid = interpolatedEnd(end, endPrev, (Jn - J) / (Jprev - J), Jn);
+      const double sL = close(Jn, mid);
+      const double UL = std::sqrt(std::max(0.0, (sL - sigL0) / (rho0 * c)));
+      const double fn = seg.shockBy == ShockTarget::LongitudinalStress ? sL - seg.shockValue
+                                                                       : up0 + UL * c - seg.shockValue;
+      if (std::abs(fn) <= kTargetTolRel * std::abs(seg.shockValue)) return finish(Jn, mid, sL);
+    }
     Jprev = J;
     fprev = f;
+    endPrev = end;
     havePrev = true;
     J = Jn;
   }
@@ -299,22 +342,6 @@ double longitudinalStress(const RigidRotation& rot, const PointState& s) {
 }
 
 double baseJ(const RigidRotation& rot, const PointState& s) { return (rot.R(s.t).transpose() * s.F).determinant(); }
-
-/// The compression (relative to the state ahead, J0) of the hydrodynamic Hugoniot at the target: a first
-/// estimate of the jump (Us = C0 + S1 up relative to the state ahead, or P_H(eta) = target - sigma_L0).
-double hydroEtaEstimate(const MieGruneisen& e, const Target& target, double J0, double sigL0, double up0) {
-  if (target.by == ShockTarget::Eta) return std::max(1e-12, (J0 - (1.0 - target.value)) / J0);
-  if (target.by == ShockTarget::ParticleVelocity) {
-    const double dup = std::max(target.value - up0, 0.0);
-    return dup / (e.C0 + e.S1 * dup);
-  }
-  double lo = 0.0, hi = std::min(0.999 * e.etaMax(), 0.999);
-  for (int it = 0; it < 100; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (e.hugoniotPressure(mid) < target.value - sigL0 ? lo : hi) = mid;
-  }
-  return std::max(1e-12, 0.5 * (lo + hi));
-}
 
 }  // namespace
 
@@ -391,7 +418,7 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
     r.UsElastic = H.Us;
     return r;
   }
-  const double etaEst = hydroEtaEstimate(model.eos(), target, J0, sigL0, up0);
+  const double etaEst = hydroEtaEstimate(model.eos(), target.by, target.value, J0, sigL0, up0);
   // A single jump is the solution when its Lagrangian speed reaches the precursor's (overdriven).
   auto overdriven = [&](const ShockResult& r) {
     const double J1 = baseJ(rot, r.state), sL1 = longitudinalStress(rot, r.state);
@@ -402,7 +429,7 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
     // plastic wave's share depends on J1, so iterate (J1 moves little from the estimate's).
     double frac = std::clamp((J0 - H.J) / (J0 * etaEst), 1e-6, 1.0 - 1e-6);
     ShockResult out;
-    std::optional<double> guessJ;  // each pass starts from the last pass's J1
+    std::optional<double> guessJ;  // each pass after the first starts from the last pass's J1
     for (int pass = 0; pass < 4; ++pass) {
       const double tP = t0 + frac * (t1 - t0);
       const PointState ahead = movedTo(H.state, rot, tP);

@@ -85,6 +85,10 @@ class PrecursorCache {
   std::vector<Entry> entries_;
 };
 
+/// The compression (J0 - J1) / J0 of the hydrodynamic Hugoniot from the state ahead (J0, sigma_L0, up0) at
+/// a target: Us = C0 + S1 up relative to it, or P_H(eta) = target - sigma_L0; the first estimate of a jump.
+double hydroEtaEstimate(const MieGruneisen& e, ShockTarget by, double value, double J0, double sigL0, double up0);
+
 /// The shock segment of `plan` from `ahead` (at particle velocity upAhead): one jump, or an elastic
 /// precursor and a plastic shock (above).  `cache` (may be null): RunOptions::precursors.
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
