@@ -6,8 +6,10 @@
 //   energy:             U1 - U0 = (sigma_L0 + sigma_L1)(J0 - J1) / (2 rho0)
 // with U_L the Lagrangian shock speed (from rest: U_L = Us and J1 = 1 - up/Us).  The material is
 // driven along F11 over the rise time while heat keeps U on the Rayleigh line, so the end state
-// lies on the Rayleigh line by construction; sigma_L1 is found by a secant iteration.  The rise
-// itself is integrated by the run's integrator (a RiseRunner).
+// lies on the Rayleigh line by construction.  An eta target fixes J1 and sigma_L1 is found by a
+// secant iteration; a velocity or stress target gives sigma_L1 for each trial J1 (momentum:
+// sigma_L1 - sigma_L0 = rho0 (up1 - up0)^2 / (J0 - J1)), so one search on J1 with one rise per trial
+// finds both.  The rise itself is integrated by the run's integrator (a RiseRunner).
 //
 // Two-wave structure: with strength, a shock whose plastic wave would be slower than the elastic
 // precursor (U_L of the plastic wave below U_L of the jump to the Hugoniot elastic limit) splits
