@@ -14,8 +14,8 @@ namespace {
 constexpr double kJumpTolRel = 1e-12;
 constexpr double kJumpAcceptRel = 1e-7;
 /// Tolerance on the target (relative).  With an error-controlled rise the measured velocity or stress
-/// carries the integrator's error, so the search also stops when the bracket stops shrinking and
-/// accepts a result within kTargetAcceptRel.
+/// carries the integrator's error, so the search also stops after two trials that do not improve on
+/// the best and accepts it if within kTargetAcceptRel.
 constexpr double kTargetTolRel = 1e-12;
 constexpr double kTargetAcceptRel = 1e-8;
 constexpr int kMaxIterations = 80;
@@ -117,8 +117,8 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   // Solve sigma_L1 = sigma_L(end state) for a given J1: start from the adiabatic ramp's end stress
   // (the Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0),
   // one fixed-point step (the map is increasing: more Rayleigh energy, more pressure), then secant.
-  // Solutions found so far (J1, sigma_L1): the search for J1 calls jump() repeatedly, and from the
-  // second call on the first guess is extrapolated from them, saving most of the rise integrations.
+  // Solutions found so far (J1, sigma_L1): when jump() is called again (a velocity or stress target's
+  // fallback, below), the first guess is extrapolated from them, saving most of the rise integrations.
   std::vector<std::pair<double, double>> solved;
   // The end state at J1 = Ja + w (Jb - Ja) from the closed end states a and b at Ja and Jb: a + w (b - a)
   // for every history component; F the uniaxial strain to J1 (as the rise makes it), Be_bar back to det 1.
