@@ -30,7 +30,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(SUNDIALS REQUIRED COMPONENTS cvode arkode nvecserial)
+find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode nvecserial)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -54,6 +54,7 @@ add_library(mgd
   src/integrate/shock.cpp
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
+  src/integrate/sensitivity.cpp
   src/integrate/driver.cpp
   src/integrate/path_driver.cpp
   src/integrate/error_estimate.cpp
@@ -77,7 +78,7 @@ add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mgd PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
+target_link_libraries(mgd PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_options(mgd PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)

@@ -264,6 +264,13 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
   for (std::size_t k = 1; k <= nShocks; ++k) h += ",Us_m_s_" + std::to_string(k) + ",up_m_s_" + std::to_string(k);
   h += ",wall_s";
   if (opt.estimateError) h += ",error_estimate";
+  // --sensitivity: the final state's derivatives, per parameter every final-state column but t_s.
+  const std::vector<std::string>& sensParams = opt.run.sensitivities;
+  for (const auto& p : sensParams)
+    for (std::size_t c = 1; c < nState; ++c) {
+      h += ',';
+      h += sensitivityColumn(cols[c], p);
+    }
   sum.header = h;
   sum.rows.assign(members.size(), std::string());
   std::vector<std::size_t> mine = mineIn;
@@ -298,7 +305,8 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
         if (!opt.eachDir.empty()) {
           char name[64];
           std::snprintf(name, sizeof name, "/member_%06zu%s.csv", i, res.ok ? "" : ".partial");
-          writeFileAtomically(opt.eachDir + name, renderCsv(res.rows, s.path.hasShocks(), rep.physics.columns));
+          writeFileAtomically(opt.eachDir + name, renderCsv(res.rows, s.path.hasShocks(), rep.physics.columns,
+                                                            res.sensitivityParams));
           okOf[i] = res.ok ? 1 : 2;
         }
       } catch (const std::exception& e) {
@@ -337,6 +345,12 @@ SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
       std::snprintf(wb, sizeof wb, ",%.6g", wall);
       row += wb;
       if (opt.estimateError) row += "," + estimate;  // empty: no estimate (the run or its second run failed)
+      const bool hasSens = res.ok && !res.rows.empty() && res.rows.back().sensitivities.size() == sensParams.size();
+      for (std::size_t k = 0; k < sensParams.size(); ++k)
+        for (std::size_t c = 1; c < nState; ++c) {
+          if (hasSens) cell(row, fmt17(res.rows.back().sensitivities[k][c]));
+          else row += ",";  // a failed member: none
+        }
       if (status != "ok") ++failed;
       sum.rows[i] = std::move(row);
       const std::size_t d = ++done;

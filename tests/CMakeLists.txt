@@ -16,6 +16,7 @@ add_executable(mgd_tests
   unit/test_sweep.cpp
   unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp
+  verification/test_sensitivity.cpp
   verification/test_objectivity.cpp
   verification/test_laws_integrators.cpp
   verification/test_tolerance.cpp

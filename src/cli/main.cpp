@@ -134,7 +134,8 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   for (auto& w : mgd::resultDomainWarnings(scene, rep.result.rows)) domain.push_back(std::move(w));
   if (!rep.result.ok) {
     const std::string partial = partialPathFor(out);
-    mgd::writeCsvAtomically(partial, rep.result.rows, scene.path.hasShocks(), rep.physics.columns);
+    mgd::writeCsvAtomically(partial, rep.result.rows, scene.path.hasShocks(), rep.physics.columns,
+                             rep.result.sensitivityParams);
     mgd::writeFileAtomically(mgd::provenancePathFor(partial), mgd::provenanceJson(scene, rep, partial, domain));
     for (const auto& w : domain) std::cerr << mgd::formatLoc(w.loc) << "warning: " << w.message << "\n";
     std::cerr << "mgdriver: run failed: " << rep.result.failure << "\n"
@@ -144,7 +145,8 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   }
   RunTiming tm;
   const auto w0 = std::chrono::steady_clock::now();
-  tm.bytes = mgd::writeCsvAtomically(out, rep.result.rows, scene.path.hasShocks(), rep.physics.columns);
+  tm.bytes = mgd::writeCsvAtomically(out, rep.result.rows, scene.path.hasShocks(), rep.physics.columns,
+                                     rep.result.sensitivityParams);
   tm.writeSeconds = since(w0);
   mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out, domain));
   tm.wallSeconds = since(t0);
@@ -654,6 +656,10 @@ int runMain(int argc, char** argv) {
   run->add_flag("--no-skip", opt.noSkip, "integrate every part of the physics (no skipping of unneeded parts)");
   run->add_option("--columns", opt.columns, "output columns (default: all), e.g. --columns sxx_MPa,p_MPa,T_K")
       ->delimiter(',');
+  run->add_option("--sensitivity", opt.sensitivities,
+                  "forward sensitivities (CVODES; cvode-bdf or cvode-adams): material keywords (S1, Ajc, G, ...) or "
+                  "Temperature; adds d(column)/d(parameter) columns, e.g. dsxx_MPa/dAjc, per unit of the input value")
+      ->delimiter(',');
   run->add_option("--steps", steps, "incremental: total step count (default: the path's Steps, else 10000); implies "
                                      "--integrator incremental")
       ->check(CLI::Range(1L, 1000000000L));
@@ -744,6 +750,9 @@ int runMain(int argc, char** argv) {
   sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
   sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
   sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(CLI::PositiveNumber);
+  sweep->add_option("--sensitivity", opt.sensitivities,
+                    "add the final state's sensitivities d<column>/d<parameter> (as run --sensitivity) to the summary")
+      ->delimiter(',');
   sweep->add_flag("--estimate-error", sw.estimateError,
                   "add an error_estimate column: each member's estimated global error (max over columns of "
                   "max |err| / max |value|, from a second run at a tighter setting, as run --estimate-error)");

@@ -24,6 +24,13 @@ bool setProperty(Law& law, std::string_view key, double value) {
   return false;
 }
 
+template <class Law>
+std::optional<double> propertyValue(const Law& law, std::string_view key) {
+  for (const auto& def : Law::properties())
+    if (iequals(def.name, key)) return law.*(def.member) / def.toSI;
+  return std::nullopt;
+}
+
 std::string positive(double v, std::string_view what) {
   if (!(v > 0.0)) return std::string(what) + " must be > 0";
   return {};
@@ -248,6 +255,10 @@ std::string_view hardeningName(const HardeningLaw& law) {
 
 bool setHardeningProperty(HardeningLaw& law, std::string_view key, double value) {
   return std::visit([&](auto& l) { return setProperty(l, key, value); }, law);
+}
+
+std::optional<double> hardeningPropertyValue(const HardeningLaw& law, std::string_view key) {
+  return std::visit([&](const auto& l) { return propertyValue(l, key); }, law);
 }
 
 std::vector<std::string> hardeningPropertyNames(const HardeningLaw& law) {

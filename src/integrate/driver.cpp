@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "mgd/integrate/sensitivity.hpp"
 #include "mgd/integrate/shock.hpp"
 
 namespace mgd {
@@ -40,7 +41,11 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
   if (!integ)
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
                                              suggestion(options.integrator, integratorNames()));
+  if (!options.sensitivities.empty() && options.integrator != "cvode-bdf" && options.integrator != "cvode-adams")
+    throw InputError({}, "",
+                     "--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not " + options.integrator);
   MGEOSModel model(scene.material(), scene.path.T0);
+  if (!options.sensitivities.empty()) (void)SensitivityParameters(model, options.sensitivities);  // the names, before the run
   // Shocks from the same state (a Hugoniot made of Reset and Shock segments) share their elastic precursor.
   if (!options.precursors) options.precursors = std::make_shared<PrecursorCache>();
   RunReport rep;

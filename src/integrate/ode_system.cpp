@@ -563,7 +563,6 @@ PlasticMode OdeSystem::classify(double t, const double* y, const Kinematics& k, 
 
 bool OdeSystem::selectMode(double t, double* y, const std::vector<EventKind>& fired) {
   const PlasticMode old = mode_;
-  const double alpha = alphaOf(y);
   const Kinematics k = elasticPredictor(t, y);
   // The candidate: the target of the event that fired (its guard sits on its threshold, so its
   // direction, not a re-evaluation to round-off, decides), else the state's own classification.
@@ -605,13 +604,19 @@ bool OdeSystem::selectMode(double t, double* y, const std::vector<EventKind>& fi
     }
     next = to;
   }
+  enterMode(next, y);
+  return mode_ != old;
+}
+
+void OdeSystem::enterMode(PlasticMode next, double* y) {
+  const PlasticMode old = mode_;
+  const double alpha = alphaOf(y);
   mode_ = next;
   y[kA] = usesXi() ? std::pow(alpha, xiN_) : alpha;
   if (mode_ == PlasticMode::Melted && old != PlasticMode::Melted) {
     // Melt: the deviator relaxes at once (as incremental): s = 0, or Be_bar = I.
     for (int i = 0; i < 6; ++i) y[kS + i] = 0.0;
   }
-  return mode_ != old;
 }
 
 std::string OdeSystem::failureMessage(EventKind e) const {

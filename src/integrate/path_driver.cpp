@@ -1,5 +1,8 @@
 #include "mgd/integrate/path_driver.hpp"
 
+#include <optional>
+#include <stdexcept>
+
 namespace mgd {
 
 void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt, SegmentAdvancer& advancer,
@@ -11,7 +14,17 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
 
   PointState state = model.initialState();
   double up = 0.0;  // particle velocity carried from shock to shock
-  if (every || out.takeUpTo(0.0)) res.rows.push_back({state, 0});
+  // Forward sensitivities (issue 13): the tangents of the state carried along with it.
+  std::optional<RunSensitivity> sens;
+  if (!opt.sensitivities.empty()) {
+    sens.emplace(SensitivityParameters(model, opt.sensitivities));
+    res.sensitivityParams = opt.sensitivities;
+  }
+  auto pushRow = [&](OutputRow row) {
+    if (sens) sens->attach(row, sens->state);
+    res.rows.push_back(std::move(row));
+  };
+  if (every || out.takeUpTo(0.0)) pushRow({state, 0});
   double tSegStart = 0.0;
   for (std::size_t k = 0; k < path.segments.size(); ++k) {
     const Segment& seg = path.segments[k];
@@ -21,12 +34,16 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
       state.t = tSegStart;
       state.F = rot.R(tSegStart);
       up = 0.0;
+      if (sens) {
+        sens->state = sens->params.initialTangents();
+        sens->up.assign(sens->params.size(), 0.0);
+      }
       res.events.reset();
     }
     // The plan is in the path frame: F and sigma of the start state rotated back by R(tStart)^T.
     const Mat3 R0 = rot.R(tSegStart);
     const SegmentPlan plan(path, k, R0.transpose() * state.F, R0.transpose() * state.sigma() * R0, state.T, tSegStart);
-    const SegmentContext c{model, path, opt, rot, k, plan, tSegStart, tSegEnd, out, res};
+    const SegmentContext c{model, path, opt, rot, k, plan, tSegStart, tSegEnd, out, res, sens ? &*sens : nullptr};
 
     if (seg.kind == SegmentKind::Shock) {
       // SPEC §3.6: one row, the jump's end state (two when it splits into an elastic precursor and a
@@ -39,7 +56,36 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
         return;
       }
       const double alphaAhead = state.alpha;
+      const std::size_t firstRow = res.rows.size();
       appendShockRows(res.rows, sr, k, tSegEnd);
+      if (sens) {
+        // The jump's derivatives: the same solve with each parameter moved (its plan from the moved state ahead).
+        auto solve = [&](const MGEOSModel& m, const PointState& ahead, double upAhead) {
+          const SegmentPlan p(path, k, R0.transpose() * ahead.F, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
+          RunResult scratch;
+          OutputSchedule noRows(path);
+          const SegmentContext cm{m, path, opt, rot, k, p, tSegStart, tSegEnd, noRows, scratch, nullptr};
+          return shockJump(m, p, rot, ahead, upAhead, advancer.rise(cm, ahead), nullptr);
+        };
+        try {
+          const ShockSensitivity ss = shockSensitivity(sens->params, sr, state, up, sens->state, sens->up, solve);
+          if (sr.split) {
+            sens->attach(res.rows[firstRow], ss.precursor);
+            res.rows[firstRow].dUs = ss.dUsPrecursor;
+            res.rows[firstRow].dup = ss.dupPrecursor;
+          }
+          sens->attach(res.rows.back(), ss.state);
+          res.rows.back().dUs = ss.dUs;
+          res.rows.back().dup = ss.dup;
+          sens->state = ss.state;
+          sens->up = ss.dup;
+        } catch (const std::runtime_error& e) {
+          res.ok = false;
+          res.failure = segmentLabel(path, k) + ": sensitivities: " + e.what();
+          res.stepsUsed = res.stats.steps;
+          return;
+        }
+      }
       if (sr.split) {
         res.notes.push_back(splitNote(path, k, sr));
         res.events.add(sr.precursor.t, k, "shock precursor");
@@ -63,9 +109,18 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
     }
     state = o.end;
     state.t = tSegEnd;
+    if (sens) {
+      if (o.endTangents.size() != sens->params.size()) {  // runScene admits only the CVODE integrators
+        res.ok = false;
+        res.failure = segmentLabel(path, k) + ": this integrator computes no sensitivities";
+        res.stepsUsed = res.stats.steps;
+        return;
+      }
+      sens->state = o.endTangents;
+    }
     res.events.add(tSegEnd, k, "segment end");
     out.skipBefore(tSegEnd);  // emitted inside the segment
-    if (every || out.takeUpTo(tSegEnd)) res.rows.push_back({state, k});
+    if (every || out.takeUpTo(tSegEnd)) pushRow({state, k});
     tSegStart = tSegEnd;
   }
   res.stepsUsed = res.stats.steps;

@@ -2,7 +2,7 @@
 
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -17,6 +17,7 @@
 
 #include "mgd/integrate/ode_system.hpp"
 #include "mgd/integrate/path_driver.hpp"
+#include "mgd/integrate/sensitivity.hpp"
 #include "mgd/integrate/shock.hpp"
 
 namespace mgd {
@@ -56,10 +57,44 @@ struct Problem {
     compress(yd, zd);
     return r;
   }
+
+  // Forward sensitivities (CVODES only; null: none).
+  SegmentSensitivity* sens = nullptr;
+  /// The full sensitivities from the integrator's (active) ones in zs, the held components from sens.
+  std::vector<std::vector<double>> expandSens(const std::vector<const double*>& zs) const {
+    std::vector<std::vector<double>> full = sens->s();
+    for (std::size_t k = 0; k < full.size(); ++k)
+      for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
+    return full;
+  }
+  int sensRhs(double t, const double* z, const double* zd, const std::vector<const double*>& zs,
+              const std::vector<double*>& zsd) const {
+    expand(z);
+    std::vector<double> ydFull(y.size(), 0.0);
+    for (std::size_t i = 0; i < active.size(); ++i) ydFull[static_cast<std::size_t>(active[i])] = zd[i];
+    const auto full = expandSens(zs);
+    std::vector<const double*> in;
+    for (const auto& v : full) in.push_back(v.data());
+    std::vector<std::vector<double>> outFull(full.size(), std::vector<double>(y.size(), 0.0));
+    std::vector<double*> out;
+    for (auto& v : outFull) out.push_back(v.data());
+    const int r = sens->rhs(t, y.data(), ydFull.data(), in, out);
+    for (std::size_t k = 0; k < outFull.size(); ++k) compress(outFull[k], zsd[k]);
+    return r;
+  }
 };
 
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
+}
+int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector yd, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
+  std::vector<const double*> in;
+  std::vector<double*> out;
+  for (int k = 0; k < ns; ++k) {
+    in.push_back(N_VGetArrayPointer(yS[k]));
+    out.push_back(N_VGetArrayPointer(ySd[k]));
+  }
+  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd), in, out);
 }
 int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
   auto* pb = static_cast<Problem*>(ud);
@@ -130,6 +165,8 @@ class OdeSolver {
     if (LS_) SUNLinSolFree(LS_);
     if (A_) SUNMatDestroy(A_);
     if (dky_) N_VDestroy(dky_);
+    if (yS_) N_VDestroyVectorArray(yS_, ns_);
+    if (dkyS_) N_VDestroyVectorArray(dkyS_, ns_);
     N_VDestroy(abstol_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
@@ -159,6 +196,36 @@ class OdeSolver {
     return full;
   }
 
+  /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
+  /// absolute tolerances the state's divided by pbar_k (the parameters' scales).
+  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar) {
+    pb_.sens = &sens;
+    ns_ = static_cast<int>(sens.count());
+    yS_ = N_VCloneVectorArray(ns_, y_);
+    loadSens();
+    CVodeSensInit(mem_, ns_, CV_STAGGERED, sensRhsFn, yS_);
+    CVodeSensEEtolerances(mem_);
+    CVodeSetSensErrCon(mem_, SUNTRUE);
+    pbar_ = std::move(pbar);
+    CVodeSetSensParams(mem_, nullptr, pbar_.data(), nullptr);
+  }
+  /// The sensitivities the integrator restarts from (pb.sens->s()), before a reinit.
+  void loadSens() {
+    for (int k = 0; k < ns_; ++k) pb_.compress(pb_.sens->s()[static_cast<std::size_t>(k)], N_VGetArrayPointer(yS_[k]));
+  }
+  /// pb.sens->s() from the integrator's after the last step.
+  void readSens() {
+    double tr = 0.0;
+    CVodeGetSens(mem_, &tr, yS_);
+    pb_.sens->s() = pb_.expandSens(pointers(yS_));
+  }
+  /// The full sensitivities at t inside the last step.
+  std::vector<std::vector<double>> sensAt(double t) {
+    if (!dkyS_) dkyS_ = N_VCloneVectorArray(ns_, y_);
+    CVodeGetSensDky(mem_, t, 0, dkyS_);
+    return pb_.expandSens(pointers(dkyS_));
+  }
+
   void setStopTime(double t) {
     tStop_ = t;
     if (isCvode()) CVodeSetStopTime(mem_, t);
@@ -177,8 +244,10 @@ class OdeSolver {
   /// Restart at (t, y()) after an event changed the mode (and maybe y).
   void reinit(double t) {
     collect();
-    if (isCvode()) CVodeReInit(mem_, t, y_);
-    else if (method_ == OdeMethod::ArkodeErk) ERKStepReInit(mem_, rhsFull, t, y_);
+    if (isCvode()) {
+      CVodeReInit(mem_, t, y_);
+      if (yS_) CVodeSensReInit(mem_, CV_STAGGERED, yS_);  // loadSens() gave the state's sensitivities
+    } else if (method_ == OdeMethod::ArkodeErk) ERKStepReInit(mem_, rhsFull, t, y_);
     else ARKStepReInit(mem_, nullptr, rhsFull, t, y_);
     // SUNDIALS 6.4: ERKStepReInit/ARKStepReInit clear the stop time (CVodeReInit keeps it): set it again,
     // or the step after an event runs past the segment end.
@@ -297,10 +366,20 @@ class OdeSolver {
     }
   }
 
+  std::vector<const double*> pointers(N_Vector* v) const {
+    std::vector<const double*> p;
+    for (int k = 0; k < ns_; ++k) p.push_back(N_VGetArrayPointer(v[k]));
+    return p;
+  }
+
   OdeMethod method_;
   OdeSystem& sys_;
   Problem& pb_;
   int n_;
+  int ns_ = 0;
+  N_Vector* yS_ = nullptr;
+  N_Vector* dkyS_ = nullptr;
+  std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
   SUNMatrix A_ = nullptr;
@@ -328,7 +407,7 @@ template <class Emit>
 SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& start, double tStart, double tEnd,
                                 const std::vector<double>& outT, bool every, double D, const RunOptions& opt,
                                 IntegratorStats& stats, InvariantResiduals& inv, EventLog* log, std::size_t seg,
-                                Emit&& emit) {
+                                SegmentSensitivity* sens, Emit&& emit) {
   SegmentOutcome out;
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
@@ -339,6 +418,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     log->observe(t, seg, isFlowing(sys.mode()), sys.mode() == PlasticMode::Melted);
   };
   observe(tStart);
+  if (sens) sens->enter(sys, start, tStart);
   Problem pb(sys, y);
   // Under stress control the stresses carry the free F components' error amplified by K0/sigma (a
   // weak or nearly stress-free state: 100-500x rtol at every rtol, physics-fuzz cases 004 and 009, the
@@ -346,6 +426,14 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   // while CVODE stopped at every row; 30x since it steps freely: case 009, 134 -> 28 rtol at 1e-6).
   const double tighten = sys.mixedControl() ? kMixedControlRtolFactor : 1.0;
   OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
+  if (sens) {
+    sens->setActive(pb.active);
+    solver.initSensitivities(*sens, sens->scales());
+  }
+  // The tangents of the state at t (sens only), and a row emitted with them.
+  auto tangentsAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
+    return sens ? std::optional<StateTangents>(sens->tangents(tt, yy, sFull)) : std::nullopt;
+  };
   solver.setStopTime(tEnd);
   std::size_t next = 0;
   const double merge = kTimeMerge * D;
@@ -356,6 +444,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   double tGood = tStart;
   std::vector<double> yGood(pb.y);
   PlasticMode modeGood = sys.mode();
+  std::vector<std::vector<double>> sGood = sens ? sens->s() : std::vector<std::vector<double>>{};
   int rejections = 0, sinceRejection = 0;
   const std::vector<double> breaks = sys.breakpoints();
   std::size_t nextBreak = 0;
@@ -385,10 +474,19 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     auto redo = [&](double hmax) {
       pb.y = yGood;
       sys.restoreMode(modeGood);
-      if (sys.selectMode(tGood, pb.y.data())) ++stats.events;
+      if (sens) {
+        sens->s() = sGood;
+        sens->follow(modeGood);
+      }
+      if (sys.selectMode(tGood, pb.y.data())) {
+        ++stats.events;
+        if (sens) sens->jump(sys, modeGood, -1, tGood, yGood, pb.y, D);
+      }
       yGood = pb.y;  // in the representation of the mode selected now
       modeGood = sys.mode();
+      if (sens) sGood = sens->s();
       solver.store();
+      if (sens) solver.loadSens();
       solver.reinit(tGood);
       solver.setMaxStep(hmax);
       sinceRejection = 0;
@@ -431,15 +529,18 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     inv.merge(stepRes);
     rejections = 0;
+    if (sens) solver.readSens();
     if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
     // The rows at requested times within the step (tGood, tr]: the step's end where it landed on one,
     // else the solver's interpolant (CVODE only; ARKODE lands on every row).
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
-        if (std::abs(outT[next] - tr) <= merge) emit(sys.unpack(solver.y(), tr));
-        else if (solver.interpolatesRows()) {
+        if (std::abs(outT[next] - tr) <= merge) {
+          emit(sys.unpack(solver.y(), tr), tangentsAt(tr, solver.y(), sens ? sens->s() : sGood));
+        } else if (solver.interpolatesRows()) {
           const std::vector<double> yRow = solver.at(outT[next]);
-          emit(sys.unpack(yRow.data(), outT[next]));
+          emit(sys.unpack(yRow.data(), outT[next]),
+               tangentsAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood));
         }
         ++next;
       }
@@ -451,12 +552,20 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       const auto info = solver.rootsFound();
       const auto& ev = sys.events();
       std::vector<EventKind> fired;
+      int firedIndex = -1;  // the guard whose root fired (the first): the sensitivities' jump condition
       for (std::size_t i = 0; i < info.size() && i < ev.size(); ++i) {
         if (info[i] == 0) continue;
         if (ev[i].failure) return fail(sys.failureMessage(ev[i].kind));
         fired.push_back(ev[i].kind);
+        if (firedIndex < 0) firedIndex = static_cast<int>(i);
       }
+      const PlasticMode before = sys.mode();
+      const std::vector<double> yMinus = sens ? std::vector<double>(solver.y(), solver.y() + pb.y.size()) : std::vector<double>{};
       if (sys.selectMode(t, solver.y(), fired)) {
+        if (sens) {
+          sens->jump(sys, before, firedIndex, t, yMinus, pb.y, D);
+          solver.loadSens();
+        }
         solver.store();
         solver.reinit(t);
         if (sinceRejection < kStepsToRelax) solver.setMaxStep(0.0);
@@ -465,19 +574,22 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     if (nextBreak < breaks.size() && std::abs(t - breaks[nextBreak]) <= merge) {
       solver.store();
+      if (sens) solver.loadSens();
       solver.reinit(t);  // a kink of the prescribed data: restart rather than carry the history across
     }
-    if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t));
+    if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t), tangentsAt(t, solver.y(), sens ? sens->s() : sGood));
     if (t > tGood) hLast = t - tGood;
     if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
     yGood.assign(solver.y(), solver.y() + yGood.size());
     modeGood = sys.mode();
+    if (sens) sGood = sens->s();
     observe(t);
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
   out.end.t = tEnd;
+  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), sens->s());
   return out;
 }
 
@@ -488,8 +600,17 @@ class SundialsAdvancer final : public SegmentAdvancer {
 
   SegmentOutcome advance(const SegmentContext& c, const PointState& start, const Emit& emit) override {
     OdeSystem sys(c.model, c.plan, c.rotation);
+    std::optional<SegmentSensitivity> sens;
+    if (c.sens)
+      sens.emplace(c.sens->params, c.path, c.index, c.rotation, start, c.tStart, c.sens->state, c.opt.rtol,
+                   c.opt.effectiveAtol());
+    auto emitRow = [&](const PointState& s, const std::optional<StateTangents>& d) {
+      emit(s);
+      if (d) c.sens->attach(c.result.rows.back(), *d);
+    };
     return integrateSegment(method_, sys, start, c.tStart, c.tEnd, c.out.times(), c.out.every(), c.path.duration(), c.opt,
-                            c.result.stats, c.result.invariants, &c.result.events, c.index, emit);
+                            c.result.stats, c.result.invariants, &c.result.events, c.index, sens ? &*sens : nullptr,
+                            emitRow);
   }
 
   /// The rise: a uniaxial-strain ramp to J1 integrated by this integrator, on the Rayleigh line or not.
@@ -515,8 +636,8 @@ class SundialsAdvancer final : public SegmentAdvancer {
       riseOpt.atol = std::max(c.opt.effectiveAtol() * kRiseTolFactor, 1e-16);
       // (the rise is the jump's construction, not a history: its mode changes are no events)
       const SegmentOutcome o = integrateSegment(method_, sys, ahead, ta, tb, {}, false, c.path.duration(), riseOpt,
-                                                c.result.stats, c.result.invariants, nullptr, c.index,
-                                                [](const PointState&) {});
+                                                c.result.stats, c.result.invariants, nullptr, c.index, nullptr,
+                                                [](const PointState&, const std::optional<StateTangents>&) {});
       if (!o.ok) why = o.message;
       end = o.end;
       return o.ok;

@@ -54,13 +54,25 @@ std::vector<bool> keptColumns(const std::vector<std::string>& all, const std::ve
   return keep;
 }
 
-void appendHeader(std::string& out, const std::vector<std::string>& all, const std::vector<bool>& keep) {
+/// Whether column c of csvColumns() has a sensitivity column: every kept one but t_s and segment.
+bool hasDerivative(const std::vector<std::string>& all, const std::vector<bool>& keep, std::size_t c) {
+  return keep[c] && all[c] != "t_s" && all[c] != "segment";
+}
+
+void appendHeader(std::string& out, const std::vector<std::string>& all, const std::vector<bool>& keep,
+                  const std::vector<std::string>& params) {
   bool first = true;
   for (std::size_t c = 0; c < all.size(); ++c)
     if (keep[c]) {
       out += (first ? "" : ",") + all[c];
       first = false;
     }
+  for (const std::string& p : params)
+    for (std::size_t c = 0; c < all.size(); ++c)
+      if (hasDerivative(all, keep, c)) {
+        out += ',';
+        out += sensitivityColumn(all[c], p);
+      }
   out += '\n';
 }
 
@@ -85,7 +97,8 @@ void appendNumber(std::string& out, double x) {
   out.append(buf, res.ptr);
 }
 
-void appendRow(std::string& out, const OutputRow& r, const std::vector<bool>& keep) {
+void appendRow(std::string& out, const OutputRow& r, const std::vector<std::string>& all, const std::vector<bool>& keep,
+               std::size_t nParams) {
   const auto v = csvValues(r);
   const std::size_t nBase = v.size();
   bool first = true;
@@ -99,22 +112,44 @@ void appendRow(std::string& out, const OutputRow& r, const std::vector<bool>& ke
       appendNumber(out, v[c] == 0.0 ? 0.0 : v[c]);  // no "-0"
     }
   }
+  for (std::size_t k = 0; k < nParams; ++k)
+    for (std::size_t c = 0; c < keep.size(); ++c) {
+      if (!hasDerivative(all, keep, c)) continue;
+      out += ',';
+      if (c >= nBase) {  // dUs, dup: shock rows only
+        const auto& d = c == nBase ? r.dUs : r.dup;
+        if (r.shock && k < d.size()) appendNumber(out, d[k]);
+      } else if (k < r.sensitivities.size()) {
+        const double x = r.sensitivities[k][c];
+        appendNumber(out, x == 0.0 ? 0.0 : x);
+      }
+    }
   out += '\n';
 }
 
 }  // namespace
 
-std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns, const std::vector<std::string>& columns) {
+std::string sensitivityColumn(const std::string& column, const std::string& param) {
+  std::string name = "d";
+  name += column;
+  name += "/d";
+  name += param;
+  return name;
+}
+
+std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns, const std::vector<std::string>& columns,
+                      const std::vector<std::string>& sensitivityParams) {
   const auto all = csvColumns(shockColumns);
   const auto keep = keptColumns(all, columns);
   std::string out;
-  appendHeader(out, all, keep);
-  for (const auto& r : rows) appendRow(out, r, keep);
+  appendHeader(out, all, keep, sensitivityParams);
+  for (const auto& r : rows) appendRow(out, r, all, keep, sensitivityParams.size());
   return out;
 }
 
 std::size_t writeCsvAtomically(const std::string& path, const std::vector<OutputRow>& rows, bool shockColumns,
-                               const std::vector<std::string>& columns) {
+                               const std::vector<std::string>& columns,
+                               const std::vector<std::string>& sensitivityParams) {
   const auto all = csvColumns(shockColumns);
   const auto keep = keptColumns(all, columns);
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
@@ -130,9 +165,9 @@ std::size_t writeCsvAtomically(const std::string& path, const std::vector<Output
     written += chunk.size();
     chunk.clear();
   };
-  appendHeader(chunk, all, keep);
+  appendHeader(chunk, all, keep, sensitivityParams);
   for (const auto& r : rows) {
-    appendRow(chunk, r, keep);
+    appendRow(chunk, r, all, keep, sensitivityParams.size());
     if (chunk.size() >= kChunk) flush();
   }
   flush();

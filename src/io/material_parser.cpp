@@ -20,28 +20,42 @@ struct MaterialProperty {
   std::string_view name;
   std::string_view help;
   std::function<void(MaterialSpec&, double)> set;
+  std::function<std::optional<double>(const MaterialSpec&)> get;  ///< the value in input units (none: unset)
 };
 
 const std::vector<MaterialProperty>& materialProperties() {
   static const std::vector<MaterialProperty> props = {
       {"C0", "bulk sound speed, m/s (default 4004); K0 = rho C0^2",
-       [](MaterialSpec& m, double v) { m.eos.C0 = v; }},
-      {"gamma0", "Grueneisen gamma0 (default 1.64)", [](MaterialSpec& m, double v) { m.eos.gamma0 = v; }},
-      {"S1", "Us-up slope S1 (default 1.35)", [](MaterialSpec& m, double v) { m.eos.S1 = v; }},
-      {"S2", "S2 (default 0)", [](MaterialSpec& m, double v) { m.eos.S2 = v; }},
-      {"S3", "S3 (default 0)", [](MaterialSpec& m, double v) { m.eos.S3 = v; }},
-      {"rho", "density, g/cm^3 (required)", [](MaterialSpec& m, double v) { m.eos.rho0 = v * units::g_per_cm3; }},
-      {"G", "shear modulus, MPa (required; 0 = strengthless)", [](MaterialSpec& m, double v) { m.G = v * units::MPa; }},
-      {"Cv", "heat capacity, J/(kg K) (required)", [](MaterialSpec& m, double v) { m.Cv = v; }},
+       [](MaterialSpec& m, double v) { m.eos.C0 = v; },
+       [](const MaterialSpec& m) { return m.eos.C0; }},
+      {"gamma0", "Grueneisen gamma0 (default 1.64)", [](MaterialSpec& m, double v) { m.eos.gamma0 = v; },
+       [](const MaterialSpec& m) { return m.eos.gamma0; }},
+      {"S1", "Us-up slope S1 (default 1.35)", [](MaterialSpec& m, double v) { m.eos.S1 = v; },
+       [](const MaterialSpec& m) { return m.eos.S1; }},
+      {"S2", "S2 (default 0)", [](MaterialSpec& m, double v) { m.eos.S2 = v; },
+       [](const MaterialSpec& m) { return m.eos.S2; }},
+      {"S3", "S3 (default 0)", [](MaterialSpec& m, double v) { m.eos.S3 = v; },
+       [](const MaterialSpec& m) { return m.eos.S3; }},
+      {"rho", "density, g/cm^3 (required)", [](MaterialSpec& m, double v) { m.eos.rho0 = v * units::g_per_cm3; },
+       [](const MaterialSpec& m) { return m.eos.rho0 / units::g_per_cm3; }},
+      {"G", "shear modulus, MPa (required; 0 = strengthless)", [](MaterialSpec& m, double v) { m.G = v * units::MPa; },
+       [](const MaterialSpec& m) { return m.G / units::MPa; }},
+      {"Cv", "heat capacity, J/(kg K) (required)", [](MaterialSpec& m, double v) { m.Cv = v; },
+       [](const MaterialSpec& m) { return m.Cv; }},
       {"kCond", "thermal conductivity, W/(m K): stored, unused at a single point",
-       [](MaterialSpec& m, double v) { m.kCond = v; }},
+       [](MaterialSpec& m, double v) { m.kCond = v; },
+       [](const MaterialSpec& m) { return m.kCond; }},
       {"TaylorQuinney", "Taylor-Quinney fraction beta in [0,1]: dissipation = beta sigma_eq alphaDot",
-       [](MaterialSpec& m, double v) { m.taylorQuinney = v; }},
+       [](MaterialSpec& m, double v) { m.taylorQuinney = v; },
+       [](const MaterialSpec& m) { return m.taylorQuinney; }},
       {"nairnCompat", "1 = reproduce NairnMPM's own MGEOS conventions (README), 0 = SPEC (default)",
-       [](MaterialSpec& m, double v) { m.nairnCompat = v != 0.0 ? NairnConventions::all() : NairnConventions{}; }},
-      {"Kmax", "HEMGEOSMaterial: cap on K/K0 in compression", [](MaterialSpec& m, double v) { m.Kmax = v; }},
+       [](MaterialSpec& m, double v) { m.nairnCompat = v != 0.0 ? NairnConventions::all() : NairnConventions{}; },
+       [](const MaterialSpec& m) { return m.nairnCompat.any() ? 1.0 : 0.0; }},
+      {"Kmax", "HEMGEOSMaterial: cap on K/K0 in compression", [](MaterialSpec& m, double v) { m.Kmax = v; },
+       [](const MaterialSpec& m) { return m.Kmax; }},
       {"UJOption", "HEMGEOSMaterial: tension volumetric energy option 0, 1 or 2",
-       [](MaterialSpec& m, double v) { m.UJOption = (v == 0.0 || v == 1.0 || v == 2.0) ? static_cast<int>(v) : -1; }},
+       [](MaterialSpec& m, double v) { m.UJOption = (v == 0.0 || v == 1.0 || v == 2.0) ? static_cast<int>(v) : -1; },
+       [](const MaterialSpec& m) { return static_cast<double>(m.UJOption); }},
   };
   return props;
 }
@@ -151,6 +165,14 @@ bool setMaterialProperty(MaterialSpec& m, const std::string& key, double value) 
     return true;
   }
   return false;
+}
+
+std::optional<double> materialPropertyValue(const MaterialSpec& m, const std::string& key) {
+  const std::string k = lowerCase(key);
+  const std::string canonical = k == "s0" ? "s1" : k == "cp" ? "cv" : k;
+  for (const auto& p : materialProperties())
+    if (lowerCase(std::string(p.name)) == canonical) return p.get(m);
+  return hardeningPropertyValue(m.hardening, key);
 }
 
 std::vector<std::string> materialKeywords() {

@@ -1,5 +1,7 @@
 #include "mgd/io/provenance.hpp"
 
+#include "mgd/io/material_parser.hpp"
+
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
@@ -78,6 +80,19 @@ std::string provenanceJson(const Scene& scene, const RunReport& rep, const std::
   o << "  \"columns\": [";
   for (std::size_t i = 0; i < rep.physics.columns.size(); ++i) o << (i ? ", " : "") << jsonQuoted(rep.physics.columns[i]);
   o << "],\n";
+  if (!rep.options.sensitivities.empty()) {  // run --sensitivity: the d(column)/d(parameter) columns' parameters
+    o << "  \"sensitivities\": [";
+    for (std::size_t i = 0; i < rep.options.sensitivities.size(); ++i)
+      o << (i ? ", " : "") << jsonQuoted(rep.options.sensitivities[i]);
+    o << "],\n  \"sensitivity_values\": [";  // each parameter's value, in input units
+    for (std::size_t i = 0; i < rep.options.sensitivities.size(); ++i) {
+      const std::string& k = rep.options.sensitivities[i];
+      const auto v = iequals(k, "Temperature") ? std::optional<double>(scene.path.T0)
+                                                : materialPropertyValue(scene.material(), k);
+      o << (i ? ", " : "") << (v ? *v : 0.0);
+    }
+    o << "],\n";
+  }
   o << "  \"no_skip\": " << (rep.options.noSkip ? "true" : "false") << ",\n";
   o << "  \"physics\": [";
   for (std::size_t i = 0; i < rep.physics.decisions.size(); ++i) o << (i ? ", " : "") << jsonQuoted(rep.physics.decisions[i]);

@@ -115,6 +115,9 @@ inline void bindReferenceTemperature(HardeningLaw& law, double Tref) {
 /// Returns false if the law has no such property.
 bool setHardeningProperty(HardeningLaw& law, std::string_view key, double inputValue);
 
+/// The value of one property by (case-insensitive) name, in the input units; none if the law has no such property.
+std::optional<double> hardeningPropertyValue(const HardeningLaw& law, std::string_view key);
+
 /// The property names the law accepts (for suggestions and documentation).
 std::vector<std::string> hardeningPropertyNames(const HardeningLaw& law);
 

@@ -35,6 +35,9 @@ struct RunOptions {
   /// Elastic precursors of Shock segments computed so far (shared by runs of one material and
   /// integrator: the hugoniot command); null: none kept.
   std::shared_ptr<PrecursorCache> precursors;
+  /// Forward sensitivities (issue 13): material input keywords as in the Material block (e.g. "S1", "Ajc",
+  /// "G"), or "Temperature" (the initial temperature); empty: none.
+  std::vector<std::string> sensitivities;
 };
 
 /// Default incremental step count for a whole path when neither the path nor the CLI sets one.
@@ -72,6 +75,11 @@ struct OutputRow {
   bool shock = false;       ///< the end state of a shock segment: Us and up are set
   double Us = 0.0;          ///< shock velocity relative to the lab (material ahead at up0), m/s
   double up = 0.0;          ///< particle velocity behind the shock, m/s
+  /// d(value)/d(parameter) of this row: sensitivities[k][c] is the derivative of csvValues(row)[c]
+  /// (csvColumns() order, shock columns excluded) with respect to RunOptions::sensitivities[k], the
+  /// parameter in its Material-block input units (the same units the user writes, e.g. MPa for Ajc).
+  std::vector<std::vector<double>> sensitivities{};
+  std::vector<double> dUs{}, dup{};  ///< shock rows: d(Us)/dp, d(up)/dp per parameter (else empty)
 };
 
 /// A change of the material's regime along the path (issue 15 item 5), with its time: listed in the
@@ -109,6 +117,7 @@ struct RunResult {
   std::vector<std::string> notes;       ///< facts about the result a user must know (provenance)
   EventLog events;                      ///< yield onset, unloading, melt, shocks, segment ends
   long stepsUsed = 0;
+  std::vector<std::string> sensitivityParams;  ///< = RunOptions::sensitivities when computed
 };
 
 class Integrator {

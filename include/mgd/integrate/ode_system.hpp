@@ -106,6 +106,8 @@ class OdeSystem {
   /// taken only if every exit guard of it is on its inside (else its guard's target is tried).
   /// Returns true if the mode changed.
   bool selectMode(double t, double* y, const std::vector<EventKind>& fired = {});
+  /// Switch to mode `next`, applying its state map to y (alpha <-> xi = alpha^n; entering Melted: s = 0).
+  void enterMode(PlasticMode next, double* y);
 
   /// y' = f(t, y); returns 0, or > 0 for a recoverable failure (the integrator cuts the step).
   int rhs(double t, const double* y, double* ydot) const;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/sensitivity.hpp"
 #include "mgd/integrate/shock.hpp"
 
 namespace mgd {
@@ -23,12 +24,14 @@ struct SegmentContext {
   double tStart, tEnd;
   OutputSchedule& out;      ///< the requested output times (every(): a row per accepted step)
   RunResult& result;        ///< statistics, invariant residuals and events accumulate here
+  RunSensitivity* sens;     ///< forward sensitivities (CVODES advancers; null: none)
 };
 
 struct SegmentOutcome {
   bool ok = true;
   std::string message;  ///< on failure: where (time) and why, after the driver's "segment K (...), "
   PointState end;       ///< the state at tEnd
+  StateTangents endTangents;  ///< d(end)/dp per parameter, when SegmentContext::sens is set
 };
 
 class SegmentAdvancer {

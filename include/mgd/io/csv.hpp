@@ -18,9 +18,15 @@ std::vector<std::string> csvColumns(bool shockColumns = false);
 /// Values of one row in the order of csvColumns() (without the shock columns).
 std::vector<double> csvValues(const OutputRow& row);
 
-/// Render the whole table (all columns, or only `columns`, in the order of csvColumns()).
+/// The name of the column of d(column)/d(param): "dsxx_MPa/dAjc".
+std::string sensitivityColumn(const std::string& column, const std::string& param);
+
+/// Render the whole table (all columns, or only `columns`, in the order of csvColumns()); with
+/// sensitivityParams (RunResult::sensitivityParams) then, per parameter, d(column)/d(parameter) of
+/// every written column but t_s and segment (dUs_m_s, dup_m_s on shock rows only).
 std::string renderCsv(const std::vector<OutputRow>& rows, bool shockColumns = false,
-                      const std::vector<std::string>& columns = {});
+                      const std::vector<std::string>& columns = {},
+                      const std::vector<std::string>& sensitivityParams = {});
 
 /// Write text to path through a temporary file in the same folder and an atomic rename.
 /// Throws std::runtime_error naming the path on failure.
@@ -29,7 +35,8 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 /// renderCsv's text written straight to path (aside and renamed, as writeFileAtomically) without
 /// holding it in memory.  Returns the bytes written.  Throws std::runtime_error.
 std::size_t writeCsvAtomically(const std::string& path, const std::vector<OutputRow>& rows, bool shockColumns = false,
-                               const std::vector<std::string>& columns = {});
+                               const std::vector<std::string>& columns = {},
+                               const std::vector<std::string>& sensitivityParams = {});
 
 /// A table read from a CSV file: header names and numeric rows.
 struct CsvTable {

@@ -5,6 +5,7 @@
 // Keywords are case-insensitive; values in NairnMPM's legacy units, stored in SI.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ void validateMaterial(const MaterialSpec& m);
 /// Set a material or hardening-law property by its input keyword, value in input units (sweeps);
 /// false if the material has no such property.
 bool setMaterialProperty(MaterialSpec& m, const std::string& key, double inputValue);
+
+/// The value of a material or hardening-law property by its input keyword, in input units; none if the
+/// material has no such property (or it is unset: TaylorQuinney).
+std::optional<double> materialPropertyValue(const MaterialSpec& m, const std::string& key);
 
 /// Every keyword a material block accepts (for suggestions and documentation).
 std::vector<std::string> materialKeywords();

@@ -1,0 +1,319 @@
+#include "mgd/integrate/sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "mgd/io/csv.hpp"
+#include "mgd/io/diagnostics.hpp"
+#include "mgd/io/material_parser.hpp"
+
+namespace mgd {
+
+namespace {
+
+/// The flat layout: t, F, s, p, U, T, alpha, alphaRate, plasticStrain, phi, q, Be, pendingHeatK.
+constexpr std::size_t kFlatSize = 1 + 9 + 9 + 6 + 9 + 2 + 9 + 1;
+
+void putMat(const Mat3& m, std::vector<double>& v, std::size_t& i) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) v[i++] = m(r, c);
+}
+Mat3 getMat(const std::vector<double>& v, std::size_t& i) {
+  Mat3 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = v[i++];
+  return m;
+}
+
+/// Properties whose derivative means nothing (switches and options).
+bool isSwitch(const std::string& key) { return iequals(key, "nairnCompat") || iequals(key, "UJOption"); }
+bool isTemperature(const std::string& key) { return iequals(key, "Temperature"); }
+
+std::vector<double> difference(const std::vector<double>& a, const std::vector<double>& b, double h) {
+  std::vector<double> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) d[i] = (a[i] - b[i]) / h;
+  return d;
+}
+
+}  // namespace
+
+std::vector<double> flattenState(const PointState& s) {
+  std::vector<double> v(kFlatSize);
+  std::size_t i = 0;
+  v[i++] = s.t;
+  putMat(s.F, v, i);
+  putMat(s.s, v, i);
+  v[i++] = s.p;
+  v[i++] = s.U;
+  v[i++] = s.T;
+  v[i++] = s.alpha;
+  v[i++] = s.alphaRate;
+  v[i++] = s.phi;
+  putMat(s.plasticStrain, v, i);
+  v[i++] = s.q;
+  putMat(s.Be, v, i);
+  v[i++] = s.pendingHeatK;
+  return v;
+}
+
+PointState unflattenState(const std::vector<double>& v) {
+  PointState s;
+  std::size_t i = 0;
+  s.t = v[i++];
+  s.F = getMat(v, i);
+  s.s = getMat(v, i);
+  s.p = v[i++];
+  s.U = v[i++];
+  s.T = v[i++];
+  s.alpha = v[i++];
+  s.alphaRate = v[i++];
+  s.phi = v[i++];
+  s.plasticStrain = getMat(v, i);
+  s.q = v[i++];
+  s.Be = getMat(v, i);
+  s.pendingHeatK = v[i++];
+  return s;
+}
+
+PointState displacedState(const PointState& s, const std::vector<double>& d, double h) {
+  std::vector<double> v = flattenState(s);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] += h * d[i];
+  return unflattenState(v);
+}
+
+// ------------------------------------------------------------------ parameters
+SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std::vector<std::string>& names)
+    : names_(names) {
+  for (const std::string& name : names) {
+    if (std::count(names.begin(), names.end(), name) > 1)
+      throw InputError({}, "--sensitivity", "parameter '" + name + "' given twice");
+    std::optional<double> v;
+    if (isTemperature(name)) v = model.Tref();
+    else if (!isSwitch(name)) v = materialPropertyValue(model.spec(), name);
+    if (!v) {
+      std::vector<std::string> keys = materialKeywords();
+      keys.emplace_back("Temperature");
+      throw InputError({}, "--sensitivity",
+                       "'" + name + "' is not a numeric property of material '" + model.spec().id +
+                           "' (a Material-block keyword the material has, or Temperature)" + suggestion(name, keys));
+    }
+    value_.push_back(*v);
+    scale_.push_back(*v != 0.0 ? std::abs(*v) : 1.0);
+  }
+  for (std::size_t k = 0; k < names_.size(); ++k)
+    for (int v = 0; v < kVariants; ++v) {
+      const double p = value_[k] + step(k, static_cast<Variant>(v));
+      MaterialSpec spec = model.spec();
+      double Tref = model.Tref();
+      if (isTemperature(names_[k])) Tref = p;
+      else setMaterialProperty(spec, names_[k], p);
+      auto m = std::make_unique<MGEOSModel>(spec, Tref);
+      m->setActive(model.temperatureActive(), model.deviatoricActive(), model.reducedState());
+      models_.push_back(std::move(m));
+    }
+}
+
+double SensitivityParameters::step(std::size_t k, Variant v) const {
+  switch (v) {
+    case Plus: return kCentralStep * scale_[k];
+    case Minus: return -kCentralStep * scale_[k];
+    case Forward: return kForwardStep * scale_[k];
+    case ShockPlus: return kShockStep * scale_[k];
+    case ShockMinus: return -kShockStep * scale_[k];
+    case kVariants: break;
+  }
+  return 0.0;
+}
+
+StateTangents SensitivityParameters::initialTangents() const {
+  StateTangents d;
+  for (std::size_t k = 0; k < size(); ++k)
+    d.push_back(difference(flattenState(model(k, Plus).initialState()), flattenState(model(k, Minus).initialState()),
+                           2.0 * step(k, Plus)));
+  return d;
+}
+
+std::vector<std::vector<double>> SensitivityParameters::columnDerivatives(const OutputRow& row,
+                                                                          const StateTangents& d) const {
+  std::vector<std::vector<double>> out;
+  for (std::size_t k = 0; k < size(); ++k) {
+    const double h = step(k, Plus);
+    OutputRow a = row, b = row;
+    a.state = displacedState(row.state, d[k], h);
+    b.state = displacedState(row.state, d[k], -h);
+    std::vector<double> dc = difference(csvValues(a), csvValues(b), 2.0 * h);
+    dc.back() = 0.0;  // the segment number
+    out.push_back(std::move(dc));
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ one segment
+SegmentSensitivity::SegmentSensitivity(const SensitivityParameters& params, const PathSpec& path, std::size_t index,
+                                       const RigidRotation& rotation, const PointState& start, double tStart,
+                                       const StateTangents& startTangents, double rtol, double atol)
+    : params_(params), startTangents_(startTangents) {
+  const Mat3 R0 = rotation.R(tStart);
+  for (std::size_t k = 0; k < params.size(); ++k)
+    for (auto v : {SensitivityParameters::Plus, SensitivityParameters::Minus, SensitivityParameters::Forward}) {
+      // The plan depends on the start state (a stress target's ramp starts from sigma0, a prescribed
+      // temperature from T0): built from the start displaced along its tangent.
+      const PointState st = displacedState(start, startTangents[k], params.step(k, v));
+      Moved m;
+      m.plan = std::make_unique<SegmentPlan>(path, index, R0.transpose() * st.F, R0.transpose() * st.sigma() * R0,
+                                             st.T, tStart);
+      m.sys = std::make_unique<OdeSystem>(params.model(k, v), *m.plan, rotation);
+      m.sys->setTolerance(rtol, atol);  // the surface guards depend on it
+      moved_.push_back(std::move(m));
+    }
+}
+
+void SegmentSensitivity::enter(const OdeSystem& sys, const PointState& start, double t) {
+  s_.clear();
+  const std::size_t n = static_cast<std::size_t>(sys.size());
+  // The packed states of the start displaced along its tangents, in the mode the nominal system selected.
+  for (std::size_t k = 0; k < count(); ++k) {
+    std::vector<double> ya(n), yb(n);
+    const Moved& a = moved(k, SensitivityParameters::Plus);
+    const Moved& b = moved(k, SensitivityParameters::Minus);
+    a.sys->restoreMode(PlasticMode::Elastic);  // the mode a system is constructed in (pack's representation)
+    b.sys->restoreMode(PlasticMode::Elastic);
+    a.sys->pack(displacedState(start, startTangents_[k], params_.step(k, SensitivityParameters::Plus)), t, ya.data());
+    b.sys->pack(displacedState(start, startTangents_[k], params_.step(k, SensitivityParameters::Minus)), t, yb.data());
+    a.sys->enterMode(sys.mode(), ya.data());
+    b.sys->enterMode(sys.mode(), yb.data());
+    s_.push_back(difference(ya, yb, 2.0 * params_.step(k, SensitivityParameters::Plus)));
+  }
+  follow(sys.mode());
+}
+
+void SegmentSensitivity::follow(PlasticMode m) {
+  for (Moved& mv : moved_) mv.sys->restoreMode(m);
+}
+
+int SegmentSensitivity::rhs(double t, const double* y, const double* ydot, const std::vector<const double*>& sk,
+                            const std::vector<double*>& sdot) const {
+  const std::size_t n = s_.empty() ? 0 : s_[0].size();
+  work_.resize(n);
+  workRate_.resize(n);
+  for (std::size_t k = 0; k < count(); ++k) {
+    const double h = params_.step(k, SensitivityParameters::Forward);
+    for (std::size_t i = 0; i < n; ++i) work_[i] = y[i] + h * sk[k][i];
+    if (const int r = moved(k, SensitivityParameters::Forward).sys->rhs(t, work_.data(), workRate_.data())) return r;
+    for (std::size_t i = 0; i < n; ++i) sdot[k][i] = (workRate_[i] - ydot[i]) / h;
+  }
+  return 0;
+}
+
+void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex, double t,
+                              const std::vector<double>& yMinus, const std::vector<double>& yPlus, double duration) {
+  const PlasticMode after = sys.mode();
+  const std::size_t n = yMinus.size();
+  auto carried = [&](std::vector<double>& f) {  // the components held constant have no rate
+    std::vector<double> g(n, 0.0);
+    for (int i : active_) g[static_cast<std::size_t>(i)] = f[static_cast<std::size_t>(i)];
+    f = g;
+  };
+  std::vector<double> fMinus(n), fPlus(n);
+  sys.rhs(t, yPlus.data(), fPlus.data());
+  sys.restoreMode(before);
+  sys.rhs(t, yMinus.data(), fMinus.data());
+  carried(fMinus);
+  carried(fPlus);
+  // g_t + g_y f-: the guard's rate along the trajectory, by a central difference in time.
+  double gDot = 0.0;
+  const std::size_t nEvents = sys.eventsOf(before).size();
+  std::vector<double> ga(nEvents), gb(nEvents), ya(n), yb(n);
+  if (eventIndex >= 0) {
+    const double dt = 1e-7 * duration;
+    for (std::size_t i = 0; i < n; ++i) {
+      ya[i] = yMinus[i] + dt * fMinus[i];
+      yb[i] = yMinus[i] - dt * fMinus[i];
+    }
+    sys.roots(t + dt, ya.data(), ga.data());
+    sys.roots(t - dt, yb.data(), gb.data());
+    gDot = (ga[static_cast<std::size_t>(eventIndex)] - gb[static_cast<std::size_t>(eventIndex)]) / (2.0 * dt);
+  }
+  sys.restoreMode(after);
+  for (std::size_t k = 0; k < count(); ++k) {
+    const double h = params_.step(k, SensitivityParameters::Plus);
+    const Moved& a = moved(k, SensitivityParameters::Plus);
+    const Moved& b = moved(k, SensitivityParameters::Minus);
+    std::vector<double>& sk = s_[k];
+    double tauP = 0.0;  // dtau/dp = -(g_y s- + g_p) / (g_t + g_y f-)
+    if (eventIndex >= 0 && gDot != 0.0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        ya[i] = yMinus[i] + h * sk[i];
+        yb[i] = yMinus[i] - h * sk[i];
+      }
+      a.sys->roots(t, ya.data(), ga.data());
+      b.sys->roots(t, yb.data(), gb.data());
+      const double gS = (ga[static_cast<std::size_t>(eventIndex)] - gb[static_cast<std::size_t>(eventIndex)]) / (2.0 * h);
+      tauP = -gS / gDot;
+    }
+    // s+ = M_y (s- + f- tauP) + M_p - f+ tauP, the state map M differentiated along (s- + f- tauP, e_k).
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = sk[i] + fMinus[i] * tauP;
+      ya[i] = yMinus[i] + h * v;
+      yb[i] = yMinus[i] - h * v;
+    }
+    a.sys->enterMode(after, ya.data());
+    b.sys->enterMode(after, yb.data());
+    for (std::size_t i = 0; i < n; ++i) sk[i] = (ya[i] - yb[i]) / (2.0 * h) - fPlus[i] * tauP;
+  }
+  follow(after);
+}
+
+StateTangents SegmentSensitivity::tangents(double t, const double* y,
+                                           const std::vector<std::vector<double>>& sFull) const {
+  StateTangents d;
+  const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
+  std::vector<double> ya(n), yb(n);
+  for (std::size_t k = 0; k < count(); ++k) {
+    const double h = params_.step(k, SensitivityParameters::Plus);
+    for (std::size_t i = 0; i < n; ++i) {
+      ya[i] = y[i] + h * sFull[k][i];
+      yb[i] = y[i] - h * sFull[k][i];
+    }
+    d.push_back(difference(flattenState(moved(k, SensitivityParameters::Plus).sys->unpack(ya.data(), t)),
+                           flattenState(moved(k, SensitivityParameters::Minus).sys->unpack(yb.data(), t)), 2.0 * h));
+  }
+  return d;
+}
+
+// ------------------------------------------------------------------ shocks
+ShockSensitivity shockSensitivity(const SensitivityParameters& params, const ShockResult& nominal, const PointState& ahead,
+                                  double upAhead, const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
+                                  const ShockSolve& solve) {
+  ShockSensitivity out;
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    ShockResult r[2];
+    int j = 0;
+    for (auto v : {SensitivityParameters::ShockPlus, SensitivityParameters::ShockMinus}) {
+      const double h = params.step(k, v);
+      r[j] = solve(params.model(k, v), displacedState(ahead, aheadTangents[k], h), upAhead + h * dupAhead[k]);
+      if (!r[j].ok)
+        throw std::runtime_error("the shock with " + params.names()[k] + " moved by " + std::to_string(h) +
+                                 " failed: " + r[j].message);
+      if (r[j].split != nominal.split)
+        throw std::runtime_error("the shock with " + params.names()[k] + " moved by " + std::to_string(h) + " is " +
+                                 (r[j].split ? "split" : "one wave") + " where the nominal one is not: at the "
+                                 "overdrive point the sensitivity is not defined");
+      ++j;
+    }
+    const double h2 = 2.0 * params.step(k, SensitivityParameters::ShockPlus);
+    out.state.push_back(difference(flattenState(r[0].state), flattenState(r[1].state), h2));
+    out.dUs.push_back((r[0].Us - r[1].Us) / h2);
+    out.dup.push_back((r[0].up - r[1].up) / h2);
+    if (nominal.split) {
+      out.precursor.push_back(difference(flattenState(r[0].precursor), flattenState(r[1].precursor), h2));
+      out.dUsPrecursor.push_back((r[0].UsPrecursor - r[1].UsPrecursor) / h2);
+      out.dupPrecursor.push_back((r[0].upPrecursor - r[1].upPrecursor) / h2);
+    }
+  }
+  return out;
+}
+
+}  // namespace mgd

@@ -1,0 +1,166 @@
+// Forward sensitivities (issue 13, run --sensitivity) against central finite differences of tight runs
+// (the independent reference: two runs with the parameter moved by +-h, rtol 1e-12), on scenes that
+// exercise the pieces of the method: events with a state map (yield onset, JC's xi = alpha^n),
+// stress control (free F components as states), a shock with its Rankine-Hugoniot solve and release,
+// and the initial temperature.  tools/sensitivity_check.py runs every shipped scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "mgd/integrate/driver.hpp"
+#include "mgd/io/csv.hpp"
+#include "mgd/io/diagnostics.hpp"
+#include "mgd/io/material_parser.hpp"
+#include "mgd/sweep.hpp"
+
+namespace {
+
+const std::string kPaths = MGD_SOURCE_DIR "/paths/";
+
+mgd::RunResult runWith(const mgd::Scene& base, const std::string& param, double value, double rtol) {
+  mgd::SweepParam p;
+  p.name = param;
+  p.values = {value};
+  mgd::RunOptions opt;
+  opt.rtol = rtol;
+  opt.integratorGiven = true;
+  return mgd::runScene(mgd::applySweepMember(base, {p}, {value}), opt).result;
+}
+
+/// Largest error over the columns of d(column)/d(param), each relative to the column's largest
+/// |derivative| (columns whose derivative is zero to 1e-9 of their own scale over |p| skipped).
+double worstError(const std::string& sceneFile, const std::string& param, std::string& worstColumn) {
+  const mgd::Scene scene = mgd::loadScene(kPaths + sceneFile);
+  const double p = param == "Temperature" ? scene.path.T0 : *mgd::materialPropertyValue(scene.material(), param);
+  const double h = 1e-4 * std::abs(p);
+  const mgd::RunResult plus = runWith(scene, param, p + h, 1e-12), minus = runWith(scene, param, p - h, 1e-12);
+  mgd::RunOptions opt;
+  opt.sensitivities = {param};
+  const mgd::RunResult s = mgd::runScene(scene, opt).result;
+  EXPECT_TRUE(plus.ok && minus.ok && s.ok) << s.failure;
+  EXPECT_EQ(s.sensitivityParams, std::vector<std::string>{param});
+  EXPECT_EQ(plus.rows.size(), s.rows.size());
+  EXPECT_EQ(minus.rows.size(), s.rows.size());
+  if (plus.rows.size() != s.rows.size() || minus.rows.size() != s.rows.size()) return 1.0;
+  const auto names = mgd::csvColumns();
+  double worst = 0.0;
+  for (std::size_t c = 1; c + 1 < names.size(); ++c) {  // t_s and segment have no derivative
+    double scale = 0.0, colScale = 0.0, err = 0.0;
+    std::vector<double> fd;
+    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+      const double a = mgd::csvValues(plus.rows[i])[c], b = mgd::csvValues(minus.rows[i])[c];
+      fd.push_back((a - b) / (2.0 * h));
+      scale = std::max(scale, std::abs(fd.back()));
+      colScale = std::max(colScale, std::abs(a));
+    }
+    if (!(scale > 1e-9 * colScale / std::abs(p))) continue;
+    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+      EXPECT_EQ(s.rows[i].sensitivities.size(), 1u);
+      err = std::max(err, std::abs(s.rows[i].sensitivities[0][c] - fd[i]) / scale);
+    }
+    if (err > worst) {
+      worst = err;
+      worstColumn = names[c];
+    }
+  }
+  return worst;
+}
+
+struct Case {
+  const char* scene;
+  const char* param;
+};
+
+class SensitivityVsFiniteDifferences : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SensitivityVsFiniteDifferences, AgreeTo1e5) {
+  std::string column;
+  const double e = worstError(GetParam().scene, GetParam().param, column);
+  EXPECT_LE(e, 1e-5) << GetParam().scene << " d/d" << GetParam().param << ": worst column " << column;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, SensitivityVsFiniteDifferences,
+    ::testing::Values(Case{"copper_uniaxial_strain_1e3.path", "Ajc"},   // yield onset, xi = alpha^n
+                      Case{"copper_uniaxial_strain_1e3.path", "S1"},
+                      Case{"pmma_uniaxial_stress_1e3.path", "yield"},  // stress control
+                      Case{"copper_shock_release.path", "S1"},         // shock, release
+                      Case{"copper_thermal_cycle_free.path", "Temperature"}),
+    [](const auto& info) {
+      std::string n = std::string(info.param.scene) + "_" + info.param.param;
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+TEST(SensitivityInput, NeedsCvodeIntegrator) {
+  const mgd::Scene scene = mgd::loadScene(kPaths + "copper_uniaxial_strain_1e3.path");
+  mgd::RunOptions opt;
+  opt.sensitivities = {"S1"};
+  opt.integrator = "arkode-erk";
+  try {
+    mgd::runScene(scene, opt);
+    FAIL() << "no error";
+  } catch (const mgd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not arkode-erk"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SensitivityInput, UnknownParameterNamed) {
+  const mgd::Scene scene = mgd::loadScene(kPaths + "copper_uniaxial_strain_1e3.path");
+  mgd::RunOptions opt;
+  opt.sensitivities = {"Ajcc"};
+  try {
+    mgd::runScene(scene, opt);
+    FAIL() << "no error";
+  } catch (const mgd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'Ajcc' is not a numeric property"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'Ajc'"), std::string::npos) << e.what();
+  }
+  opt.sensitivities = {"yield"};  // a Linear law's property, not Johnson-Cook's
+  EXPECT_THROW(mgd::runScene(scene, opt), mgd::InputError);
+}
+
+TEST(SensitivityCsv, ColumnsNamedPerParameter) {
+  const mgd::Scene scene = mgd::loadScene(kPaths + "copper_uniaxial_strain_1e3.path");
+  mgd::RunOptions opt;
+  opt.sensitivities = {"Ajc", "Temperature"};
+  opt.columns = {"t_s", "sxx_MPa", "T_K"};
+  const mgd::RunReport rep = mgd::runScene(scene, opt);
+  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
+  const std::string csv = mgd::renderCsv(rep.result.rows, false, rep.physics.columns, rep.result.sensitivityParams);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t_s,sxx_MPa,T_K,dsxx_MPa/dAjc,dT_K/dAjc,dsxx_MPa/dTemperature,dT_K/dTemperature");
+  // At t = 0 (at rest, T = Temperature): dT/dTemperature = 1, every other derivative 0.
+  const auto& first = rep.result.rows.front().sensitivities;
+  EXPECT_NEAR(first[1][20], 1.0, 1e-9);
+  EXPECT_EQ(first[0][11], 0.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SensitivitySweep, SummaryHasTheFinalDerivatives) {
+  const mgd::Scene scene = mgd::loadScene(kPaths + "copper_uniaxial_strain_1e3.path");
+  mgd::SweepOptions so;
+  so.run.sensitivities = {"Ajc"};
+  so.progress = false;
+  so.jobs = 1;
+  const auto p = mgd::parseSweepParam("S1=1.35");
+  const mgd::SweepSummary sum = mgd::runSweep(scene, {p}, mgd::sweepMembers({p}, mgd::SweepSampling::Grid, 0, 1), so);
+  ASSERT_EQ(sum.rows.size(), 1u);
+  const mgd::CsvTable t = mgd::parseCsv(sum.header + "\n" + sum.rows[0] + "\n", "summary", true);
+  const int c = t.columnIndex("dsxx_MPa/dAjc");
+  ASSERT_GE(c, 0) << sum.header;
+  mgd::RunOptions opt;
+  opt.sensitivities = {"Ajc"};
+  const mgd::RunResult r = mgd::runScene(scene, opt).result;
+  EXPECT_DOUBLE_EQ(t.rows[0][static_cast<std::size_t>(c)], r.rows.back().sensitivities[0][11]);
+}
+
+}  // namespace

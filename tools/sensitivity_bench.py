@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""Cost of forward sensitivities: one run against runs with Np = 1, 2, 3 parameters (issue 13's budget:
+at most (1 + 0.6 Np) x one run). Times are the provenance's wall_s (the integration, without writing
+the CSV), the median of --repeats runs, all taken in one call, interleaved so drifts of a shared machine
+fall on every case alike.
+
+  tools/sensitivity_bench.py [--mgdriver build/mgdriver] [--repeats 7]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+SCENES = ["paths/copper_uniaxial_strain_1e3.path", "paths/copper_uniaxial_strain_1e5.path"]
+PARAMS = ["Ajc", "S1", "Temperature"]
+
+
+def wall(mg, scene, params, out):
+    cmd = [mg, "run", scene, "-o", out]
+    if params:
+        cmd += ["--sensitivity", ",".join(params)]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(out[:-4] + ".provenance.json") as f:
+        return json.load(f)["wall_s"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mgdriver", default="build/mgdriver")
+    ap.add_argument("--repeats", type=int, default=7)
+    a = ap.parse_args()
+    print("| scene | Np | median wall_s | ratio to Np = 0 | budget 1 + 0.6 Np |")
+    print("|---|---|---|---|---|")
+    worst = 0.0
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "run.csv")
+        for scene in SCENES:
+            times = {n: [] for n in range(4)}
+            for _ in range(a.repeats):
+                for n in range(4):
+                    times[n].append(wall(a.mgdriver, scene, PARAMS[:n], out))
+            base = statistics.median(times[0])
+            for n in range(4):
+                m = statistics.median(times[n])
+                ratio = m / base
+                if n:
+                    worst = max(worst, ratio / (1 + 0.6 * n))
+                print("| %s | %d | %.4f | %.2f | %.1f |" % (os.path.basename(scene), n, m, ratio, 1 + 0.6 * n))
+    print("largest ratio / budget: %.2f" % worst)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
