@@ -1,9 +1,15 @@
 #include "mgd/integrate/path_driver.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 
 namespace mgd {
+
+namespace {
+/// The moved shock solves of a sensitivity run are at most this tolerance (see drivePath).
+constexpr double kShockSensitivityRtol = 1e-12;
+}  // namespace
 
 void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& opt, SegmentAdvancer& advancer,
                RunResult& res) {
@@ -59,12 +65,16 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
       const std::size_t firstRow = res.rows.size();
       appendShockRows(res.rows, sr, k, tSegEnd);
       if (sens) {
-        // The jump's derivatives: the same solve with each parameter moved (its plan from the moved state ahead).
+        // The jump's derivatives: the same solve with each parameter moved (its plan from the moved state ahead),
+        // at most kShockSensitivityRtol: the difference of two solves divides their noise by the step.
+        RunOptions tight = opt;
+        tight.rtol = std::min(opt.rtol, kShockSensitivityRtol);
+        if (opt.atol >= 0.0) tight.atol = opt.atol * tight.rtol / opt.rtol;
         auto solve = [&](const MGEOSModel& m, const PointState& ahead, double upAhead) {
           const SegmentPlan p(path, k, R0.transpose() * ahead.F, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
           RunResult scratch;
           OutputSchedule noRows(path);
-          const SegmentContext cm{m, path, opt, rot, k, p, tSegStart, tSegEnd, noRows, scratch, nullptr};
+          const SegmentContext cm{m, path, tight, rot, k, p, tSegStart, tSegEnd, noRows, scratch, nullptr};
           return shockJump(m, p, rot, ahead, upAhead, advancer.rise(cm, ahead), nullptr);
         };
         try {

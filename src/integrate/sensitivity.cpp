@@ -119,7 +119,8 @@ double SensitivityParameters::step(std::size_t k, Variant v) const {
   switch (v) {
     case Plus: return kCentralStep * scale_[k];
     case Minus: return -kCentralStep * scale_[k];
-    case Forward: return kForwardStep * scale_[k];
+    case RatePlus: return kRateStep * scale_[k];
+    case RateMinus: return -kRateStep * scale_[k];
     case ShockPlus: return kShockStep * scale_[k];
     case ShockMinus: return -kShockStep * scale_[k];
     case kVariants: break;
@@ -157,7 +158,8 @@ SegmentSensitivity::SegmentSensitivity(const SensitivityParameters& params, cons
     : params_(params), startTangents_(startTangents) {
   const Mat3 R0 = rotation.R(tStart);
   for (std::size_t k = 0; k < params.size(); ++k)
-    for (auto v : {SensitivityParameters::Plus, SensitivityParameters::Minus, SensitivityParameters::Forward}) {
+    for (auto v : {SensitivityParameters::Plus, SensitivityParameters::Minus, SensitivityParameters::RatePlus,
+                   SensitivityParameters::RateMinus}) {
       // The plan depends on the start state (a stress target's ramp starts from sigma0, a prescribed
       // temperature from T0): built from the start displaced along its tangent.
       const PointState st = displacedState(start, startTangents[k], params.step(k, v));
@@ -193,16 +195,19 @@ void SegmentSensitivity::follow(PlasticMode m) {
   for (Moved& mv : moved_) mv.sys->restoreMode(m);
 }
 
-int SegmentSensitivity::rhs(double t, const double* y, const double* ydot, const std::vector<const double*>& sk,
+int SegmentSensitivity::rhs(double t, const double* y, const std::vector<const double*>& sk,
                             const std::vector<double*>& sdot) const {
   const std::size_t n = s_.empty() ? 0 : s_[0].size();
   work_.resize(n);
   workRate_.resize(n);
+  workMinus_.resize(n);
   for (std::size_t k = 0; k < count(); ++k) {
-    const double h = params_.step(k, SensitivityParameters::Forward);
+    const double h = params_.step(k, SensitivityParameters::RatePlus);
     for (std::size_t i = 0; i < n; ++i) work_[i] = y[i] + h * sk[k][i];
-    if (const int r = moved(k, SensitivityParameters::Forward).sys->rhs(t, work_.data(), workRate_.data())) return r;
-    for (std::size_t i = 0; i < n; ++i) sdot[k][i] = (workRate_[i] - ydot[i]) / h;
+    if (const int r = moved(k, SensitivityParameters::RatePlus).sys->rhs(t, work_.data(), workRate_.data())) return r;
+    for (std::size_t i = 0; i < n; ++i) work_[i] = y[i] - h * sk[k][i];
+    if (const int r = moved(k, SensitivityParameters::RateMinus).sys->rhs(t, work_.data(), workMinus_.data())) return r;
+    for (std::size_t i = 0; i < n; ++i) sdot[k][i] = (workRate_[i] - workMinus_[i]) / (2.0 * h);
   }
   return 0;
 }

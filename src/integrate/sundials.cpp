@@ -29,6 +29,7 @@ constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
 constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
+constexpr double kSensitivityRtolFloor = 1e-9;   ///< the sensitivities' error test: see initSensitivities
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -67,18 +68,15 @@ struct Problem {
       for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
     return full;
   }
-  int sensRhs(double t, const double* z, const double* zd, const std::vector<const double*>& zs,
-              const std::vector<double*>& zsd) const {
+  int sensRhs(double t, const double* z, const std::vector<const double*>& zs, const std::vector<double*>& zsd) const {
     expand(z);
-    std::vector<double> ydFull(y.size(), 0.0);
-    for (std::size_t i = 0; i < active.size(); ++i) ydFull[static_cast<std::size_t>(active[i])] = zd[i];
     const auto full = expandSens(zs);
     std::vector<const double*> in;
     for (const auto& v : full) in.push_back(v.data());
     std::vector<std::vector<double>> outFull(full.size(), std::vector<double>(y.size(), 0.0));
     std::vector<double*> out;
     for (auto& v : outFull) out.push_back(v.data());
-    const int r = sens->rhs(t, y.data(), ydFull.data(), in, out);
+    const int r = sens->rhs(t, y.data(), in, out);
     for (std::size_t k = 0; k < outFull.size(); ++k) compress(outFull[k], zsd[k]);
     return r;
   }
@@ -87,14 +85,14 @@ struct Problem {
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
-int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector yd, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
+int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
   std::vector<const double*> in;
   std::vector<double*> out;
   for (int k = 0; k < ns; ++k) {
     in.push_back(N_VGetArrayPointer(yS[k]));
     out.push_back(N_VGetArrayPointer(ySd[k]));
   }
-  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd), in, out);
+  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), in, out);
 }
 int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
   auto* pb = static_cast<Problem*>(ud);
@@ -110,7 +108,7 @@ void quietArkode(int, const char*, const char*, char*, void*) {}
 class OdeSolver {
  public:
   OdeSolver(OdeMethod method, Problem& pb, double t0, double rtol, double atol)
-      : method_(method), sys_(pb.sys), pb_(pb), n_(pb.n()) {
+      : method_(method), sys_(pb.sys), pb_(pb), n_(pb.n()), rtol_(rtol) {
     SUNContext_Create(nullptr, &ctx_);
     y_ = N_VNew_Serial(n_, ctx_);
     abstol_ = N_VNew_Serial(n_, ctx_);
@@ -204,7 +202,17 @@ class OdeSolver {
     yS_ = N_VCloneVectorArray(ns_, y_);
     loadSens();
     CVodeSensInit(mem_, ns_, CV_STAGGERED, sensRhsFn, yS_);
-    CVodeSensEEtolerances(mem_);
+    // The error test of s_k: the state's tolerances, at most kSensitivityRtolFloor tight (the difference
+    // quotient of the right-hand side is good to ~1e-10 of it: a tighter test would chase its noise), the
+    // absolute ones divided by the parameter's scale.
+    const double rtolS = std::max(rtol_, kSensitivityRtolFloor);
+    std::vector<N_Vector> atolS;
+    for (int k = 0; k < ns_; ++k) {
+      atolS.push_back(N_VClone(abstol_));
+      N_VScale(rtolS / (rtol_ * pbar[static_cast<std::size_t>(k)]), abstol_, atolS.back());
+    }
+    CVodeSensSVtolerances(mem_, rtolS, atolS.data());
+    for (N_Vector v : atolS) N_VDestroy(v);
     CVodeSetSensErrCon(mem_, SUNTRUE);
     pbar_ = std::move(pbar);
     CVodeSetSensParams(mem_, nullptr, pbar_.data(), nullptr);
@@ -376,6 +384,7 @@ class OdeSolver {
   OdeSystem& sys_;
   Problem& pb_;
   int n_;
+  double rtol_;
   int ns_ = 0;
   N_Vector* yS_ = nullptr;
   N_Vector* dkyS_ = nullptr;

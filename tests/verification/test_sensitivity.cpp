@@ -88,8 +88,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"pmma_uniaxial_stress_1e3.path", "yield"},  // stress control
                       Case{"copper_shock_release.path", "S1"},         // shock, release
                       Case{"copper_thermal_cycle_free.path", "Temperature"}),
-    [](const auto& info) {
-      std::string n = std::string(info.param.scene) + "_" + info.param.param;
+    [](const auto& tp) {
+      std::string n = std::string(tp.param.scene) + "_" + tp.param.param;
       for (char& ch : n)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n;

@@ -36,13 +36,14 @@ using StateTangents = std::vector<std::vector<double>>;
 /// The parameters of a sensitivity run and the models with each one moved.
 class SensitivityParameters {
  public:
-  /// Relative steps: central differences of maps, the forward difference of the right-hand side, and
-  /// central differences of a shock's solve (an iteration over integrated rises: a larger step so the
-  /// difference stands above the solve's tolerance).
+  /// Relative steps of the central differences: of maps (the packed state, unpack, csvValues, the
+  /// state maps at events), of the right-hand side (larger: its rounding noise, eps |f| / h, must stay
+  /// well below the sensitivities' error test), and of a shock's solve (an iteration over integrated
+  /// rises: the difference must stand above the solve's tolerance).
   static constexpr double kCentralStep = 1e-6;
-  static constexpr double kForwardStep = 1e-8;
+  static constexpr double kRateStep = 1e-5;
   static constexpr double kShockStep = 1e-4;
-  enum Variant { Plus, Minus, Forward, ShockPlus, ShockMinus, kVariants };
+  enum Variant { Plus, Minus, RatePlus, RateMinus, ShockPlus, ShockMinus, kVariants };
 
   /// Throws InputError("--sensitivity", ...) for a name that is no numeric property of the material.
   SensitivityParameters(const MGEOSModel& model, const std::vector<std::string>& names);
@@ -95,9 +96,8 @@ class SegmentSensitivity {
   /// The components the integrator carries (the others keep their values and sensitivities).
   void setActive(const std::vector<int>& active) { active_ = active; }
   std::vector<std::vector<double>>& s() { return s_; }
-  /// s_k' for every k at (t, y) with the nominal rates ydot (full vectors); 0, or > 0 on failure.
-  int rhs(double t, const double* y, const double* ydot, const std::vector<const double*>& sk,
-          const std::vector<double*>& sdot) const;
+  /// s_k' for every k at (t, y) (full vectors); 0, or > 0 on failure.
+  int rhs(double t, const double* y, const std::vector<const double*>& sk, const std::vector<double*>& sdot) const;
   /// The moved systems follow the nominal mode (after a restart in a given mode).
   void follow(PlasticMode m);
   /// The nominal system went from mode `before` to its present mode at t: yMinus before the state map,
@@ -114,14 +114,15 @@ class SegmentSensitivity {
     std::unique_ptr<OdeSystem> sys;
   };
   const Moved& moved(std::size_t k, SensitivityParameters::Variant v) const {
-    return moved_[k * 3 + static_cast<std::size_t>(v)];
+    return moved_[k * kMoved + static_cast<std::size_t>(v)];
   }
   const SensitivityParameters& params_;
   StateTangents startTangents_;
-  std::vector<Moved> moved_;  ///< Plus, Minus, Forward per parameter
+  static constexpr std::size_t kMoved = 4;  ///< Plus, Minus, RatePlus, RateMinus per parameter
+  std::vector<Moved> moved_;
   std::vector<std::vector<double>> s_;
   std::vector<int> active_;
-  mutable std::vector<double> work_, workRate_;
+  mutable std::vector<double> work_, workRate_, workMinus_;
 };
 
 }  // namespace mgd
