@@ -8,8 +8,10 @@ yield, else G; the initial Temperature), the tool runs
   * mgdriver sweep SCENE --param P=p-2h,p-h,p+h,p+2h --rtol 1e-12 --each DIR   (h = 1e-4 |p|)
 
 and compares every d(column)/dP with the central difference D1 = (f(p+h) - f(p-h))/2h row by row. The
-error of a column is max|S - D1| / max|D1| over the rows (columns whose derivative is zero to 1e-9 of the
-column's own scale over |p| are skipped); the scene's figure is the largest over the columns. The
+error of a column is max|S - D1| / max|D1| over the rows (the stress columns share one scale, the largest
+max|D1| among them; columns whose derivative is zero to 1e-9 of the column's own scale over |p| are
+skipped, and so are those the differences do not resolve: Richardson's estimate above 1e-2 of the
+scale, a derivative that is zero but for the runs' noise); the scene's figure is the largest over the columns. The
 difference's own error is estimated by Richardson: |D1 - (4 D1 - D2)/3| with D2 the 2h difference, in the
 same measure. Prints a table (markdown with --markdown) and exits 1 if a smooth case exceeds --limit.
 
@@ -62,8 +64,19 @@ def fd_runs(mg, scene, param, value, h, folder):
     return [read_csv(os.path.join(folder, "member_%06d.csv" % i))[1] for i in range(4)], ""
 
 
+STRESSES = ["sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa", "sxy_MPa", "p_MPa", "seq_MPa"]
+
+
+def central(fd, col, h, k):
+    return [(b - a) / (2 * k * h) for a, b in zip(fd[2 - k][col], fd[1 + k][col])]
+
+
 def compare(sens_cols, fd, param, value, h):
     worst, worst_col, rich = 0.0, "", 0.0
+    # The stress columns share one scale, the largest |derivative| of any of them (as --estimate-error's
+    # stress scale): a stress held at its target has a derivative that is zero but for noise.
+    stress_scale = max(max((abs(x) for x in central(fd, c, h, 1) if not math.isnan(x)), default=0.0)
+                       for c in STRESSES if c in fd[0])
     for name, s in sens_cols.items():
         if not name.startswith("d") or not name.endswith("/d" + param):
             continue
@@ -76,12 +89,14 @@ def compare(sens_cols, fd, param, value, h):
         finite = [i for i in range(len(d1)) if not math.isnan(d1[i]) and not math.isnan(s[i])]
         if not finite:
             continue
-        scale = max(abs(d1[i]) for i in finite)
+        scale = stress_scale if col in STRESSES else max(abs(d1[i]) for i in finite)
         colscale = max(abs(fd[1][col][i]) for i in finite)
         if scale <= 1e-9 * colscale / max(abs(value), 1e-300) or scale == 0.0:
             continue
         err = max(abs(s[i] - d1[i]) for i in finite) / scale
         r = max(abs(d1[i] - (4 * d1[i] - d2[i]) / 3) for i in finite) / scale
+        if r > 1e-2:  # the difference does not resolve this derivative (zero but for the runs' noise)
+            continue
         rich = max(rich, r)
         if err > worst:
             worst, worst_col = err, col

@@ -89,9 +89,11 @@ SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std:
   for (const std::string& name : names) {
     if (std::count(names.begin(), names.end(), name) > 1)
       throw InputError({}, "--sensitivity", "parameter '" + name + "' given twice");
+    if (isSwitch(name))
+      throw InputError({}, "--sensitivity", "'" + name + "' is a switch of the material, not a numeric parameter");
     std::optional<double> v;
     if (isTemperature(name)) v = model.Tref();
-    else if (!isSwitch(name)) v = materialPropertyValue(model.spec(), name);
+    else v = materialPropertyValue(model.spec(), name);
     if (!v) {
       std::vector<std::string> keys = materialKeywords();
       keys.emplace_back("Temperature");

@@ -29,7 +29,7 @@ constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
 constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
-constexpr double kSensitivityRtolFloor = 1e-9;   ///< the sensitivities' error test: see initSensitivities
+constexpr double kSensitivityRtolFloor = 1e-8;   ///< the sensitivities' error test: see initSensitivities
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -196,16 +196,16 @@ class OdeSolver {
 
   /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
   /// absolute tolerances the state's divided by pbar_k (the parameters' scales).
-  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar) {
+  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar, double rtolFloor) {
     pb_.sens = &sens;
     ns_ = static_cast<int>(sens.count());
     yS_ = N_VCloneVectorArray(ns_, y_);
     loadSens();
     CVodeSensInit(mem_, ns_, CV_STAGGERED, sensRhsFn, yS_);
-    // The error test of s_k: the state's tolerances, at most kSensitivityRtolFloor tight (the difference
-    // quotient of the right-hand side is good to ~1e-10 of it: a tighter test would chase its noise), the
-    // absolute ones divided by the parameter's scale.
-    const double rtolS = std::max(rtol_, kSensitivityRtolFloor);
+    // The error test of s_k: the state's tolerances, at most rtolFloor tight (the difference quotient of
+    // the right-hand side carries rounding noise, amplified by the stiff surface relaxation: a tighter test
+    // would chase it), the absolute ones divided by the parameter's scale.
+    const double rtolS = std::max(rtol_, rtolFloor);
     std::vector<N_Vector> atolS;
     for (int k = 0; k < ns_; ++k) {
       atolS.push_back(N_VClone(abstol_));
@@ -437,7 +437,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
   if (sens) {
     sens->setActive(pb.active);
-    solver.initSensitivities(*sens, sens->scales());
+    solver.initSensitivities(*sens, sens->scales(), kSensitivityRtolFloor);
   }
   // The tangents of the state at t (sens only), and a row emitted with them.
   auto tangentsAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {

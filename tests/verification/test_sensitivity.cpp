@@ -2,7 +2,7 @@
 // (the independent reference: two runs with the parameter moved by +-h, rtol 1e-12), on scenes that
 // exercise the pieces of the method: events with a state map (yield onset, JC's xi = alpha^n),
 // stress control (free F components as states), a shock with its Rankine-Hugoniot solve and release,
-// and the initial temperature.  tools/sensitivity_check.py runs every shipped scene.
+// and the initial temperature (through the initial state and the law).  tools/sensitivity_check.py runs every shipped scene.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,7 +30,9 @@ mgd::RunResult runWith(const mgd::Scene& base, const std::string& param, double 
 }
 
 /// Largest error over the columns of d(column)/d(param), each relative to the column's largest
-/// |derivative| (columns whose derivative is zero to 1e-9 of their own scale over |p| skipped).
+/// |derivative| (the stress columns sxx..seq share the largest of theirs: a stress held at its target has a
+/// derivative that is zero but for noise; columns whose derivative is zero to 1e-9 of their own scale over
+/// |p| skipped).
 double worstError(const std::string& sceneFile, const std::string& param, std::string& worstColumn) {
   const mgd::Scene scene = mgd::loadScene(kPaths + sceneFile);
   const double p = param == "Temperature" ? scene.path.T0 : *mgd::materialPropertyValue(scene.material(), param);
@@ -45,17 +47,28 @@ double worstError(const std::string& sceneFile, const std::string& param, std::s
   EXPECT_EQ(minus.rows.size(), s.rows.size());
   if (plus.rows.size() != s.rows.size() || minus.rows.size() != s.rows.size()) return 1.0;
   const auto names = mgd::csvColumns();
+  constexpr std::size_t kFirstStress = 11, kLastStress = 18;  // sxx_MPa .. seq_MPa
+  auto fdOf = [&](std::size_t c) {
+    std::vector<double> fd;
+    for (std::size_t i = 0; i < s.rows.size(); ++i)
+      fd.push_back((mgd::csvValues(plus.rows[i])[c] - mgd::csvValues(minus.rows[i])[c]) / (2.0 * h));
+    return fd;
+  };
+  auto maxAbs = [](const std::vector<double>& v) {
+    double m = 0.0;
+    for (double x : v) m = std::max(m, std::abs(x));
+    return m;
+  };
+  double stressScale = 0.0;
+  for (std::size_t c = kFirstStress; c <= kLastStress; ++c) stressScale = std::max(stressScale, maxAbs(fdOf(c)));
   double worst = 0.0;
   for (std::size_t c = 1; c + 1 < names.size(); ++c) {  // t_s and segment have no derivative
-    double scale = 0.0, colScale = 0.0, err = 0.0;
-    std::vector<double> fd;
-    for (std::size_t i = 0; i < s.rows.size(); ++i) {
-      const double a = mgd::csvValues(plus.rows[i])[c], b = mgd::csvValues(minus.rows[i])[c];
-      fd.push_back((a - b) / (2.0 * h));
-      scale = std::max(scale, std::abs(fd.back()));
-      colScale = std::max(colScale, std::abs(a));
-    }
-    if (!(scale > 1e-9 * colScale / std::abs(p))) continue;
+    const std::vector<double> fd = fdOf(c);
+    double colScale = 0.0, err = 0.0;
+    for (const auto& r : plus.rows) colScale = std::max(colScale, std::abs(mgd::csvValues(r)[c]));
+    const double own = maxAbs(fd);
+    if (!(own > 1e-9 * colScale / std::abs(p))) continue;
+    const double scale = c >= kFirstStress && c <= kLastStress ? stressScale : own;
     for (std::size_t i = 0; i < s.rows.size(); ++i) {
       EXPECT_EQ(s.rows[i].sensitivities.size(), 1u);
       err = std::max(err, std::abs(s.rows[i].sensitivities[0][c] - fd[i]) / scale);
@@ -87,7 +100,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"copper_uniaxial_strain_1e3.path", "S1"},
                       Case{"pmma_uniaxial_stress_1e3.path", "yield"},  // stress control
                       Case{"copper_shock_release.path", "S1"},         // shock, release
-                      Case{"copper_thermal_cycle_free.path", "Temperature"}),
+                      Case{"copper_uniaxial_strain_1e3.path", "Temperature"}),
     [](const auto& tp) {
       std::string n = std::string(tp.param.scene) + "_" + tp.param.param;
       for (char& ch : n)
