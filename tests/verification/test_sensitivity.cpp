@@ -1,5 +1,5 @@
 // Forward sensitivities (issue 13, run --sensitivity) against central finite differences of tight runs
-// (the independent reference: two runs with the parameter moved by +-h, rtol 1e-12), on scenes that
+// (the independent reference: two runs with the parameter moved by +-h = 1e-4 p, rtol 1e-12 or 1e-11), on scenes that
 // exercise the pieces of the method: events with a state map (yield onset, JC's xi = alpha^n),
 // stress control (free F components as states), a shock with its Rankine-Hugoniot solve and release,
 // and the initial temperature (through the initial state and the law).  tools/sensitivity_check.py runs every shipped scene.
@@ -33,11 +33,11 @@ mgd::RunResult runWith(const mgd::Scene& base, const std::string& param, double 
 /// |derivative| (the stress columns sxx..seq share the largest of theirs: a stress held at its target has a
 /// derivative that is zero but for noise; columns whose derivative is zero to 1e-9 of their own scale over
 /// |p| skipped).
-double worstError(const std::string& sceneFile, const std::string& param, std::string& worstColumn) {
+double worstError(const std::string& sceneFile, const std::string& param, double fdRtol, std::string& worstColumn) {
   const mgd::Scene scene = mgd::loadScene(kPaths + sceneFile);
   const double p = param == "Temperature" ? scene.path.T0 : *mgd::materialPropertyValue(scene.material(), param);
   const double h = 1e-4 * std::abs(p);
-  const mgd::RunResult plus = runWith(scene, param, p + h, 1e-12), minus = runWith(scene, param, p - h, 1e-12);
+  const mgd::RunResult plus = runWith(scene, param, p + h, fdRtol), minus = runWith(scene, param, p - h, fdRtol);
   mgd::RunOptions opt;
   opt.sensitivities = {param};
   const mgd::RunResult s = mgd::runScene(scene, opt).result;
@@ -84,23 +84,24 @@ double worstError(const std::string& sceneFile, const std::string& param, std::s
 struct Case {
   const char* scene;
   const char* param;
+  double fdRtol;  ///< of the difference's runs: its noise is about fdRtol / 1e-4 of a column's scale
 };
 
 class SensitivityVsFiniteDifferences : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SensitivityVsFiniteDifferences, AgreeTo1e5) {
   std::string column;
-  const double e = worstError(GetParam().scene, GetParam().param, column);
+  const double e = worstError(GetParam().scene, GetParam().param, GetParam().fdRtol, column);
   EXPECT_LE(e, 1e-5) << GetParam().scene << " d/d" << GetParam().param << ": worst column " << column;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, SensitivityVsFiniteDifferences,
-    ::testing::Values(Case{"copper_uniaxial_strain_1e3.path", "Ajc"},   // yield onset, xi = alpha^n
-                      Case{"copper_uniaxial_strain_1e3.path", "S1"},
-                      Case{"pmma_uniaxial_stress_1e3.path", "yield"},  // stress control
-                      Case{"copper_shock_release.path", "S1"},         // shock, release
-                      Case{"copper_uniaxial_strain_1e3.path", "Temperature"}),
+    ::testing::Values(Case{"copper_uniaxial_strain_1e3.path", "Ajc", 1e-12},   // yield onset, xi = alpha^n
+                      Case{"copper_uniaxial_strain_1e3.path", "S1", 1e-12},
+                      Case{"pmma_uniaxial_stress_1e3.path", "yield", 1e-12},  // stress control
+                      Case{"copper_shock_release.path", "S1", 1e-11},         // shock, release (1e-12: 4x the time)
+                      Case{"copper_uniaxial_strain_1e3.path", "Temperature", 1e-12}),
     [](const auto& tp) {
       std::string n = std::string(tp.param.scene) + "_" + tp.param.param;
       for (char& ch : n)
@@ -172,7 +173,7 @@ TEST(SensitivitySweep, SummaryHasTheFinalDerivatives) {
   ASSERT_GE(c, 0) << sum.header;
   mgd::RunOptions opt;
   opt.sensitivities = {"Ajc"};
-  const mgd::RunResult r = mgd::runScene(scene, opt).result;
+  const mgd::RunResult r = mgd::runScene(mgd::applySweepMember(scene, {p}, {1.35}), opt).result;  // the member's scene
   EXPECT_DOUBLE_EQ(t.rows[0][static_cast<std::size_t>(c)], r.rows.back().sensitivities[0][11]);
 }
 
