@@ -520,6 +520,7 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
 #endif
   const mgd::Scene scene = mgd::loadScene(c.pathFile);
   if (rank == 0) printWarnings(scene);
+  mgd::checkSensitivities(scene, run);  // once, before any member
   const bool lhs = c.sample == "lhs";
   if (!lhs && c.sample != "grid")
     throw mgd::InputError({}, "--sample", "expected grid or lhs, got '" + c.sample + "'");

@@ -25,6 +25,14 @@ void EventLog::observe(double t, std::size_t seg, bool flowing, bool melted) {
   flowing_ = flowing;
 }
 
+void checkSensitivities(const Scene& scene, const RunOptions& options) {
+  if (options.sensitivities.empty()) return;
+  const std::string integrator = scene.material().nairnCompat.any() ? "incremental" : options.integrator;
+  if (integrator != "cvode-bdf" && integrator != "cvode-adams")
+    throw InputError({}, "", "--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not " + integrator);
+  (void)SensitivityParameters(MGEOSModel(scene.material(), scene.path.T0), options.sensitivities);
+}
+
 RunReport runScene(const Scene& scene, const RunOptions& given) {
   RunOptions options = given;
   std::string compatNote;
@@ -41,11 +49,8 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
   if (!integ)
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
                                              suggestion(options.integrator, integratorNames()));
-  if (!options.sensitivities.empty() && options.integrator != "cvode-bdf" && options.integrator != "cvode-adams")
-    throw InputError({}, "",
-                     "--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not " + options.integrator);
+  checkSensitivities(scene, options);
   MGEOSModel model(scene.material(), scene.path.T0);
-  if (!options.sensitivities.empty()) (void)SensitivityParameters(model, options.sensitivities);  // the names, before the run
   // Shocks from the same state (a Hugoniot made of Reset and Shock segments) share their elastic precursor.
   if (!options.precursors) options.precursors = std::make_shared<PrecursorCache>();
   RunReport rep;

@@ -112,5 +112,19 @@ s0=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "seq_MPa") c = i } N
 s1=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "seq_MPa") c = i } NR == 3 { print $c }' each.csv)
 awk -v a="$s0" -v b="$s1" 'BEGIN { exit !(a < b) }'; check "sweep: lower yield, lower final seq" 0 $?
 
+# --sensitivity (issue 13): the derivative columns after the normal ones; bad names and integrators are usage errors.
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity yield,Temperature --columns t_s,sxx_MPa -o sens.csv >out.txt 2>&1
+check "run --sensitivity" 0 $?
+[ "$(head -1 sens.csv)" = "t_s,sxx_MPa,dsxx_MPa/dyield,dsxx_MPa/dTemperature" ]; check "run --sensitivity header" 0 $?
+grep -q '"sensitivities": \["yield", "Temperature"\]' sens.provenance.json; check "run --sensitivity provenance" 0 $?
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity Ajc -o bad.csv >out.txt 2>&1
+check "run --sensitivity not in the material" 2 $? "'Ajc' is not a numeric property" out.txt
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity yield --integrator arkode-dirk -o bad.csv >out.txt 2>&1
+check "run --sensitivity with ARKODE" 2 $? "needs a CVODE integrator" out.txt
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yieldd --jobs 1 -o bad.csv >out.txt 2>&1
+check "sweep --sensitivity bad name" 2 $? "did you mean 'yield'" out.txt
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yield --jobs 1 -o ssum.csv >out.txt 2>&1
+check "sweep --sensitivity" 0 $? "dsxx_MPa/dyield" ssum.csv
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]
