@@ -30,7 +30,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(SUNDIALS REQUIRED COMPONENTS cvode arkode nvecserial)
+find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode nvecserial)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -63,6 +63,7 @@ set(MGD_CORE_SOURCES
   src/integrate/shock.cpp
   src/integrate/ode_system.cpp
   src/integrate/sundials.cpp
+  src/integrate/sensitivity.cpp
   src/integrate/path_driver.cpp
 )
 set(MGD_IO_SOURCES
@@ -92,7 +93,7 @@ foreach(layer core io run apps)
   list(TRANSFORM MGD_${LAYER}_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
   add_library(mgd_${layer} OBJECT ${MGD_${LAYER}_SOURCES})
   target_include_directories(mgd_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(mgd_${layer} PRIVATE Eigen3::Eigen Threads::Threads SUNDIALS::cvode SUNDIALS::arkode
+  target_link_libraries(mgd_${layer} PRIVATE Eigen3::Eigen Threads::Threads SUNDIALS::cvodes SUNDIALS::arkode
                         SUNDIALS::nvecserial)
   target_compile_options(mgd_${layer} PRIVATE ${MGD_WARNINGS})
   set_target_properties(mgd_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -103,7 +104,7 @@ add_library(mgdriver::mgd ALIAS mgd)
 target_include_directories(mgd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mgd PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
+target_link_libraries(mgd PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
 set_target_properties(mgd PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME mgdriver)
 
 # ---------------------------------------------------------------- calibration (mgdriver fit, issue 13)

@@ -16,6 +16,7 @@ add_executable(mgd_tests
   unit/test_sweep.cpp
   unit/test_fuzz_regressions.cpp
   verification/test_sundials.cpp
+  verification/test_sensitivity.cpp
   verification/test_objectivity.cpp
   verification/test_laws_integrators.cpp
   verification/test_tolerance.cpp
@@ -37,7 +38,7 @@ gtest_discover_tests(mgd_tests DISCOVERY_TIMEOUT 60)
 add_library(mgd_testlaw STATIC ${MGD_CORE_SOURCES} ${MGD_IO_SOURCES} ${MGD_RUN_SOURCES})
 target_include_directories(mgd_testlaw PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_compile_definitions(mgd_testlaw PUBLIC MGD_TEST_LAW PRIVATE MGD_VERSION="${PROJECT_VERSION}")
-target_link_libraries(mgd_testlaw PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial)
+target_link_libraries(mgd_testlaw PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_options(mgd_testlaw PRIVATE ${MGD_WARNINGS})
 add_executable(mgd_testlaw_tests unit/test_law_slopes.cpp verification/test_law_every_integrator.cpp)
 target_link_libraries(mgd_testlaw_tests PRIVATE mgd_testlaw GTest::gtest_main)
@@ -49,7 +50,7 @@ gtest_discover_tests(mgd_testlaw_tests DISCOVERY_TIMEOUT 60)
 # alone (a core that called into io, run or apps would leave undefined symbols).
 add_test(NAME layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
 add_executable(mgd_core_only layers/core_only.cpp $<TARGET_OBJECTS:mgd_core>)
-target_link_libraries(mgd_core_only PRIVATE Eigen3::Eigen Threads::Threads SUNDIALS::cvode SUNDIALS::arkode
+target_link_libraries(mgd_core_only PRIVATE Eigen3::Eigen Threads::Threads SUNDIALS::cvodes SUNDIALS::arkode
                       SUNDIALS::nvecserial)
 target_include_directories(mgd_core_only PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(mgd_core_only PRIVATE ${MGD_WARNINGS})

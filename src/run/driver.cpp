@@ -2,12 +2,36 @@
 
 #include <chrono>
 
+#include "mgd/integrate/sensitivity.hpp"
 #include "mgd/integrate/shock.hpp"
+#include "mgd/io/csv.hpp"
+#include "mgd/io/material_parser.hpp"
 
 namespace mgd {
 
+namespace {
+/// The sensitivities' view of the material parser's property table and the CSV's columns.
+std::shared_ptr<const SensitivityHooks> sensitivityHooks() {
+  static const auto hooks = std::make_shared<const SensitivityHooks>(SensitivityHooks{
+      [](const MaterialSpec& m, const std::string& key) { return materialPropertyValue(m, key); },
+      [](MaterialSpec& m, const std::string& key, double v) { setMaterialProperty(m, key, v); },
+      materialKeywords(),
+      [](const OutputRow& row) { return csvValues(row); }});
+  return hooks;
+}
+}  // namespace
+
+void checkSensitivities(const Scene& scene, const RunOptions& options) {
+  if (options.sensitivities.empty()) return;
+  const std::string integrator = scene.material().nairnCompat.any() ? "incremental" : options.integrator;
+  if (integrator != "cvode-bdf" && integrator != "cvode-adams")
+    throw InputError({}, "", "--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not " + integrator);
+  (void)SensitivityParameters(MGEOSModel(scene.material(), scene.path.T0), options.sensitivities, sensitivityHooks());
+}
+
 RunReport runScene(const Scene& scene, const RunOptions& given) {
   RunOptions options = given;
+  if (!options.sensitivities.empty() && !options.sensitivityHooks) options.sensitivityHooks = sensitivityHooks();
   std::string compatNote;
   if (scene.material().nairnCompat.any() && options.integrator != "incremental") {
     // NairnMPM's conventions are those of its discrete update: only `incremental` reproduces them.
@@ -22,6 +46,7 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
   if (!integ)
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
                                              suggestion(options.integrator, integratorNames()));
+  checkSensitivities(scene, options);
   MGEOSModel model(scene.material(), scene.path.T0);
   // Shocks from the same state (a Hugoniot made of Reset and Shock segments) share their elastic precursor.
   if (!options.precursors) options.precursors = std::make_shared<PrecursorCache>();

@@ -22,6 +22,7 @@ inline constexpr double kDefaultRtol = 1e-10;
 inline constexpr double kAtolPerRtol = 1e-3;
 
 class PrecursorCache;
+struct SensitivityHooks;
 
 struct RunOptions {
   std::string integrator = kDefaultIntegrator;
@@ -38,6 +39,9 @@ struct RunOptions {
   /// Forward sensitivities (issue 13): material input keywords as in the Material block (e.g. "S1", "Ajc",
   /// "G"), or "Temperature" (the initial temperature); empty: none.
   std::vector<std::string> sensitivities;
+  /// What the sensitivities need from the layers above the core (material properties by keyword, a
+  /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.
+  std::shared_ptr<const SensitivityHooks> sensitivityHooks;
 };
 
 /// Default incremental step count for a whole path when neither the path nor the CLI sets one.
