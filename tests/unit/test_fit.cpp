@@ -268,7 +268,11 @@ void compareJacobianSources(const std::string& fitFile) {
     std::printf("%s: fd %.12g +- %.6g, sensitivity %.12g +- %.6g\n", spec.params[j].name.c_str(), fd.values[j],
                 fd.stdErrors[j], se.values[j], se.stdErrors[j]);
     EXPECT_NEAR(se.values[j], fd.values[j], 1e-6 * std::abs(fd.values[j]) + 0.1 * fd.stdErrors[j]);
-    EXPECT_NEAR(se.stdErrors[j], fd.stdErrors[j], 1e-3 * fd.stdErrors[j]);
+    // The Jacobian's part of the standard error, sqrt(diag (J^T J)^-1) = stdError / s: s itself is the
+    // residual's rms, and where the data are the model's own converged run (the first case) the residual is
+    // integration noise, whose rms differs by ~1 % between two optima 1e-11 apart.
+    EXPECT_NEAR(se.stdErrors[j] / std::sqrt(se.s2), fd.stdErrors[j] / std::sqrt(fd.s2),
+                1e-3 * fd.stdErrors[j] / std::sqrt(fd.s2));
   }
 }
 
