@@ -73,7 +73,9 @@ std::string nearestWord(std::string_view word, const std::vector<std::string>& c
 
 std::string suggestion(std::string_view word, const std::vector<std::string>& candidates) {
   const std::string near = nearestWord(word, candidates);
-  return near.empty() ? std::string{} : " (did you mean '" + near + "'?)";
+  // The word itself among the candidates (a keyword of another hardening law): no other word to offer.
+  if (near.empty() || near == word) return {};
+  return " (did you mean '" + near + "'?)";
 }
 
 }  // namespace mgd

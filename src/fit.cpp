@@ -74,6 +74,20 @@ std::pair<std::string, std::string> keyValue(const std::string& t) {
   return {lower(t.substr(0, e)), t.substr(e + 1)};
 }
 
+/// Run `read` (the files a Dataset line names); an error in them is reported at that line too, so a missing
+/// or empty file, or an error inside it, names the fit file's line as well as the file's own.
+template <class Read>
+void fromDatasetLine(const Command& cmd, Read read) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    if (e.where().file == cmd.loc.file) throw;  // already at a line of the fit file
+    throw InputError(cmd.loc, "Dataset", e.what());
+  } catch (const std::runtime_error& e) {
+    throw InputError(cmd.loc, "Dataset", e.what());
+  }
+}
+
 void readCurveData(FitDataset& ds, const std::string& sigmaCol) {
   const CsvTable t = parseCsv(readTextFile(ds.dataFile), ds.dataFile, true);
   auto col = [&](const std::string& name) {
@@ -146,13 +160,19 @@ FitDataset parseDataset(const Command& cmd, const std::string& fitFile, std::siz
     for (const std::string* c : {&ds.xColumn, &ds.yColumn})
       if (std::find(cols.begin(), cols.end(), *c) == cols.end())
         throw InputError(cmd.loc, *c, "not an output column of a run" + suggestion(*c, cols));
-    ds.scene = loadScene(sceneFile);
-    readCurveData(ds, sigmaCol);
+    fromDatasetLine(cmd, [&] {
+      ds.scene = loadScene(sceneFile);
+      readCurveData(ds, sigmaCol);
+    });
   } else {
-    ds.scene = hugoniotScene(sceneFile, materialId);
+    std::vector<std::pair<double, double>> data;
+    fromDatasetLine(cmd, [&] {
+      ds.scene = hugoniotScene(sceneFile, materialId);
+      data = readUsUpData(ds.dataFile);
+    });
     ds.xData = "up_m_s";
     ds.yData = "Us_m_s";
-    for (const auto& [up, Us] : readUsUpData(ds.dataFile)) {
+    for (const auto& [up, Us] : data) {
       if (!(up > 0.0)) continue;  // a sound-speed entry (up = 0) is no shock
       if (upRange && (up < upRange->first || up > upRange->second)) continue;
       ds.x.push_back(up);
@@ -557,12 +577,20 @@ class FitCost : public ceres::CostFunction {
       }
       if (!ok) {
         lastError_ = err.what;
+        outcomes_.push_back(false);
         return false;  // Ceres takes a shorter step
       }
       seed(p, model, wantJ ? &dmodel : nullptr);
     }
     Residuals{spec_, ev_}.apply(lastModel_, &lastJ_, residuals, wantJ ? jacobians[0] : nullptr, n);
+    outcomes_.push_back(true);
     return true;
+  }
+  /// Whether one of the last `k` evaluations Ceres asked for failed (a step blocked by the model).
+  bool recentFailure(std::size_t k) const {
+    for (std::size_t i = outcomes_.size() > k ? outcomes_.size() - k : 0; i < outcomes_.size(); ++i)
+      if (!outcomes_[i]) return true;
+    return false;
   }
   /// Keep an evaluation (the start's, computed for the rank check, is Ceres' first).
   void seed(const std::vector<double>& p, const std::vector<double>& model, const std::vector<double>* dmodel) const {
@@ -576,6 +604,7 @@ class FitCost : public ceres::CostFunction {
     }
   }
   const std::string& lastError() const { return lastError_; }
+  mutable std::vector<bool> outcomes_;  ///< each evaluation's success, in order
   /// The kept evaluation at p with its Jacobian, if there is one.
   bool cached(const std::vector<double>& p, std::vector<double>& model, std::vector<double>& dmodel) const {
     if (jacP_.empty() || p != jacP_) return false;
@@ -712,6 +741,17 @@ FitResult runFit(const FitSpec& spec) {
   if (summary.termination_type == ceres::FAILURE && !cost->lastError().empty())
     res.message += " (last model failure: " + cost->lastError() + ")";
   res.values = p;  // Levenberg-Marquardt keeps the best point it accepted
+  // Converged only on a tolerance reached by free steps: when the last steps were ones the model could not
+  // be evaluated at (a datum's x outside the run's range, a value the material rejects), the step sizes
+  // shrank against a wall, not at an optimum (issue 13 review: 'converged' at cost 2887 where 3e-14 is
+  // reachable).
+  if (res.converged) {
+    if (cost->recentFailure(3)) {
+      res.converged = false;
+      res.message = "the last steps toward a lower cost were blocked, the model could not be evaluated "
+                    "there (" + cost->lastError() + ")";
+    }
+  }
   if (summary.termination_type == ceres::NO_CONVERGENCE)
     res.message = "no convergence in " + std::to_string(spec.maxIterations) + " iterations (" + summary.message + ")";
 
@@ -734,6 +774,25 @@ FitResult runFit(const FitSpec& spec) {
     res.stdErrors.resize(n);
     res.correlation.assign(n, std::vector<double>(n, kNaN));
     for (std::size_t j = 0; j < n; ++j) res.stdErrors[j] = std::sqrt(C(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)));
+    if (m <= n) res.notes.push_back("as many parameters as data (no degrees of freedom): s^2 and the standard errors are undefined");
+    // J^T J singular at the best point (the start's rank check passed, but here the data no longer
+    // determine a direction): its parameters get no standard error, instead of the pseudo-inverse's 0.
+    {
+      Eigen::MatrixXd Js = Jm;
+      for (std::size_t j = 0; j < n; ++j)
+        Js.col(static_cast<Eigen::Index>(j)) *= std::max(std::abs(res.values[j]), 1e-3 * (spec.params[j].hi - spec.params[j].lo));
+      Eigen::JacobiSVD<Eigen::MatrixXd> ssvd(Js, Eigen::ComputeThinV);
+      const auto& sv = ssvd.singularValues();
+      const double smax = sv.size() ? sv(0) : 0.0;
+      for (Eigen::Index k = 0; k < sv.size(); ++k)
+        if (!(sv(k) > kRankTol * smax))
+          for (std::size_t j = 0; j < n; ++j)
+            if (std::abs(ssvd.matrixV()(static_cast<Eigen::Index>(j), k)) > 1e-3 && std::isfinite(res.stdErrors[j])) {
+              res.stdErrors[j] = kNaN;
+              res.notes.push_back(spec.params[j].name + " is not determined by the data at the best point (the Jacobian " +
+                                  "there has rank " + std::to_string(k) + " of " + std::to_string(n) + "): no standard error");
+            }
+    }
     for (std::size_t j = 0; j < n; ++j)
       for (std::size_t k = 0; k < n; ++k)
         res.correlation[j][k] = C(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(k)) /

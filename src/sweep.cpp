@@ -238,7 +238,7 @@ Scene applySweepMember(const Scene& base, const std::vector<SweepParam>& params,
       continue;
     }
     if (!mat || !setMaterialProperty(*mat, name, v))
-      throw InputError({}, name, "not a property of material '" + s.path.materialId + "' nor a path quantity" +
+      throw InputError({}, name, "not a property of material '" + (mat ? mat->id : s.path.materialId) + "' nor a path quantity" +
                                      suggestion(name, sweepParameterNames(s)));
   }
   if (mat) validateMaterial(*mat);

@@ -102,7 +102,9 @@ SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std:
                            "' (a Material-block keyword the material has, or Temperature)" + suggestion(name, keys));
     }
     value_.push_back(*v);
-    scale_.push_back(*v != 0.0 ? std::abs(*v) : 1.0);
+    // The differences' steps and the tolerances scale with |p|, floored: a parameter at 1e-10 (an S2 set
+    // near zero) would otherwise take steps in its round-off (issue 13 review: dsxx/dS2 came out 0).
+    scale_.push_back(std::max(std::abs(*v), kScaleFloor));
   }
   for (std::size_t k = 0; k < names_.size(); ++k)
     for (int v = 0; v < kVariants; ++v) {

@@ -92,6 +92,19 @@ printf 'Parameter yield 30 5:100\nDataset curve compat.path truth.csv x=t_s y=se
 "$MGD" fit good.fit --max-iterations 1 -o nc_out >out.txt 2>&1; check "no convergence" 1 $? "did not converge" out.txt
 check "no convergence: report" 0 0 "NOT converged" nc_out/report.txt
 [ -s nc_out/material.mat ] && [ -s nc_out/1_truth.csv ]; check "no convergence: outputs kept" 0 $?
+# Steps toward the optimum blocked by the model (a datum's x outside the run's range): not "converged" but
+# exit 1 saying so (the review's case: cost 2887 reported converged where (S1 1.5, Ajc 90) gives 3e-14)
+cat >blocked.fit <<EOF2
+Parameter S1 1.55 1:2
+Parameter Ajc 85 10:300
+Dataset curve $SRC/paths/copper_uniaxial_strain_1e3.path $SRC/reference/converged/copper_uniaxial_strain_1e3.csv x=p_MPa y=seq_MPa
+Jacobian fd
+EOF2
+"$MGD" fit blocked.fit -o blocked_out >out.txt 2>&1; check "blocked steps: no convergence" 1 $? "were blocked" out.txt
+
+# A missing data file: exit 2 at the Dataset line of the fit file
+printf 'Parameter Ajc 85 10:300\nDataset curve %s nosuch.csv x=t_s y=seq_MPa\n' "$SRC/paths/copper_uniaxial_strain_1e3.path" >nofile.fit
+"$MGD" fit nofile.fit >out.txt 2>&1; check "missing data file: the fit file's line" 2 $? "nofile.fit:2: error" out.txt
 
 # The README's worked example (README "Fitting"): its command line read from the README and run as written, in
 # a folder that sees the repository's examples/, reference/, materials/ and paths/.

@@ -178,3 +178,25 @@ TEST(SensitivitySweep, SummaryHasTheFinalDerivatives) {
 }
 
 }  // namespace
+
+// A parameter set near zero (S2 = 1e-10): its steps are floored at SensitivityParameters::kScaleFloor, not
+// taken in its round-off (the review found dsxx/dS2 = 0 exactly).  Against central differences of tight
+// runs at S2 = 1e-10 +- 1e-3 (the pressure is a polynomial in S2's term, so the difference is exact to its
+// runs' error).
+TEST(SensitivityNearZero, SmallParameterValue) {
+  const mgd::Scene scene = mgd::applySweepMember(mgd::loadScene(kPaths + "copper_uniaxial_strain_1e3.path"),
+                                                 {mgd::SweepParam{"S2", {1e-10}}}, {1e-10});
+  const double h = 1e-3;
+  const mgd::RunResult plus = runWith(scene, "S2", 1e-10 + h, 1e-12), minus = runWith(scene, "S2", 1e-10 - h, 1e-12);
+  mgd::RunOptions opt;
+  opt.sensitivities = {"S2"};
+  const mgd::RunResult s = mgd::runScene(scene, opt).result;
+  ASSERT_TRUE(plus.ok && minus.ok && s.ok) << s.failure;
+  const auto names = mgd::csvColumns();
+  const std::size_t c = static_cast<std::size_t>(std::find(names.begin(), names.end(), "sxx_MPa") - names.begin());
+  const double fd = (mgd::csvValues(plus.rows.back())[c] - mgd::csvValues(minus.rows.back())[c]) / (2.0 * h);
+  const double se = s.rows.back().sensitivities[0][c];
+  std::printf("dsxx_MPa/dS2 at the end: sensitivity %.10g, central difference %.10g\n", se, fd);
+  EXPECT_LT(fd, -1.0);  // S2 stiffens the compression: sxx (negative) grows in size
+  EXPECT_NEAR(se, fd, 1e-5 * std::abs(fd));
+}

@@ -54,6 +54,8 @@ class SensitivityParameters {
   static constexpr double kCentralStep = 1e-6;
   static constexpr double kRateStep = 1e-5;
   static constexpr double kShockStep = 1e-4;
+  /// The smallest scale of a parameter, in its input units (a value at or near 0 takes this one).
+  static constexpr double kScaleFloor = 1e-2;
   enum Variant { Plus, Minus, RatePlus, RateMinus, ShockPlus, ShockMinus, kVariants };
 
   /// Throws InputError("--sensitivity", ...) for a name that is no numeric property of the material.
@@ -67,7 +69,7 @@ class SensitivityParameters {
   const MGEOSModel& model(std::size_t k, Variant v) const {
     return *models_[k * kVariants + static_cast<std::size_t>(v)];
   }
-  /// The scale of parameter k for the sensitivities' tolerances (|p|, or 1 at p = 0).
+  /// The scale of parameter k for the steps and the sensitivities' tolerances: max(|p|, kScaleFloor).
   double scale(std::size_t k) const { return scale_[k]; }
 
   /// d(initial state)/dp_k.
