@@ -195,8 +195,9 @@ TEST(FitMarsh, StrengthlessEqualsLeastSquaresLine) {
 // C0 and a higher S1: at a given up the strong material's Us is higher (sigma_L = rho0 Us up carries the
 // deviator, about 2Y/3 above p, a Us excess of ~(2Y/3)/(rho0 up) that fades with up), so the line through the
 // data must start lower and rise faster.  Measured: C0 -22.5 m/s (-2.1 standard errors), S1 +0.0099 (+1.5).
-// It takes about 80 s of CPU (1573 two-wave shocks at ~50 ms), so it is not in the default suite (its
-// ctest is listed as disabled); run it with
+// It takes 27 s wall, 56 s of CPU on 2 cores in the Release build (measured after the faster shock search;
+// 80 s of CPU before) and minutes under the sanitizers, so it is not in the default suite (its ctest is listed
+// as disabled); run it with
 //   build/tests/mgd_fit_tests --gtest_also_run_disabled_tests --gtest_filter='*Strength*'
 TEST(FitMarsh, DISABLED_StrengthLowersC0AndRaisesS1) {
   const Line L = marshLine();
@@ -244,7 +245,7 @@ TEST(FitNairnMPM, HeadCopperRecoversJohnsonCook) {
 
 // ---------------------------------------------------------------- the two Jacobian sources
 // The same fit with finite-difference and with sensitivity Jacobians must reach the same optimum and report
-// the same standard errors.  Skipped where the build has no forward sensitivities (before issue 13 item 1).
+// the same standard errors.
 // The second case reads x = F22 in uniaxial stress, a state column that moves with the parameters: the
 // sensitivity path's chain rule dr/dp = dy/dp - (dy/dx)(dx/dp) against the finite differences'
 // re-interpolation.
@@ -252,14 +253,7 @@ void compareJacobianSources(const std::string& fitFile) {
   mgd::FitSpec spec = mgd::loadFitSpec(fitFile);
   spec.jobs = 2;
   spec.jacobian = mgd::JacobianSource::Sensitivity;
-  mgd::FitResult se;
-  try {
-    se = mgd::runFit(spec);
-  } catch (const mgd::InputError& e) {
-    if (std::string(e.what()).find("not available in this build") != std::string::npos)
-      GTEST_SKIP() << "no forward sensitivities in this build: " << e.what();
-    throw;
-  }
+  const mgd::FitResult se = mgd::runFit(spec);
   spec.jacobian = mgd::JacobianSource::FiniteDifference;
   const mgd::FitResult fd = mgd::runFit(spec);
   ASSERT_TRUE(fd.converged && se.converged) << fd.message << " / " << se.message;
