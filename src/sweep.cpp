@@ -239,6 +239,7 @@ Scene applySweepMember(const Scene& base, const std::vector<SweepParam>& params,
     }
     if (!mat || !setMaterialProperty(*mat, name, v))
       throw InputError({}, name, "not a property of material '" + (mat ? mat->id : s.path.materialId) + "' nor a path quantity" +
+                                     (mat ? otherLawNote(mat->hardening, name) : std::string{}) +
                                      suggestion(name, sweepParameterNames(s)));
   }
   if (mat) validateMaterial(*mat);

@@ -521,7 +521,7 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
 #endif
   const mgd::Scene scene = mgd::loadScene(c.pathFile);
   if (rank == 0) printWarnings(scene);
-  mgd::checkSensitivities(scene, run);  // once, before any member
+  const std::vector<std::string> sensitivities = mgd::checkSensitivities(scene, run);  // once, before any member
   const bool lhs = c.sample == "lhs";
   if (!lhs && c.sample != "grid")
     throw mgd::InputError({}, "--sample", "expected grid or lhs, got '" + c.sample + "'");
@@ -546,6 +546,7 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   for (std::size_t i = static_cast<std::size_t>(rank); i < members.size(); i += static_cast<std::size_t>(size)) mine.push_back(i);
   mgd::SweepOptions so;
   so.run = run;
+  so.run.sensitivities = sensitivities;
   so.jobs = c.jobs;
   so.eachDir = c.eachDir;
   so.progress = rank == 0;

@@ -276,6 +276,23 @@ std::vector<std::string> hardeningPropertyNames(const HardeningLaw& law) {
       law);
 }
 
+std::string lawOwning(std::string_view key) {
+  for (const auto& h : hardeningNames()) {
+    HardeningLaw law;
+    if (!makeHardening(h.name, law)) continue;
+    for (auto& n : hardeningPropertyNames(law))
+      if (iequals(n, key)) return std::string(h.name);
+  }
+  return {};
+}
+
+std::string otherLawNote(const HardeningLaw& law, std::string_view key) {
+  if (hardeningPropertyValue(law, key)) return {};
+  const std::string owner = lawOwning(key);
+  if (owner.empty()) return {};
+  return " (it belongs to " + owner + " hardening; this material has " + std::string(hardeningName(law)) + ")";
+}
+
 std::string validateHardening(const HardeningLaw& law) {
   return std::visit(
       [](const auto& l) -> std::string {

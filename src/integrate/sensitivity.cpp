@@ -87,7 +87,7 @@ SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std:
     : names_(names), hooks_(std::move(hooks)) {
   if (!hooks_) throw std::logic_error("sensitivities without their hooks (RunOptions::sensitivityHooks)");
   for (const std::string& name : names) {
-    if (std::count(names.begin(), names.end(), name) > 1)
+    if (std::count_if(names.begin(), names.end(), [&](const std::string& n) { return iequals(n, name); }) > 1)
       throw InputError({}, "--sensitivity", "parameter '" + name + "' given twice");
     if (isSwitch(name))
       throw InputError({}, "--sensitivity", "'" + name + "' is a switch of the material, not a numeric parameter");
@@ -99,9 +99,16 @@ SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std:
       keys.emplace_back("Temperature");
       throw InputError({}, "--sensitivity",
                        "'" + name + "' is not a numeric property of material '" + model.spec().id +
-                           "' (a Material-block keyword the material has, or Temperature)" + suggestion(name, keys));
+                           "' (a Material-block keyword the material has, or Temperature)" +
+                           otherLawNote(model.hardening(), name) + suggestion(name, keys));
     }
     value_.push_back(*v);
+    // The columns spell the parameter as the input keyword does (--sensitivity ajc -> dsxx_MPa/dAjc).
+    std::string& spelled = names_[value_.size() - 1];
+    if (isTemperature(name)) spelled = "Temperature";
+    else
+      for (const std::string& key : hooks_->keywords)
+        if (iequals(key, name)) spelled = key;
     // The differences' steps and the tolerances scale with |p|, floored: a parameter at 1e-10 (an S2 set
     // near zero) would otherwise take steps in its round-off (issue 13 review: dsxx/dS2 came out 0).
     scale_.push_back(std::max(std::abs(*v), kScaleFloor));

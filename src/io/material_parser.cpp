@@ -87,16 +87,6 @@ std::vector<std::string> allLawPropertyNames() {
   return names;
 }
 
-std::string lawOwning(const std::string& key) {
-  for (const auto& h : hardeningNames()) {
-    HardeningLaw law;
-    if (!makeHardening(h.name, law)) continue;
-    for (auto& n : hardeningPropertyNames(law))
-      if (iequals(n, key)) return std::string(h.name);
-  }
-  return {};
-}
-
 double singleNumber(const Command& c) {
   if (c.args.size() != 1)
     throw InputError(c.loc, c.keyword, "expected exactly one value, got " + std::to_string(c.args.size()));

@@ -21,12 +21,13 @@ std::shared_ptr<const SensitivityHooks> sensitivityHooks() {
 }
 }  // namespace
 
-void checkSensitivities(const Scene& scene, const RunOptions& options) {
-  if (options.sensitivities.empty()) return;
+std::vector<std::string> checkSensitivities(const Scene& scene, const RunOptions& options) {
+  if (options.sensitivities.empty()) return {};
   const std::string integrator = scene.material().nairnCompat.any() ? "incremental" : options.integrator;
   if (integrator != "cvode-bdf" && integrator != "cvode-adams")
     throw InputError({}, "", "--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not " + integrator);
-  (void)SensitivityParameters(MGEOSModel(scene.material(), scene.path.T0), options.sensitivities, sensitivityHooks());
+  return SensitivityParameters(MGEOSModel(scene.material(), scene.path.T0), options.sensitivities, sensitivityHooks())
+      .names();
 }
 
 RunReport runScene(const Scene& scene, const RunOptions& given) {
@@ -46,7 +47,7 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
   if (!integ)
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
                                              suggestion(options.integrator, integratorNames()));
-  checkSensitivities(scene, options);
+  options.sensitivities = checkSensitivities(scene, options);
   MGEOSModel model(scene.material(), scene.path.T0);
   // Shocks from the same state (a Hugoniot made of Reset and Shock segments) share their elastic precursor.
   if (!options.precursors) options.precursors = std::make_shared<PrecursorCache>();

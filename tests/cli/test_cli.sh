@@ -119,6 +119,13 @@ check "run --sensitivity" 0 $?
 grep -q '"sensitivities": \["yield", "Temperature"\]' sens.provenance.json; check "run --sensitivity provenance" 0 $?
 "$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity Ajc -o bad.csv >out.txt 2>&1
 check "run --sensitivity not in the material" 2 $? "'Ajc' is not a numeric property" out.txt
+grep -q "belongs to JohnsonCook hardening; this material has Linear" out.txt; check "run --sensitivity: another law's keyword" 0 $?
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity YIELD --columns t_s,sxx_MPa -o sens2.csv >out.txt 2>&1
+[ "$(head -1 sens2.csv)" = "t_s,sxx_MPa,dsxx_MPa/dyield" ]; check "run --sensitivity: columns spelled as the keyword" 0 $?
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity yield,Yield -o bad.csv >out.txt 2>&1
+check "run --sensitivity: one parameter twice in two cases" 2 $? "given twice" out.txt
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param Ajc=80,90 --jobs 1 -o bad.csv >out.txt 2>&1
+check "sweep --param another law's keyword" 2 $? "not a property of material 'pmma'.*belongs to JohnsonCook hardening; this material has Linear" out.txt
 "$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity yield --integrator arkode-dirk -o bad.csv >out.txt 2>&1
 check "run --sensitivity with ARKODE" 2 $? "needs a CVODE integrator" out.txt
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yieldd --jobs 1 -o bad.csv >out.txt 2>&1

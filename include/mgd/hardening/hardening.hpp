@@ -132,6 +132,12 @@ std::optional<double> hardeningPropertyValue(const HardeningLaw& law, std::strin
 /// The property names the law accepts (for suggestions and documentation).
 std::vector<std::string> hardeningPropertyNames(const HardeningLaw& law);
 
+/// The first law (in the law table's order) with a property of this (case-insensitive) name; "" if none.
+std::string lawOwning(std::string_view key);
+
+/// For a property of another law: " (it belongs to JohnsonCook hardening; this material has Linear)", else "".
+std::string otherLawNote(const HardeningLaw& law, std::string_view key);
+
 /// Empty string if the law's parameters are admissible, else a message.
 std::string validateHardening(const HardeningLaw& law);
 

@@ -20,7 +20,8 @@ struct RunReport {
 
 /// run/sweep --sensitivity's requirements (issue 13): a CVODE integrator (a nairnCompat material runs
 /// incremental) and names of numeric properties of the material (or Temperature); throws InputError.
-void checkSensitivities(const Scene& scene, const RunOptions& options);
+/// Returns the names spelled as the input keywords (ajc -> Ajc), as the columns name them.
+std::vector<std::string> checkSensitivities(const Scene& scene, const RunOptions& options);
 
 /// Run a scene; throws InputError (no file line) for an unknown integrator name.
 RunReport runScene(const Scene& scene, const RunOptions& options);
