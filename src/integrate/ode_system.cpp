@@ -164,9 +164,14 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
     Fbd(freeF[j] / 3, freeF[j] % 3) = v[static_cast<Eigen::Index>(j)];
   }
   Kinematics k;
-  const Mat3 R = rot_.R(t);
-  k.F = R * Fb;
-  const Mat3 Fd = rot_.Rdot(t) * Fb + R * Fbd;
+  Mat3 Fd = Fbd;
+  if (rot_.rate == 0.0) {
+    k.F = Fb;  // no rigid spin: R = I, R' = 0 (the common case, and the cheap one)
+  } else {
+    const Mat3 R = rot_.R(t);
+    k.F = R * Fb;
+    Fd = rot_.Rdot(t) * Fb + R * Fbd;
+  }
   const Mat3 L = Fd * k.F.inverse();
   k.D = sym(L);
   k.W = skew(L);
@@ -335,9 +340,14 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   } else {
     r.sdot = r.stateDot;
   }
-  // sigma' in the path frame, for mixed control: d/dt (R^T sigma R).
-  const Mat3 sig = s - p * Mat3::Identity();
+  // sigma' in the path frame, for mixed control (freeRates only): d/dt (R^T sigma R).
+  if (!mixedControl()) return;
   const Mat3 sigdot = r.sdot - r.pdot * Mat3::Identity();
+  if (rot_.rate == 0.0) {
+    r.sigmaDotBase = sigdot;
+    return;
+  }
+  const Mat3 sig = s - p * Mat3::Identity();
   const Mat3 R = rot_.R(t), Rd = rot_.Rdot(t);
   r.sigmaDotBase = Rd.transpose() * sig * R + R.transpose() * sigdot * R + R.transpose() * sig * Rd;
 }
@@ -664,23 +674,35 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     if (mode_ == PlasticMode::Viscoplastic) syMax = std::max(syMax, seq);  // seq = sigma_y(rate) by construction
     const double sy0 = std::max(flowStress(law, flowArgs(y1, k1, 0.0)), 1e-300);
     // Events are located in time to about 1e3 round-offs of t: a fast rise late in a path moves the
-    // stress by |seq'| times that while the event is being located.
-    Rates r1;
-    flowRates(t1, y1, k1, 0.0, 0.0, 0.0, r1);  // the elastic rate bounds how fast seq moves toward the surface
-    const Mat3 s1 = deviatorOf(y1, k1);
-    const double seqRate = seq > 0.0 ? std::abs(1.5 * ddot(s1, r1.sdot) / seq) : std::sqrt(1.5 * ddot(r1.sdot, r1.sdot));
-    const double located = eps + seqRate * 1e3 * std::numeric_limits<double>::epsilon() * std::abs(t1) / sy0;
-    report("seq <= sigma_y", std::max(seq - syMax, 0.0) / sy0, located, res.yieldExcess);
+    // stress by |seq'| times that while the event is being located.  That widening of eps costs a
+    // second evaluation of the rates, so it is computed only for a residual beyond eps (the limit
+    // and the verdict are the same as if it were always computed).
+    double locatedWidth = -1.0;
+    auto located = [&](double amount, double margin) {
+      if (amount <= eps + margin) return eps + margin;
+      if (locatedWidth < 0.0) {
+        Rates r1;
+        flowRates(t1, y1, k1, 0.0, 0.0, 0.0, r1);  // the elastic rate bounds how fast seq moves toward the surface
+        const Mat3 s1 = deviatorOf(y1, k1);
+        const double seqRate =
+            seq > 0.0 ? std::abs(1.5 * ddot(s1, r1.sdot) / seq) : std::sqrt(1.5 * ddot(r1.sdot, r1.sdot));
+        locatedWidth = seqRate * 1e3 * std::numeric_limits<double>::epsilon() * std::abs(t1) / sy0;
+      }
+      return eps + locatedWidth + margin;
+    };
+    const double excess = std::max(seq - syMax, 0.0) / sy0;
+    report("seq <= sigma_y", excess, located(excess, 0.0), res.yieldExcess);
     if (mode_ == PlasticMode::Viscoplastic) {
       // Viscoplastic flow is overstress flow: seq stays on or above the static surface (its exit event
       // fires where it falls to it), so a step that lands below it has jumped past the event.
-      report("seq on or above the static surface while flowing viscoplastically",
-             std::max(sy0 - seq, 0.0) / sy0, located + 2.0 * surfaceTol_, res.surfaceDistance);
+      const double below = std::max(sy0 - seq, 0.0) / sy0;
+      report("seq on or above the static surface while flowing viscoplastically", below,
+             located(below, 2.0 * surfaceTol_), res.surfaceDistance);
     }
     if (mode_ == PlasticMode::RateIndependent || mode_ == PlasticMode::RateCapped) {
       const double syFlow = flowStress(law, flowArgs(y1, k1, mode_ == PlasticMode::RateCapped ? inf : 0.0));
-      report("seq on the yield surface while flowing", std::abs(seq - syFlow) / std::max(syFlow, 1e-300), located,
-             res.surfaceDistance);
+      const double off = std::abs(seq - syFlow) / std::max(syFlow, 1e-300);
+      report("seq on the yield surface while flowing", off, located(off, 0.0), res.surfaceDistance);
     }
     // The step's plastic increment is one its end rates allow (catches a blow-up inside one step).
     if (t1 > t0) {
@@ -705,7 +727,12 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
       // for n < 1) and phi are integrated separately, so this catches an alpha that runs ahead of its
       // own rate (physics-fuzz case 015: alpha 2.3x off at rtol 1e-4 with phi right).
       const double c1 = dissipationPerAlpha(y1, k1, flowRate);
-      stepEnd_ = {true, t1, mode_, std::vector<double>(y1, y1 + n), rate1, c1};
+      stepEnd_.valid = true;
+      stepEnd_.t = t1;
+      stepEnd_.mode = mode_;
+      stepEnd_.y.assign(y1, y1 + n);  // reuses the buffer: no allocation per step
+      stepEnd_.rate = rate1;
+      stepEnd_.c = c1;
       const double dphi = y1[kPhi] - y0[kPhi];
       const double noise = rtol * std::abs(y1[kPhi]) + phiNoise_;
       if (jump > 0.0 && c0 > 0.0 && c1 > 0.0) {

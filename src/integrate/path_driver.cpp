@@ -30,6 +30,11 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
     if (sens) sens->attach(row, sens->state);
     res.rows.push_back(std::move(row));
   };
+  // The rows' count is known unless every step is a row (plus a row per segment end and shock
+  // precursor): one allocation, no copies as the table grows.  A ~100 kB table grown by doubling
+  // peaks at 1.5x its size, and in a process that runs many paths (bench, sweep) each run's freed
+  // heap top was handed back to the system and its pages faulted in again by the next run.
+  if (!every) res.rows.reserve(out.times().size() + 2 * path.segments.size() + 1);
   if (every || out.takeUpTo(0.0)) pushRow({state, 0});
   double tSegStart = 0.0;
   for (std::size_t k = 0; k < path.segments.size(); ++k) {

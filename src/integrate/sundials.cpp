@@ -111,6 +111,10 @@ class OdeSolver {
       : method_(method), sys_(pb.sys), pb_(pb), n_(pb.n()), rtol_(rtol) {
     SUNContext_Create(nullptr, &ctx_);
     y_ = N_VNew_Serial(n_, ctx_);
+    // Fused vector kernels (one pass over the vector for a linear combination of many): CVODE's
+    // Nordsieck updates and its interpolant (CVodeGetDky, every row) combine q + 1 vectors, by default
+    // one N_VLinearSum call each.  The solver's vectors are cloned from y_ and inherit the setting.
+    N_VEnableFusedOps_Serial(y_, SUNTRUE);
     abstol_ = N_VNew_Serial(n_, ctx_);
     pb.compress(pb.y, N_VGetArrayPointer(y_));
     const auto sc = pb.sys.scales();
@@ -186,7 +190,7 @@ class OdeSolver {
   bool interpolatesRows() const { return isCvode(); }
   /// The full state at t inside the last step (interpolatesRows() only); y() is left as it was.
   std::vector<double> at(double t) {
-    if (!dky_) dky_ = N_VNew_Serial(n_, ctx_);
+    if (!dky_) dky_ = N_VClone(y_);  // with y_'s fused kernels
     CVodeGetDky(mem_, t, 0, dky_);
     std::vector<double> full(pb_.y);
     const double* z = N_VGetArrayPointer(dky_);

@@ -144,7 +144,7 @@ class OdeSystem {
     Mat3 sdot;      ///< rate of the Cauchy deviator
     Mat3 epdot;
     double Udot, Tdot, adot, phidot, qdot, pdot;
-    Mat3 sigmaDotBase;  ///< for mixed control
+    Mat3 sigmaDotBase;  ///< for mixed control (set only under it)
   };
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
   void rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const;
