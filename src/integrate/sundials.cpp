@@ -36,6 +36,16 @@ constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see se
 /// 1e-1 is as accurate as 1e-2 on copper_hugoniot (cvode-bdf error 6.8e-9 vs 8.8e-9 at rtol 1e-10) and
 /// 3.7x faster for arkode-dirk there.
 constexpr double kRiseTolFactor = 1e-1;
+/// CVODE BDF re-evaluates its (difference-quotient) Newton Jacobian at least every this many steps when
+/// no stress is controlled (CVODE's default, 51, under stress control).  The stiff part of viscoplastic
+/// flow, d(alphaDot)/d(seq) = alphaDot / (C sigma_static) for Johnson-Cook, changes by orders of
+/// magnitude within a few steps after yield onset; with a Jacobian that old the Newton iterate's error
+/// entered the error estimate of the deviator (its weighted estimate scattered 0.01 - 1.5 from step
+/// to step at a constant step size) and held the steps down.  Copper 1e3 /s at rtol 1e-6: 191 steps
+/// instead of 227, 1e-8: 330 instead of 395 (1e5 /s: 194 and 306 instead of 230 and 392), about 10 %
+/// less time.  Under stress control each right-hand side is a Newton solve of its own (freeRates), the
+/// Jacobian's n evaluations cost several times as much, and the Hugoniot took 30 % longer with it.
+constexpr long kJacobianAge = 10;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -136,6 +146,7 @@ class OdeSolver {
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
+        if (method == OdeMethod::CvodeBdf && !pb.sys.mixedControl()) CVodeSetJacEvalFrequency(mem_, kJacobianAge);
         break;
       case OdeMethod::ArkodeErk:
         mem_ = ERKStepCreate(rhsFull, t0, y_, ctx_);

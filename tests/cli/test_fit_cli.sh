@@ -100,7 +100,9 @@ Parameter Ajc 85 10:300
 Dataset curve $SRC/paths/copper_uniaxial_strain_1e3.path $SRC/reference/converged/copper_uniaxial_strain_1e3.csv x=p_MPa y=seq_MPa
 Jacobian fd
 EOF2
-"$MGD" fit blocked.fit -o blocked_out >out.txt 2>&1; check "blocked steps: no convergence" 1 $? "were blocked" out.txt
+# (An iteration budget well above what the stall takes: it stalls after 49 to 66 iterations depending on the
+# runs' last digits, and at the default 50 a stall after 50 is reported as the budget running out.)
+"$MGD" fit blocked.fit -o blocked_out --max-iterations 200 >out.txt 2>&1; check "blocked steps: no convergence" 1 $? "were blocked" out.txt
 
 # A missing data file: exit 2 at the Dataset line of the fit file
 printf 'Parameter Ajc 85 10:300\nDataset curve %s nosuch.csv x=t_s y=seq_MPa\n' "$SRC/paths/copper_uniaxial_strain_1e3.path" >nofile.fit
