@@ -32,6 +32,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Forward-difference step, relative to max(|p|, 1e-3 (hi - lo)): the runs' error (rtol 1e-10 by default)
 /// over this step is ~1e-4 of a derivative at most, the truncation error ~1e-6 relative.
 constexpr double kFdStep = 1e-6;
+/// Central-difference step (same scale): the runs' error over it is ~1e-6 of a derivative, the truncation
+/// error (second order) ~1e-8 relative.
+constexpr double kCentralFdStep = 1e-4;
 /// A scaled Jacobian singular value below this fraction of the largest: the parameter is not determined.
 constexpr double kRankTol = 1e-8;
 
@@ -191,6 +194,7 @@ std::string jacobianSourceName(JacobianSource s) {
   switch (s) {
     case JacobianSource::Sensitivity: return "sensitivity";
     case JacobianSource::FiniteDifference: return "fd";
+    case JacobianSource::CentralDifference: return "fd-central";
     default: return "auto";
   }
 }
@@ -198,8 +202,9 @@ std::string jacobianSourceName(JacobianSource s) {
 JacobianSource parseJacobianSource(const std::string& text, const SourceLoc& loc) {
   if (iequals(text, "sensitivity")) return JacobianSource::Sensitivity;
   if (iequals(text, "fd")) return JacobianSource::FiniteDifference;
+  if (iequals(text, "fd-central")) return JacobianSource::CentralDifference;
   if (iequals(text, "auto")) return JacobianSource::Auto;
-  throw InputError(loc, "Jacobian", "expected sensitivity, fd or auto, got '" + text + "'");
+  throw InputError(loc, "Jacobian", "expected sensitivity, fd, fd-central or auto, got '" + text + "'");
 }
 
 FitSpec loadFitSpec(const std::string& file) {
@@ -301,7 +306,6 @@ namespace {
 struct EvalError {
   std::string what;
   bool bad = false;
-  bool noSensitivities = false;  ///< the runs returned no forward sensitivities (a build without them)
 };
 
 /// The model at the data of every dataset, and optionally its Jacobian d(model)/dp, at a parameter vector.
@@ -328,19 +332,33 @@ class Evaluator {
   bool evaluate(const std::vector<double>& p, std::vector<double>& model, std::vector<double>* jac,
                 JacobianSource src, EvalError& err, const std::vector<double>* base = nullptr) {
     const std::size_t n = p.size();
-    const bool fd = jac && src == JacobianSource::FiniteDifference;
+    const bool fd = jac && (src == JacobianSource::FiniteDifference || src == JacobianSource::CentralDifference);
     if (!fd) base = nullptr;
     const bool sens = jac && src == JacobianSource::Sensitivity;
-    // Parameter vectors: p, then p + h_j e_j (FD).
+    // Parameter vectors: p, then the differences' moved vectors; d(model)/dp_j = sum over its terms of
+    // c * model(vector v).
     std::vector<std::vector<double>> vec{p};
-    std::vector<double> h(n, 0.0);
+    std::vector<std::vector<std::pair<std::size_t, double>>> terms(fd ? n : 0);
+    auto moved = [&](std::size_t j, double dp) {
+      vec.push_back(p);
+      vec.back()[j] += dp;
+      return vec.size() - 1;
+    };
     if (fd)
       for (std::size_t j = 0; j < n; ++j) {
         const FitParameter& q = spec_.params[j];
-        h[j] = kFdStep * std::max(std::abs(p[j]), 1e-3 * (q.hi - q.lo));
-        if (p[j] + h[j] > q.hi) h[j] = -h[j];  // stay inside the bounds
-        vec.push_back(p);
-        vec.back()[j] += h[j];
+        const double scale = std::max(std::abs(p[j]), 1e-3 * (q.hi - q.lo));
+        if (src == JacobianSource::FiniteDifference) {
+          double h = kFdStep * scale;
+          if (p[j] + h > q.hi) h = -h;  // stay inside the bounds
+          terms[j] = {{moved(j, h), 1.0 / h}, {0, -1.0 / h}};
+        } else if (p[j] - kCentralFdStep * scale >= q.lo && p[j] + kCentralFdStep * scale <= q.hi) {
+          const double h = kCentralFdStep * scale;  // (f(p + h) - f(p - h)) / 2h
+          terms[j] = {{moved(j, h), 0.5 / h}, {moved(j, -h), -0.5 / h}};
+        } else {  // next to a bound, into the interior: (-3 f(p) + 4 f(p + h) - f(p + 2h)) / 2h, also second order
+          const double h = p[j] + 2.0 * kCentralFdStep * scale <= q.hi ? kCentralFdStep * scale : -kCentralFdStep * scale;
+          terms[j] = {{0, -1.5 / h}, {moved(j, h), 2.0 / h}, {moved(j, 2.0 * h), -0.5 / h}};
+        }
       }
     const std::size_t nv = vec.size(), nd = spec_.datasets.size();
     // The scenes of every (vector, dataset), built before the threads (a bad value is an InputError).
@@ -388,7 +406,7 @@ class Evaluator {
         }
         if (!ok) {
           std::lock_guard<std::mutex> lock(mu);
-          if (!first) first = EvalError{ds.label + ": " + e.what, e.bad, e.noSensitivities};
+          if (!first) first = EvalError{ds.label + ": " + e.what, e.bad};
         }
       }
     };
@@ -407,7 +425,8 @@ class Evaluator {
     if (fd) {
       jac->assign(m_ * n, 0.0);
       for (std::size_t j = 0; j < n; ++j)
-        for (std::size_t i = 0; i < m_; ++i) (*jac)[i * n + j] = (values[j + 1][i] - values[0][i]) / h[j];
+        for (const auto& [v, c] : terms[j])
+          for (std::size_t i = 0; i < m_; ++i) (*jac)[i * n + j] += c * values[v][i];
     } else if (sens) {
       *jac = dmodel;
     }
@@ -459,7 +478,7 @@ class Evaluator {
       }
     const std::size_t n = names_.size();
     if (sens && rows.front().sensitivities.size() != n) {
-      e = {"the run returned no sensitivities", true, true};
+      e = {"the run returned no sensitivities", false};  // sensitivityCapable admitted it: a defect
       return false;
     }
     const double span = std::abs(X.back() - X.front());
@@ -505,6 +524,7 @@ class Evaluator {
     o.run = spec_.run;
     o.run.precursors = cache;  // one precursor per material, shared by the points
     if (sens) o.run.sensitivities = names_;
+    o.run.shockSpeedSensitivitiesOnly = true;  // the datum reads dUs/dp alone
     const auto pts = computeHugoniot(sc, o);
     if (pts.empty() || !pts[0].ok) {
       e = {"the shock to up = " + fmt("%.6g", ds.x[i]) + " m/s failed: " + (pts.empty() ? "" : pts[0].message), false};
@@ -514,7 +534,7 @@ class Evaluator {
     if (dout) {
       const std::size_t n = names_.size();
       if (pts[0].dUs.size() != n) {
-        e = {"the shock returned no sensitivities", true, true};
+        e = {"the shock returned no sensitivities", false};
         return false;
       }
       for (std::size_t j = 0; j < n; ++j) dout[i * n + j] = pts[0].dUs[j];
@@ -564,14 +584,26 @@ class FitCost : public ceres::CostFunction {
     const std::size_t n = spec_.params.size();
     const std::vector<double> p(parameters[0], parameters[0] + n);
     const bool wantJ = jacobians && jacobians[0];
-    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &lastJ_);  // back at the last Jacobian's point
+    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &jacJ_);  // back at the last Jacobian's point
+    // Ceres asks for a candidate's residuals, then, if it accepts the step, for the Jacobian there.
+    if (wantJ) {
+      accepted_ = true;
+      pending_ = false;
+    } else if (p != lastP_) {
+      if (pending_) accepted_ = false;  // the last candidate was not asked for its Jacobian: rejected
+      pending_ = true;
+    }
     if (!(p == lastP_ && (hasJ_ || !wantJ))) {
       EvalError err;
       std::vector<double> model, dmodel;
       const bool known = p == lastP_;  // the residuals are known: only the Jacobian's extra runs
+      // The sensitivities come with the runs that give the residuals: after an accepted step the next
+      // candidate is run with them, so if it is accepted too its Jacobian costs nothing more (one sensitivity
+      // run per step instead of a run and a sensitivity run; after a rejection, residuals only).
+      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_);
       bool ok = false;
       try {  // nothing may be thrown through Ceres: a parameter value the material rejects is a failed step
-        ok = ev_.evaluate(p, model, wantJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr);
+        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr);
       } catch (const std::exception& e) {
         err.what = e.what();
       }
@@ -580,8 +612,12 @@ class FitCost : public ceres::CostFunction {
         outcomes_.push_back(false);
         return false;  // Ceres takes a shorter step
       }
-      seed(p, model, wantJ ? &dmodel : nullptr);
+      lastP_ = p;
+      lastModel_ = model;
+      hasJ_ = withJ;
+      if (withJ) lastJ_ = dmodel;
     }
+    if (wantJ) seed(p, lastModel_, &lastJ_);
     Residuals{spec_, ev_}.apply(lastModel_, &lastJ_, residuals, wantJ ? jacobians[0] : nullptr, n);
     outcomes_.push_back(true);
     return true;
@@ -601,6 +637,7 @@ class FitCost : public ceres::CostFunction {
       lastJ_ = *dmodel;
       jacP_ = p;
       jacModel_ = model;
+      jacJ_ = *dmodel;
     }
   }
   const std::string& lastError() const { return lastError_; }
@@ -609,7 +646,7 @@ class FitCost : public ceres::CostFunction {
   bool cached(const std::vector<double>& p, std::vector<double>& model, std::vector<double>& dmodel) const {
     if (jacP_.empty() || p != jacP_) return false;
     model = jacModel_;
-    dmodel = lastJ_;
+    dmodel = jacJ_;
     return true;
   }
 
@@ -617,9 +654,10 @@ class FitCost : public ceres::CostFunction {
   const FitSpec& spec_;
   Evaluator& ev_;
   JacobianSource src_;
-  mutable std::vector<double> lastP_, lastModel_, lastJ_;
-  mutable std::vector<double> jacP_, jacModel_;  ///< the point of the last Jacobian (lastJ_) and its model
+  mutable std::vector<double> lastP_, lastModel_, lastJ_;  ///< the last evaluation (lastJ_ when hasJ_)
+  mutable std::vector<double> jacP_, jacModel_, jacJ_;     ///< the last point Ceres took the Jacobian of
   mutable bool hasJ_ = false;
+  mutable bool accepted_ = true, pending_ = false;  ///< the last step accepted; a candidate not yet judged
   mutable std::string lastError_;
 };
 
@@ -660,16 +698,7 @@ FitResult runFit(const FitSpec& spec) {
   // The start: model and Jacobian, rank check (a parameter the data cannot determine is bad input).
   std::vector<double> model, dmodel;
   EvalError err;
-  bool ok = ev.evaluate(p0, model, &dmodel, src, err);
-  if (!ok && err.noSensitivities) {
-    if (spec.jacobian == JacobianSource::Sensitivity)
-      throw InputError({spec.file, 0}, "Jacobian",
-                       "sensitivity: not available in this build (the runs return no forward sensitivities; issue 13 "
-                       "item 1); use Jacobian fd");
-    res.notes.push_back("Jacobian: forward sensitivities are not available in this build; finite differences used");
-    src = JacobianSource::FiniteDifference;
-    ok = ev.evaluate(p0, model, &dmodel, src, err);
-  }
+  const bool ok = ev.evaluate(p0, model, &dmodel, src, err);
   res.jacobianUsed = src;
   if (!ok) {
     if (err.bad) throw InputError({spec.file, 0}, "Dataset", err.what);

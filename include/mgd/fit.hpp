@@ -30,8 +30,9 @@ namespace mgd {
 
 /// Where the Jacobian dr/dp comes from.  Sensitivity: CVODES forward sensitivities of the runs
 /// (RunOptions::sensitivities, issue 13 item 1); FiniteDifference: one extra run per parameter (forward
-/// differences); Auto: Sensitivity where the integrator provides it (cvode-bdf, cvode-adams), else FD.
-enum class JacobianSource { Auto, Sensitivity, FiniteDifference };
+/// differences); CentralDifference: two extra runs per parameter (second-order differences, as accurate as
+/// the sensitivities); Auto: Sensitivity where the integrator provides it (cvode-bdf, cvode-adams), else FD.
+enum class JacobianSource { Auto, Sensitivity, FiniteDifference, CentralDifference };
 
 struct FitParameter {
   std::string name;  ///< input keyword as written (sweep's names)
@@ -111,7 +112,7 @@ std::string fittedMaterialBlock(const FitSpec& spec, const FitResult& res);
 /// Data against fit for one dataset: x, y, sigma, model, residual.
 std::string renderFitCsv(const FitDataset& ds, const FitDatasetResult& r);
 
-/// The name of a JacobianSource ("sensitivity", "fd", "auto"), and its parse (InputError on others).
+/// The name of a JacobianSource ("sensitivity", "fd", "fd-central", "auto"), and its parse (InputError on others).
 std::string jacobianSourceName(JacobianSource s);
 JacobianSource parseJacobianSource(const std::string& text, const SourceLoc& loc);
 

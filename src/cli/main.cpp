@@ -768,8 +768,8 @@ int runMain(int argc, char** argv) {
   fit->add_option("-o,--output", fc.outDir, "folder for report.txt, material.mat and one data-vs-fit CSV per dataset "
                                             "(default: FITFILE's name + _fit)");
   fit->add_option("--plot", fc.plotDir, "draw each dataset's data and fit into this folder (gnuplot)");
-  fit->add_option("--jacobian", fitJacobian, "sensitivity (CVODES forward sensitivities), fd (finite differences) or "
-                                             "auto (sensitivity where the integrator has it; the default)");
+  fit->add_option("--jacobian", fitJacobian, "sensitivity (CVODES forward sensitivities), fd (forward differences), "
+                                             "fd-central (central differences) or auto (sensitivity where the integrator has it; the default)");
   fit->add_option("--max-iterations", fc.maxIterations, "Levenberg-Marquardt iterations (default: the file's, or 50)")
       ->check(CLI::Range(1, 100000));
   fit->add_option("--jobs", fc.jobs, "threads (default: all cores)")->check(CLI::Range(1, 4096));

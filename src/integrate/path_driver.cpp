@@ -64,7 +64,14 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
       const double alphaAhead = state.alpha;
       const std::size_t firstRow = res.rows.size();
       appendShockRows(res.rows, sr, k, tSegEnd);
-      if (sens) {
+      const bool speedsOnly = opt.shockSpeedSensitivitiesOnly && k + 1 == path.segments.size() && !sr.split &&
+                              isAlgebraicJump(model, state);
+      if (sens && speedsOnly) {  // nothing reads the state's tangents after the last shock
+        const ShockSensitivity ss = algebraicShockSensitivity(sens->params, model, sr, seg.shockBy, seg.shockValue, rot,
+                                                              state, up, sens->state, sens->up);
+        res.rows.back().dUs = ss.dUs;
+        res.rows.back().dup = ss.dup;
+      } else if (sens) {
         // The jump's derivatives: the same solve with each parameter moved (its plan from the moved state ahead),
         // at most kShockSensitivityRtol: the difference of two solves divides their noise by the step.
         RunOptions tight = opt;

@@ -325,4 +325,32 @@ ShockSensitivity shockSensitivity(const SensitivityParameters& params, const Sho
   return out;
 }
 
+ShockSensitivity algebraicShockSensitivity(const SensitivityParameters& params, const MGEOSModel& model,
+                                           const ShockResult& nominal, ShockTarget by, double value,
+                                           const RigidRotation& rot, const PointState& ahead, double upAhead,
+                                           const StateTangents& aheadTangents, const std::vector<double>& dupAhead) {
+  const double J1 = (rot.R(nominal.state.t).transpose() * nominal.state.F).determinant();
+  const double J0 = (rot.R(ahead.t).transpose() * ahead.F).determinant();
+  // The partials in J1 at the nominal parameters and state ahead (one pair for every k).
+  const double dJ = SensitivityParameters::kCentralStep * (J0 - J1);
+  const AlgebraicJump jPlus = algebraicJump(model, by, value, rot, ahead, upAhead, J1 + dJ);
+  const AlgebraicJump jMinus = algebraicJump(model, by, value, rot, ahead, upAhead, J1 - dJ);
+  const double RJ = (jPlus.residual - jMinus.residual) / (2.0 * dJ);
+  const double UsJ = (jPlus.Us - jMinus.Us) / (2.0 * dJ), upJ = (jPlus.up - jMinus.up) / (2.0 * dJ);
+  ShockSensitivity out;
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    // The partials in p_k at fixed J1: the jump with p_k and the state ahead (and its up) moved by +-h.
+    const double h = params.step(k, SensitivityParameters::Plus);
+    auto moved = [&](SensitivityParameters::Variant v, double sign) {
+      return algebraicJump(params.model(k, v), by, value, rot, displacedState(ahead, aheadTangents[k], sign * h),
+                           upAhead + sign * h * dupAhead[k], J1);
+    };
+    const AlgebraicJump a = moved(SensitivityParameters::Plus, 1.0), b = moved(SensitivityParameters::Minus, -1.0);
+    const double dJ1 = -((a.residual - b.residual) / (2.0 * h)) / RJ;  // R(J1(p); p) = 0
+    out.dUs.push_back((a.Us - b.Us) / (2.0 * h) + UsJ * dJ1);
+    out.dup.push_back((a.up - b.up) / (2.0 * h) + upJ * dJ1);
+  }
+  return out;
+}
+
 }  // namespace mgd

@@ -71,6 +71,14 @@ double hydroEtaEstimate(const MieGruneisen& e, ShockTarget by, double value, dou
   return std::max(1e-12, 0.5 * (lo + hi));
 }
 
+/// The energy behind a jump from (J0, sigma_L0, U0) to J1, sxx the deviator's xx component there (path frame):
+/// U1 = U0 + (sigma_L0 + sigma_L1)(J0 - J1)/(2 rho0) with sigma_L1 = -sxx + p(J1, U1) and p = p_c(J) + rho0 gamma0 U
+/// (mie_gruneisen.hpp) is linear in U1.
+double jumpEnergy(const MieGruneisen& e, double J0, double sigL0, double U0, double J1, double sxx) {
+  const double dJ = J0 - J1;
+  return (U0 + 0.5 * (sigL0 - sxx + e.coldPressure(J1)) * dJ / e.rho0) / (1.0 - 0.5 * e.gamma0 * dJ);
+}
+
 namespace {
 
 struct Target {
@@ -105,9 +113,7 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   auto close = [&](double J1, PointState& end) {
     const MieGruneisen& e = model.eos();
     const Mat3 sB = R1.transpose() * end.s * R1;
-    const double dJ = J0 - J1;
-    const double U1 = (s0.U + 0.5 * (sigL0 - sB(0, 0) + e.coldPressure(J1)) * dJ / rho0) /
-                      (1.0 - 0.5 * e.gamma0 * dJ);
+    const double U1 = jumpEnergy(e, J0, sigL0, s0.U, J1, sB(0, 0));
     end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
     end.q += U1 - end.U;
     end.U = U1;
@@ -344,6 +350,23 @@ double longitudinalStress(const RigidRotation& rot, const PointState& s) {
 double baseJ(const RigidRotation& rot, const PointState& s) { return (rot.R(s.t).transpose() * s.F).determinant(); }
 
 }  // namespace
+
+bool isAlgebraicJump(const MGEOSModel& model, const PointState& ahead) {
+  return !model.deviatoricActive() && ahead.s == Mat3::Zero();
+}
+
+AlgebraicJump algebraicJump(const MGEOSModel& model, ShockTarget by, double value, const RigidRotation& rot,
+                            const PointState& ahead, double upAhead, double J1) {
+  const MieGruneisen& e = model.eos();
+  const double J0 = baseJ(rot, ahead), sigL0 = longitudinalStress(rot, ahead);
+  const double sigL1 = e.pressure(J1, jumpEnergy(e, J0, sigL0, ahead.U, J1, 0.0));  // no deviator behind either
+  const double UL = std::sqrt((sigL1 - sigL0) / (e.rho0 * (J0 - J1)));  // mass and momentum
+  AlgebraicJump j;
+  j.Us = upAhead + UL * J0;
+  j.up = upAhead + UL * (J0 - J1);
+  j.residual = by == ShockTarget::Eta ? (1.0 - J1) - value : by == ShockTarget::ParticleVelocity ? j.up - value : sigL1 - value;
+  return j;
+}
 
 ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& rot, const PointState& s0, double up0,
                                   double t0, double t1, const RiseRunner& rise) {

@@ -79,7 +79,7 @@ printf 'Parameter yield 30 5:100\nDataset curve pmma.path empty.csv x=t_s y=seq_
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=sxx\n' >badrun.fit
 "$MGD" fit badrun.fit >out.txt 2>&1; check "not a run column" 2 $? "badrun.fit:2: error: 'sxx'.*sxx_MPa" out.txt
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=seq_MPa\nJacobian exact\n' >badjac.fit
-"$MGD" fit badjac.fit >out.txt 2>&1; check "unknown Jacobian" 2 $? "badjac.fit:3: .*sensitivity, fd or auto" out.txt
+"$MGD" fit badjac.fit >out.txt 2>&1; check "unknown Jacobian" 2 $? "badjac.fit:3: .*sensitivity, fd, fd-central or auto" out.txt
 # kCond is stored and unused at a single point: its Jacobian column is zero (rank 1 of 2)
 fitfile undetermined 'Parameter yield 30 5:100' 'Parameter kCond 0.2 0.01:10'
 "$MGD" fit undetermined.fit >out.txt 2>&1; check "undetermined parameter" 2 $? "undetermined.fit:2: error: 'kCond'.*cannot determine kCond.*rank 1 of 2" out.txt

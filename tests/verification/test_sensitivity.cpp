@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "mgd/hugoniot.hpp"
 #include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/diagnostics.hpp"
@@ -200,3 +202,64 @@ TEST(SensitivityNearZero, SmallParameterValue) {
   EXPECT_LT(fd, -1.0);  // S2 stiffens the compression: sxx (negative) grows in size
   EXPECT_NEAR(se, fd, 1e-5 * std::abs(fd));
 }
+
+namespace {
+
+// ---------------------------------------------------------------- the fit's shock speeds
+// RunOptions::shockSpeedSensitivitiesOnly (the fit's shock data): d(Us)/dp of a strengthless jump, an algebraic
+// function of J1, by the implicit function theorem at the solution instead of differences of moved solves.
+// Against (a) the closed form: from rest the cold curve (mie_gruneisen.hpp) makes the principal Hugoniot the
+// line Us = C0 + S1 up, so at a given up dUs/dC0 = 1, dUs/dS1 = up, dUs/dgamma0 = dUs/drho = 0; and (b) central
+// differences of two tight solves (rtol 1e-12, h = 1e-4 p) at a stress target, where C0, S1 and rho all move Us.
+mgd::HugoniotPoint strengthlessPoint(const mgd::Scene& sc, mgd::ShockTarget by, double target,
+                                     const std::vector<std::string>& sens, double rtol) {
+  mgd::HugoniotOptions o;
+  o.by = by;
+  o.from = o.to = target;
+  o.count = 1;
+  o.jobs = 1;
+  o.strengthless = true;
+  o.run.rtol = rtol;
+  o.run.sensitivities = sens;
+  o.run.shockSpeedSensitivitiesOnly = true;
+  const auto pts = mgd::computeHugoniot(sc, o);
+  EXPECT_EQ(pts.size(), 1u);
+  EXPECT_TRUE(pts.at(0).ok) << pts.at(0).message;
+  return pts.at(0);
+}
+
+TEST(ShockSpeedSensitivity, AlgebraicJumpMatchesTheLinearHugoniot) {
+  const mgd::Scene sc = mgd::hugoniotScene(MGD_SOURCE_DIR "/materials/copper.mat", "");
+  const double up = 1500.0;
+  const std::vector<std::string> names{"C0", "S1", "gamma0", "rho"};
+  const mgd::HugoniotPoint pt = strengthlessPoint(sc, mgd::ShockTarget::ParticleVelocity, up, names, 1e-10);
+  ASSERT_EQ(pt.dUs.size(), names.size());
+  const double expected[] = {1.0, up, 0.0, 0.0};
+  const double scale[] = {1.0, up, pt.shock.Us / 2.0, pt.shock.Us / 9.0};  // Us per unit of each parameter
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    std::printf("dUs/d%s = %.12g (closed form %.12g)\n", names[k].c_str(), pt.dUs[k], expected[k]);
+    EXPECT_NEAR(pt.dUs[k], expected[k], 1e-7 * scale[k]) << names[k];
+  }
+}
+
+TEST(ShockSpeedSensitivity, AlgebraicJumpMatchesDifferencesOfTightSolves) {
+  const mgd::Scene sc = mgd::hugoniotScene(MGD_SOURCE_DIR "/materials/copper.mat", "");
+  const double sigma = 40e9;  // Pa
+  const std::vector<std::string> names{"C0", "S1", "rho"};
+  const mgd::HugoniotPoint pt = strengthlessPoint(sc, mgd::ShockTarget::LongitudinalStress, sigma, names, 1e-10);
+  ASSERT_EQ(pt.dUs.size(), names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double p = *mgd::materialPropertyValue(sc.material(), names[k]), h = 1e-4 * p;
+    mgd::SweepParam sp;
+    sp.name = names[k];
+    auto Us = [&](double v) {
+      return strengthlessPoint(mgd::applySweepMember(sc, {sp}, {v}), mgd::ShockTarget::LongitudinalStress, sigma, {}, 1e-12)
+          .shock.Us;
+    };
+    const double fd = (Us(p + h) - Us(p - h)) / (2.0 * h);
+    std::printf("dUs/d%s = %.12g, central difference %.12g\n", names[k].c_str(), pt.dUs[k], fd);
+    EXPECT_NEAR(pt.dUs[k], fd, 1e-6 * std::abs(fd)) << names[k];
+  }
+}
+
+}  // namespace

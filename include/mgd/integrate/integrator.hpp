@@ -39,6 +39,10 @@ struct RunOptions {
   /// Forward sensitivities (issue 13): material input keywords as in the Material block (e.g. "S1", "Ajc",
   /// "G"), or "Temperature" (the initial temperature); empty: none.
   std::vector<std::string> sensitivities;
+  /// The caller reads only d(Us)/dp and d(up)/dp of a path that ends in a shock (the fit's shock data): where
+  /// that last jump is algebraic (isAlgebraicJump: no deviator) they come from the implicit function theorem
+  /// at the solution, and the shock row's other derivatives are not computed (its `sensitivities` empty).
+  bool shockSpeedSensitivitiesOnly = false;
   /// What the sensitivities need from the layers above the core (material properties by keyword, a
   /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.
   std::shared_ptr<const SensitivityHooks> sensitivityHooks;

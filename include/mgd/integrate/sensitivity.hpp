@@ -159,4 +159,14 @@ ShockSensitivity shockSensitivity(const SensitivityParameters& params, const Sho
                                   double upAhead, const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
                                   const ShockSolve& solve);
 
+/// d(Us)/dp and d(up)/dp only (the state's tangents left empty) of a single jump that is algebraic in J1
+/// (isAlgebraicJump: no deviator): the implicit function theorem at the converged J1, whose target residual
+/// R(J1; p, ahead) = 0 (algebraicJump) gives dJ1/dp_k = -R_p / R_J, and Us, up follow by the chain rule; each
+/// partial derivative a central difference of the algebraic jump (relative step kCentralStep), no rise.
+/// model: the nominal one (the partials in J1 are taken there).
+ShockSensitivity algebraicShockSensitivity(const SensitivityParameters& params, const MGEOSModel& model,
+                                           const ShockResult& nominal, ShockTarget by, double value,
+                                           const RigidRotation& rotation, const PointState& ahead, double upAhead,
+                                           const StateTangents& aheadTangents, const std::vector<double>& dupAhead);
+
 }  // namespace mgd

@@ -91,6 +91,21 @@ class PrecursorCache {
 /// a target: Us = C0 + S1 up relative to it, or P_H(eta) = target - sigma_L0; the first estimate of a jump.
 double hydroEtaEstimate(const MieGruneisen& e, ShockTarget by, double value, double J0, double sigL0, double up0);
 
+/// The energy U1 behind a jump from (J0, sigma_L0, U0) to J1 with deviator component sxx behind (path frame): the
+/// energy condition with sigma_L1 = -sxx + p(J1, U1), solved for U1.
+double jumpEnergy(const MieGruneisen& e, double J0, double sigL0, double U0, double J1, double sxx);
+
+/// Without deviatoric response and with no deviator ahead, a single jump's end stress is algebraic in J1:
+/// sigma_L1 = p(J1, U1), U1 = jumpEnergy(..., sxx = 0); the rise only carries T (and q) to the end state.
+bool isAlgebraicJump(const MGEOSModel& model, const PointState& ahead);
+/// That jump at J1: Us and up behind, and the residual of the target (eta, up or sigma_L) there, 0 at the
+/// solution (singleJump's search, whose root it is).
+struct AlgebraicJump {
+  double residual = 0.0, Us = 0.0, up = 0.0;
+};
+AlgebraicJump algebraicJump(const MGEOSModel& model, ShockTarget by, double value, const RigidRotation& rotation,
+                            const PointState& ahead, double upAhead, double J1);
+
 /// The shock segment of `plan` from `ahead` (at particle velocity upAhead): one jump, or an elastic
 /// precursor and a plastic shock (above).  `cache` (may be null): RunOptions::precursors.
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
