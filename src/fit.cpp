@@ -335,10 +335,11 @@ class Evaluator {
     const bool fd = jac && (src == JacobianSource::FiniteDifference || src == JacobianSource::CentralDifference);
     if (!fd) base = nullptr;
     const bool sens = jac && src == JacobianSource::Sensitivity;
-    // Parameter vectors: p, then the differences' moved vectors; d(model)/dp_j = sum over its terms of
-    // c * model(vector v).
+    // Parameter vectors: p, then the differences' moved vectors; d(model)/dp_j = (sum over its terms of
+    // w * model(vector v)) / divisor[j].
     std::vector<std::vector<double>> vec{p};
     std::vector<std::vector<std::pair<std::size_t, double>>> terms(fd ? n : 0);
+    std::vector<double> divisor(fd ? n : 0);
     auto moved = [&](std::size_t j, double dp) {
       vec.push_back(p);
       vec.back()[j] += dp;
@@ -351,13 +352,16 @@ class Evaluator {
         if (src == JacobianSource::FiniteDifference) {
           double h = kFdStep * scale;
           if (p[j] + h > q.hi) h = -h;  // stay inside the bounds
-          terms[j] = {{moved(j, h), 1.0 / h}, {0, -1.0 / h}};
+          terms[j] = {{moved(j, h), 1.0}, {0, -1.0}};
+          divisor[j] = h;
         } else if (p[j] - kCentralFdStep * scale >= q.lo && p[j] + kCentralFdStep * scale <= q.hi) {
           const double h = kCentralFdStep * scale;  // (f(p + h) - f(p - h)) / 2h
-          terms[j] = {{moved(j, h), 0.5 / h}, {moved(j, -h), -0.5 / h}};
+          terms[j] = {{moved(j, h), 1.0}, {moved(j, -h), -1.0}};
+          divisor[j] = 2.0 * h;
         } else {  // next to a bound, into the interior: (-3 f(p) + 4 f(p + h) - f(p + 2h)) / 2h, also second order
           const double h = p[j] + 2.0 * kCentralFdStep * scale <= q.hi ? kCentralFdStep * scale : -kCentralFdStep * scale;
-          terms[j] = {{0, -1.5 / h}, {moved(j, h), 2.0 / h}, {moved(j, 2.0 * h), -0.5 / h}};
+          terms[j] = {{0, -3.0}, {moved(j, h), 4.0}, {moved(j, 2.0 * h), -1.0}};
+          divisor[j] = 2.0 * h;
         }
       }
     const std::size_t nv = vec.size(), nd = spec_.datasets.size();
@@ -425,8 +429,11 @@ class Evaluator {
     if (fd) {
       jac->assign(m_ * n, 0.0);
       for (std::size_t j = 0; j < n; ++j)
-        for (const auto& [v, c] : terms[j])
-          for (std::size_t i = 0; i < m_; ++i) (*jac)[i * n + j] += c * values[v][i];
+        for (std::size_t i = 0; i < m_; ++i) {
+          double sum = 0.0;
+          for (const auto& [v, w] : terms[j]) sum += w * values[v][i];
+          (*jac)[i * n + j] = sum / divisor[j];
+        }
     } else if (sens) {
       *jac = dmodel;
     }

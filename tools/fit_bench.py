@@ -5,8 +5,11 @@ The two fits of examples/fit/: the 2-parameter Marsh fit (C0, S1 of the strength
 the 3-parameter Johnson-Cook fit (Ajc, Bjc, njc of HEMGEOSMaterial nairnCompat, NairnMPM HEAD's 201 rows: the
 incremental update, so FD only) and the same 3 parameters of the seed copper on cvode-bdf against its converged
 reference (201 rows), each
-with `--jacobian fd` and `--jacobian sensitivity`, interleaved, REPEATS times (default 3).  Prints each wall time
-and CPU time (medians), iterations and model evaluations, and the ratio fd / sensitivity where both ran.  A build without
+with `--jacobian fd` (forward differences), `--jacobian fd-central` (central differences, as accurate as the
+sensitivities) and `--jacobian sensitivity`, interleaved, REPEATS times (default 3).  Prints each wall time and
+CPU time (medians), iterations and model evaluations, the ratios fd / sensitivity and fd-central / sensitivity
+where they ran, and the largest difference of the fitted values from the sensitivity fit's, in its standard
+errors (the fits must agree).  A build without
 forward sensitivities, or a fit whose runs cannot have them (nairnCompat: the incremental update), says so
 (mgdriver exits 2 and its message is printed) instead of a time."""
 import os, re, resource, statistics, subprocess, sys, tempfile, time
@@ -24,12 +27,14 @@ fits = [("Marsh C0,S1 (143 shots)", os.path.join(src, "examples", "fit", "copper
         ("JC Ajc,Bjc,njc (201 rows)", os.path.join(src, "examples", "fit", "copper_nairnmpm_head.fit")),
         ("JC cvode (201 rows)", os.path.join(src, "examples", "fit", "copper_jc_converged.fit"))]
 out = tempfile.mkdtemp()
+JACOBIANS = ("fd", "fd-central", "sensitivity")
 times = {}
+fitted = {}  # (fit, jacobian) -> [(value, std error)] of the last repeat
 cpus = {}  # CPU seconds of the process: what the wall time would be on idle cores, times the threads' share
 info = {}
 for r in range(reps):
     for name, f in fits:
-        for jac in ("fd", "sensitivity"):
+        for jac in JACOBIANS:
             key = (name, jac)
             if info.get(key, "").startswith("exit 2"):
                 continue
@@ -43,6 +48,8 @@ for r in range(reps):
             if p.returncode != 0:
                 info[key] = "exit %d: %s" % (p.returncode, (p.stderr.strip().splitlines() or [""])[-1])
                 continue
+            fitted[key] = [(float(v), float(e)) for v, e in
+                           re.findall(r"^  \S+\s+(\S+)\s+(\S+)\s+\S+\s+\S+:\S+$", p.stdout, re.M)]
             m = re.search(r"(\d+) iterations, (\d+) model evaluations", p.stdout)
             info[key] = "%s iterations, %s model evaluations" % (m.group(1), m.group(2)) if m else ""
             times.setdefault(key, []).append(wall)
@@ -50,7 +57,7 @@ for r in range(reps):
 print("mgdriver fit, --jobs %s, median of %d (load average %.1f)" % (jobs, reps, os.getloadavg()[0]))
 for name, _ in fits:
     med = {}
-    for jac in ("fd", "sensitivity"):
+    for jac in JACOBIANS:
         key = (name, jac)
         if key in times:
             med[jac] = statistics.median(times[key])
@@ -58,5 +65,11 @@ for name, _ in fits:
                                                                        statistics.median(cpus[key]), info.get(key, "")))
         else:
             print("  %-28s --jacobian %-12s    not run: %s" % (name, jac, info.get(key, "")))
-    if len(med) == 2:
-        print("  %-28s fd / sensitivity = %.2f" % (name, med["fd"] / med["sensitivity"]))
+    if "sensitivity" in med:
+        for jac in ("fd", "fd-central"):
+            if jac in med:
+                a, b = fitted.get((name, jac), []), fitted.get((name, "sensitivity"), [])
+                dev = max((abs(x[0] - y[0]) / y[1] for x, y in zip(a, b) if y[1] > 0), default=float("nan"))
+                rel = max((abs(x[0] - y[0]) / abs(y[0]) for x, y in zip(a, b) if y[0] != 0), default=float("nan"))
+                print("  %-28s %s / sensitivity = %.2f  (fitted values differ by <= %.2g relative, %.2g standard "
+                      "errors)" % (name, jac, med[jac] / med["sensitivity"], rel, dev))

@@ -244,8 +244,8 @@ TEST(FitNairnMPM, HeadCopperRecoversJohnsonCook) {
 }
 
 // ---------------------------------------------------------------- the two Jacobian sources
-// The same fit with finite-difference and with sensitivity Jacobians must reach the same optimum and report
-// the same standard errors.
+// The same fit with finite-difference (forward and central) and with sensitivity Jacobians must reach the same
+// optimum and report the same standard errors.
 // The second case reads x = F22 in uniaxial stress, a state column that moves with the parameters: the
 // sensitivity path's chain rule dr/dp = dy/dp - (dy/dx)(dx/dp) against the finite differences'
 // re-interpolation.
@@ -255,18 +255,25 @@ void compareJacobianSources(const std::string& fitFile) {
   spec.jacobian = mgd::JacobianSource::Sensitivity;
   const mgd::FitResult se = mgd::runFit(spec);
   spec.jacobian = mgd::JacobianSource::FiniteDifference;
-  const mgd::FitResult fd = mgd::runFit(spec);
-  ASSERT_TRUE(fd.converged && se.converged) << fd.message << " / " << se.message;
+  const mgd::FitResult fwd = mgd::runFit(spec);
+  spec.jacobian = mgd::JacobianSource::CentralDifference;
+  const mgd::FitResult central = mgd::runFit(spec);
   EXPECT_EQ(se.jacobianUsed, mgd::JacobianSource::Sensitivity);
-  for (std::size_t j = 0; j < fd.values.size(); ++j) {
-    std::printf("%s: fd %.12g +- %.6g, sensitivity %.12g +- %.6g\n", spec.params[j].name.c_str(), fd.values[j],
-                fd.stdErrors[j], se.values[j], se.stdErrors[j]);
-    EXPECT_NEAR(se.values[j], fd.values[j], 1e-6 * std::abs(fd.values[j]) + 0.1 * fd.stdErrors[j]);
-    // The Jacobian's part of the standard error, sqrt(diag (J^T J)^-1) = stdError / s: s itself is the
-    // residual's rms, and where the data are the model's own converged run (the first case) the residual is
-    // integration noise, whose rms differs by ~1 % between two optima 1e-11 apart.
-    EXPECT_NEAR(se.stdErrors[j] / std::sqrt(se.s2), fd.stdErrors[j] / std::sqrt(fd.s2),
-                1e-3 * fd.stdErrors[j] / std::sqrt(fd.s2));
+  EXPECT_EQ(central.jacobianUsed, mgd::JacobianSource::CentralDifference);
+  for (const mgd::FitResult* r : {&fwd, &central}) {
+    const mgd::FitResult& fd = *r;
+    ASSERT_TRUE(fd.converged && se.converged) << fd.message << " / " << se.message;
+    for (std::size_t j = 0; j < fd.values.size(); ++j) {
+      std::printf("%s: %s %.12g +- %.6g, sensitivity %.12g +- %.6g\n", spec.params[j].name.c_str(),
+                  mgd::jacobianSourceName(fd.jacobianUsed).c_str(), fd.values[j], fd.stdErrors[j], se.values[j],
+                  se.stdErrors[j]);
+      EXPECT_NEAR(se.values[j], fd.values[j], 1e-6 * std::abs(fd.values[j]) + 0.1 * fd.stdErrors[j]);
+      // The Jacobian's part of the standard error, sqrt(diag (J^T J)^-1) = stdError / s: s itself is the
+      // residual's rms, and where the data are the model's own converged run (the first case) the residual is
+      // integration noise, whose rms differs by ~1 % between two optima 1e-11 apart.
+      EXPECT_NEAR(se.stdErrors[j] / std::sqrt(se.s2), fd.stdErrors[j] / std::sqrt(fd.s2),
+                  1e-3 * fd.stdErrors[j] / std::sqrt(fd.s2));
+    }
   }
 }
 
