@@ -490,7 +490,11 @@ double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics
     }
     case EventKind::FasterThanStatic:
       return consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).low;
-    case EventKind::StaticSurface: return seqMinusYield(0.0);
+    case EventKind::StaticSurface:
+      // At seq = sigma_y(0) (1 - surfaceTol), as YieldOnset's: a rate law whose overstress is within the
+      // state's own noise (Johnson-Cook with Cjc 1e-8: C ln(edot/ep0) sigma_y = 6 Pa for copper) does not
+      // cross back and forth at the restart point (CV_ILL_INPUT, "root found at and very near t").
+      return seqMinusYield(0.0) + surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
     case EventKind::CappedSurface: return seqMinusYield(std::numeric_limits<double>::infinity());
     case EventKind::SlowerThanCap:
       return consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "mgd/run/driver.hpp"
@@ -94,6 +96,28 @@ TEST(ToleranceProportionality, JohnsonCookCopperKeepsFlowingAtRtol1e3) {
   const auto& b = ref.rows.back().state;
   EXPECT_NEAR(mgd::vonMises(a.s) / mgd::vonMises(b.s), 1.0, 0.05);
   EXPECT_NEAR(a.alpha / b.alpha, 1.0, 0.05);
+}
+
+TEST(ToleranceProportionality, JohnsonCookWithATinyRateConstantRunsAsItsRateIndependentLimit) {
+  // Cjc 1e-8: the viscoplastic overstress C ln(alphaDot/ep0) sigma_y is 6 Pa for copper at 1e3 /s, within
+  // the state's own noise, and the exit at the static surface fired again at the restart point (CVODE:
+  // "root found at and very near t", CV_ILL_INPUT at yield onset).  The answer is the rate-independent
+  // law's (Cjc 0) to C ln(1e3) = 7e-8 of the flow stress.
+  std::ifstream in(std::string(MGD_SOURCE_DIR) + "/paths/copper_uniaxial_strain_1e3.path");
+  std::stringstream text;
+  text << in.rdbuf();
+  auto withC = [&](const std::string& c) {
+    std::string t = text.str();
+    const auto at = t.find("Cjc 0.025");
+    EXPECT_NE(at, std::string::npos);
+    return mgd::parseScene(t.replace(at, 9, "Cjc " + c), "copper_cjc_" + c + ".path");
+  };
+  mgd::RunOptions opt;  // the defaults: cvode-bdf, rtol 1e-10
+  const mgd::RunResult limit = mgd::runScene(withC("0"), opt).result;
+  const mgd::RunResult tiny = mgd::runScene(withC("1e-8"), opt).result;
+  ASSERT_TRUE(limit.ok) << limit.failure;
+  ASSERT_TRUE(tiny.ok) << tiny.failure;
+  EXPECT_LE(benchError(tiny, limit), 1e-6);
 }
 
 TEST(ToleranceProportionality, RowsDoNotDependOnTheOutputSchedule) {
