@@ -18,6 +18,9 @@ namespace mgd {
 
 namespace {
 
+/// A shock row's jump quantity within this relative distance of its target is written as the target.
+constexpr double kTargetEcho = 1e-12;
+
 std::optional<double> meltTemperature(const MaterialSpec& m) {
   if (const auto* jc = std::get_if<JohnsonCookHardening>(&m.hardening)) return jc->Tm;
   return std::nullopt;
@@ -77,6 +80,16 @@ HugoniotPoint onePoint(const Scene& base, const HugoniotOptions& opt, double tar
     if (rows[i].shock) last = i;
   if (last == rows.size()) return fail("shock", "no shock row");
   pt.shock = stateOf(rows[last]);
+  // The jump's condition holds to the shock solve's tolerance (up 600.00000000001 for --up 600): where it
+  // agrees with the target to 1e-12, the target is the value written, as the user typed it.
+  const double reached = opt.by == ShockTarget::ParticleVelocity ? pt.shock.up
+                         : opt.by == ShockTarget::LongitudinalStress ? pt.shock.sigL
+                                                                      : pt.shock.eta;
+  if (std::abs(reached - target) <= kTargetEcho * std::abs(target)) {
+    if (opt.by == ShockTarget::ParticleVelocity) pt.shock.up = target;
+    else if (opt.by == ShockTarget::LongitudinalStress) pt.shock.sigL = target;
+    else pt.shock.eta = target;
+  }
   pt.dUs = rows[last].dUs;
   if (last > 0 && rows[last - 1].shock) {
     pt.split = true;

@@ -32,6 +32,17 @@
 
 namespace {
 
+/// CLI11's PositiveNumber names its range's upper end, DBL_MAX in full ("not in range 0.000000 to 1797..."):
+/// this check says what is wanted.
+const CLI::Validator kPositive(
+    [](std::string& in) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(in.c_str(), &end);
+      if (end == in.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) return "expected a number > 0, got '" + in + "'";
+      return "";
+    },
+    "POSITIVE");
+
 constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
@@ -666,11 +677,11 @@ int runMain(int argc, char** argv) {
                                      "--integrator incremental")
       ->check(CLI::Range(1L, 1000000000L));
   run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(kPositive)->capture_default_str();
   run->add_option("--atol", opt.atol,
                   "absolute tolerance of error-controlled integrators, in units of each state's natural scale "
                   "(default: 1e-3 x rtol)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
 
   auto* check = app.add_subcommand("check", "Validate PATHFILE and print K0, CTE, eta_max, wave speeds, HEL");
   std::string checkFile;
@@ -750,8 +761,8 @@ int runMain(int argc, char** argv) {
   sweep->add_option("-o,--output", sw.output, "summary CSV")->required();
   sweep->add_option("--each", sw.eachDir, "also write every member's CSV into this folder");
   sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
-  sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
-  sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(CLI::PositiveNumber);
+  sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(kPositive);
+  sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(kPositive);
   sweep->add_option("--sensitivity", opt.sensitivities,
                     "add the final state's sensitivities d<column>/d<parameter> (as run --sensitivity) to the summary")
       ->delimiter(',');
@@ -792,15 +803,15 @@ int runMain(int argc, char** argv) {
                      "add each state's release to zero longitudinal stress: end state, free-surface velocity u_fs and "
                      "u_fs / (2 up), residual temperature");
   hugoniot->add_option("--reshock", hc.reshock, "add a reshock from each state to FACTOR x its target (same quantity; FACTOR > 1)");
-  hugoniot->add_option("--rise", hc.rise, "shock rise time, s (rate-dependent hardening)")->check(CLI::PositiveNumber)
+  hugoniot->add_option("--rise", hc.rise, "shock rise time, s (rate-dependent hardening)")->check(kPositive)
       ->capture_default_str();
   hugoniot->add_option("--data", hc.data, "measured Us-up CSV (Marsh format: Up_km_s, Us_km_s; or up_m_s, Us_m_s): "
                                           "print the residuals against the computed Us(up)");
   hugoniot->add_option("-o,--output", hc.output, "output CSV")->capture_default_str();
   hugoniot->add_option("--jobs", hc.jobs, "threads over points (default: all cores)")->check(CLI::Range(1, 4096));
   hugoniot->add_option("--integrator", opt.integrator, "integrator of the shock rises and releases")->capture_default_str();
-  hugoniot->add_option("--rtol", opt.rtol, "relative tolerance")->check(CLI::PositiveNumber);
-  hugoniot->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(CLI::PositiveNumber);
+  hugoniot->add_option("--rtol", opt.rtol, "relative tolerance")->check(kPositive);
+  hugoniot->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(kPositive);
 
   auto* verify = app.add_subcommand(
       "verify",
@@ -818,7 +829,7 @@ int runMain(int argc, char** argv) {
   verify->add_option("RUN", vc.csvFile, "the result CSV (SPEC §6 columns; a provenance sidecar is read if present)")
       ->required();
   verify->add_option("--tol", verifyOpt.tolScale, "scale every tolerance by X (default 1)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(kPositive)->capture_default_str();
   verify->add_flag("--allow-missing", verifyOpt.allowMissing,
                    "skip the checks whose columns are missing instead of failing with exit 2 (absent F components "
                    "are the identity's where the path never changes them; J = det F, p = -tr(sigma)/3, seq from sigma)");

@@ -70,7 +70,11 @@ printf 'a,b\n1,2\n3,4\n5,6\n' >bad.csv
 "$MGD" hugoniot cu.mat --up 200:500:x -o x.csv >out.txt 2>&1; check "--up non-numeric N" 2 $? "A:B:N" out.txt
 "$MGD" hugoniot cu.mat --eta 0.5:1.5:2 -o x.csv >out.txt 2>&1; check "--eta >= 1" 2 $? "eta" out.txt
 "$MGD" hugoniot cu.mat --up 200:500:2 --reshock 0.5 -o x.csv >out.txt 2>&1; check "--reshock <= 1" 2 $? "reshock" out.txt
-"$MGD" hugoniot cu.mat --up 200:500:2 --rise 0 -o x.csv >out.txt 2>&1; check "--rise 0" 2 $?
+"$MGD" hugoniot cu.mat --up 200:500:2 --rise 0 -o x.csv >out.txt 2>&1; check "--rise 0" 2 $? "expected a number > 0, got '0'" out.txt
+! grep -q 1797693 out.txt; check "--rise 0: no DBL_MAX in the message" 0 $?
+# the targets are written as typed (the shock solve reaches them to ~1e-14: 600.00000000001 before)
+"$MGD" hugoniot cu.mat --up 100:1000:10 -o echo.csv >/dev/null 2>&1; check "--up 100:1000:10" 0 $?
+[ "$(cut -d, -f2 echo.csv | tr '\n' ' ')" = "up_m_s 100 200 300 400 500 600 700 800 900 1000 " ]; check "--up: up_m_s echoed exactly" 0 $?
 "$MGD" hugoniot missing.mat --up 200:500:2 -o x.csv >out.txt 2>&1; check "missing file" 2 $? "missing.mat" out.txt
 printf 'Material "x","X","MGEOSMaterial"\n  rho 8\n  C0 -1\n  G 100\n  Cv 400\nDone\n' >badmat.mat
 "$MGD" hugoniot badmat.mat --up 200:500:2 -o x.csv >out.txt 2>&1; check "bad material names file:line" 2 $? "badmat.mat:3" out.txt
