@@ -30,6 +30,12 @@ constexpr int kControlIterations = 4;
 constexpr double kMeltTheta = 1e-3;
 /// The compression-limit event fires at this fraction of eta_max.
 constexpr double kEtaLimitFraction = 1.0 - 1e-6;
+/// The integrator's error on the alpha state (alpha or xi) over one step, as a multiple of its absolute
+/// tolerance.  Right after yield onset with xi = alpha^n (n < 1) and a small B (physics-fuzz case 011:
+/// B = 0.024 MPa, 3G = 5e3 MPa) xi' falls from 3G edot / B = 4e9 /s to edot / w within alpha ~ 1e-29:
+/// arkode-dirk's first steps carry a xi error of 18 atol at rtol 1e-10 and 250 atol at 1e-12, in every
+/// step down to 1e-20 s, where the rates allow an alpha of 1e-16.
+constexpr double kAlphaNoiseFactor = 1000.0;
 /// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).
 constexpr double kDissipationSlack = 0.1;
 
@@ -430,6 +436,7 @@ void OdeSystem::setTolerance(double rtol, double atol) {
   // The invariants hold to this relative amount after every accepted step.
   invariantTol_ = std::max(kInvariantFactor * rtol, 1e-8);
   phiNoise_ = 10.0 * atol * scales()[kPhi];
+  alphaNoise_ = kAlphaNoiseFactor * atol * scales()[kA];
 }
 
 std::vector<ModeEvent> OdeSystem::buildEvents(PlasticMode m) const {
@@ -700,7 +707,11 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
         rate0 = plasticRate(mode_, t0, y0, k0, x0, f0);
         c0 = dissipationPerAlpha(y0, k0, f0);
       }
-      const double allowed = 10.0 * std::max({rate0, rate1, 0.0}) * (t1 - t0) + eps * std::max(a1, 1e-9);
+      // Plus the integrator's error on the alpha state, in alpha: near alpha = 0 with xi = alpha^n (n < 1), a xi
+      // error e is an alpha of (xi0 + e)^(1/n) - alpha0 whatever the step (physics-fuzz case 011: xi 1.8e-12
+      // after yield onset, alpha 3.8e-15 in every step down to 1e-20 s).
+      const double alphaNoise = usesXi() ? std::pow(std::max(y0[kA], 0.0) + alphaNoise_, 1.0 / xiN_) - a0 : alphaNoise_;
+      const double allowed = 10.0 * std::max({rate0, rate1, 0.0}) * (t1 - t0) + eps * std::max(a1, 1e-9) + alphaNoise;
       const double jump = a1 - a0;
       report("plastic increment within the step's rates", jump > 0.0 ? jump / allowed : 0.0, 1.0, res.plasticJump);
       // phi' = c alphaDot with c = dissipationPerAlpha > 0, so the step's increments satisfy

@@ -196,6 +196,7 @@ class OdeSystem {
   double surfaceTol_ = 1e-8;  ///< yield onset fires at seq = sigma_y (1 + surfaceTol_)
   double invariantTol_ = 1e-6;
   double phiNoise_ = 0.0;     ///< J/kg: phi's absolute tolerance, 10x (the integrator's noise on it)
+  double alphaNoise_ = 0.0;   ///< the alpha state's (alpha or xi) error per step: kAlphaNoiseFactor x its atol
   std::vector<ModeEvent> events_[5];
   /// checkStep's end-of-step plastic rate and dissipation per unit alpha, the next step's start values.
   struct StepEnd {
