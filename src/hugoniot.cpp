@@ -19,7 +19,7 @@ namespace mgd {
 namespace {
 
 /// A shock row's jump quantity within this relative distance of its target is written as the target.
-constexpr double kTargetEcho = 1e-12;
+constexpr double kTargetEcho = 1e-10;
 
 std::optional<double> meltTemperature(const MaterialSpec& m) {
   if (const auto* jc = std::get_if<JohnsonCookHardening>(&m.hardening)) return jc->Tm;
@@ -80,8 +80,8 @@ HugoniotPoint onePoint(const Scene& base, const HugoniotOptions& opt, double tar
     if (rows[i].shock) last = i;
   if (last == rows.size()) return fail("shock", "no shock row");
   pt.shock = stateOf(rows[last]);
-  // The jump's condition holds to the shock solve's tolerance (up 600.00000000001 for --up 600): where it
-  // agrees with the target to 1e-12, the target is the value written, as the user typed it.
+  // The jump's condition holds to the shock solve's tolerance (up 600.00000000001 for --up 600, 5e-12
+  // relative for a split point): where it agrees with the target to kTargetEcho, the target is written.
   const double reached = opt.by == ShockTarget::ParticleVelocity ? pt.shock.up
                          : opt.by == ShockTarget::LongitudinalStress ? pt.shock.sigL
                                                                       : pt.shock.eta;

@@ -40,6 +40,18 @@ check "--release: u_fs ~ 2 up; --reshock 1.5: up 1500 and a higher stress" 0 $?
 "$MGD" hugoniot cu.mat --up 1000:1000:1 --rise 1e-7 -o slow.csv >out.txt 2>&1; check "--rise" 0 $?
 python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if a < b else 1)" "$(col slow.csv sigL_MPa 1)" "$(col h.csv sigL_MPa 3)"
 check "--rise 1e-7: lower sigma_L than 1e-9 (rate term)" 0 $?
+# Two waves where the wave behind the HEL is slower than the precursor (not wherever sigma_L > HEL):
+# elastic-perfectly plastic copper splits at every point above the HEL; the seed copper (JC n = 0.31,
+# rate term at the 1 ns rise) keeps one wave above it up to ~6 m/s, each faster than the precursor.
+sed 's/"copper","Copper"/"pp","Perfectly plastic"/; /hardening/,/^  mjc/d' cu.mat >pp.mat
+printf '  hardening "Linear"\n  yield 90\n  Ep 0\nDone\n' >>pp.mat && sed -i '0,/^Done/{/^Done/d}' pp.mat
+"$MGD" hugoniot pp.mat --up 4.3:5:8 -o pp.csv >out.txt 2>&1; check "perfectly plastic near the HEL" 0 $? "6 split" out.txt
+awk -F, 'NR > 1 { above = $9 > 190.3; if (above != ($7 == 1)) bad++ } END { exit bad ? 1 : 0 }' pp.csv
+check "perfectly plastic: split exactly where sigL > HEL" 0 $?
+"$MGD" hugoniot cu.mat --up 3:8:11 -o hel.csv >out.txt 2>&1; check "seed copper near the HEL" 0 $?
+awk -F, 'NR > 1 && $7 == 1 { hel = $6; us = $4 } NR > 1 { s[NR] = $7; l[NR] = $9; u[NR] = $3 }
+  END { for (i in s) if (s[i] == 0 && l[i] > hel) { n++; if (!(u[i] > us)) bad++ }; exit (n >= 3 && !bad) ? 0 : 1 }' hel.csv
+check "seed copper: single waves above the HEL are faster than the precursor" 0 $?
 # --jobs: the same table on 1 or 2 threads
 "$MGD" hugoniot cu.mat --up 200:1000:2 --jobs 1 -o j1.csv >/dev/null 2>&1 && "$MGD" hugoniot cu.mat --up 200:1000:2 --jobs 2 -o j2.csv >/dev/null 2>&1
 cmp -s j1.csv j2.csv; check "--jobs 1 and 2 give the same table" 0 $?
