@@ -736,7 +736,12 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
             const double target = plan.stressTarget(j, d.t[i]);
             const double got = d.s[static_cast<std::size_t>(ctrl[j])][i];
             if (std::isnan(got)) continue;
-            w.add(std::abs(got - target) / kMPa, ts * tolMPa, i, d.t[i]);
+            // incremental meets the targets with its step's end state, p(J, U); its rows' normal stresses
+            // carry the lagged p, off by up to one row's change of U.
+            double lag = 0.0;
+            if (lagged && ctrl[j] < 3 && i > 0 && carries(i - 1) && d.hasU && d.hasJ)
+              lag = eos.dPressure_dU(d.J[i]) * std::abs(d.U[i] - d.U[i - 1]) / kMPa;
+            w.add(std::abs(got - target) / kMPa, ts * (tolMPa + lag), i, d.t[i]);
           }
       }
       res.checks.push_back(finish("stress-targets", "MPa", w, note));

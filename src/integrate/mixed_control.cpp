@@ -45,7 +45,11 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
     last = model_.incrementalStep(n, R1 * Fb, dt, th, s);
     ++stats.rhsEvals;
     if (!last.ok()) return false;
-    const Mat3 sig = R1.transpose() * s.sigma() * R1;
+    // The targets are met by the step's end state, p = p(J1, U1): the step's own pressure is the start's
+    // U's (NairnMPM's lag), and a solve on it feeds the step's work back into the next step's pressure
+    // with a gain gamma0 p J / K, above 1 at p = 5.5e5 MPa (physics-fuzz case 014: F22 oscillating
+    // 1 +- 2e-4, growing, to J 0.44 -> 0.67 at every step count).
+    const Mat3 sig = R1.transpose() * (s.s - model_.eos().pressure(s.J(), s.U) * Mat3::Identity()) * R1;
     r.resize(static_cast<Eigen::Index>(m));
     for (std::size_t j = 0; j < m; ++j) r[static_cast<Eigen::Index>(j)] = voigt(sig, sIdx[j]) - target[static_cast<Eigen::Index>(j)];
     return true;

@@ -33,3 +33,40 @@ TEST(IncrementalOrder, FirstOrderOnTheIsentrope) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(IncrementalMixedControl, ReleaseFromAStrongCompressionConvergesAtFirstOrder) {
+  // Physics-fuzz case 014: uniaxial strain to J = 0.4376 (p = 5.5e5 MPa), then syy = szz -> 0 while F11
+  // returns to 0.7839.  A stress solve on the step's lagged pressure p(J1, U0) fed the step's work back into
+  // the next step's pressure with a gain gamma0 p J / K > 1: F22 oscillated and grew until T < 0, at every
+  // step count.  Expected: cvode-bdf's run (a different method), approached at first order (the error
+  // halves as the steps double; measured 1.22e-4, 6.1e-5, 3.0e-5 in J).
+  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
+                                          "/tests/physics_fuzz/cases/014_incremental_release_from_strong_compression_diverges.path");
+  mgd::RunOptions bdf;
+  bdf.rtol = 1e-8;
+  const auto ref = mgd::runScene(scene, bdf).result;
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  const auto& y = ref.rows.back().state;
+  std::vector<double> errJ, errU;
+  for (long n : {10000L, 20000L, 40000L}) {
+    mgd::RunOptions inc;
+    inc.integrator = "incremental";
+    inc.steps = n;
+    const auto a = mgd::runScene(scene, inc).result;
+    ASSERT_TRUE(a.ok) << n << " steps: " << a.failure;
+    const auto& x = a.rows.back().state;
+    errJ.push_back(std::abs(x.J() - y.J()));
+    errU.push_back(std::abs(x.U - y.U));
+    // The end state meets the targets (syy = 0) to the stress solve's tolerance, 1e-2 Pa + 1e-13 |sigma|.
+    EXPECT_NEAR(x.s(1, 1) - scene.material().eos.pressure(x.J(), x.U), 0.0, 2e-2);  // Pa
+  }
+  EXPECT_LE(errJ[0], 2e-4);
+  for (std::size_t i = 1; i < errJ.size(); ++i) {
+    EXPECT_NEAR(errJ[i - 1] / errJ[i], 2.0, 0.2) << i;
+    EXPECT_NEAR(errU[i - 1] / errU[i], 2.0, 0.2) << i;
+  }
+}
+
+}  // namespace
