@@ -52,7 +52,10 @@ set(MGD_CORE_SOURCES
   src/eos/mie_gruneisen.cpp
   src/hardening/hardening.cpp
   src/hardening/steinberg.cpp
-  src/material/hyperelastic.cpp
+  src/elasticity/kinematics.cpp
+  src/elasticity/hypoelastic_jaumann.cpp
+  src/elasticity/neo_hookean_bbar.cpp
+  src/elasticity/elasticity.cpp
   src/material/material.cpp
   src/material/mgeos.cpp
   src/path/path.cpp

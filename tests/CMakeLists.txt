@@ -5,6 +5,7 @@ add_executable(mgd_tests
   unit/test_hardening.cpp
   unit/test_steinberg.cpp
   unit/test_return_map.cpp
+  unit/test_elasticity.cpp
   unit/test_parser.cpp
   unit/test_plot.cpp
   unit/test_compare.cpp

@@ -1,6 +1,6 @@
 #include "mgd/integrate/ode_system.hpp"
 
-#include "mgd/material/hyperelastic.hpp"
+#include "mgd/elasticity/neo_hookean_bbar.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,5 @@
 #include "mgd/material/mgeos.hpp"
 
-#include "mgd/material/hyperelastic.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,13 +12,6 @@ namespace {
 /// Relative tolerance of the return map on Delta alpha; far below any step error.
 constexpr double kReturnTolerance = 1e-13;
 constexpr int kReturnMaxIterations = 200;
-
-/// Hughes-Winget incremental rotation Q = (I - dW/2)^-1 (I + dW/2): exactly orthogonal, so rigid
-/// rotations rotate the stress and change no invariant (SPEC §3.5).
-Mat3 hughesWinget(const Mat3& dW) {
-  const Mat3 I = Mat3::Identity();
-  return (I - 0.5 * dW).inverse() * (I + 0.5 * dW);
-}
 
 std::string describe(const PointState& s) {
   std::ostringstream o;
@@ -74,61 +65,6 @@ double nairnLambda(const HardeningLaw& law, double sTrial, double G, const FlowA
   return lam;
 }
 
-/// The strain and spin increments of a step from Fn to F1 (SPEC §5): the midpoint velocity gradient
-/// dL = (F1 - Fn) Fmid^-1, or under nairnCompat's strainIncrement Delta F itself; Q the Hughes-Winget
-/// rotation of dL's spin.
-struct StepIncrements {
-  Mat3 dD, dDdev, Q;
-};
-StepIncrements strainIncrements(const Mat3& Fn, const Mat3& F1, bool deltaF) {
-  const Mat3 dF = F1 - Fn;
-  const Mat3 dL = deltaF ? dF : Mat3(dF * (0.5 * (F1 + Fn)).inverse());
-  StepIncrements inc;
-  inc.dD = sym(dL);
-  inc.dDdev = dev(inc.dD);
-  inc.Q = hughesWinget(skew(dL));
-  return inc;
-}
-
-/// Elastic predictor (SPEC §3.5): the trial deviator and the modulus of the radial return, seq = seqTrial -
-/// 3 Greturn dAlpha.  MGEOS: the Hughes-Winget-rotated start deviator devStart plus 2 G dev(dD).  HEMGEOS:
-/// Be_bar_trial = fbar Be_bar_n fbar^T with the isochoric relative deformation gradient fbar = (J1/Jn)^(-1/3)
-/// F1 Fn^-1 (Simo & Hughes Box 9.1) and s = G dev(Be_bar)/J; the return scales tau' by the same factor as
-/// Be_bar's deviator, with mu_bar = G tr(Be_bar_trial)/3, so on the Cauchy level Greturn = mu_bar/J1
-/// (NairnMPM HEAD, kirchhoffReturn: the Kirchhoff-level mu_bar on the Cauchy-level return, notes §4.3 step 8).
-struct ElasticTrial {
-  Mat3 s;
-  Mat3 Be;  ///< HEMGEOS: Be_bar_trial (identity for MGEOS)
-  double Greturn;
-};
-ElasticTrial elasticPredictor(bool hyper, bool kirchhoffReturn, const PointState& n, const Mat3& F1, double Jn,
-                              double J1, double Gn, const Mat3& devStart, const StepIncrements& inc) {
-  ElasticTrial t{Mat3::Zero(), Mat3::Identity(), Gn};
-  if (hyper) {
-    const Mat3 fbar = std::cbrt(Jn / J1) * (F1 * n.F.inverse());
-    t.Be = fbar * n.Be * fbar.transpose();
-    t.s = hyperelasticDeviator(t.Be, Gn, J1);
-    t.Greturn = Gn * t.Be.trace() / 3.0 / J1;
-    if (kirchhoffReturn) t.Greturn *= J1;
-  } else {
-    t.s = inc.Q * devStart * inc.Q.transpose() + 2.0 * Gn * inc.dDdev;
-  }
-  return t;
-}
-
-/// Mechanical work per unit initial mass over the step (SPEC §3.2), trapezoidal; under nairnCompat's
-/// strainIncrement NairnMPM's -Pbar delV with P = J p/rho0, delV = 1 - Jn/J1, and 1/2 (tau_n + tau_1):dEps/rho0.
-/// devEnd: the deviator the update carried (tau' under tauDeviator, else s); sEnd: the end Cauchy deviator.
-double stepWork(const PointState& n, double rho0, double Jn, double J1, double p1, const Mat3& devEnd, const Mat3& sEnd,
-                const StepIncrements& inc, bool deltaF, bool tauDeviator) {
-  if (deltaF) {
-    const double delV = 1.0 - Jn / J1;
-    const Mat3 tauEnd = tauDeviator ? devEnd : Mat3(J1 * devEnd);
-    return -0.5 * (Jn * n.p + J1 * p1) / rho0 * delV + 0.5 * ddot(Jn * n.s + tauEnd, inc.dD) / rho0;
-  }
-  return -0.5 * (n.p + p1) * (J1 - Jn) / rho0 + 0.5 * ddot(Jn * n.s + J1 * sEnd, inc.dDdev) / rho0;
-}
-
 }  // namespace
 
 ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G, const FlowArgs& atStart,
@@ -176,7 +112,8 @@ ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G,
 }
 
 MGEOSModel::MGEOSModel(const MaterialSpec& spec, double Tref)
-    : spec_(spec), law_(spec.hardening), Tref_(Tref), etaMax_(0.0) {
+    : spec_(spec), law_(spec.hardening), elasticity_(makeElasticity(spec.type, spec.nairnCompat)), Tref_(Tref),
+      etaMax_(0.0) {
   configureEos(spec_);
   etaMax_ = spec_.eos.etaMax();
   bindReferenceTemperature(law_, Tref);
@@ -195,28 +132,17 @@ PointState MGEOSModel::initialState() const {
   return s;
 }
 
-StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const Mat3& dFincIn, bool usavgPass,
+template <class Kind>
+StepStatus MGEOSModel::mechanicalPass(const Kind& elastic, const PointState& n, const Mat3& F1, const Mat3* usavgDF,
                                       double dt, double Tthermo, PointState& out, PassResult& r) const {
   const MieGruneisen& eos = spec_.eos;
   const double rho0 = eos.rho0;
   const double G = spec_.G;
-  const bool hyper = spec_.type == MaterialType::HEMGEOS;
-  // NairnMPM's conventions (README; all of them under nairnCompat 1): the 2015 hypoelastic update's
-  // for MGEOS, HEAD's for HEMGEOS.
   const NairnConventions& nc = spec_.nairnCompat;
-  const bool elasticOnlyF = !hyper && nc.elasticOnlyF;
-  const bool deltaF = !hyper && nc.strainIncrement;
-  const bool tauDeviator = !hyper && nc.kirchhoff;
-  // nairnCompat (MGEOS): the 2015 code rebuilds F_n from its stored strains (notes §2.2 steps 2-3), and in
-  // its 3D runs that F_n is I + (elastic strain) only: the plastic strain is left out. Its archives show it
-  // (README of reference/nairnmpm; test NairnMPM2015Data.*). It then takes F_{n+1} = dF F_n, Delta F =
-  // F_{n+1} - F_n, J = det F_{n+1}, and its elastic strain becomes F_{n+1} - I - (plastic increment).
-  // So F_2015 = F - D with D_{n+1} = dF D_n + d eps_p, carried here in plasticStrain.
-  const Mat3 dFinc = elasticOnlyF ? dFincIn : Mat3::Identity();  // dF of the step (or of the USAVG pass)
-  const Mat3 Fn = elasticOnlyF ? Mat3(n.F - n.plasticStrain) : n.F;
-  const Mat3 F1m = elasticOnlyF ? Mat3(dFinc * Fn) : F1;
-  const double Jn = Fn.determinant();
-  const double J1 = F1m.determinant();
+  // The step as the kind's update takes it (the motion's F, or NairnMPM 2015's elastic-only F).
+  const StepKinematics k = elastic.stepKinematics(n, F1, usavgDF);
+  const double Jn = k.Jn;
+  const double J1 = k.J1;
   out = n;
   out.t = n.t + dt;
   out.F = F1;
@@ -232,20 +158,15 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
   // Pressure from U at the start of the step (NairnMPM, SPEC §5): p and U of a row agree to O(dt).
   const double p1 = eos.pressure(J1, n.U);
 
-  // Strain and spin increments; the deviator carried is Cauchy's (SPEC) or Kirchhoff's (nairnCompat, tau' = J s).
-  const StepIncrements inc = strainIncrements(Fn, F1m, deltaF);
-  const Mat3& Q = inc.Q;
-
-  const double Jscale_n = tauDeviator ? Jn : 1.0;  // deviator carried by the update: tau' or s
-  const Mat3 devStart = Jscale_n * n.s;
+  // Strain and spin increments of the step.
+  const StepIncrements inc = elastic.increments(k);
 
   // Yield check at the start-of-step state with no plastic rate (NairnMPM: d alpha = 0); the shear
   // modulus G(p, T)/G0 of SCGL/SL at the same state.
   FlowArgs atStart{n.alpha, 0.0, n.T, p1, J1};
   const double Gn = G * shearRatio(law_, atStart);
-  const ElasticTrial predicted = elasticPredictor(hyper, nc.kirchhoff, n, F1, Jn, J1, Gn, devStart, inc);
+  const ElasticTrial predicted = elastic.predictor(n, k, inc, Gn);
   const Mat3& trial = predicted.s;
-  const Mat3& BeTrial = predicted.Be;
   const double Greturn = predicted.Greturn;
   const double seqTrial = vonMises(trial);
 
@@ -271,39 +192,11 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
   }
   out.alpha = n.alpha + dAlpha;
   out.alphaRate = dAlpha / dt;
-  if (hyper) {
-    if (!(Gn > 0.0) || !deviatoricActive_) {
-      out.Be = Mat3::Identity();  // no shear stiffness: nothing elastic is stored
-    } else if (dAlpha == 0.0) {
-      out.Be = BeTrial;
-    } else if (nc.kirchhoff) {
-      // NairnMPM HEAD (notes §4.3 step 8, §7.3): Be = Be_trial - 2 lambda Ie1bar n with lambda solved
-      // on the Cauchy level, i.e. the Be correction lacks the J^(5/3) of the stress correction (the
-      // stress written is on the yield surface, the Be kept is below it).
-      // With Be_bar = Be/J^(2/3): Be_bar = Be_bar_trial - 3 dAlpha (tr Be_bar_trial/3) flowDir / J^(2/3),
-      // not renormalised (NairnMPM does not restore det Be).
-      out.Be = BeTrial - (dAlpha * BeTrial.trace() / std::cbrt(J1 * J1)) * flowDir;
-    } else {
-      // Consistent with the stress: dev(Be_bar) = J s/G exactly, det Be_bar = 1.
-      out.Be = unimodularWithDeviator((J1 / Gn) * devEnd, BeTrial.trace() / 3.0);
-    }
-    out.plasticStrain = henckyPlasticStrain(F1, out.Be);
-  } else if (elasticOnlyF) {
-    // nairnCompat: plasticStrain holds F - F_2015 (the part the 2015 code's F leaves out), carried by dF.
-    out.plasticStrain = dFinc * n.plasticStrain + 1.5 * dAlpha * flowDir;
-    // A USAVG pass's dF is the MPM's, not the motion's: the difference F1 - dF F0 (the 2015 code's
-    // kinematic drift, O(dt^2) per step) is part of what its F leaves out.
-    if (usavgPass) out.plasticStrain += F1 - dFinc * n.F;
-  } else {
-    out.plasticStrain = Q * n.plasticStrain * Q.transpose() + 1.5 * dAlpha * flowDir;
-  }
-  // nairnCompat (MGEOS): that code stores tau'/rho0 and J p/rho0 and archives them times rho0/J with the
-  // J of its F after the step (elastic strain updated), not the J1 its pressure used.
-  const double Jend = elasticOnlyF ? Mat3(F1 - out.plasticStrain).determinant() : J1;
-  out.s = tauDeviator ? Mat3(devEnd / Jend) : devEnd;
-  out.p = elasticOnlyF ? p1 * J1 / Jend : p1;
+  // The kind's stored state: Be_bar or the plastic strain, the Cauchy deviator and the pressure.
+  elastic.store(n, k, inc, predicted, ReturnedDeviator{dAlpha, flowDir, devEnd, Gn > 0.0 && deviatoricActive_}, Gn, p1,
+                usavgDF != nullptr, out);
 
-  r.dWork = stepWork(n, rho0, Jn, J1, p1, devEnd, out.s, inc, deltaF, tauDeviator);
+  r.dWork = elastic.work(n, rho0, k, inc, p1, devEnd, out.s);
 
   // Dissipation (SPEC §3.3): the rule both integrator families use (dissipationPerAlpha), but under
   // nairnCompat's dissipation convention (incremental only).
@@ -313,7 +206,7 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
     if (nc.dissipation && !spec_.taylorQuinney) {
       // notes §3.1, §4.3: lambda (s_stored : n) - d alpha [K(alpha_1) - K(0)], K at the step's rate, with
       // s_stored = tau'/rho0 (2015: the Kirchhoff deviator it carries; HEAD: J times the Cauchy one).
-      const double seqStored = tauDeviator ? vonMises(devEnd) : J1 * vonMises(devEnd);
+      const double seqStored = elastic.kirchhoffSeq(devEnd, J1);
       dPhi = dAlpha / rho0 *
              (seqStored - flowStress(law_, {out.alpha, out.alphaRate, n.T, p1, J1}) +
               flowStress(law_, {0.0, out.alphaRate, n.T, p1, J1}));
@@ -329,16 +222,19 @@ StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const
   return {};
 }
 
+StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const Mat3* usavgDF, double dt,
+                                      double Tthermo, PointState& out, PassResult& r) const {
+  return std::visit([&](const auto& elastic) { return mechanicalPass(elastic, n, F1, usavgDF, dt, Tthermo, out, r); },
+                    elasticity_);
+}
+
 StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, double dt, const ThermalStep& th,
                                        PointState& out) const {
-  const bool hyper = spec_.type == MaterialType::HEMGEOS;
-  const NairnConventions& nc = spec_.nairnCompat;
   PassResult r;
   double dTthermoelastic = 0.0;
   bool lagged = false;  // the adiabatic USAVG temperature (below) is already in out.T
-  if (hyper || !nc.usavg) {
-    const Mat3 dFinc = (!hyper && nc.elasticOnlyF) ? Mat3(F1 * n.F.inverse()) : Mat3::Identity();
-    const StepStatus st = mechanicalPass(n, F1, dFinc, false, dt, n.T, out, r);
+  if (!twoPassStep(elasticity_)) {
+    const StepStatus st = mechanicalPass(n, F1, nullptr, dt, n.T, out, r);
     if (!st.ok()) return st;
     dTthermoelastic = r.dTthermoelastic;
   } else {
@@ -358,14 +254,14 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     const double Cv0 = spec_.Cv;
     PointState a;
     PassResult ra;
-    StepStatus st = mechanicalPass(n, Fa, dFp, true, 0.5 * dt, n.T, a, ra);
+    StepStatus st = mechanicalPass(n, Fa, &dFp, 0.5 * dt, n.T, a, ra);
     if (!st.ok()) return st;
     a.U = n.U + ra.dWork;  // the second pass's pressure uses the energy after the first
     double Tmid = n.T;
     if (adiabatic) Tmid = n.T + n.pendingHeatK + ra.dTthermoelastic + ra.dPhi / Cv0;
     PointState b;
     PassResult rb;
-    st = mechanicalPass(a, F1, dFp, true, 0.5 * dt, Tmid, b, rb);
+    st = mechanicalPass(a, F1, &dFp, 0.5 * dt, Tmid, b, rb);
     if (!st.ok()) return st;
     out = b;
     out.t = n.t + dt;

@@ -2,7 +2,7 @@
 """The library's layers (README "Layout"), checked on every #include "mgd/..." of include/ and src/:
 a file may include its own layer and the layers below it, never one above.
 
-    core  physics, paths, integrators: eos/ hardening/ material/ path/ thermo/ integrate/, tensor.hpp,
+    core  physics, paths, integrators: eos/ hardening/ elasticity/ material/ path/ thermo/ integrate/, tensor.hpp,
           units.hpp, diagnostics.hpp (where an input was written, the InputError)
     io    io/: lexer, parsers and the scene they make, CSV, compare, plot, JSON
     run   run/: runScene (driver), the physics plan, the error estimate, the provenance
@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 LAYERS = ["core", "io", "run", "apps"]
-CORE_DIRS = {"eos", "hardening", "material", "path", "thermo", "integrate"}
+CORE_DIRS = {"eos", "hardening", "elasticity", "material", "path", "thermo", "integrate"}
 CORE_FILES = {"tensor", "units", "diagnostics"}
 APP_FILES = {"bench", "check", "sweep", "hugoniot", "verify", "fit"}
 

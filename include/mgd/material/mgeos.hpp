@@ -1,14 +1,15 @@
-// MGEOSMaterial (SPEC §3.1-3.5, the seed): Mie-Grueneisen pressure, objective hypoelastic J2
-// plasticity on the Cauchy deviator (Jaumann rate, Hughes-Winget rotation), energy and temperature
-// laws, and NairnMPM's explicit per-step update (SPEC §5 `incremental`).  With nairnCompat the update
-// follows NairnMPM's own conventions instead (Kirchhoff-based deviator and yield, Delta F strain
-// increments, the JC rate floor; notes/nairnmpm-implementation.md §2.2-2.3; for MGEOS the 2015 code's
+// MGEOSModel (SPEC §3.1-3.5): a material bound to a path, composed of the Mie-Grueneisen EOS, the
+// hardening law (hardening/) and the elasticity kind (elasticity/: hypoelastic Jaumann for
+// MGEOSMaterial, the seed; neo-Hookean Be_bar for HEMGEOSMaterial), with the energy and temperature laws
+// and NairnMPM's explicit per-step update (SPEC §5 `incremental`).  With nairnCompat the update follows
+// NairnMPM's own conventions instead (README "How this differs from NairnMPM"; for MGEOS the 2015 code's
 // USAVG step of two half-step passes, README "Agreement with the 2015 code").
 #pragma once
 
 #include <optional>
 #include <string>
 
+#include "mgd/elasticity/elasticity.hpp"
 #include "mgd/material/material.hpp"
 #include "mgd/material/state.hpp"
 #include "mgd/thermo/thermal.hpp"
@@ -43,6 +44,7 @@ class MGEOSModel {
   const MaterialSpec& spec() const { return spec_; }
   const MieGruneisen& eos() const { return spec_.eos; }
   const HardeningLaw& hardening() const { return law_; }
+  const Elasticity& elasticity() const { return elasticity_; }
   double Tref() const { return Tref_; }
 
   /// At or past the law's melt temperature (sigma_y = 0 there; false for a law that does not melt).
@@ -79,14 +81,19 @@ class MGEOSModel {
     double dPhi = 0.0;             ///< dissipation, J/kg
     double dTthermoelastic = 0.0;  ///< -gamma0 T (J1 - J0) with the T given
   };
-  /// The mechanical part of one update from n to the motion's F1 over dt (all but T, U, q and phi).
-  /// dFinc: the increment applied to the 2015 F under elasticOnlyF (F1 F0^-1 unless a USAVG pass);
+  /// The mechanical part of one update from n to the motion's F1 over dt (all but T, U, q and phi), for
+  /// the elasticity kind `elastic`.  usavgDF: a USAVG pass's increment dF (null for a whole step);
   /// Tthermo: the temperature of the thermoelastic term.
-  StepStatus mechanicalPass(const PointState& n, const Mat3& F1, const Mat3& dFinc, bool usavgPass, double dt,
+  template <class Kind>
+  StepStatus mechanicalPass(const Kind& elastic, const PointState& n, const Mat3& F1, const Mat3* usavgDF, double dt,
                             double Tthermo, PointState& out, PassResult& r) const;
+  /// The same for the model's kind.
+  StepStatus mechanicalPass(const PointState& n, const Mat3& F1, const Mat3* usavgDF, double dt, double Tthermo,
+                            PointState& out, PassResult& r) const;
 
   MaterialSpec spec_;
   HardeningLaw law_;
+  Elasticity elasticity_;
   double Tref_;
   double etaMax_;
   bool temperatureActive_ = true;
