@@ -1,7 +1,5 @@
 #include "mgd/integrate/ode_system.hpp"
 
-#include "mgd/elasticity/neo_hookean_bbar.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -75,11 +73,10 @@ std::string_view plasticModeName(PlasticMode m) {
 }
 
 OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
-    : model_(model), plan_(plan), rot_(rotation), etaMax_(model.eos().etaMax()) {
+    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), etaMax_(model.eos().etaMax()) {
   const HardeningLaw& law = model.hardening();
   xiN_ = std::visit([](const auto& l) { return lawXiExponent(l); }, law);
   rateDependent_ = isRateDependent(law);
-  hyper_ = model.spec().type == MaterialType::HEMGEOS;
   hasCap_ = std::isfinite(rateRange(law, FlowArgs{0.0, 0.0, model.Tref(), 0.0, 1.0}).high);
   plastic_ = !isElasticOnly(law) && model.spec().G > 0.0;
   if (const auto Tmelt = meltOnset(law, kMeltTheta); Tmelt && model.spec().G > 0.0) {
@@ -97,7 +94,7 @@ double OdeSystem::alphaOf(const double* y) const {
 }
 
 void OdeSystem::pack(const PointState& s, double t, double* y) const {
-  toVoigt(hyper_ ? Mat3(s.Be - Mat3::Identity()) : s.s, y + kS);
+  toVoigt(std::visit([&](const auto& kind) { return kind.stateBlock(s); }, elastic_), y + kS);
   y[kU] = s.U;
   y[kT] = s.T;
   y[kA] = usesXi() ? std::pow(s.alpha, xiN_) : s.alpha;
@@ -121,12 +118,8 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   s.alpha = alphaOf(y);
   s.phi = y[kPhi];
   s.q = y[kQ];
-  if (hyper_) {
-    s.Be = elasticTensor(y);
-    s.plasticStrain = henckyPlasticStrain(k.F, s.Be);
-  } else {
-    s.plasticStrain = fromVoigt(y + kEp);
-  }
+  // The kind's own fields: Be_bar and its plastic strain, or the integrated plastic strain.
+  std::visit([&](const auto& kind) { kind.unpack(elasticState(y), k.F, fromVoigt(y + kEp), s); }, elastic_);
   return s;
 }
 
@@ -148,11 +141,14 @@ double OdeSystem::shearModulus(const double* y, const Kinematics& k) const {
   return model_.spec().G * shearRatio(model_.hardening(), flowArgs(y, k, 0.0));
 }
 
-Mat3 OdeSystem::elasticTensor(const double* y) const { return fromVoigt(y + kS) + Mat3::Identity(); }
+Mat3 OdeSystem::elasticState(const double* y) const {
+  return std::visit([&](const auto& kind) { return kind.elasticState(fromVoigt(y + kS)); }, elastic_);
+}
 
 Mat3 OdeSystem::deviatorOf(const double* y, const Kinematics& k) const {
-  if (!hyper_) return fromVoigt(y + kS);
-  return hyperelasticDeviator(elasticTensor(y), shearModulus(y, k), k.J);
+  return std::visit(
+      [&](const auto& kind) { return kind.deviator(kind.elasticState(fromVoigt(y + kS)), k.J, [&] { return shearModulus(y, k); }); },
+      elastic_);
 }
 
 OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eigen::VectorXd& v) const {
@@ -271,6 +267,12 @@ void OdeSystem::rates(PlasticMode mode, double t, const double* y, const Kinemat
 
 void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot,
                           double flowRate, Rates& r) const {
+  std::visit([&](const auto& kind) { flowRates(kind, t, y, k, adot, xiDot, flowRate, r); }, elastic_);
+}
+
+template <class Kind>
+void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const Kinematics& k, double adot,
+                          double xiDot, double flowRate, Rates& r) const {
   const MaterialSpec& m = model_.spec();
   const MieGruneisen& eos = model_.eos();
   const double rho0 = eos.rho0, Cv = m.Cv, gamma0 = eos.gamma0;
@@ -281,29 +283,19 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   const double shear = shearRatio(law, fa);
   const double G = m.G * shear;
   const Mat3 Dd = dev(k.D);
-  const Mat3 X = hyper_ ? elasticTensor(y) : fromVoigt(y + kS);  // s (MGEOS) or Be_bar (HEMGEOS)
-  const Mat3 s = hyper_ ? hyperelasticDeviator(X, G, k.J) : X;
+  const Mat3 X = elastic.elasticState(fromVoigt(y + kS));  // s (hypoelastic) or Be_bar (neo-Hookean)
+  const Mat3 s = elastic.deviator(X, k.J, [G] { return G; });
   const double seq = vonMises(s);
   const bool melted = mode_ == PlasticMode::Melted;
 
   Mat3 Dp = Mat3::Zero();
   if (melted) Dp = Dd;
   else if (adot > 0.0 && seq > 0.0) Dp = 1.5 * adot * s / seq;
-  if (melted) {
-    r.stateDot = Mat3::Zero();
-  } else if (hyper_) {
-    const Mat3 Lbar = k.D + k.W - (k.D.trace() / 3.0) * Mat3::Identity();
-    r.stateDot = Lbar * X + X * Lbar.transpose();
-    if (adot > 0.0 && seq > 0.0) {
-      const Mat3 P = (adot * X.trace() / seq) * s;
-      const Mat3 Xinv = X.inverse();
-      const double c = (Xinv * P).trace() / Xinv.trace();
-      r.stateDot -= P - c * Mat3::Identity();
-    }
-  } else {
-    r.stateDot = 2.0 * G * (Dd - Dp) + k.W * s - s * k.W;
-  }
-  r.epdot = hyper_ ? Mat3(Mat3::Zero()) : Mat3(Dp + k.W * fromVoigt(y + kEp) - fromVoigt(y + kEp) * k.W);
+  // The kind's rate form: X' (s' = 2G (D' - Dp) + W s - s W, or Be_bar' of the multiplicative split), and
+  // the plastic strain's rate where it is integrated.
+  const ElasticRateInputs in{k.D, Dd, k.W, k.J, k.Jdot, G, adot, Dp};
+  r.stateDot = melted ? Mat3(Mat3::Zero()) : elastic.stateRate(X, s, seq, in);
+  r.epdot = elastic.plasticStrainRate(fromVoigt(y + kEp), in);
   r.adot = usesXi() ? xiDot : adot;
 
   // SPEC §3.3: phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot, or beta seq alphaDot (TaylorQuinney).
@@ -326,15 +318,11 @@ void OdeSystem::flowRates(double t, const double* y, const Kinematics& k, double
   r.Udot = work + qdot;
   r.Tdot = Tdot;
   r.pdot = eos.dPressure_dJ(k.J) * k.Jdot + eos.dPressure_dU(k.J) * r.Udot;
-  if (hyper_) {
-    // s = G0 (G/G0)(p, T, J) dev(Be_bar)/J
+  // s' from X' (the neo-Hookean s = G0 (G/G0)(p, T, J) dev(Be_bar)/J also moves with (G/G0)').
+  r.sdot = elastic.deviatorRate(X, r.stateDot, s, m.G, shear, in, [&] {
     const FlowSlopes gs = shearRatioSlopes(law, fa);
-    const double shearDot = gs.dP * r.pdot + gs.dT * Tdot + gs.dJ * k.Jdot;
-    const Mat3 devX = dev(X);
-    r.sdot = (m.G / k.J) * (shearDot * devX + shear * dev(r.stateDot)) - (k.Jdot / k.J) * s;
-  } else {
-    r.sdot = r.stateDot;
-  }
+    return gs.dP * r.pdot + gs.dT * Tdot + gs.dJ * k.Jdot;
+  });
   // sigma' in the path frame, for mixed control: d/dt (R^T sigma R).
   const Mat3 sig = s - p * Mat3::Identity();
   const Mat3 sigdot = r.sdot - r.pdot * Mat3::Identity();
@@ -761,9 +749,9 @@ std::vector<int> OdeSystem::activeComponents(const double* y0) const {
   for (int i = 0; i < size(); ++i) {
     const bool deviatoric = (i >= kS && i < kS + 6) || i == kA || i == kPhi || (i >= kEp && i < kEp + 6);
     if (deviatoric && !model_.deviatoricActive()) continue;
-    // The plastic strain: HEMGEOS computes it from Be_bar; for MGEOS no output reads it (only
+    // The plastic strain: the neo-Hookean kind computes it from Be_bar; for the hypoelastic one no output reads it (only
     // nairnCompat's 2015 F, an `incremental` feature, does).
-    if (i >= kEp && i < kEp + 6 && (hyper_ || reduce)) continue;
+    if (i >= kEp && i < kEp + 6 && (!carriesPlasticStrain(elastic_) || reduce)) continue;
     if (i == kT && !model_.temperatureActive()) continue;
     if (i == kQ && noHeat) continue;
     if (diagonal && i >= kS + 3 && i < kS + 6) continue;
@@ -779,7 +767,8 @@ std::vector<double> OdeSystem::scales() const {
   // K0 (1e-2)^2 / rho0 = 1e-4 C0^2 for U, phi and q (a floor of C0^2 held small-strain paths, whose
   // energies are hundreds of J/kg, to 1e-6 of their U: issue 8, G).
   const double energy = kEnergyScaleStrain2 * e.C0 * e.C0;
-  for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = hyper_ ? 1e-2 : 1e-2 * e.K0();
+  const double stateScale = std::visit([&](const auto& kind) { return kind.stateScale(e.K0()); }, elastic_);
+  for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = stateScale;
   sc[kU] = energy;
   sc[kT] = model_.Tref();
   sc[kPhi] = energy;

@@ -1,8 +1,9 @@
 // The continuous form of SPEC §3 along one path segment, for the error-controlled integrators:
-//   MGEOS:   s' = 2G (D' - Dp) + W s - s W,  Dp = (3/2) alphaDot s/seq              (§3.5, Jaumann)
-//   HEMGEOS: Be_bar' = Lbar Be_bar + Be_bar Lbar^T - alphaDot I1 s/seq + c I,  s = G dev(Be_bar)/J
-//            (Lbar = L - tr(L)/3 I; the plastic part is the rate form of Simo's return map, c keeps
-//            det Be_bar = 1: the continuum limit of the incremental update)
+//   X' of the elasticity kind's elastic state X (elasticity/, the kind's rate form), Dp = (3/2) alphaDot s/seq:
+//     hypoelastic Jaumann (MGEOS): X = s,      s' = 2G (D' - Dp) + W s - s W                      (§3.5)
+//     neo-Hookean (HEMGEOS):      X = Be_bar, Be_bar' = Lbar Be_bar + Be_bar Lbar^T - alphaDot I1 s/seq + c I,
+//                                 s = G dev(Be_bar)/J  (Lbar = L - tr(L)/3 I; the plastic part is the rate
+//                                 form of Simo's return map, c keeps det Be_bar = 1)
 //   G = G0 G(p, T, J)/G0 for SCGL/SL.
 //   U' = (J/rho0) sigma:D + Qdot,   T' = -gamma0 T J' + (PhiDot + Qdot)/Cv          (§3.2, §3.3)
 //   epsP' = Dp + W epsP - epsP W,   Phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot  (or beta seq alphaDot)
@@ -70,15 +71,16 @@ struct RayleighLine {
 class OdeSystem {
  public:
   // State layout.
-  /// 6: Cauchy deviator (MGEOS, Pa) or Be_bar - I (HEMGEOS: the relative tolerance then acts on the
-  /// elastic strain, not on the identity), Voigt xx yy zz yz xz xy
+  /// 6: the elasticity kind's state block (its stateBlock): the Cauchy deviator (hypoelastic, Pa) or
+  /// Be_bar - I (neo-Hookean: the relative tolerance then acts on the elastic strain, not on the
+  /// identity), Voigt xx yy zz yz xz xy
   static constexpr int kS = 0;
   static constexpr int kU = 6;      ///< J/kg
   static constexpr int kT = 7;      ///< K
   static constexpr int kA = 8;      ///< alpha, or xi = alpha^n in RateIndependent mode when n < 1
   static constexpr int kPhi = 9;    ///< J/kg
   static constexpr int kQ = 10;     ///< J/kg
-  static constexpr int kEp = 11;    ///< 6: plastic strain, Voigt (MGEOS; HEMGEOS computes it from Be_bar)
+  static constexpr int kEp = 11;    ///< 6: plastic strain, Voigt (a kind that carriesPlasticStrain; else unused)
   static constexpr int kFree = 17;  ///< free (stress-controlled) F components of the path frame
 
   OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation);
@@ -89,7 +91,6 @@ class OdeSystem {
   /// Back to the mode a saved state was packed in (a rejected step restarts there).
   void restoreMode(PlasticMode m) { mode_ = m; }
   bool usesXi() const { return usesXiIn(mode_); }
-  bool hyperelastic() const { return hyper_; }
   void setRayleigh(const RayleighLine& r) { rayleigh_ = r; hasRayleigh_ = true; }
 
   /// Pack a point state (at time t) into y for the current mode; unpack y at t.
@@ -140,7 +141,7 @@ class OdeSystem {
     double J, Jdot;
   };
   struct Rates {
-    Mat3 stateDot;  ///< rate of the kS block (s' or Be_bar')
+    Mat3 stateDot;  ///< rate of the kS block: X' of the elasticity kind (s' or Be_bar')
     Mat3 sdot;      ///< rate of the Cauchy deviator
     Mat3 epdot;
     double Udot, Tdot, adot, phidot, qdot, pdot;
@@ -161,9 +162,12 @@ class OdeSystem {
   /// at which sigma_y is evaluated (0 in RateIndependent, inf in RateCapped, alphaDot otherwise).
   void flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot, double flowRate,
                  Rates& r) const;
-  /// Cauchy deviator of the state (HEMGEOS: from Be_bar) and the current shear modulus.
+  template <class Kind>
+  void flowRates(const Kind& elastic, double t, const double* y, const Kinematics& k, double adot, double xiDot,
+                 double flowRate, Rates& r) const;
+  /// Cauchy deviator of the state (the kind's s(X): X itself, or from Be_bar) and the current shear modulus.
   Mat3 deviatorOf(const double* y, const Kinematics& k) const;
-  Mat3 elasticTensor(const double* y) const;  ///< HEMGEOS: Be_bar
+  Mat3 elasticState(const double* y) const;  ///< the kind's X: s or Be_bar
   double shearModulus(const double* y, const Kinematics& k) const;
   FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
   /// phi' / alphaDot at (y, k): (J/rho0) sigma_y(0; flowRate, T, p), or beta seq J/rho0 (SPEC §3.3).
@@ -180,13 +184,13 @@ class OdeSystem {
   bool usesXiIn(PlasticMode m) const { return m == PlasticMode::RateIndependent && xiN_ > 0.0; }
 
   const MGEOSModel& model_;
+  const Elasticity& elastic_;  ///< the model's elasticity kind
   const SegmentPlan& plan_;
   const RigidRotation& rot_;
   PlasticMode mode_ = PlasticMode::Elastic;
   double xiN_ = 0.0;          ///< n of the xi = alpha^n substitution (0: none)
   bool rateDependent_ = false;
   bool hasCap_ = false;       ///< the law has a finite RateRange::high (SL)
-  bool hyper_ = false;        ///< HEMGEOSMaterial
   bool hasRayleigh_ = false;
   RayleighLine rayleigh_;
   double etaMax_;
