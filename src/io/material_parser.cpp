@@ -1,8 +1,12 @@
 #include "mgd/io/material_parser.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <iterator>
+#include <string>
+#include <vector>
 
 #include "mgd/units.hpp"
 
@@ -197,18 +201,26 @@ MaterialSpec parseMaterialBlock(const std::vector<Command>& cmds, std::size_t& i
   const Command& head = cmds[i];
   MaterialSpec m;
   m.loc = head.loc;
+  // The material types, from their table (kMaterialTypes): "A or B", and "\"A\" or \"B\"".
+  std::vector<std::string> typeNames;
+  std::string typeList, quotedTypeList;
+  for (const MaterialTypeEntry& e : kMaterialTypes) {
+    const std::string sep = typeNames.empty() ? "" : " or ";
+    typeNames.emplace_back(e.name);
+    typeList += sep + typeNames.back();
+    quotedTypeList += sep + "\"" + typeNames.back() + "\"";
+  }
   if (head.args.size() != 3)
-    throw InputError(head.loc, head.keyword,
-                     "expected three arguments: \"id\",\"display name\",\"MGEOSMaterial\" or \"HEMGEOSMaterial\"");
+    throw InputError(head.loc, head.keyword, "expected three arguments: \"id\",\"display name\"," + quotedTypeList);
   m.id = head.args[0].text;
   m.displayName = head.args[1].text;
   const std::string& type = head.args[2].text;
-  if (iequals(type, "MGEOSMaterial")) m.type = MaterialType::MGEOS;
-  else if (iequals(type, "HEMGEOSMaterial")) m.type = MaterialType::HEMGEOS;
-  else
+  const auto typeEntry = std::find_if(std::begin(kMaterialTypes), std::end(kMaterialTypes),
+                                      [&](const MaterialTypeEntry& e) { return iequals(type, e.name); });
+  if (typeEntry == std::end(kMaterialTypes))
     throw InputError(head.loc, head.keyword,
-                     "unknown material type '" + type + "'; expected MGEOSMaterial or HEMGEOSMaterial" +
-                         suggestion(type, {"MGEOSMaterial", "HEMGEOSMaterial"}));
+                     "unknown material type '" + type + "'; expected " + typeList + suggestion(type, typeNames));
+  m.type = typeEntry->type;
   if (m.id.empty()) throw InputError(head.loc, head.keyword, "the material id must not be empty");
 
   bool hardeningSeen = false;

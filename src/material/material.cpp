@@ -15,7 +15,9 @@ void configureEos(MaterialSpec& m) {
 }
 
 std::string_view materialTypeName(MaterialType t) {
-  return t == MaterialType::MGEOS ? "MGEOSMaterial" : "HEMGEOSMaterial";
+  for (const MaterialTypeEntry& e : kMaterialTypes)
+    if (e.type == t) return e.name;
+  return "?";
 }
 
 SourceLoc MaterialSpec::locOf(const std::string& lowerKeyword) const {

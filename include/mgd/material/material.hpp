@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "mgd/eos/mie_gruneisen.hpp"
 #include "mgd/hardening/hardening.hpp"
@@ -13,6 +14,17 @@
 namespace mgd {
 
 enum class MaterialType { MGEOS, HEMGEOS };
+
+/// NairnMPM's name of each material type (the Material line's third argument): the parser's list.  Each
+/// type's elasticity kind is the alternative of the Elasticity variant whose `material` it is.
+struct MaterialTypeEntry {
+  MaterialType type;
+  std::string_view name;
+};
+inline constexpr MaterialTypeEntry kMaterialTypes[] = {
+    {MaterialType::MGEOS, "MGEOSMaterial"},
+    {MaterialType::HEMGEOS, "HEMGEOSMaterial"},
+};
 
 /// NairnMPM's own conventions where SPEC's defaults differ (README "How this differs from NairnMPM"),
 /// one flag each so that each one's effect can be measured; the input switch `nairnCompat 1` sets all.
