@@ -46,6 +46,17 @@ constexpr double kRiseTolFactor = 1e-1;
 /// less time.  Under stress control each right-hand side is a Newton solve of its own (freeRates), the
 /// Jacobian's n evaluations cost several times as much, and the Hugoniot took 30 % longer with it.
 constexpr long kJacobianAge = 10;
+/// cvode-bdf holds the internal energy U to this fraction of rtol (its relative tolerance; the absolute
+/// one is the other components'). U' = (J/rho0)(s:D - p tr D) + q' (SPEC §3.3) is an integral: nothing
+/// damps its error, so its global error is the sum of its local errors over the steps, while those of the
+/// deviator and alpha decay in the plastic flow; and p(J, U) carries it into every stress.  Once the
+/// deviator is steady the steps grow until U's own error test limits them (copper at 1e3 /s, rtol 1e-5,
+/// U's relative tolerance 1e-6: the last 6 steps of 4.4 us each add about 1e-6 of U apiece).  At the
+/// path's rtol U was the largest error on copper 1e3 and 1e5 /s at 17 of 20 tolerances from 1e-6 to
+/// 3.2e-5, 0.10 rtol at the median and up to 1.9 rtol; held 100x tighter it is 0.04-0.06 rtol at the
+/// median and at most 0.14 rtol, for 7-8 % more steps (README, "Speed against incremental").  The
+/// dissipation phi and the heat q are integrals too, but no rate reads them.
+constexpr double kEnergyRtolFactor = 1e-2;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -56,6 +67,8 @@ struct Problem {
   mutable std::vector<double> y, yd;
   Problem(OdeSystem& s, const std::vector<double>& y0) : sys(s), active(s.activeComponents(y0.data())), y(y0), yd(y0.size(), 0.0) {}
   int n() const { return static_cast<int>(active.size()); }
+  /// The error weights' relative and absolute tolerances per integrated component (errorWeights).
+  std::vector<double> rtolOf, atolOf;
   void expand(const double* z) const {
     for (std::size_t i = 0; i < active.size(); ++i) y[static_cast<std::size_t>(active[i])] = z[i];
   }
@@ -104,6 +117,18 @@ int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* 
   }
   return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), in, out);
 }
+/// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i).
+int errorWeights(N_Vector y, N_Vector w, void* ud) {
+  const auto* pb = static_cast<const Problem*>(ud);
+  const double* z = N_VGetArrayPointer(y);
+  double* ew = N_VGetArrayPointer(w);
+  for (std::size_t i = 0; i < pb->rtolOf.size(); ++i) {
+    const double tol = pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
+    if (!(tol > 0.0)) return -1;  // as CVODE's own tolerances: a zero weight's denominator is an error
+    ew[i] = 1.0 / tol;
+  }
+  return 0;
+}
 int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
   auto* pb = static_cast<Problem*>(ud);
   pb->expand(N_VGetArrayPointer(y));
@@ -142,6 +167,7 @@ class OdeSolver {
         CVodeSetErrHandlerFn(mem_, quietCvode, nullptr);
         CVodeInit(mem_, rhsFull, t0, y_);
         CVodeSVtolerances(mem_, rtol, abstol_);
+        if (method == OdeMethod::CvodeBdf) setEnergyTolerance(pb, rtol);
         CVodeSetUserData(mem_, &pb_);
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
@@ -357,6 +383,16 @@ class OdeSolver {
 
  private:
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
+  /// U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol), the others' rtol.
+  void setEnergyTolerance(Problem& pb, double rtol) {
+    const auto u = std::find(pb.active.begin(), pb.active.end(), OdeSystem::kU);
+    if (u == pb.active.end()) return;
+    pb.rtolOf.assign(static_cast<std::size_t>(n_), rtol);
+    pb.rtolOf[static_cast<std::size_t>(u - pb.active.begin())] = std::max(kEnergyRtolFactor * rtol, std::min(rtol, kTightestRtol));
+    const double* a = N_VGetArrayPointer(abstol_);
+    pb.atolOf.assign(a, a + n_);
+    CVodeWFtolerances(mem_, errorWeights);
+  }
   /// No rescaling of the Newton correction by the gamma ratio when the matrix is reused: with an
   /// implicit part that vanishes (elastic IMEX stages) the rescaled first iterate was accepted as
   /// converged, 6 % off (found by tests/verification/test_sundials.cpp).
