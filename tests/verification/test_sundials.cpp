@@ -309,6 +309,35 @@ TEST_P(SundialsPlasticity, LinearHardeningEveryStepRows) {
 }
 
 // ------------------------------------------------------------------ 8. agreement with incremental
+TEST(SundialsEnergyTolerance, InternalEnergyErrorStaysWellBelowRtol) {
+  // U' is an integral (SPEC §3.3): its local errors add up over the steps, so cvode-bdf holds it to 1e-2
+  // of rtol (sundials.cpp kEnergyRtolFactor).  The U error of copper 1e3 /s with the default atol,
+  // max|U - U_tight| / max|U_tight| over the rows against a run at rtol 1e-11: with U at the path's rtol it
+  // was 1.89, 0.85, 1.25 and 0.84 rtol at these tolerances (and 0.003 - 0.24 rtol at others of 20 from
+  // 1e-6 to 3.2e-5); held tighter, 0.005, 0.053, 0.032, 0.035 rtol (at most 0.09 over the 20, both copper
+  // scenes).  Bound 0.2 rtol.
+  const mgd::Scene scene = mgd::loadScene(kJohnsonCookPathFile);
+  auto runAt = [&](double rtol) {
+    mgd::RunOptions opt;
+    opt.integrator = "cvode-bdf";
+    opt.rtol = rtol;
+    const auto rep = mgd::runScene(scene, opt);
+    EXPECT_TRUE(rep.result.ok) << rep.result.failure;
+    return rep.result.rows;
+  };
+  const auto tight = runAt(1e-11);
+  double scale = 0.0;
+  for (const auto& r : tight) scale = std::max(scale, std::abs(r.state.U));
+  ASSERT_GT(scale, 0.0);
+  for (double rtol : {1.73e-6, 2.98e-6, 5.13e-6, 1.27e-5}) {
+    const auto rows = runAt(rtol);
+    ASSERT_EQ(rows.size(), tight.size());
+    double err = 0.0;
+    for (std::size_t i = 0; i < rows.size(); ++i) err = std::max(err, std::abs(rows[i].state.U - tight[i].state.U) / scale);
+    EXPECT_LE(err, 0.2 * rtol) << "rtol " << rtol;
+  }
+}
+
 TEST(SundialsAgreement, RichardsonExtrapolatedIncrementalMatchesErrorControlled) {
   // The seed Johnson-Cook scene.  `incremental` converges at first order (test_incremental_order.cpp),
   // so x_inf = (4 x(40000) - x(10000))/3 removes the O(h) term.  Measured |x(cvode-bdf, rtol 1e-10) /
