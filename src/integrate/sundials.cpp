@@ -52,9 +52,10 @@ constexpr long kJacobianAge = 10;
 /// deviator and alpha decay in the plastic flow; and p(J, U) carries it into every stress.  Once the
 /// deviator is steady the steps grow until U's own error test limits them (copper at 1e3 /s, rtol 1e-5,
 /// U's relative tolerance 1e-6: the last 6 steps of 4.4 us each add about 1e-6 of U apiece).  At the
-/// path's rtol U was the largest error on copper 1e3 and 1e5 /s at 17 of 20 tolerances from 1e-6 to
-/// 3.2e-5, 0.10 rtol at the median and up to 1.9 rtol; held 100x tighter it is 0.04-0.06 rtol at the
-/// median and at most 0.14 rtol, for 7-8 % more steps (README, "Speed against incremental").  The
+/// path's rtol U was the largest error on copper 1e3 and 1e5 /s at 16 of 20 tolerances (each) from 1e-6
+/// to 3.2e-5, the largest error 0.10 rtol at the median and up to 1.9 rtol; with U 100x tighter that is
+/// 0.04-0.06 rtol at the median and at most 0.14 rtol, for 7-8 % more steps (README, "The internal
+/// energy's tolerance").  The
 /// dissipation phi and the heat q are integrals too, but no rate reads them.
 constexpr double kEnergyRtolFactor = 1e-2;
 

@@ -313,18 +313,11 @@ TEST(SundialsEnergyTolerance, InternalEnergyErrorStaysWellBelowRtol) {
   // U' is an integral (SPEC §3.3): its local errors add up over the steps, so cvode-bdf holds it to 1e-2
   // of rtol (sundials.cpp kEnergyRtolFactor).  The U error of copper 1e3 /s with the default atol,
   // max|U - U_tight| / max|U_tight| over the rows against a run at rtol 1e-11: with U at the path's rtol it
-  // was 1.89, 0.85, 1.25 and 0.84 rtol at these tolerances (and 0.003 - 0.24 rtol at others of 20 from
-  // 1e-6 to 3.2e-5); held tighter, 0.005, 0.053, 0.032, 0.035 rtol (at most 0.09 over the 20, both copper
-  // scenes).  Bound 0.2 rtol.
+  // was 1.89, 0.85, 1.25 and 0.84 rtol at these tolerances (0.003 - 0.75 rtol at the other 16 of 20 from
+  // 1e-6 to 3.2e-5); held tighter, 0.005, 0.053, 0.032, 0.035 rtol (at most 0.091 over the 20, both copper
+  // scenes; those figures against a run at rtol 1e-12).  Bound 0.2 rtol.
   const mgd::Scene scene = mgd::loadScene(kJohnsonCookPathFile);
-  auto runAt = [&](double rtol) {
-    mgd::RunOptions opt;
-    opt.integrator = "cvode-bdf";
-    opt.rtol = rtol;
-    const auto rep = mgd::runScene(scene, opt);
-    EXPECT_TRUE(rep.result.ok) << rep.result.failure;
-    return rep.result.rows;
-  };
+  auto runAt = [&](double rtol) { return runScene(scene, "cvode-bdf", rtol, -1.0).rows; };  // atol < 0: the default
   const auto tight = runAt(1e-11);
   double scale = 0.0;
   for (const auto& r : tight) scale = std::max(scale, std::abs(r.state.U));
