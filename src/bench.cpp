@@ -189,7 +189,7 @@ int runBench(const BenchOptions& bo, std::string& log) {
   std::vector<double> rtolLadder;
   if (bo.quick) rtolLadder = {1e-4, 1e-6, 1e-8};
   else
-    for (int e = 2; e <= 11; ++e) rtolLadder.push_back(std::pow(10.0, -e));  // 1e-12 is the reference
+    for (int e = 3; e <= 11; ++e) rtolLadder.push_back(std::pow(10.0, -e));  // 1e-3: the loosest accepted; 1e-12 is the reference
   bool targetOk = true;
   // --quick: the median of 3 (not 5) repeats per setting.
   const int repeats = bo.quick ? std::min(bo.repeats, 3) : bo.repeats;

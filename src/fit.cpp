@@ -249,7 +249,7 @@ FitSpec loadFitSpec(const std::string& file) {
     } else if (k == "rtol") {
       need(1, "Rtol X");
       spec.run.rtol = parseNumber(c.args[0], c, "rtol");
-      if (!(spec.run.rtol > 0.0)) throw InputError(c.loc, "Rtol", "must be > 0");
+      if (!acceptedTolerance(spec.run.rtol)) throw InputError(c.loc, "Rtol", kToleranceExpected);
     } else if (k == "maxiterations") {
       need(1, "MaxIterations N");
       spec.maxIterations = static_cast<int>(parseCount(c.args[0], c, "iterations"));

@@ -118,11 +118,11 @@ mgd::RunOptions runOptions(const std::string& integrator, std::optional<double> 
     o.integratorGiven = true;
   }
   if (rtol) {
-    if (!(*rtol > 0) || !std::isfinite(*rtol)) throw mgd::InputError({}, "rtol", "expected a finite number > 0");
+    if (!mgd::acceptedTolerance(*rtol)) throw mgd::InputError({}, "rtol", mgd::kToleranceExpected);
     o.rtol = *rtol;
   }
   if (atol) {
-    if (!(*atol > 0) || !std::isfinite(*atol)) throw mgd::InputError({}, "atol", "expected a finite number > 0");
+    if (!mgd::acceptedTolerance(*atol)) throw mgd::InputError({}, "atol", mgd::kToleranceExpected);
     o.atol = *atol;
   }
   if (steps) {  // as the CLI's --steps: implies incremental unless an integrator is named

@@ -43,6 +43,17 @@ const CLI::Validator kPositive(
     },
     "POSITIVE");
 
+/// --rtol and --atol: a number in (0, kLoosestTolerance].
+const CLI::Validator kTolerance(
+    [](std::string& in) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(in.c_str(), &end);
+      if (end == in.c_str() || *end != '\0' || !mgd::acceptedTolerance(v))
+        return std::string(mgd::kToleranceExpected) + ", got '" + in + "'";
+      return "";
+    },
+    "TOL");
+
 constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
@@ -677,12 +688,12 @@ int runMain(int argc, char** argv) {
   run->add_option("--steps", steps, "incremental: total step count (default: the path's Steps, else 10000); implies "
                                      "--integrator incremental")
       ->check(CLI::Range(1L, 1000000000L));
-  run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators")
-      ->check(kPositive)->capture_default_str();
+  run->add_option("--rtol", opt.rtol, "relative tolerance of error-controlled integrators, at most 1e-3")
+      ->check(kTolerance)->capture_default_str();
   run->add_option("--atol", opt.atol,
                   "absolute tolerance of error-controlled integrators, in units of each state's natural scale "
-                  "(default: 1e-3 x rtol)")
-      ->check(kPositive);
+                  "(default: 1e-3 x rtol), at most 1e-3")
+      ->check(kTolerance);
 
   auto* check = app.add_subcommand("check", "Validate PATHFILE and print K0, CTE, eta_max, wave speeds, HEL");
   std::string checkFile;
@@ -762,8 +773,8 @@ int runMain(int argc, char** argv) {
   sweep->add_option("-o,--output", sw.output, "summary CSV")->required();
   sweep->add_option("--each", sw.eachDir, "also write every member's CSV into this folder");
   sweep->add_option("--integrator", opt.integrator, "integrator of every member")->capture_default_str();
-  sweep->add_option("--rtol", opt.rtol, "relative tolerance")->check(kPositive);
-  sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(kPositive);
+  sweep->add_option("--rtol", opt.rtol, "relative tolerance, at most 1e-3")->check(kTolerance);
+  sweep->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol), at most 1e-3")->check(kTolerance);
   sweep->add_option("--sensitivity", opt.sensitivities,
                     "add the final state's sensitivities d<column>/d<parameter> (as run --sensitivity) to the summary")
       ->delimiter(',');
@@ -811,8 +822,8 @@ int runMain(int argc, char** argv) {
   hugoniot->add_option("-o,--output", hc.output, "output CSV")->capture_default_str();
   hugoniot->add_option("--jobs", hc.jobs, "threads over points (default: all cores)")->check(CLI::Range(1, 4096));
   hugoniot->add_option("--integrator", opt.integrator, "integrator of the shock rises and releases")->capture_default_str();
-  hugoniot->add_option("--rtol", opt.rtol, "relative tolerance")->check(kPositive);
-  hugoniot->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol)")->check(kPositive);
+  hugoniot->add_option("--rtol", opt.rtol, "relative tolerance, at most 1e-3")->check(kTolerance);
+  hugoniot->add_option("--atol", opt.atol, "absolute tolerance (default: 1e-3 x rtol), at most 1e-3")->check(kTolerance);
 
   auto* verify = app.add_subcommand(
       "verify",

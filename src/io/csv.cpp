@@ -1,5 +1,6 @@
 #include "mgd/io/csv.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -226,7 +227,15 @@ bool parseLine(std::string_view line, const std::string& fileName, int lineNo, b
   if (columns.empty()) {
     for (const auto& c : cells)
       if (c.empty()) throw InputError({fileName, lineNo}, "", "empty column name in the header row");
-    for (const auto& c : cells) columns.emplace_back(c);
+    for (const auto& c : cells) {
+      // A repeated name would make every lookup by name see only its first column (compare, verify, fit).
+      const auto seen = std::find(columns.begin(), columns.end(), c);
+      if (seen != columns.end())
+        throw InputError({fileName, lineNo}, std::string(c),
+                         "column name given twice in the header row (columns " +
+                             std::to_string(seen - columns.begin() + 1) + " and " + std::to_string(columns.size() + 1) + ")");
+      columns.emplace_back(c);
+    }
     return false;
   }
   if (cells.size() != columns.size())

@@ -112,6 +112,18 @@ s0=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "seq_MPa") c = i } N
 s1=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "seq_MPa") c = i } NR == 3 { print $c }' each.csv)
 awk -v a="$s0" -v b="$s1" 'BEGIN { exit !(a < b) }'; check "sweep: lower yield, lower final seq" 0 $?
 
+# Tolerances looser than 1e-3 are refused (not error-controlled; README, Integrators), in every command.
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --rtol 1e-2 -o bad.csv >out.txt 2>&1
+check "run --rtol 1e-2 refused" 2 $? "expected a number > 0 and <= 1e-3" out.txt
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --rtol 1e-3 -o loose.csv >out.txt 2>&1; check "run --rtol 1e-3 accepted" 0 $?
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --atol 1e-2 -o bad.csv >out.txt 2>&1
+check "run --atol 1e-2 refused" 2 $? "expected a number > 0 and <= 1e-3" out.txt
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --rtol nan -o bad.csv >out.txt 2>&1; check "run --rtol nan refused" 2 $?
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --rtol 0.5 -o bad.csv >out.txt 2>&1
+check "sweep --rtol 0.5 refused" 2 $? "<= 1e-3" out.txt
+"$MGD" hugoniot "$SRC/paths/copper_hugoniot.path" --up 100:200:2 --atol 1 -o bad.csv >out.txt 2>&1
+check "hugoniot --atol 1 refused" 2 $? "<= 1e-3" out.txt
+
 # --sensitivity (issue 13): the derivative columns after the normal ones; bad names and integrators are usage errors.
 "$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity yield,Temperature --columns t_s,sxx_MPa -o sens.csv >out.txt 2>&1
 check "run --sensitivity" 0 $?

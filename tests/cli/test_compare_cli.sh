@@ -54,6 +54,12 @@ grep -q 'command line' stale.xml; check "unknown option: the report says so" 0 $
 printf '* T_K rtol=1\n* p_MPa rtl=1\n' >bad_tol.txt
 "$MGD" compare "$RUN" "$REF" --tolerances bad_tol.txt >out.txt 2>&1; check "tolerance file error" 2 $? "bad_tol.txt:2: error" out.txt
 
+# A column name twice in a header (the review's extra 'alpha' holding 2 alpha + 1 was ignored): an input error.
+awk -F, 'BEGIN { OFS = "," } NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "alpha") c = i; print $0, "alpha"; next }
+         { print $0, 2 * $c + 1 }' "$RUN" >dup.csv
+"$MGD" compare dup.csv "$REF" >out.txt 2>&1; check "duplicated column in the run" 2 $? "dup.csv:1: error: 'alpha': column name given twice" out.txt
+"$MGD" compare "$REF" dup.csv >out.txt 2>&1; check "duplicated column in the reference" 2 $? "column name given twice" out.txt
+
 # BOM and CRLF.
 { printf '\xef\xbb\xbf'; sed 's/$/\r/' "$RUN"; } >bom.csv
 "$MGD" compare bom.csv "$REF" >out.txt 2>&1; check "BOM + CRLF accepted" 0 $? "0 failed" out.txt

@@ -67,6 +67,8 @@ printf 'Material nothere.mat\n' >>withmat.fit
 # Bad input: exit 2 with file:line
 fitfile nokey 'Parameter yield 30 5:100' 'Parameter Epp 2000 100:5000'
 "$MGD" fit nokey.fit >out.txt 2>&1; check "parameter not in the material" 2 $? "nokey.fit:2: error: 'Epp'.*did you mean 'Ep'" out.txt
+fitfile looserol 'Parameter yield 30 5:100' 'Rtol 1e-2'
+"$MGD" fit looserol.fit >out.txt 2>&1; check "Rtol above 1e-3" 2 $? "looserol.fit:2: error: .Rtol.: expected a number > 0 and <= 1e-3" out.txt
 fitfile reversed 'Parameter yield 30 100:5'
 "$MGD" fit reversed.fit >out.txt 2>&1; check "reversed bounds" 2 $? "reversed.fit:1: error: 'yield'.*reversed" out.txt
 fitfile outside 'Parameter yield 300 5:100'

@@ -20,6 +20,15 @@ inline constexpr double kDefaultRtol = 1e-10;
 /// Without --atol the absolute tolerance follows the relative one: atol = kAtolPerRtol * rtol (in units
 /// of each state's natural scale), so a tighter rtol is not held back by a fixed floor (issue 8, G).
 inline constexpr double kAtolPerRtol = 1e-3;
+/// The loosest rtol (and atol) the CLI accepts.  Tolerance proportionality (error <= 100 rtol, or a clean
+/// failure) is measured from 1e-3 down to 1e-12 (docs/tolerance); looser settings are not error-controlled
+/// (issue 11 review: at rtol 1e-2 ... 1, 48 of 757 runs reported ok with errors beyond 100 rtol, and at
+/// 5e-3 one cvode-adams run did), so they are refused as input rather than promised.
+inline constexpr double kLoosestTolerance = 1e-3;
+inline bool acceptedTolerance(double tol) { return tol > 0.0 && tol <= kLoosestTolerance; }  ///< NaN: false
+/// What an input error about a tolerance says it expected.
+inline constexpr const char* kToleranceExpected =
+    "expected a number > 0 and <= 1e-3 (looser tolerances are not error-controlled: README, Integrators)";
 
 class PrecursorCache;
 struct SensitivityHooks;
