@@ -85,6 +85,20 @@ TEST(ToleranceProportionality, EveryIntegratorAtLooseTolerancesIsWithin100RtolOr
   }
 }
 
+TEST(ToleranceProportionality, NonlinearPmmaCyclesAtTheDefaultRtolAreWithin100Rtol) {
+  // Issue 11 review (D4): cvode-bdf at the default rtol 1e-10 was 114 rtol off in U at the end of three
+  // uniaxial-strain cycles (U's local errors add up over the cycles); the reference is cvode-bdf at rtol
+  // 1e-13, atol 1e-18, which the review found agreeing with cvode-adams to 1.4e-11.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/pmma_nonlinear_uniaxial_strain_cycles.path";
+  const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-18);
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  for (double rtol : {1e-8, mgd::kDefaultRtol}) {
+    const mgd::RunResult r = runFile(file, "cvode-bdf", rtol);
+    ASSERT_TRUE(r.ok) << r.failure;
+    EXPECT_LE(benchError(r, ref), 100.0 * rtol) << "rtol " << rtol;
+  }
+}
+
 TEST(ToleranceProportionality, JohnsonCookCopperKeepsFlowingAtRtol1e3) {
   // Issue 8 mechanism A: at rtol 1e-3 the earlier core ended at seq = 8422 MPa with alpha 0.0118
   // (plastic flow stopped at the static surface); the flow stress there is about 240 MPa.
