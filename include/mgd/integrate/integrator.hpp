@@ -13,8 +13,9 @@
 
 namespace mgd {
 
-/// The default integrator and tolerances: the fastest at 1e-6 accuracy on the shipped scenes in the
-/// work-precision bench (README "Integrators"); at these tolerances its error is below 3e-8 there.
+/// The default integrator and tolerances, read off the work-precision bench (README "Integrators"):
+/// cvode-bdf is the fastest integrator there; at rtol 1e-10 its largest error on the bench scenes is 5.4e-11,
+/// well under the 1e-7 at which default results are compared with their references.
 inline constexpr const char* kDefaultIntegrator = "cvode-bdf";
 inline constexpr double kDefaultRtol = 1e-10;
 /// Without --atol the absolute tolerance follows the relative one: atol = kAtolPerRtol * rtol (in units
