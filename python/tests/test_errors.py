@@ -48,6 +48,9 @@ def test_input_error_of_run_options():
     with pytest.raises(mgdriver.InputError) as e:
         mgdriver.run(str(COPPER), rtol=-1)
     assert e.value.keyword == "rtol"
+    with pytest.raises(mgdriver.InputError) as e:  # looser than 1e-3: not error-controlled, refused
+        mgdriver.run(str(COPPER), rtol=1e-2)
+    assert e.value.keyword == "rtol" and "<= 1e-3" in str(e.value)
     with pytest.raises(mgdriver.InputError) as e:
         mgdriver.run(str(COPPER), columns=["sxx_MPa", "sxx_Mpa"])
     assert "sxx_Mpa" in str(e.value)
