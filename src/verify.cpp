@@ -34,6 +34,7 @@ constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt:
 constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
 constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
 constexpr double kShockTargetRel = 1e-7;  ///< of a shock's target (the jump solver accepts 1e-8)
+constexpr double kErrorPerRtol = 100.0;    ///< an error-controlled run is within this many rtol (issue 11 item 1)
 
 const std::array<const char*, 9> kFNames = {"F11", "F12", "F13", "F21", "F22", "F23", "F31", "F32", "F33"};
 const std::array<const char*, 6> kSNames = {"sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa", "sxy_MPa"};
@@ -688,7 +689,10 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     } else {
       Worst w;
       std::string note = "|sigma - target| of each stress-controlled component, MPa";
-      const double tolMPa = kTargetRel * stressScale / kMPa;
+      // A run at rtol r is within 100 r of each column's scale (issue 11 item 1), its targets included.
+      const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
+      const double tolMPa = std::max(kTargetRel, promised) * stressScale / kMPa;
+      if (promised > kTargetRel) note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale";
       for (std::size_t k = 0; k < path.segments.size(); ++k) {
         const Segment& seg = path.segments[k];
         std::vector<std::size_t> rows;
@@ -753,6 +757,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
 VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const VerifyOptions& options) {
   const CsvTable table = parseCsv(readTextFile(csvFile), csvFile, /*textCellsAsMissing=*/true);
   std::string integrator;
+  std::optional<double> runRtol;
   const std::string prov = provenancePathFor(csvFile);
   std::vector<std::string> notes;
   if (std::filesystem::exists(prov)) {
@@ -772,8 +777,22 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
         notes.push_back("provenance " + prov + ": integrator " + integrator);
       }
     }
+    // "rtol": NUMBER, the tolerance of an error-controlled run (incremental's rows carry no such promise).
+    const std::string rkey = "\"rtol\"";
+    const std::size_t rat = text.find(rkey);
+    if (!options.runRtol && rat != std::string::npos && !integrator.empty() && integrator != "incremental") {
+      const std::size_t colon = text.find(':', rat + rkey.size());
+      char* end = nullptr;
+      const double v = colon == std::string::npos ? 0.0 : std::strtod(text.c_str() + colon + 1, &end);
+      if (end && v > 0.0 && std::isfinite(v)) {
+        runRtol = v;
+        notes.push_back("provenance " + prov + ": rtol " + fmt(v));
+      }
+    }
   }
-  VerifyResult r = verifyTable(scene, table, csvFile, options, integrator);
+  VerifyOptions withRtol = options;
+  if (!withRtol.runRtol) withRtol.runRtol = runRtol;
+  VerifyResult r = verifyTable(scene, table, csvFile, withRtol, integrator);
   r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
   return r;
 }

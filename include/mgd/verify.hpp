@@ -35,6 +35,10 @@ struct VerifyOptions {
   /// The rows hold p from U at the start of the step (mgdriver `incremental`, NairnMPM): the EOS and
   /// energy tolerances include one row's energy change.  Unset: from the provenance sidecar.
   std::optional<bool> laggedPressure;
+  /// The run's rtol (an error-controlled integrator's): the stress targets are then allowed 100 rtol of
+  /// the file's stress scale, what such a run promises (README "Integrators").  Unset: from the
+  /// provenance sidecar; none there: the fixed tolerance alone.
+  std::optional<double> runRtol;
 };
 
 enum class CheckStatus { Pass, Fail, Skipped };

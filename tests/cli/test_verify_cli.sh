@@ -32,6 +32,18 @@ awk -F, -v OFS=, -v c="$szz" 'NR == 82 { $c = $c + 0.01 } { print }' run.csv >ba
 "$MGD" verify "$P" bad.csv >out.txt 2>&1; check "corrupted target" 1 $? "^stress-targets .* FAIL .*row 81" out.txt
 "$MGD" verify "$P" bad.csv --tol 1e3 >out.txt 2>&1; check "--tol scales the tolerances" 0 $?
 
+# A run at a looser rtol is allowed what it promises on its targets, 100 rtol of the stress scale (read from
+# the provenance): copper in uniaxial stress at rtol 1e-4 misses syy = 0 by 3.7e-4 MPa, over the fixed 2.75e-4
+# (1e-6 of the 275 MPa scale), within 2.75 MPa; a target missed by 5 MPa still fails.
+CU=$SRC/tests/tolerance/copper_uniaxial_stress_1e3.path
+"$MGD" run "$CU" --rtol 1e-4 -o cu4.csv >/dev/null 2>&1; check "copper uniaxial stress at rtol 1e-4" 0 $?
+"$MGD" verify "$CU" cu4.csv >out.txt 2>&1; check "verify at the run's rtol" 0 $? "^stress-targets .* PASS" out.txt
+check "verify names the run's rtol" 0 0 "rtol 0.0001 allows 100 rtol" out.txt
+syy=$(head -1 cu4.csv | tr ',' '\n' | grep -n '^syy_MPa$' | cut -d: -f1)
+awk -F, -v OFS=, -v c="$syy" 'NR == 82 { $c = $c + 5 } { print }' cu4.csv >cu4bad.csv
+cp cu4.provenance.json cu4bad.provenance.json
+"$MGD" verify "$CU" cu4bad.csv >out.txt 2>&1; check "a target 5 MPa off at rtol 1e-4" 1 $? "^stress-targets .* FAIL .*row 81" out.txt
+
 # Missing column: exit 2 naming file and column; --allow-missing skips the checks that need it.
 U=$(head -1 run.csv | tr ',' '\n' | grep -n '^U_J_kg$' | cut -d: -f1)
 cut -d, -f"$U" --complement run.csv >noU.csv
