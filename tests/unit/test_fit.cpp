@@ -197,8 +197,8 @@ TEST(FitMarsh, StrengthlessEqualsLeastSquaresLine) {
 // data must start lower and rise faster.  Measured: C0 -22.5 m/s (-2.1 standard errors), S1 +0.0099 (+1.5).
 // It takes 27 s wall, 56 s of CPU on 2 cores in the Release build (measured after the faster shock search;
 // 80 s of CPU before) and minutes under the sanitizers, so it is not in the default suite (its ctest is listed
-// as disabled); run it with
-//   build/tests/mgd_fit_tests --gtest_also_run_disabled_tests --gtest_filter='*Strength*'
+// as disabled); .ci/run runs it, gating, on the Release build, as
+//   build/tests/mgd_fit_tests --gtest_also_run_disabled_tests --gtest_filter='FitMarsh.DISABLED_*'
 TEST(FitMarsh, DISABLED_StrengthLowersC0AndRaisesS1) {
   const Line L = marshLine();
   const std::string dir = scratch("marsh_strength");
