@@ -757,7 +757,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
 VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const VerifyOptions& options) {
   const CsvTable table = parseCsv(readTextFile(csvFile), csvFile, /*textCellsAsMissing=*/true);
   std::string integrator;
-  std::optional<double> runRtol;
+  VerifyOptions opt = options;
   const std::string prov = provenancePathFor(csvFile);
   std::vector<std::string> notes;
   if (std::filesystem::exists(prov)) {
@@ -765,12 +765,18 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
-    // "integrator": "NAME" (the sidecar mgdriver writes; no regex: GCC 12's <regex> trips
-    // -Wmaybe-uninitialized under the sanitizer build).
-    const std::string key = "\"integrator\"";
-    const std::size_t at = text.find(key);
-    if (at != std::string::npos) {
-      const std::size_t open = text.find('"', text.find(':', at + key.size()) + 1);
+    // The sidecar mgdriver writes, read by key (no regex: GCC 12's <regex> trips -Wmaybe-uninitialized
+    // under the sanitizer build): where the value of "key" starts, or npos.
+    auto valueOf = [&](const char* key) {
+      std::string quoted(1, '"');
+      quoted.append(key).push_back('"');
+      const std::size_t at = text.find(quoted);
+      const std::size_t colon = at == std::string::npos ? at : text.find(':', at);
+      return colon == std::string::npos ? colon : colon + 1;
+    };
+    // "integrator": "NAME"
+    if (const std::size_t v = valueOf("integrator"); v != std::string::npos) {
+      const std::size_t open = text.find('"', v);
       const std::size_t close = open == std::string::npos ? open : text.find('"', open + 1);
       if (close != std::string::npos) {
         integrator = text.substr(open + 1, close - open - 1);
@@ -778,21 +784,17 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
       }
     }
     // "rtol": NUMBER, the tolerance of an error-controlled run (incremental's rows carry no such promise).
-    const std::string rkey = "\"rtol\"";
-    const std::size_t rat = text.find(rkey);
-    if (!options.runRtol && rat != std::string::npos && !integrator.empty() && integrator != "incremental") {
-      const std::size_t colon = text.find(':', rat + rkey.size());
+    const std::size_t v = valueOf("rtol");
+    if (!opt.runRtol && v != std::string::npos && !integrator.empty() && integrator != "incremental") {
       char* end = nullptr;
-      const double v = colon == std::string::npos ? 0.0 : std::strtod(text.c_str() + colon + 1, &end);
-      if (end && v > 0.0 && std::isfinite(v)) {
-        runRtol = v;
-        notes.push_back("provenance " + prov + ": rtol " + fmt(v));
+      const double rtol = std::strtod(text.c_str() + v, &end);
+      if (end != text.c_str() + v && rtol > 0.0 && std::isfinite(rtol)) {
+        opt.runRtol = rtol;
+        notes.push_back("provenance " + prov + ": rtol " + fmt(rtol));
       }
     }
   }
-  VerifyOptions withRtol = options;
-  if (!withRtol.runRtol) withRtol.runRtol = runRtol;
-  VerifyResult r = verifyTable(scene, table, csvFile, withRtol, integrator);
+  VerifyResult r = verifyTable(scene, table, csvFile, opt, integrator);
   r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
   return r;
 }
