@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/ode_system.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/run/provenance.hpp"
 #include "mgd/material/mgeos.hpp"
@@ -384,6 +385,12 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       for (std::size_t j = 0; j < 6; ++j) stressScale = std::max(stressScale, std::abs(d.s[j][i]));
   if (d.hasP)
     for (double v : d.p) stressScale = std::max(stressScale, std::abs(v));
+  // What an error-controlled run promises at its rtol (issue 11 item 1): every column within 100 rtol of
+  // its scale.  The energy, yield and monotonicity checks allow that on top of their own tolerances, as the
+  // stress targets do (0 when the rtol is not known: incremental, another code's file).
+  const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
+  const std::string promiseNote =
+      promised > 0.0 ? "; + 100 rtol of the scale, the run's rtol " + fmt(*opt.runRtol) + " (provenance)" : "";
 
   // ------------------------------------------------------------------ 1. EOS
   if (!d.hasP || !d.hasJ || !d.hasU) {
@@ -499,6 +506,31 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       run.push_back(i);
     }
     flush();
+    // Flow starting or stopping inside an interval (yield onset, unloading, re-yield) puts a kink in the
+    // deviatoric stress power f = J s:D / rho0 that no pair of rows resolves (a review's case: seed copper
+    // at 1e6 /s with yield 7 % into a 14 ns first interval, 63 J/kg off against a Richardson estimate of
+    // 30, at every rtol).  f is monotone across such a kink (it rises to the surface and then hardens, or
+    // falls from it), so the trapezoid's error on the deviatoric part is at most half the interval times
+    // f's change, h |f1 - f0| / 2 = |dev(tau1 - tau0) : dE| / (2 rho0).  Flow is "alpha growing" between rows:
+    // it started in the first interval where alpha grows, and stopped in the last.
+    if (d.hasAlpha) {
+      double amax = 0.0;
+      for (double a : d.alpha) amax = std::isnan(a) ? amax : std::max(amax, std::abs(a));
+      auto grows = [&](std::size_t i) { return d.alpha[i + 1] - d.alpha[i] > kMonotoneRel * amax; };
+      auto kinkBound = [&](std::size_t i) {
+        const Mat3 Fmid = 0.5 * (d.Fm(i) + d.Fm(i + 1));
+        const Mat3 dE = sym((d.Fm(i + 1) - d.Fm(i)) * Fmid.inverse());
+        const double b = std::abs(ddot(dev(Mat3(tau(i + 1) - tau(i))), dE)) / (2.0 * rho0);
+        return std::isfinite(b) ? b : 0.0;
+      };
+      for (std::size_t i = 0; i < m; ++i) {
+        if (gap[i] != Gap::Smooth && gap[i] != Gap::Boundary) continue;
+        const bool prev = i > 0 && carries(i - 1) && gap[i - 1] != Gap::Shock ? grows(i - 1) : false;
+        if (grows(i) == prev) continue;
+        if (grows(i)) est[i] += kinkBound(i);                                   // flow started in interval i
+        else if (i > 0 && counted[i - 1]) est[i - 1] += kinkBound(i - 1);        // it stopped in interval i - 1
+      }
+    }
     if (lagged)
       for (std::size_t i = 0; i < m; ++i)
         if (counted[i] && gap[i] != Gap::Shock) est[i] += eos.gamma0 * std::abs(d.U[i + 1] - d.U[i]) * std::abs(d.J[i + 1] - d.J[i]);
@@ -512,13 +544,13 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       if (!counted[i]) continue;
       r += delta[i];
       e += est[i];
-      w.add(std::abs(r), ts * (e + kEnergyFloorRel * escale), i + 1, d.t[i + 1]);
+      w.add(std::abs(r), ts * (e + (kEnergyFloorRel + promised) * escale), i + 1, d.t[i + 1]);
     }
     std::string note = "U - U0 - W - q, trapezoid over the rows; tolerance: Richardson estimate of the trapezoid error";
     if (shocks) note += "; " + std::to_string(shocks) + " shock interval(s) by Rankine-Hugoniot";
     if (boundaries) note += "; " + std::to_string(boundaries) + " segment boundary(ies) between rows";
     if (skippedGaps) note += "; " + std::to_string(skippedGaps) + " interval(s) skipped (Reset or an unresolved jump)";
-    res.checks.push_back(finish("energy", "J/kg", w, note));
+    res.checks.push_back(finish("energy", "J/kg", w, note + promiseNote));
   }
 
   // ------------------------------------------------------------------ Rankine-Hugoniot mass, momentum
@@ -591,6 +623,14 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     };
     Worst bound, flow;
     std::size_t flowing = 0;
+    // Melt (a law with the capability): the error-controlled integrators drop the deviator once the thermal
+    // factor falls to kMeltTheta (ode_system.hpp), so near the band a row may lie that far, Theta sigma_y0,
+    // off a surface that verify evaluates without it.  Rows hotter than twice the band's factor get it, and
+    // so do the rows next to a row in the band: the interval between holds the melt, a kink in the plastic
+    // rate, and the rate estimated from it is off (the run at rtol 1e-12 of a review's path: seq 8.9e-5 MPa
+    // above sigma_y at the mean rates, 1e-3 of sigma_y, one row before the band).
+    const std::optional<double> Tnear = meltOnset(law, 2.0 * kMeltTheta), Tband = meltOnset(law, kMeltTheta);
+    std::size_t nearMelt = 0;
     for (std::size_t i = 0; i < d.n; ++i) {
       const double seq = d.seq[i] * (kirchhoffYield ? d.J[i] : 1.0);
       FlowArgs fa{d.alpha[i], 0.0, d.hasT ? d.T[i] : path.T0, d.p[i], d.J[i]};
@@ -628,7 +668,15 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         here.alphaRate = rate[bi];
         spread += std::abs(flowStress(law, prev) - flowStress(law, here));
       }
-      const double floor = kYieldFloorRel * stressScale;
+      double floor = (kYieldFloorRel + promised) * stressScale;
+      const bool bandNext = Tband && d.hasT && ((i + 1 < d.n && d.T[i + 1] >= *Tband) || (i > 0 && d.T[i - 1] >= *Tband));
+      if (Tnear && Tband && d.hasT && (d.T[i] >= *Tnear || bandNext)) {
+        FlowArgs band = fa;
+        band.T = *Tband;
+        band.alphaRate = rates.empty() ? 0.0 : *std::max_element(rates.begin(), rates.end());
+        floor += flowStress(law, band);
+        ++nearMelt;
+      }
       bound.add(std::max(0.0, seq - syMax) / kMPa, ts * (kYieldRel * syMax + spread + floor) / kMPa, i, d.t[i]);
       // On the surface: alpha grows in the two intervals on each side at rates within a factor of
       // kSteadyRatio (flow neither starts nor stops near the row).
@@ -643,12 +691,15 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       flow.add(std::abs(seq - syc) / kMPa, ts * (kYieldRel * syc + spread + floor) / kMPa, i, d.t[i]);
     }
     const std::string measure = kirchhoffYield ? "J seq (nairnCompat: Kirchhoff)" : "seq";
+    const std::string meltNote =
+        nearMelt ? "; " + std::to_string(nearMelt) + " row(s) near melt allowed the melt band's Theta sigma_y0" : "";
     res.checks.push_back(finish("yield-bound", "MPa", bound,
-                                measure + " <= sigma_y(alpha, rate, T, p, J), rate = the larger of the rates to the neighbouring rows"));
+                                measure + " <= sigma_y(alpha, rate, T, p, J), rate = the larger of the rates to the neighbouring rows" +
+                                    promiseNote + meltNote));
     res.checks.push_back(finish("yield-flow", "MPa", flow,
                                 flowing ? "|" + measure + " - sigma_y| where alpha grows steadily on both sides (central rate; "
-                                              "tolerance includes sigma_y's spread over the one-sided rates)"
-                                        : "no row where alpha grows steadily on both sides"));
+                                              "tolerance includes sigma_y's spread over the one-sided rates)" + promiseNote + meltNote
+                                        : std::string("no row where alpha grows steadily on both sides")));
   }
 
   // ------------------------------------------------------------------ 4. monotone alpha and phi
@@ -667,9 +718,9 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         continue;
       }
       if (std::isnan(v[i]) || std::isnan(v[i + 1])) continue;
-      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max(kMonotoneRel * vmax, 1e-300), i + 1, d.t[i + 1]);
+      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max((kMonotoneRel + promised) * vmax, 1e-300), i + 1, d.t[i + 1]);
     }
-    std::string note = "largest decrease between rows";
+    std::string note = "largest decrease between rows" + promiseNote;
     if (resets) note += " (" + std::to_string(resets) + " interval(s) across a Reset skipped)";
     res.checks.push_back(finish(name, "", w, note));
   };
@@ -690,7 +741,6 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       Worst w;
       std::string note = "|sigma - target| of each stress-controlled component, MPa";
       // A run at rtol r is within 100 r of each column's scale (issue 11 item 1), its targets included.
-      const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
       const double tolMPa = std::max(kTargetRel, promised) * stressScale / kMPa;
       if (promised > kTargetRel) note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale";
       for (std::size_t k = 0; k < path.segments.size(); ++k) {

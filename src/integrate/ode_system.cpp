@@ -22,10 +22,6 @@ constexpr double kStressTargetFloor = 1e-7;
 constexpr double kControlRelaxation = 1e-2;
 /// Newton iterations of the stress-control solve (freeRates).
 constexpr int kControlIterations = 4;
-/// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
-/// Theta = 1 - T*^m falls to this value: the viscoplastic flow is infinitely stiff as Theta -> 0 and
-/// the deviator left (Theta sigma_y0, < 1 MPa for copper) is dropped.  `incremental` melts at T* = 1.
-constexpr double kMeltTheta = 1e-3;
 /// The compression-limit event fires at this fraction of eta_max.
 constexpr double kEtaLimitFraction = 1.0 - 1e-6;
 /// The integrator's error on the alpha state (alpha or xi) over one step, as a multiple of its absolute

@@ -99,7 +99,7 @@ int indexIn(const std::vector<std::string>& cols, const std::string& name) {
 /// The key of one row, checked: present and finite.
 double keyOf(const std::vector<double>& row, std::size_t k, const std::string& file, int line, const std::string& key) {
   const double x = row[k];
-  if (std::isnan(x)) throw InputError({file, line}, key, "empty key cell (every row needs its " + key + ")");
+  if (std::isnan(x)) throw InputError({file, line}, key, "empty or NaN key cell (every row needs a number in " + key + ")");
   if (!std::isfinite(x)) throw InputError({file, line}, key, "non-finite key " + num(x));
   return x;
 }

@@ -426,7 +426,7 @@ TEST(Compare, AnyMonotoneKeyIncreasingOrDecreasing) {
   hole.rows[3][1] = kNaN;
   msg = inputError([&] { mgd::compareTables(hole, "a.csv", b, "b.csv", opt); });
   EXPECT_EQ(msg.rfind("a.csv:5:", 0), 0u) << msg;
-  EXPECT_NE(msg.find("empty key cell"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("empty or NaN key cell"), std::string::npos) << msg;
   opt.key = "ts";
   msg = inputError([&] { mgd::compareTables(a, "a.csv", b, "b.csv", opt); });
   EXPECT_NE(msg.find("did you mean 't_s'"), std::string::npos) << msg;

@@ -12,6 +12,7 @@
 
 #include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
+#include "mgd/io/lexer.hpp"
 #include "mgd/diagnostics.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/verify.hpp"
@@ -111,6 +112,67 @@ TEST(Verify, CoarserRowsStillPassTheirWiderTolerance) {
   const auto v = verify(r);
   EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
   EXPECT_GT(v.find("energy")->tolerance, 4.0 * fine.find("energy")->tolerance);
+}
+
+TEST(Verify, YieldKinkInsideACoarseFirstIntervalPassesEnergy) {
+  // Seed copper at 1e6 /s, 101 rows over 0.7 us: yield onset lies 7 % into the first 14 ns interval, a
+  // kink in the stress power that the pair's Richardson estimate sees only as a whole (a review's case:
+  // it failed, 63 J/kg against 30, at every rtol and integrator, with the estimate split half and half).
+  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
+  const std::string material = text.substr(0, text.find("Path"));
+  SceneRun r{mgd::parseScene(material + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n"
+                                        "  Ramp erate 1e6 F11 0.8\n  Ramp erate 1e6 F11 1.01\n  Hold 1e-6\nDone\n",
+                             "kink.path"),
+             {}, {}};
+  const mgd::RunReport rep = mgd::runScene(r.scene, {});
+  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
+  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), "kink.csv");
+  r.integrator = rep.result.integrator;
+  ASSERT_GT(cell(r.table, 1, "alpha"), 0.0);  // flowing at the first row after the start
+  const auto v = verify(r);
+  EXPECT_EQ(status(v, "energy"), mgd::CheckStatus::Pass) << mgd::verifyReport(v);
+  EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
+}
+
+TEST(Verify, RowsNearJohnsonCookMeltAreAllowedTheDroppedDeviator) {
+  // Seed copper heated through Tm = 1356 K while compressed (a review's path): the ODE integrators drop the
+  // deviator at Theta = kMeltTheta, so the rows next to the band were 0.053 MPa (and at rtol 1e-12,
+  // 8.9e-5 MPa) off the surface verify evaluates; seq 1 MPa on a melted row is still a failure.
+  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
+  const std::string material = text.substr(0, text.find("Path"));
+  SceneRun r{mgd::parseScene(material + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n"
+                                        "  Ramp 1e-4 F11 0.95 thermal temperature 1500\n"
+                                        "  Ramp 1e-4 F11 0.9 thermal temperature 400\nDone\n",
+                             "melt.path"),
+             {}, {}};
+  const mgd::RunReport rep = mgd::runScene(r.scene, {});
+  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
+  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), "melt.csv");
+  r.integrator = rep.result.integrator;
+  ASSERT_GT(cell(r.table, 47, "T_K"), 1356.0);
+  const auto v = verify(r);
+  EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
+  EXPECT_NE(v.find("yield-bound")->note.find("near melt"), std::string::npos) << v.find("yield-bound")->note;
+  cell(r.table, 47, "seq_MPa") = 1.0;
+  const auto bad = verify(r);
+  EXPECT_EQ(status(bad, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(bad);
+  EXPECT_EQ(bad.find("yield-bound")->worstRow, 48u);  // 1-based
+}
+
+TEST(Verify, ARunIsAllowedWhatItsRtolPromisesAndNoMore) {
+  // At rtol 1e-5 every column is promised within 100 rtol of its scale (issue 11 item 1): verify allows
+  // that on the yield, energy and monotonicity checks; seq 50 % above the surface is far beyond it.
+  mgd::RunOptions ro;
+  ro.rtol = 1e-5;
+  SceneRun r = runDefault("copper_uniaxial_strain_1e3", ro);
+  mgd::VerifyOptions vo;
+  vo.runRtol = 1e-5;
+  const auto v = verify(r, vo);
+  EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
+  EXPECT_NE(v.find("yield-bound")->note.find("the run's rtol 1e-05"), std::string::npos) << v.find("yield-bound")->note;
+  cell(r.table, 150, "seq_MPa") *= 1.5;
+  const auto bad = verify(r, vo);
+  EXPECT_EQ(status(bad, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(bad);
 }
 
 // ------------------------------------------------------------------ each corruption fails its check

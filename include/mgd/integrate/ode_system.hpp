@@ -62,6 +62,12 @@ struct InvariantViolation {
   double limit = 0.0;
 };
 
+/// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
+/// Theta = 1 - T*^m falls to this value: the viscoplastic flow is infinitely stiff as Theta -> 0 and
+/// the deviator left (Theta sigma_y0, < 1 MPa for copper) is dropped.  `incremental` melts at T* = 1.
+/// (verify allows rows near the band that deviator.)
+inline constexpr double kMeltTheta = 1e-3;
+
 /// Energy control of a shock's rise: U' follows the Rayleigh line sigma_R(J), linear in J.
 struct RayleighLine {
   double J0 = 1.0, J1 = 1.0, sigL0 = 0.0, sigL1 = 0.0;
