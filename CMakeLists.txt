@@ -62,6 +62,7 @@ set(MGD_CORE_SOURCES
   src/thermo/thermal.cpp
   src/integrate/event_log.cpp
   src/integrate/incremental.cpp
+  src/integrate/path_constraints.cpp
   src/integrate/mixed_control.cpp
   src/integrate/shock.cpp
   src/integrate/ode_system.cpp

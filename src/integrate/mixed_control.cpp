@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace mgd {
 
@@ -14,94 +13,67 @@ constexpr double kStressTolRel = 1e-13;
 constexpr int kMaxIterations = 60;
 constexpr double kFdStep = 1e-8;         // relative perturbation of F components for the Jacobian
 
-double voigt(const Mat3& s, int j) {
-  const int f = kStressComponentF[static_cast<std::size_t>(j)];
-  return s(f / 3, f % 3);
-}
-}  // namespace
+/// The end-of-step stress solve as solveConstraints sees it: x the free F components (path frame) at t1,
+/// g(x) the controlled components of the step's end stress in the path frame.
+struct StepControl {
+  const MGEOSModel& model;
+  const PathConstraints& constraints;
+  const PointState& n;
+  const Mat3& Fpres;  ///< the prescribed components at t1 (path frame)
+  const Mat3 R1;      ///< the rigid rotation at t1: F = R1 Fpath
+  double t1, dt;
+  const ThermalStep& th;
+  IntegratorStats& stats;
+  PointState& out;    ///< the state at the current point
+  PointState candidate;
+  StepStatus last;    ///< the last constitutive update's status (returned when one fails)
 
-MixedControlSolver::MixedControlSolver(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
-    : model_(model), plan_(plan), rot_(rotation), lastIncrement_(plan.freeComponents().size(), 0.0) {}
-
-StepStatus MixedControlSolver::step(const PointState& n, double t1, const ThermalStep& th, PointState& out,
-                                    IntegratorStats& stats) {
-  const auto& freeF = plan_.freeComponents();
-  const auto& sIdx = plan_.controlledStress();
-  const std::size_t m = freeF.size();
-  const double dt = t1 - n.t;
-  const Mat3 R1 = rot_.R(t1);
-  const Mat3 Fbase_n = rot_.R(n.t).transpose() * n.F;
-  const Mat3 Fpres = plan_.Fprescribed(t1);
-
-  Eigen::VectorXd x(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
-  for (std::size_t j = 0; j < m; ++j) {
-    x[static_cast<Eigen::Index>(j)] = Fbase_n(freeF[j] / 3, freeF[j] % 3) + lastIncrement_[j];
-    target[static_cast<Eigen::Index>(j)] = plan_.stressTarget(j, t1);
-  }
-  StepStatus last;
-  auto residual = [&](const Eigen::VectorXd& xv, PointState& s, Eigen::VectorXd& r) {
+  bool evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     Mat3 Fb = Fpres;
-    for (std::size_t j = 0; j < m; ++j) Fb(freeF[j] / 3, freeF[j] % 3) = xv[static_cast<Eigen::Index>(j)];
-    last = model_.incrementalStep(n, R1 * Fb, dt, th, s);
+    constraints.setFree(Fb, x);
+    last = model.incrementalStep(n, R1 * Fb, dt, th, candidate);
     ++stats.rhsEvals;
     if (!last.ok()) return false;
     // The targets are met by the step's end state, p = p(J1, U1): the step's own pressure is the start's
     // U's (NairnMPM's lag), and a solve on it feeds the step's work back into the next step's pressure
     // with a gain gamma0 p J / K, above 1 at p = 5.5e5 MPa (physics-fuzz case 014: F22 oscillating
     // 1 +- 2e-4, growing, to J 0.44 -> 0.67 at every step count).
-    const Mat3 sig = R1.transpose() * (s.s - model_.eos().pressure(s.J(), s.U) * Mat3::Identity()) * R1;
-    r.resize(static_cast<Eigen::Index>(m));
-    for (std::size_t j = 0; j < m; ++j) r[static_cast<Eigen::Index>(j)] = voigt(sig, sIdx[j]) - target[static_cast<Eigen::Index>(j)];
+    const double p1 = model.eos().pressure(candidate.J(), candidate.U);
+    g = constraints.controlled(constraints.pathFrame(candidate.s - p1 * Mat3::Identity(), t1));
     return true;
-  };
-  auto tolerance = [&](const PointState& s) { return kStressTolAbs + kStressTolRel * s.sigma().cwiseAbs().maxCoeff(); };
-
-  Eigen::VectorXd r;
-  if (!residual(x, out, r)) return last;
-  for (int it = 0; it < kMaxIterations; ++it) {
-    if (r.cwiseAbs().maxCoeff() <= tolerance(out)) {
-      for (std::size_t j = 0; j < m; ++j)
-        lastIncrement_[j] = x[static_cast<Eigen::Index>(j)] - Fbase_n(freeF[j] / 3, freeF[j] % 3);
-      return {};
-    }
-    Eigen::MatrixXd Jac(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-    PointState tmp;
-    Eigen::VectorXd rp;
-    for (std::size_t j = 0; j < m; ++j) {
-      Eigen::VectorXd xp = x;
-      const double h = kFdStep * std::max(1.0, std::abs(x[static_cast<Eigen::Index>(j)]));
-      xp[static_cast<Eigen::Index>(j)] += h;
-      if (!residual(xp, tmp, rp)) return last;
-      Jac.col(static_cast<Eigen::Index>(j)) = (rp - r) / h;
-    }
-    ++stats.jacEvals;
-    const Eigen::VectorXd dx = Jac.completeOrthogonalDecomposition().solve(-r);  // minimum norm if singular (G = 0)
-    if (!dx.allFinite()) break;
-    // Backtracking: accept the first step that reduces the residual norm.
-    double lambda = 1.0;
-    bool accepted = false;
-    for (int b = 0; b < 30; ++b, lambda *= 0.5) {
-      Eigen::VectorXd xn = x + lambda * dx;
-      PointState sn;
-      Eigen::VectorXd rn;
-      if (residual(xn, sn, rn) && rn.norm() < r.norm()) {
-        x = xn;
-        r = rn;
-        out = sn;
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) break;
   }
+  void accept() { out = candidate; }
+  double tolerance() const { return kStressTolAbs + kStressTolRel * out.sigma().cwiseAbs().maxCoeff(); }
+  double fdStep(int /*iteration*/, const Eigen::VectorXd& x, std::size_t j) const {
+    return kFdStep * std::max(1.0, std::abs(x[static_cast<Eigen::Index>(j)]));
+  }
+};
+constexpr ConstraintSolveSettings kStepSolve{.maxIterations = kMaxIterations, .testStart = true, .lineSearch = true};
+}  // namespace
+
+MixedControlSolver::MixedControlSolver(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
+    : model_(model), plan_(plan), rot_(rotation), constraints_(plan, rotation),
+      lastIncrement_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan.freeComponents().size()))) {}
+
+StepStatus MixedControlSolver::step(const PointState& n, double t1, const ThermalStep& th, PointState& out,
+                                    IntegratorStats& stats) {
+  const Mat3 Fbase_n = rot_.R(n.t).transpose() * n.F;
+  const Mat3 Fpres = plan_.Fprescribed(t1);
+  const Eigen::VectorXd start = constraints_.freeOf(Fbase_n);
+  StepControl control{model_, constraints_, n, Fpres, rot_.R(t1), t1, t1 - n.t, th, stats, out, {}, {}};
+
+  Eigen::VectorXd x = start + lastIncrement_, g;
+  if (!control.evaluate(x, g)) return control.last;
+  control.accept();
+  const ConstraintSolveOutcome o = solveConstraints(control, x, g, constraints_.targets(t1), kStepSolve);
+  stats.jacEvals += o.jacobians;
+  if (o.converged()) {
+    lastIncrement_ = x - start;
+    return {};
+  }
+  if (o.status == ConstraintSolveOutcome::Status::EvaluationFailed) return control.last;
   ++stats.convFails;
-  std::ostringstream o;
-  o.precision(6);
-  o << "mixed-control stress solve did not converge (";
-  for (std::size_t j = 0; j < m; ++j)
-    o << (j ? ", " : "") << kStressNames[static_cast<std::size_t>(sIdx[j])] << " residual " << r[static_cast<Eigen::Index>(j)] * 1e-6 << " MPa";
-  o << "); the prescribed stresses may be unreachable with the prescribed F components";
-  return {StepStatus::Code::StressSolveFailed, o.str()};
+  return {StepStatus::Code::StressSolveFailed, constraints_.failureMessage(o.r)};
 }
 
 }  // namespace mgd

@@ -22,6 +22,12 @@ constexpr double kStressTargetFloor = 1e-7;
 constexpr double kControlRelaxation = 1e-2;
 /// Newton iterations of the stress-control solve (freeRates).
 constexpr int kControlIterations = 4;
+/// freeRates' solve: sigma'_controlled is affine in the free F rates within a plastic regime, so the first
+/// Jacobian (unit steps) is exact on its piece and one step meets the targets there; the map is kinked
+/// where the consistency rate changes sign (loading <-> unloading), so up to kControlIterations steps,
+/// each linearisation exact on its piece.  No line search: a step that stays short of the targets is
+/// left to the integrator's error control.
+constexpr ConstraintSolveSettings kRateSolve{.maxIterations = kControlIterations, .testStart = false, .lineSearch = false};
 /// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
 /// Theta = 1 - T*^m falls to this value: the viscoplastic flow is infinitely stiff as Theta -> 0 and
 /// the deviator left (Theta sigma_y0, < 1 MPa for copper) is dropped.  `incremental` melts at T* = 1.
@@ -50,10 +56,6 @@ void toVoigt(const Mat3& m, double* v) {
   v[4] = m(0, 2);
   v[5] = m(0, 1);
 }
-double voigtOf(const Mat3& s, int j) {
-  const int f = kStressComponentF[static_cast<std::size_t>(j)];
-  return s(f / 3, f % 3);
-}
 
 template <class Law>
 double lawXiExponent(const Law& l) {
@@ -79,7 +81,8 @@ std::string_view plasticModeName(PlasticMode m) {
 }
 
 OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
-    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), etaMax_(model.eos().etaMax()) {
+    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), constraints_(plan, rotation),
+      etaMax_(model.eos().etaMax()) {
   const HardeningLaw& law = model.hardening();
   xiN_ = std::visit([](const auto& l) { return lawXiExponent(l); }, law);
   rateDependent_ = isRateDependent(law);
@@ -315,9 +318,10 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   const double Tthermoelastic = -gamma0 * T * k.Jdot;
   // The heat balance per unit time (thermal.hpp heatBalance, shared with incremental); the Rayleigh line of
   // a shock prescribes the heat.
-  const ThermalMode mode = hasRayleigh_ ? ThermalMode::PrescribedHeating : plan_.effectiveThermalMode();
+  const RayleighLine* line = constraints_.rayleigh();
+  const ThermalMode mode = line ? ThermalMode::PrescribedHeating : plan_.effectiveThermalMode();
   double heat = 0.0, Tprescribed = 0.0;
-  if (hasRayleigh_) heat = rayleigh_.sigma(k.J) * (-k.Jdot) / rho0 - work;
+  if (line) heat = line->heatRate(k.J, k.Jdot, rho0, work);
   else if (mode == ThermalMode::PrescribedHeating) heat = plan_.heatRate();
   else if (mode == ThermalMode::PrescribedTemperature) Tprescribed = plan_.temperatureRate(t);
   const HeatBalance balance = heatBalance(mode, Cv, 0.0, Tthermoelastic, phidot, heat, Tprescribed);
@@ -336,23 +340,33 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   });
   // sigma' in the path frame, for mixed control (freeRates only): d/dt (R^T sigma R).
   if (!mixedControl()) return;
-  const Mat3 sigdot = r.sdot - r.pdot * Mat3::Identity();
-  if (rot_.rate == 0.0) {
-    r.sigmaDotBase = sigdot;
-    return;
-  }
-  const Mat3 sig = s - p * Mat3::Identity();
-  const Mat3 R = rot_.R(t), Rd = rot_.Rdot(t);
-  r.sigmaDotBase = Rd.transpose() * sig * R + R.transpose() * sigdot * R + R.transpose() * sig * Rd;
+  r.sigmaDotBase = constraints_.pathFrameRate(s - p * Mat3::Identity(), r.sdot - r.pdot * Mat3::Identity(), t);
 }
 
+namespace {
+/// freeRates' problem as solveConstraints sees it: x the free F rates, g(x) the controlled components of
+/// sigma' in the path frame at (t, y).
+template <class Rates>
+struct RateControl {
+  Rates controlledRates;  ///< (w, g): g = sigma'_controlled at free F rates w
+  double bound;
+  bool evaluate(const Eigen::VectorXd& w, Eigen::VectorXd& g) {
+    controlledRates(w, g);
+    return true;
+  }
+  void accept() {}
+  double tolerance() const { return bound; }
+  double fdStep(int iteration, const Eigen::VectorXd& v, std::size_t /*j*/) const {
+    return iteration == 0 ? 1.0 : 1e-6 * std::max(v.lpNorm<Eigen::Infinity>(), 1.0);
+  }
+};
+}  // namespace
+
 Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y, bool& ok) const {
-  // sigma'_controlled is affine in the free F rates v: build it from m + 1 evaluations and solve.
-  const std::size_t m = plan_.freeComponents().size();
+  const std::size_t m = constraints_.size();
   Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
   ok = true;
   if (m == 0) return v;
-  const auto& sIdx = plan_.controlledStress();
   const Kinematics k0 = kinematics(t, y, v);
   if (!(k0.J > 0.0)) {
     ok = false;
@@ -360,46 +374,22 @@ Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y
   }
   Rates r;
   rates(mode, t, y, k0, r);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
-  const Mat3 R = rot_.R(t);
-  const Mat3 sigBase = R.transpose() * (deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
-  const double d = plan_.tEnd() - plan_.tStart();
-  const double tau = std::max(kControlRelaxation * d, 1e-300);
-  for (std::size_t j = 0; j < m; ++j) {
-    b[static_cast<Eigen::Index>(j)] = voigtOf(r.sigmaDotBase, sIdx[j]);
-    const double rate = d > 0.0 ? (plan_.stressTarget(j, plan_.tEnd()) - plan_.stressTarget(j, plan_.tStart())) / d : 0.0;
-    target[static_cast<Eigen::Index>(j)] = rate + (plan_.stressTarget(j, t) - voigtOf(sigBase, sIdx[j])) / tau;
-  }
-  // The controlled stress rates at free F rates w.
-  auto controlled = [&](const Eigen::VectorXd& w, Eigen::VectorXd& out) {
+  // The targets of sigma'_controlled: the targets' own rates plus the drift from them relaxed over
+  // kControlRelaxation of the segment.
+  const Eigen::VectorXd b = constraints_.controlled(r.sigmaDotBase);
+  const Mat3 sigBase = constraints_.pathFrame(deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity(), t);
+  const double tau = std::max(kControlRelaxation * (plan_.tEnd() - plan_.tStart()), 1e-300);
+  const Eigen::VectorXd target = constraints_.targetRates() - constraints_.residual(sigBase, t) / tau;
+  auto controlledRates = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
     const Kinematics kw = kinematics(t, y, w);
     Rates rw;
     rates(mode, t, y, kw, rw);
-    for (std::size_t i = 0; i < m; ++i) out[static_cast<Eigen::Index>(i)] = voigtOf(rw.sigmaDotBase, sIdx[i]);
+    g = constraints_.controlled(rw.sigmaDotBase);
   };
-  // sigma'_controlled(v) is affine in v within a plastic regime but kinked where the consistency rate
-  // changes sign (loading <-> unloading): Newton on the piecewise-affine map, each linearisation
-  // exact on its piece, until the rates meet the targets.
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  Eigen::VectorXd f = b, fj(static_cast<Eigen::Index>(m));
-  const double tolerance = 1e-10 * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300;
-  for (int iter = 0; iter < kControlIterations; ++iter) {
-    const double h = iter == 0 ? 1.0 : 1e-6 * std::max(v.lpNorm<Eigen::Infinity>(), 1.0);
-    for (std::size_t j = 0; j < m; ++j) {
-      Eigen::VectorXd e = v;
-      e[static_cast<Eigen::Index>(j)] += h;
-      controlled(e, fj);
-      A.col(static_cast<Eigen::Index>(j)) = (fj - f) / h;
-    }
-    // Minimum-norm solution: with no shear stiffness (G = 0, melt) only the volume rate is determined
-    // (A has rank 1) and the free components share it equally, smoothly in time; a pivoting LU would
-    // put it all on one component, switching as round-off differences between them change sign.
-    v += A.completeOrthogonalDecomposition().solve(target - f);
-    if (!v.allFinite()) break;
-    controlled(v, f);
-    if ((f - target).lpNorm<Eigen::Infinity>() <= tolerance) break;
-  }
-  ok = v.allFinite();
+  RateControl<decltype(controlledRates)> control{controlledRates,
+                                                 1e-10 * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300};
+  const ConstraintSolveOutcome o = solveConstraints(control, v, b, target, kRateSolve);
+  ok = o.status != ConstraintSolveOutcome::Status::NonFiniteStep && v.allFinite();
   return v;
 }
 
@@ -748,15 +738,13 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     }
   }
   // Stress targets met.
-  const auto& sIdx = plan_.controlledStress();
-  if (!sIdx.empty()) {
-    const Mat3 R = rot_.R(t1);
-    const Mat3 sig = R.transpose() * (deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity()) * R;
+  if (constraints_.stressControlled()) {
+    const Mat3 sig = constraints_.pathFrame(deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity(), t1);
     const double scale = std::max({sig.norm(), plan_.startStressScale(), plastic_ ? initialYield(law) : 0.0,
                                    1e-3 * model_.eos().K0()});
-    for (std::size_t j = 0; j < sIdx.size(); ++j)
-      report("stress target", std::abs(voigtOf(sig, sIdx[j]) - plan_.stressTarget(j, t1)) / scale,
-             std::max(eps, kStressTargetFloor), res.stressTarget);
+    const Eigen::VectorXd r = constraints_.residual(sig, t1);
+    for (Eigen::Index j = 0; j < r.size(); ++j)
+      report("stress target", std::abs(r[j]) / scale, std::max(eps, kStressTargetFloor), res.stressTarget);
   }
   return bad;
 }
@@ -773,7 +761,7 @@ std::vector<double> OdeSystem::breakpoints() const {
 std::vector<int> OdeSystem::activeComponents(const double* y0) const {
   const bool reduce = model_.reducedState();
   // No heat enters an adiabatic segment (a shock rise's Rayleigh-line energy control is heat): q' = 0.
-  const bool noHeat = reduce && !hasRayleigh_ && plan_.effectiveThermalMode() == ThermalMode::Adiabatic;
+  const bool noHeat = reduce && !constraints_.rayleigh() && plan_.effectiveThermalMode() == ThermalMode::Adiabatic;
   // On an unrotated Ramp or Hold whose F (start, target, free components) and deviator are diagonal,
   // D is diagonal and W = 0, so s' (or Be_bar') and the flow direction stay diagonal (SPEC §3.5).
   bool diagonal = reduce && rot_.rate == 0.0 &&

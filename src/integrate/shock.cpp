@@ -38,10 +38,7 @@ RiseRunner incrementalRise(const MGEOSModel& model, const RigidRotation& rot, lo
       Mat3 Fb = Fb0;
       Fb(0, 0) = Fb0(0, 0) * Jb / J0;  // uniaxial strain along x: J is linear in F11
       ThermalStep th;
-      if (line) {  // U on the Rayleigh line: U - U0 = integral of sigma_R d(-J) / rho0
-        const double c = J0 - Jb;
-        th.Uend = s0.U + (line->sigL0 * c + 0.5 * (line->sigL1 - line->sigL0) * c * c / (J0 - J1)) / rho0;
-      }
+      if (line) th.Uend = s0.U + line->energyGain(Jb, rho0);  // U on the Rayleigh line (PathConstraints)
       const StepStatus st = model.incrementalStep(s, rot.R(tb) * Fb, tb - s.t, th, next);
       ++stats.rhsEvals;
       if (!st.ok()) {

@@ -16,11 +16,6 @@ double interp(const std::vector<double>& ts, double t, Get get) {
   const double w = (t - ts[j - 1]) / (ts[j] - ts[j - 1]);
   return (1.0 - w) * get(j - 1) + w * get(j);
 }
-
-double voigt(const Mat3& s, std::size_t j) {
-  const int f = kStressComponentF[j];
-  return s(f / 3, f % 3);
-}
 }  // namespace
 
 Mat3 RigidRotation::R(double t) const {

@@ -1,11 +1,13 @@
-// Mixed control (SPEC §4.2): in a step, the F components freed by prescribed Cauchy stress components
-// are solved (Newton with a finite-difference Jacobian and backtracking) so that those components of
-// the end-of-step stress, in the path's frame, equal their targets.
+// Mixed control (SPEC §4.2) for `incremental`: in a step, the F components freed by prescribed Cauchy
+// stress components are solved (solveConstraints: Newton with a finite-difference Jacobian and
+// backtracking) so that those components of the end-of-step stress, in the path's frame, equal their
+// targets (PathConstraints).
 #pragma once
 
 #include <vector>
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/path_constraints.hpp"
 
 namespace mgd {
 
@@ -20,7 +22,8 @@ class MixedControlSolver {
   const MGEOSModel& model_;
   const SegmentPlan& plan_;
   const RigidRotation& rot_;
-  std::vector<double> lastIncrement_;  ///< free-component increment of the previous step (predictor)
+  PathConstraints constraints_;
+  Eigen::VectorXd lastIncrement_;  ///< free-component increment of the previous step (predictor)
 };
 
 }  // namespace mgd

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/path_constraints.hpp"
 
 namespace mgd {
 
@@ -62,12 +63,6 @@ struct InvariantViolation {
   double limit = 0.0;
 };
 
-/// Energy control of a shock's rise: U' follows the Rayleigh line sigma_R(J), linear in J.
-struct RayleighLine {
-  double J0 = 1.0, J1 = 1.0, sigL0 = 0.0, sigL1 = 0.0;
-  double sigma(double J) const { return sigL0 + (sigL1 - sigL0) * (J0 - J) / (J0 - J1); }
-};
-
 class OdeSystem {
  public:
   // State layout.
@@ -91,7 +86,8 @@ class OdeSystem {
   /// Back to the mode a saved state was packed in (a rejected step restarts there).
   void restoreMode(PlasticMode m) { mode_ = m; }
   bool usesXi() const { return usesXiIn(mode_); }
-  void setRayleigh(const RayleighLine& r) { rayleigh_ = r; hasRayleigh_ = true; }
+  /// A shock's rise: U held on the Rayleigh line by heat (PathConstraints).
+  void setRayleigh(const RayleighLine& r) { constraints_.setRayleigh(r); }
 
   /// Pack a point state (at time t) into y for the current mode; unpack y at t.
   void pack(const PointState& s, double t, double* y) const;
@@ -176,7 +172,7 @@ class OdeSystem {
   double dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const;
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
-  /// their targets, for the current mode.
+  /// their targets (PathConstraints, solveConstraints), for the given mode.
   Eigen::VectorXd freeRates(PlasticMode mode, double t, const double* y, bool& ok) const;
   /// The plastic rate that keeps seq on sigma_y (static, or capped in RateCapped), with the drift
   /// seq - sigma_y relaxed over kSurfaceRelaxation of the segment (Baumgarte stabilisation).
@@ -187,12 +183,11 @@ class OdeSystem {
   const Elasticity& elastic_;  ///< the model's elasticity kind
   const SegmentPlan& plan_;
   const RigidRotation& rot_;
+  PathConstraints constraints_;  ///< the stress targets and the Rayleigh line
   PlasticMode mode_ = PlasticMode::Elastic;
   double xiN_ = 0.0;          ///< n of the xi = alpha^n substitution (0: none)
   bool rateDependent_ = false;
   bool hasCap_ = false;       ///< the law has a finite RateRange::high (SL)
-  bool hasRayleigh_ = false;
-  RayleighLine rayleigh_;
   double etaMax_;
   double meltT_ = std::numeric_limits<double>::infinity();  ///< JC: where Melted begins
   bool plastic_ = false;      ///< the material can yield (a law and G > 0)

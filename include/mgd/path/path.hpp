@@ -23,6 +23,11 @@ namespace mgd {
 /// component each one replaces: F11, F22, F33, F23, F13, F12.
 inline constexpr std::array<int, 6> kStressComponentF = {0, 4, 8, 5, 2, 1};
 inline constexpr std::array<const char*, 6> kStressNames = {"sxx", "syy", "szz", "syz", "sxz", "sxy"};
+/// Component j (kStressNames order) of a symmetric tensor.
+inline double voigt(const Mat3& s, std::size_t j) {
+  const int f = kStressComponentF[j];
+  return s(f / 3, f % 3);
+}
 
 /// Thermal control of a segment (SPEC §3.4).
 struct ThermalSpec {
