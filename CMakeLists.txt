@@ -47,15 +47,15 @@ endif()
 # without the other layers, so a core that calls into io does not link.  The installed library
 # (mgdriver::mgd, libmgdriver.a) holds all four; tests/CMakeLists.txt compiles core, io and run again
 # with the test law (mgd_testlaw).
+# The elasticity kinds' sources are found, not listed: a new kind is its header (and a source file of its own
+# if it has one) plus its line in the Elasticity variant (README "Writing a material").
+file(GLOB MGD_ELASTICITY_SOURCES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/elasticity/*.cpp)
 set(MGD_CORE_SOURCES
   src/diagnostics.cpp
   src/eos/mie_gruneisen.cpp
   src/hardening/hardening.cpp
   src/hardening/steinberg.cpp
-  src/elasticity/kinematics.cpp
-  src/elasticity/hypoelastic_jaumann.cpp
-  src/elasticity/neo_hookean_bbar.cpp
-  src/elasticity/elasticity.cpp
+  ${MGD_ELASTICITY_SOURCES}
   src/material/material.cpp
   src/material/mgeos.cpp
   src/path/path.cpp

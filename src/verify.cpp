@@ -544,7 +544,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
 
   // ------------------------------------------------------------------ 3. yield
   const HardeningLaw& law = model.hardening();
-  const bool kirchhoffYield = mat.type == MaterialType::MGEOS && mat.nairnCompat.kirchhoff;
+  const bool kirchhoffYield = yieldsOnKirchhoff(model.elasticity());
   if (isElasticOnly(law)) {
     res.checks.push_back(skipped("yield-bound", "no hardening law: elastic"));
     res.checks.push_back(skipped("yield-flow", "no hardening law: elastic"));

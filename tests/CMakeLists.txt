@@ -5,7 +5,6 @@ add_executable(mgd_tests
   unit/test_hardening.cpp
   unit/test_steinberg.cpp
   unit/test_return_map.cpp
-  unit/test_elasticity.cpp
   unit/test_parser.cpp
   unit/test_plot.cpp
   unit/test_compare.cpp
@@ -26,22 +25,26 @@ add_executable(mgd_tests
   verification/test_features.cpp
   unit/test_check.cpp
   unit/test_everyday.cpp
+  unit/test_path_constraints.cpp
 )
 target_link_libraries(mgd_tests PRIVATE mgd GTest::gtest_main)
 target_compile_options(mgd_tests PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(mgd_tests DISCOVERY_TIMEOUT 60)
 
-# The test law (issue 18 item 6): tests/unit/test_law.hpp, added to the HardeningLaw variant by its one
-# line under MGD_TEST_LAW.  Only this copy of the library (core, io and run, compiled again with MGD_TEST_LAW)
-# has it, so the shipped library and CLI do not offer it.  Its tests: the typed checks of every law in
-# the variant (values, slopes in every input, capabilities) and the test law through every integrator.
+# The test law and the test elasticity kind (issue 18 item 6): tests/unit/test_law.hpp and test_kind.hpp,
+# added to the HardeningLaw and Elasticity variants by their one line each under MGD_TEST_LAW.  Only this
+# copy of the library (core, io and run, compiled again with MGD_TEST_LAW) has them, so the shipped library
+# and CLI do not offer them.  Its tests: the typed checks of every law in
+# the variant (values, slopes in every input, capabilities), the typed checks of every elasticity kind
+# (test_elasticity.cpp), and the test law and the test kind through every integrator.
 add_library(mgd_testlaw STATIC ${MGD_CORE_SOURCES} ${MGD_IO_SOURCES} ${MGD_RUN_SOURCES})
 target_include_directories(mgd_testlaw PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_compile_definitions(mgd_testlaw PUBLIC MGD_TEST_LAW PRIVATE MGD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mgd_testlaw PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_options(mgd_testlaw PRIVATE ${MGD_WARNINGS})
-add_executable(mgd_testlaw_tests unit/test_law_slopes.cpp verification/test_law_every_integrator.cpp)
+add_executable(mgd_testlaw_tests unit/test_law_slopes.cpp verification/test_law_every_integrator.cpp
+               unit/test_elasticity.cpp verification/test_kind_every_integrator.cpp)
 target_link_libraries(mgd_testlaw_tests PRIVATE mgd_testlaw GTest::gtest_main)
 target_compile_options(mgd_testlaw_tests PRIVATE ${MGD_WARNINGS})
 target_compile_definitions(mgd_testlaw_tests PRIVATE MGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -128,9 +128,12 @@ void validateMaterial(const MaterialSpec& m) {
   if (m.eos.gamma0 < 0.0) fail("gamma0", "gamma0", "must be >= 0");
   if (m.taylorQuinney && (*m.taylorQuinney < 0.0 || *m.taylorQuinney > 1.0))
     fail("taylorquinney", "TaylorQuinney", "must be in [0, 1]");
-  if (m.type == MaterialType::MGEOS && (m.wasSet("kmax") || m.wasSet("ujoption")))
-    fail(m.wasSet("kmax") ? "kmax" : "ujoption", m.wasSet("kmax") ? "Kmax" : "UJOption",
-         "applies to HEMGEOSMaterial only");
+  if (!hasEosTensionOptions(m.type) && (m.wasSet("kmax") || m.wasSet("ujoption"))) {
+    std::string owners;  // the types that have them (kMaterialTypes)
+    for (const MaterialTypeEntry& e : kMaterialTypes)
+      if (hasEosTensionOptions(e.type)) owners += std::string(owners.empty() ? "" : " or ") + std::string(e.name);
+    fail(m.wasSet("kmax") ? "kmax" : "ujoption", m.wasSet("kmax") ? "Kmax" : "UJOption", "applies to " + owners + " only");
+  }
   if (m.UJOption < 0 || m.UJOption > 2) fail("ujoption", "UJOption", "must be 0, 1 or 2");
   finite(m.Kmax, "kmax", "Kmax");
 

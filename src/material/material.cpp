@@ -6,18 +6,12 @@
 namespace mgd {
 
 void configureEos(MaterialSpec& m) {
-  if (m.type != MaterialType::HEMGEOS) return;
+  if (!hasEosTensionOptions(m.type)) return;
   // Tension branch: UJOption if given; otherwise SPEC §3.1's linear branch, or NairnMPM HEAD's
   // default option 0 without the energy term under nairnCompat (notes §4.3, §7.11).
   m.eos.tensionLaw = m.wasSet("ujoption") ? m.UJOption : (m.nairnCompat.tension ? 0 : 1);
   m.eos.tensionEnergy = !m.nairnCompat.tension;
   m.eos.capBulkModulus(m.Kmax);
-}
-
-std::string_view materialTypeName(MaterialType t) {
-  for (const MaterialTypeEntry& e : kMaterialTypes)
-    if (e.type == t) return e.name;
-  return "?";
 }
 
 SourceLoc MaterialSpec::locOf(const std::string& lowerKeyword) const {

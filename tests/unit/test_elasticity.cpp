@@ -1,5 +1,6 @@
 // The elasticity kinds (include/mgd/elasticity/): which material selects which kind, and, generated for
-// every alternative of the Elasticity variant, the agreement of a kind's two forms: its rate form (used by
+// every alternative of the Elasticity variant (compiled into mgd_testlaw_tests, whose library has the test
+// kind of tests/unit/test_kind.hpp in the variant too), the agreement of a kind's two forms: its rate form (used by
 // the continuous integrators) must be the limit dt -> 0 of its incremental update (used by `incremental`),
 // for the elastic predictor and for plastic flow at a given rate, and its state block must carry its
 // elastic state unchanged.  The two forms are separate code (Jaumann rate vs Hughes-Winget rotation;
@@ -8,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstddef>
+#include <iterator>
 #include <variant>
 
 #include "mgd/elasticity/elasticity.hpp"
@@ -130,19 +133,49 @@ TYPED_TEST(ElasticityKind, RateFormIsTheLimitOfThePlasticUpdate) {
   expectFirstOrderAgreement(TypeParam{}, adot);
 }
 
+constexpr mgd::MaterialType kMGEOS = mgd::MaterialType::of<mgd::HypoelasticJaumann>();
+constexpr mgd::MaterialType kHEMGEOS = mgd::MaterialType::of<mgd::NeoHookeanBbar>();
+
+/// The material types are the variant's alternatives, in its order, each under its kind's nairnName, and
+/// each selects its own kind.
+template <std::size_t I = 0>
+void expectTypeOfEachAlternative() {
+  using Kind = std::variant_alternative_t<I, mgd::Elasticity>;
+  const mgd::MaterialType t = mgd::MaterialType::of<Kind>();
+  EXPECT_EQ(t.kind, I);
+  EXPECT_EQ(mgd::kMaterialTypes[I].type, t);
+  EXPECT_EQ(mgd::materialTypeName(t), Kind::nairnName);
+  EXPECT_TRUE(std::holds_alternative<Kind>(mgd::makeElasticity(t, mgd::NairnConventions{}))) << Kind::name;
+  if constexpr (I + 1 < std::variant_size_v<mgd::Elasticity>) expectTypeOfEachAlternative<I + 1>();
+}
+
+TEST(ElasticityComposition, MaterialTypesAreTheVariantsAlternatives) {
+  EXPECT_EQ(std::size(mgd::kMaterialTypes), std::variant_size_v<mgd::Elasticity>);
+  expectTypeOfEachAlternative();
+  EXPECT_EQ(mgd::materialTypeName(kMGEOS), "MGEOSMaterial");
+  EXPECT_EQ(mgd::materialTypeName(kHEMGEOS), "HEMGEOSMaterial");
+  // HEMGEOSMaterial's EOS options (UJOption, Kmax) are its kind's only.
+  EXPECT_FALSE(mgd::hasEosTensionOptions(kMGEOS));
+  EXPECT_TRUE(mgd::hasEosTensionOptions(kHEMGEOS));
+}
+
 TEST(ElasticityComposition, EachMaterialTypeSelectsItsKindWithItsConventions) {
   const mgd::NairnConventions none, all = mgd::NairnConventions::all();
-  EXPECT_TRUE(std::holds_alternative<mgd::HypoelasticJaumann>(mgd::makeElasticity(mgd::MaterialType::MGEOS, none)));
-  EXPECT_TRUE(std::holds_alternative<mgd::NeoHookeanBbar>(mgd::makeElasticity(mgd::MaterialType::HEMGEOS, none)));
-  const auto hypo = std::get<mgd::HypoelasticJaumann>(mgd::makeElasticity(mgd::MaterialType::MGEOS, all));
+  EXPECT_TRUE(std::holds_alternative<mgd::HypoelasticJaumann>(mgd::makeElasticity(kMGEOS, none)));
+  EXPECT_TRUE(std::holds_alternative<mgd::NeoHookeanBbar>(mgd::makeElasticity(kHEMGEOS, none)));
+  const auto hypo = std::get<mgd::HypoelasticJaumann>(mgd::makeElasticity(kMGEOS, all));
   EXPECT_TRUE(hypo.kirchhoffDeviator && hypo.deltaFStrain && hypo.elasticOnlyF && hypo.usavg);
-  EXPECT_TRUE(std::get<mgd::NeoHookeanBbar>(mgd::makeElasticity(mgd::MaterialType::HEMGEOS, all)).headReturn);
+  EXPECT_TRUE(std::get<mgd::NeoHookeanBbar>(mgd::makeElasticity(kHEMGEOS, all)).headReturn);
   // The USAVG two-pass step is the 2015 hypoelastic code's; HEAD's hyperelastic update has none.
-  EXPECT_TRUE(mgd::twoPassStep(mgd::makeElasticity(mgd::MaterialType::MGEOS, all)));
-  EXPECT_FALSE(mgd::twoPassStep(mgd::makeElasticity(mgd::MaterialType::HEMGEOS, all)));
-  EXPECT_FALSE(mgd::twoPassStep(mgd::makeElasticity(mgd::MaterialType::MGEOS, none)));
-  EXPECT_TRUE(mgd::carriesPlasticStrain(mgd::makeElasticity(mgd::MaterialType::MGEOS, none)));
-  EXPECT_FALSE(mgd::carriesPlasticStrain(mgd::makeElasticity(mgd::MaterialType::HEMGEOS, none)));
+  EXPECT_TRUE(mgd::twoPassStep(mgd::makeElasticity(kMGEOS, all)));
+  EXPECT_FALSE(mgd::twoPassStep(mgd::makeElasticity(kHEMGEOS, all)));
+  EXPECT_FALSE(mgd::twoPassStep(mgd::makeElasticity(kMGEOS, none)));
+  EXPECT_TRUE(mgd::carriesPlasticStrain(mgd::makeElasticity(kMGEOS, none)));
+  EXPECT_FALSE(mgd::carriesPlasticStrain(mgd::makeElasticity(kHEMGEOS, none)));
+  // Yield on ||tau'|| is the 2015 hypoelastic code's convention (kirchhoff) only.
+  EXPECT_TRUE(mgd::yieldsOnKirchhoff(mgd::makeElasticity(kMGEOS, all)));
+  EXPECT_FALSE(mgd::yieldsOnKirchhoff(mgd::makeElasticity(kMGEOS, none)));
+  EXPECT_FALSE(mgd::yieldsOnKirchhoff(mgd::makeElasticity(kHEMGEOS, all)));
 }
 
 }  // namespace

@@ -189,7 +189,7 @@ TEST(ParserSeed, CopperFileVerbatimConvertsToSI) {
   const mgd::MaterialSpec& m = s.material();
   EXPECT_EQ(m.id, "copper");
   EXPECT_EQ(m.displayName, "Copper");
-  EXPECT_EQ(m.type, mgd::MaterialType::MGEOS);
+  EXPECT_EQ(m.type, mgd::MaterialType::of<mgd::HypoelasticJaumann>());
   EXPECT_EQ(m.loc.line, 3);  // after two comment lines
   EXPECT_DOUBLE_EQ(m.eos.C0, 3933.0);
   EXPECT_DOUBLE_EQ(m.eos.S1, 1.5);
@@ -720,7 +720,7 @@ TEST(ParserMaterial, HEMGEOSWithExtras) {
                                .text();
   const mgd::Scene plain = parseOk(base);
   const mgd::MaterialSpec& m0 = plain.material();
-  EXPECT_EQ(m0.type, mgd::MaterialType::HEMGEOS);
+  EXPECT_EQ(m0.type, mgd::MaterialType::of<mgd::NeoHookeanBbar>());
   EXPECT_EQ(m0.eos.tensionLaw, 1);  // default: SPEC §3.1's linear branch
   EXPECT_TRUE(m0.eos.tensionEnergy);
   EXPECT_EQ(m0.eos.etaMax(), m0.eos.etaSingular());  // no cap: eta_max = 1/S1 = 2/3

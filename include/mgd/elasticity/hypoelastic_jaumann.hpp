@@ -10,13 +10,13 @@
 #include <string_view>
 
 #include "mgd/elasticity/kinematics.hpp"
-#include "mgd/material/material.hpp"
+#include "mgd/material/conventions.hpp"
 
 namespace mgd {
 
 struct HypoelasticJaumann {
   static constexpr std::string_view name = "hypoelastic Jaumann";
-  static constexpr MaterialType material = MaterialType::MGEOS;
+  static constexpr std::string_view nairnName = "MGEOSMaterial";  ///< the Material line's type
   /// The rate form integrates epsP (the hyperelastic kind derives it from its elastic state).
   static constexpr bool carriesPlasticStrain = true;
 

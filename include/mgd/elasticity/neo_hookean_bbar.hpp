@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "mgd/elasticity/kinematics.hpp"
-#include "mgd/material/material.hpp"
+#include "mgd/material/conventions.hpp"
 
 namespace mgd {
 
@@ -31,7 +31,9 @@ Mat3 logSpd(const Mat3& A);
 
 struct NeoHookeanBbar {
   static constexpr std::string_view name = "neo-Hookean Be_bar";
-  static constexpr MaterialType material = MaterialType::HEMGEOS;
+  static constexpr std::string_view nairnName = "HEMGEOSMaterial";  ///< the Material line's type
+  /// HEMGEOSMaterial's EOS options: UJOption (the tension branch) and Kmax (the bulk-modulus cap).
+  static constexpr bool eosTensionOptions = true;
   static constexpr bool carriesPlasticStrain = false;  ///< ln V - ln Ve follows from Be_bar
 
   /// nairnCompat's kirchhoff: NairnMPM HEAD's return (mu_bar on the Cauchy level, Be corrected without J^(5/3)).
