@@ -251,6 +251,13 @@ Scene applySweepMember(const Scene& base, const std::vector<SweepParam>& params,
 SweepSummary runSweep(const Scene& base, const std::vector<SweepParam>& params,
                       const std::vector<std::vector<double>>& members, const SweepOptions& opt,
                       const std::vector<std::size_t>& mineIn) {
+  // One value per parameter and member: a name given twice would label the members with one --param's
+  // values while the other's were applied (a review: S1=1.4:1.6:3 with S1=1:2:2 ran 6 members of 2 values).
+  for (std::size_t i = 0; i < params.size(); ++i)
+    for (std::size_t j = i + 1; j < params.size(); ++j)
+      if (iequals(params[i].name, params[j].name))
+        throw InputError({}, "--param", "'" + params[j].name + "' is given twice (parameters " + std::to_string(i + 1) +
+                                            " and " + std::to_string(j + 1) + "): one --param per parameter");
   SweepSummary sum;
   const auto cols = csvColumns(false);
   const std::size_t nState = 23;  // t_s .. phi_J_kg: the required columns of SPEC §6

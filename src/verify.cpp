@@ -35,6 +35,11 @@ constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt:
 constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
 constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
 constexpr double kShockTargetRel = 1e-7;  ///< of a shock's target (the jump solver accepts 1e-8)
+constexpr double kColumnsRel = 1e-7;        ///< p and seq against the stress columns, of the stress scale
+/// A row-to-row decrease of alpha or phi allowed to an error-controlled run, in rtol of the column's
+/// maximum: its rows come from the integrator's interpolant, within its tolerance of the solution (151
+/// runs of a review at rtol 1e-3 ... 1e-12: at most 0.55 rtol, at 1e-3; none at 1e-6 or tighter).
+constexpr double kMonotonePerRtol = 2.0;
 constexpr double kErrorPerRtol = 100.0;    ///< an error-controlled run is within this many rtol (issue 11 item 1)
 
 const std::array<const char*, 9> kFNames = {"F11", "F12", "F13", "F21", "F22", "F23", "F31", "F32", "F33"};
@@ -315,6 +320,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   d.hasS = true;
   for (std::size_t j = 0; j < 6; ++j) d.hasS = column(kSNames[j], kMPa, d.s[j]) && d.hasS;
   d.hasP = column("p_MPa", kMPa, d.p);
+  const bool pInFile = d.hasP;
   if (!d.hasP && d.hasS) {
     d.p.resize(d.n);
     for (std::size_t i = 0; i < d.n; ++i) d.p[i] = -(d.s[0][i] + d.s[1][i] + d.s[2][i]) / 3.0;
@@ -322,6 +328,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     res.notes.push_back("p_MPa not in the file: -tr(sigma)/3");
   }
   d.hasSeq = column("seq_MPa", kMPa, d.seq);
+  const bool seqInFile = d.hasSeq;
   if (!d.hasSeq && d.hasS) {
     d.seq.resize(d.n);
     for (std::size_t i = 0; i < d.n; ++i) d.seq[i] = vonMises(dev(d.sigma(i)));
@@ -364,8 +371,8 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     for (std::size_t i = 0; i < d.n; ++i) d.seg[i] = tl.segmentAt(d.t[i]);
     res.notes.push_back("no segment column: rows assigned to segments by time");
   }
-  if (std::abs(d.t.back() - path.duration()) > 1e-6 * path.duration())
-    res.notes.push_back("the file ends at t = " + fmt(d.t.back(), "%.6g") + " s, the path at " +
+  if (d.t.back() > path.duration() * (1.0 + 1e-6))
+    res.notes.push_back("the file ends at t = " + fmt(d.t.back(), "%.6g") + " s, after the path's end at " +
                         fmt(path.duration(), "%.6g") + " s");
 
   const bool lagged = opt.laggedPressure.value_or(integrator == "incremental");
@@ -388,9 +395,64 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   // What an error-controlled run promises at its rtol (issue 11 item 1): every column within 100 rtol of
   // its scale.  The energy, yield and monotonicity checks allow that on top of their own tolerances, as the
   // stress targets do (0 when the rtol is not known: incremental, another code's file).
+  // The file's p and seq agree with its stress columns: p = -tr(sigma)/3, seq = von Mises of the deviator
+  // (a review: syy = szz = -1e5 MPa on one row of uniaxial strain, against -8100, passed every check: the
+  // lateral stresses enter no other check where D_yy = D_zz = 0).  1e-7 of the stress scale leaves room for a
+  // file printed to 8 digits.
+  if (d.hasS && (pInFile || seqInFile)) {
+    Worst w;
+    for (std::size_t i = 0; i < d.n; ++i) {
+      const Mat3 sig = d.sigma(i);
+      double r = 0.0;
+      if (pInFile) r = std::max(r, std::abs(d.p[i] + sig.trace() / 3.0));
+      if (seqInFile) r = std::max(r, std::abs(d.seq[i] - vonMises(dev(sig))));
+      if (std::isfinite(r)) w.add(r / kMPa, ts * kColumnsRel * stressScale / kMPa, i, d.t[i]);
+    }
+    res.checks.push_back(finish("stress-columns", "MPa", w,
+                                std::string(pInFile ? "|p + tr(sigma)/3|" : "") + (pInFile && seqInFile ? ", " : "") +
+                                    (seqInFile ? "|seq - von Mises(sigma')|" : "") + " from the stress columns"));
+  } else {
+    res.checks.push_back(skipped("stress-columns", d.hasS ? "p and seq are computed from the stress columns"
+                                                          : "needs the six stress columns"));
+  }
   const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
   const std::string promiseNote =
       promised > 0.0 ? "; + 100 rtol of the scale, the run's rtol " + fmt(*opt.runRtol) + " (provenance)" : "";
+
+  // ------------------------------------------------------------------ 0. the rows themselves
+  // Every cell the checks read is a finite number: an empty, NaN or infinite cell would silently drop its
+  // row from the checks below (a review: seq_MPa = nan, T_K = nan or alpha = inf passed every check).
+  {
+    Worst w;
+    std::string first;
+    std::size_t bad = 0;
+    auto scan = [&](bool has, const std::vector<double>& v, const std::string& name) {
+      if (!has) return;
+      for (std::size_t i = 0; i < d.n; ++i)
+        if (!std::isfinite(v[i]) && bad++ == 0) first = name + " = " + fmt(v[i]) + " at row " + std::to_string(i + 1);
+    };
+    for (std::size_t c = 0; c < 9 && d.hasF; ++c) scan(true, d.F[c], kFNames[c]);
+    for (std::size_t j = 0; j < 6 && d.hasS; ++j) scan(true, d.s[j], kSNames[j]);
+    scan(d.hasJ, d.J, "J");
+    scan(d.hasP, d.p, "p_MPa");
+    scan(d.hasSeq, d.seq, "seq_MPa");
+    scan(d.hasU, d.U, "U_J_kg");
+    scan(d.hasT, d.T, "T_K");
+    scan(d.hasAlpha, d.alpha, "alpha");
+    scan(d.hasPhi, d.phi, "phi_J_kg");
+    scan(d.hasQ, d.q, "q_J_kg");
+    w.add(static_cast<double>(bad), 0.0, 0, d.t.front());
+    res.checks.push_back(finish("finite", "", w,
+                                bad ? std::to_string(bad) + " empty or non-finite cell(s), the first " + first
+                                    : "every cell of the columns read is a finite number"));
+  }
+  // The rows reach the path's end: a truncated file (a failed run's partial one) is not a result.
+  {
+    Worst w;
+    w.add(std::max(0.0, path.duration() - d.t.back()), tl.tol, d.n - 1, d.t.back());
+    res.checks.push_back(finish("path-end", "s", w, "the last row's time against the path's duration, " +
+                                                        fmt(path.duration(), "%.6g") + " s"));
+  }
 
   // ------------------------------------------------------------------ 1. EOS
   if (!d.hasP || !d.hasJ || !d.hasU) {
@@ -703,6 +765,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   }
 
   // ------------------------------------------------------------------ 4. monotone alpha and phi
+  const double monotonePromise = opt.runRtol ? kMonotonePerRtol * *opt.runRtol : 0.0;
   auto monotone = [&](const std::string& name, bool has, const std::vector<double>& v, const std::string& col) {
     if (!has) {
       res.checks.push_back(skipped(name, "no " + col + " column"));
@@ -718,9 +781,10 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         continue;
       }
       if (std::isnan(v[i]) || std::isnan(v[i + 1])) continue;
-      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max((kMonotoneRel + promised) * vmax, 1e-300), i + 1, d.t[i + 1]);
+      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max((kMonotoneRel + monotonePromise) * vmax, 1e-300), i + 1, d.t[i + 1]);
     }
-    std::string note = "largest decrease between rows" + promiseNote;
+    std::string note = "largest decrease between rows";
+    if (monotonePromise > 0.0) note += "; + 2 rtol of the maximum, the run's rtol " + fmt(*opt.runRtol) + " (provenance)";
     if (resets) note += " (" + std::to_string(resets) + " interval(s) across a Reset skipped)";
     res.checks.push_back(finish(name, "", w, note));
   };

@@ -67,6 +67,15 @@ void printWarnings(const mgd::Scene& s) {
   for (const auto& w : s.warnings) std::cerr << mgd::formatLoc(w.loc) << "warning: " << w.message << "\n";
 }
 
+/// An output whose folder does not exist is bad input (exit 2), found before the work rather than after
+/// it (a review: `run -o /nonexistent/dir/x.csv` exited 1 naming the temporary file).
+void requireOutputFolder(const std::string& file) {
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+    throw mgd::InputError({}, "-o", "no folder '" + dir.string() + "' to write '" + file + "' in");
+}
+
 std::string defaultOutput(const std::string& pathFile) {
   return std::filesystem::path(pathFile).stem().string() + ".csv";
 }
@@ -148,6 +157,7 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   const mgd::Scene scene = mgd::loadScene(pathFile);
   printWarnings(scene);
   if (out.empty()) out = defaultOutput(pathFile);
+  requireOutputFolder(out);
   mgd::RunReport rep = mgd::runScene(scene, opt);
   if (estimate && rep.result.ok) rep.errorEstimate = mgd::estimateError(scene, rep.options, rep);
   if (stats) printStats(rep);
@@ -473,6 +483,7 @@ void parseRange(const std::string& text, const char* option, double scale, mgd::
 }
 
 int cmdHugoniot(const HugoniotCli& c, const mgd::RunOptions& run) {
+  requireOutputFolder(c.output);
   mgd::HugoniotOptions o;
   o.run = run;
   const int given = !c.up.empty() + !c.stress.empty() + !c.eta.empty();
@@ -542,6 +553,7 @@ int cmdSweep(const SweepCli& c, const mgd::RunOptions& run) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
 #endif
   const mgd::Scene scene = mgd::loadScene(c.pathFile);
+  requireOutputFolder(c.output);
   if (rank == 0) printWarnings(scene);
   const std::vector<std::string> sensitivities = mgd::checkSensitivities(scene, run);  // once, before any member
   const bool lhs = c.sample == "lhs";

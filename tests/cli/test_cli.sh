@@ -30,6 +30,10 @@ check() {  # check NAME EXPECTED_CODE ACTUAL_CODE [grep-pattern file]
 "$MGD" sweep --help >out.txt 2>&1; check "sweep --help" 0 $? "param" out.txt
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param Nope=1,2 -o sw.csv >out.txt 2>&1
 check "sweep unknown parameter" 2 $? "did you mean" out.txt
+"$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,40 --param Yield=50,60 -o sw.csv >out.txt 2>&1
+check "sweep: one parameter twice" 2 $? "'Yield' is given twice" out.txt
+"$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" -o no_such_folder/x.csv >out.txt 2>&1
+check "run -o into a missing folder" 2 $? "no folder 'no_such_folder'" out.txt
 "$MGD" >out.txt 2>&1; check "no subcommand" 2 $?
 "$MGD" frobnicate >out.txt 2>&1; check "unknown subcommand" 2 $?
 "$MGD" run >out.txt 2>&1; check "run without PATHFILE" 2 $? "PATHFILE" out.txt

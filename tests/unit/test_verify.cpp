@@ -52,6 +52,14 @@ double& cell(mgd::CsvTable& t, std::size_t row, const std::string& col) {
   return t.rows[row][static_cast<std::size_t>(c)];
 }
 
+/// The row's deviator (and seq) times f, p kept: the stress columns stay consistent with p and seq.
+void scaleDeviator(mgd::CsvTable& t, std::size_t row, double f) {
+  const double p = cell(t, row, "p_MPa");
+  for (const char* c : {"sxx_MPa", "syy_MPa", "szz_MPa"}) cell(t, row, c) = f * (cell(t, row, c) + p) - p;
+  for (const char* c : {"syz_MPa", "sxz_MPa", "sxy_MPa"}) cell(t, row, c) *= f;
+  cell(t, row, "seq_MPa") *= f;
+}
+
 /// Every check but those in `except` passes (or is skipped for a documented reason).
 void expectOthersPass(const mgd::VerifyResult& v, const std::vector<std::string>& except) {
   for (const auto& c : v.checks) {
@@ -170,7 +178,7 @@ TEST(Verify, ARunIsAllowedWhatItsRtolPromisesAndNoMore) {
   const auto v = verify(r, vo);
   EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
   EXPECT_NE(v.find("yield-bound")->note.find("the run's rtol 1e-05"), std::string::npos) << v.find("yield-bound")->note;
-  cell(r.table, 150, "seq_MPa") *= 1.5;
+  scaleDeviator(r.table, 150, 1.5);
   const auto bad = verify(r, vo);
   EXPECT_EQ(status(bad, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(bad);
 }
@@ -180,7 +188,9 @@ TEST(Verify, ARunIsAllowedWhatItsRtolPromisesAndNoMore) {
 TEST(VerifyCorrupted, PressureOffByOnePercentFailsEos) {
   SceneRun r = runDefault("copper_uniaxial_strain_1e3");
   ASSERT_EQ(status(verify(r), "eos"), mgd::CheckStatus::Pass);
-  cell(r.table, 120, "p_MPa") *= 1.01;
+  const double dp = 0.01 * cell(r.table, 120, "p_MPa");
+  cell(r.table, 120, "p_MPa") += dp;
+  for (const char* c : {"sxx_MPa", "syy_MPa", "szz_MPa"}) cell(r.table, 120, c) -= dp;  // sigma = s - p I
   const auto v = verify(r);
   EXPECT_EQ(status(v, "eos"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(v.find("eos")->worstRow, 121u);
@@ -211,7 +221,7 @@ TEST(VerifyCorrupted, SeqAboveTheSurfaceFailsYield) {
   const auto clean = verify(r);
   ASSERT_EQ(status(clean, "yield-bound"), mgd::CheckStatus::Pass);
   ASSERT_EQ(status(clean, "yield-flow"), mgd::CheckStatus::Pass);
-  cell(r.table, 150, "seq_MPa") *= 1.01;  // steady flow at F11 = 0.925: 1 % above sigma_y
+  scaleDeviator(r.table, 150, 1.01);  // steady flow at F11 = 0.925: 1 % above sigma_y
   const auto v = verify(r);
   EXPECT_EQ(status(v, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(status(v, "yield-flow"), mgd::CheckStatus::Fail);
@@ -221,7 +231,7 @@ TEST(VerifyCorrupted, SeqAboveTheSurfaceFailsYield) {
 
 TEST(VerifyCorrupted, SeqBelowTheSurfaceWhileFlowingFailsYieldFlowOnly) {
   SceneRun r = runDefault("pmma_uniaxial_strain_1e3");  // Linear: rate independent, sigma_y = 40 + 1500 alpha MPa
-  cell(r.table, 150, "seq_MPa") *= 0.99;
+  scaleDeviator(r.table, 150, 0.99);
   const auto v = verify(r);
   EXPECT_EQ(status(v, "yield-flow"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(status(v, "yield-bound"), mgd::CheckStatus::Pass);
@@ -283,6 +293,33 @@ TEST(VerifyCorrupted, ShockEnergyOffFailsEnergyAndWaveSpeedFailsRankineHugoniot)
   const auto vw = verify(w);
   EXPECT_EQ(status(vw, "rankine-hugoniot"), mgd::CheckStatus::Fail) << mgd::verifyReport(vw);
   expectOthersPass(vw, "rankine-hugoniot");
+}
+
+TEST(VerifyCorrupted, NonFiniteCellsTruncatedRowsAndInconsistentStressColumnsFail) {
+  // A review's cases: each had passed every check (the row dropped from the others, the file cut short,
+  // the lateral stresses of uniaxial strain entering no check).
+  const SceneRun clean = runDefault("copper_uniaxial_strain_1e3");
+  for (const char* name : {"finite", "path-end", "stress-columns"})
+    ASSERT_EQ(status(verify(clean), name), mgd::CheckStatus::Pass) << name;
+  for (const char* col : {"seq_MPa", "T_K", "alpha"}) {
+    SceneRun r = clean;
+    cell(r.table, 100, col) = std::string(col) == "alpha" ? HUGE_VAL : std::nan("");
+    const auto v = verify(r);
+    EXPECT_EQ(status(v, "finite"), mgd::CheckStatus::Fail) << col << "\n" << mgd::verifyReport(v);
+    EXPECT_NE(v.find("finite")->note.find(std::string(col) + " = "), std::string::npos) << v.find("finite")->note;
+    EXPECT_NE(v.find("finite")->note.find("row 101"), std::string::npos) << v.find("finite")->note;
+  }
+  SceneRun cut = clean;
+  cut.table.rows.resize(100);
+  auto v = verify(cut);
+  EXPECT_EQ(status(v, "path-end"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  expectOthersPass(v, "path-end");
+  SceneRun lateral = clean;
+  cell(lateral.table, 100, "syy_MPa") = -1e5;
+  cell(lateral.table, 100, "szz_MPa") = -1e5;
+  v = verify(lateral);
+  EXPECT_EQ(status(v, "stress-columns"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  EXPECT_EQ(v.find("stress-columns")->worstRow, 101u);
 }
 
 TEST(VerifyCorrupted, TolScaleLoosensEveryTolerance) {
