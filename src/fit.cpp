@@ -35,6 +35,12 @@ constexpr double kFdStep = 1e-6;
 /// Central-difference step (same scale): the runs' error over it is ~1e-6 of a derivative, the truncation
 /// error (second order) ~1e-8 relative.
 constexpr double kCentralFdStep = 1e-4;
+/// The sensitivities' relative tolerance in the fit's runs (RunOptions::sensitivityRtol; `run --sensitivity`:
+/// 1e-8).  The Jacobian steers Levenberg-Marquardt's steps, whose optimum the residuals alone fix, and gives
+/// the standard errors, printed to 5 digits: 1e-6 relative is ample, and the runs take 17 % fewer
+/// instructions than at 1e-8 (the JC fit of examples/fit/, callgrind), their sensitivities' error test no
+/// longer setting the steps the state's would not.
+constexpr double kFitSensitivityRtol = 1e-6;
 /// A scaled Jacobian singular value below this fraction of the largest: the parameter is not determined.
 constexpr double kRankTol = 1e-8;
 
@@ -457,7 +463,10 @@ class Evaluator {
       sc.path.output.times = t;
     }
     RunOptions opt = spec_.run;
-    if (sens) opt.sensitivities = names_;
+    if (sens) {
+      opt.sensitivities = names_;
+      opt.sensitivityRtol = kFitSensitivityRtol;
+    }
     const RunReport rep = runScene(sc, opt);
     if (!rep.result.ok) {
       e = {"the run failed: " + rep.result.failure, false};
@@ -530,7 +539,10 @@ class Evaluator {
     o.single = ds.single;
     o.run = spec_.run;
     o.run.precursors = cache;  // one precursor per material, shared by the points
-    if (sens) o.run.sensitivities = names_;
+    if (sens) {
+      o.run.sensitivities = names_;
+      o.run.sensitivityRtol = kFitSensitivityRtol;
+    }
     o.run.shockSpeedSensitivitiesOnly = true;  // the datum reads dUs/dp alone
     const auto pts = computeHugoniot(sc, o);
     if (pts.empty() || !pts[0].ok) {

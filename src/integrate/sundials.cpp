@@ -29,7 +29,6 @@ constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
 constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
-constexpr double kSensitivityRtolFloor = 1e-8;   ///< the sensitivities' error test: see initSensitivities
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -85,38 +84,52 @@ struct Problem {
 
   // Forward sensitivities (CVODES only; null: none).
   SegmentSensitivity* sens = nullptr;
-  /// The full sensitivities from the integrator's (active) ones in zs, the held components from sens.
-  std::vector<std::vector<double>> expandSens(const std::vector<const double*>& zs) const {
-    std::vector<std::vector<double>> full = sens->s();
-    for (std::size_t k = 0; k < full.size(); ++k)
+  /// The full sensitivities into `full` from the integrator's (active) ones in zs, the held components
+  /// from sens.  `full` keeps its storage from call to call (no allocation once sized).
+  void expandSens(const double* const* zs, std::vector<std::vector<double>>& full) const {
+    const auto& held = sens->s();
+    full.resize(held.size());
+    for (std::size_t k = 0; k < held.size(); ++k) {
+      if (&full != &held) full[k].assign(held[k].begin(), held[k].end());
       for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
+    }
+  }
+  std::vector<std::vector<double>> expandSens(const double* const* zs) const {
+    std::vector<std::vector<double>> full;
+    expandSens(zs, full);
     return full;
   }
-  int sensRhs(double t, const double* z, const std::vector<const double*>& zs, const std::vector<double*>& zsd) const {
+  /// s_k' for the integrator's sensitivities zs[0 .. ns) at (t, z), into zsd (it runs at least once per step:
+  /// its work vectors are kept from call to call).
+  int sensRhs(double t, const double* z, int ns, N_Vector* zs, N_Vector* zsd) const {
     expand(z);
-    const auto full = expandSens(zs);
-    std::vector<const double*> in;
-    for (const auto& v : full) in.push_back(v.data());
-    std::vector<std::vector<double>> outFull(full.size(), std::vector<double>(y.size(), 0.0));
-    std::vector<double*> out;
-    for (auto& v : outFull) out.push_back(v.data());
-    const int r = sens->rhs(t, y.data(), in, out);
-    for (std::size_t k = 0; k < outFull.size(); ++k) compress(outFull[k], zsd[k]);
+    zsIn_.clear();
+    for (int k = 0; k < ns; ++k) zsIn_.push_back(N_VGetArrayPointer(zs[k]));
+    expandSens(zsIn_.data(), sFull_);
+    sdFull_.resize(sFull_.size());
+    sIn_.clear();
+    sOut_.clear();
+    for (std::size_t k = 0; k < sFull_.size(); ++k) {
+      sdFull_[k].assign(y.size(), 0.0);
+      sIn_.push_back(sFull_[k].data());
+      sOut_.push_back(sdFull_[k].data());
+    }
+    const int r = sens->rhs(t, y.data(), sIn_, sOut_);
+    for (std::size_t k = 0; k < sdFull_.size(); ++k) compress(sdFull_[k], N_VGetArrayPointer(zsd[static_cast<int>(k)]));
     return r;
   }
+
+ private:
+  mutable std::vector<std::vector<double>> sFull_, sdFull_;
+  mutable std::vector<const double*> zsIn_, sIn_;
+  mutable std::vector<double*> sOut_;
 };
 
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
 int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
-  std::vector<const double*> in;
-  std::vector<double*> out;
-  for (int k = 0; k < ns; ++k) {
-    in.push_back(N_VGetArrayPointer(yS[k]));
-    out.push_back(N_VGetArrayPointer(ySd[k]));
-  }
-  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), in, out);
+  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), ns, yS, ySd);
 }
 /// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i).
 int errorWeights(N_Vector y, N_Vector w, void* ud) {
@@ -242,6 +255,7 @@ class OdeSolver {
     pb_.sens = &sens;
     ns_ = static_cast<int>(sens.count());
     yS_ = N_VCloneVectorArray(ns_, y_);
+    ySData_ = pointers(yS_);
     loadSens();
     CVodeSensInit(mem_, ns_, CV_STAGGERED, sensRhsFn, yS_);
     // The error test of s_k: the state's tolerances, at most rtolFloor tight (the difference quotient of
@@ -267,13 +281,13 @@ class OdeSolver {
   void readSens() {
     double tr = 0.0;
     CVodeGetSens(mem_, &tr, yS_);
-    pb_.sens->s() = pb_.expandSens(pointers(yS_));
+    pb_.expandSens(ySData_.data(), pb_.sens->s());
   }
   /// The full sensitivities at t inside the last step.
   std::vector<std::vector<double>> sensAt(double t) {
     if (!dkyS_) dkyS_ = N_VCloneVectorArray(ns_, y_);
     CVodeGetSensDky(mem_, t, 0, dkyS_);
-    return pb_.expandSens(pointers(dkyS_));
+    return pb_.expandSens(pointers(dkyS_).data());
   }
 
   void setStopTime(double t) {
@@ -439,6 +453,7 @@ class OdeSolver {
   double rtol_;
   int ns_ = 0;
   N_Vector* yS_ = nullptr;
+  std::vector<const double*> ySData_;  ///< the arrays of yS_
   N_Vector* dkyS_ = nullptr;
   std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
@@ -489,7 +504,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
   if (sens) {
     sens->setActive(pb.active);
-    solver.initSensitivities(*sens, sens->scales(), kSensitivityRtolFloor);
+    solver.initSensitivities(*sens, sens->scales(), opt.sensitivityRtol);
   }
   // The tangents of the state at t (sens only), and a row emitted with them.
   auto tangentsAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {

@@ -31,6 +31,9 @@ inline bool acceptedTolerance(double tol) { return tol > 0.0 && tol <= kLoosestT
 inline constexpr const char* kToleranceExpected =
     "expected a number > 0 and <= 1e-3 (looser tolerances are not error-controlled: README, Integrators)";
 
+/// The default floor of the sensitivities' relative tolerance (RunOptions::sensitivityRtol).
+inline constexpr double kSensitivityRtol = 1e-8;
+
 class PrecursorCache;
 struct SensitivityHooks;
 
@@ -53,6 +56,10 @@ struct RunOptions {
   /// that last jump is algebraic (isAlgebraicJump: no deviator) they come from the implicit function theorem
   /// at the solution, and the shock row's other derivatives are not computed (its `sensitivities` empty).
   bool shockSpeedSensitivitiesOnly = false;
+  /// The sensitivities' relative tolerance in CVODES's error test is max(rtol, this): their right-hand side
+  /// is a difference quotient whose rounding noise a tighter test would chase (README "Sensitivities").  The
+  /// fit loosens it for its Jacobians (kFitSensitivityRtol, src/fit.cpp).
+  double sensitivityRtol = kSensitivityRtol;
   /// What the sensitivities need from the layers above the core (material properties by keyword, a
   /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.
   std::shared_ptr<const SensitivityHooks> sensitivityHooks;
