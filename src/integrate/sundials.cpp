@@ -29,6 +29,13 @@ constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
 constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
+/// Under stress control the sensitivities' error test is this much looser (RunOptions::sensitivityRtol):
+/// each moved right-hand side there solves for the free F rates (freeRates), whose round-off, divided by
+/// the difference quotient's step, is noise the test at 1e-8 chased: copper_hugoniot with S1 took 105300
+/// steps (33585 without sensitivities), at 5e-8 45017, 2.6x faster, the derivatives unchanged but for
+/// copper_shock_release's Ajc (4.4e-6 -> 6.7e-6 of the FD's) and the stress-controlled S1 already off by
+/// 1e-4 (tools/sensitivity_check.py; 1e-7 took 39188 steps but put the first at 1.02e-5).
+constexpr double kMixedControlSensitivityRtolFactor = 5.0;
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -504,7 +511,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
   if (sens) {
     sens->setActive(pb.active);
-    solver.initSensitivities(*sens, sens->scales(), opt.sensitivityRtol);
+    solver.initSensitivities(*sens, sens->scales(),
+                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0));
   }
   // The tangents of the state at t (sens only), and a row emitted with them.
   auto tangentsAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
