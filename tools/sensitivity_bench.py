@@ -4,7 +4,11 @@ at most (1 + 0.6 Np) x one run). Times are the provenance's wall_s (the integrat
 the CSV), the median of --repeats runs, all taken in one call, interleaved so drifts of a shared machine
 fall on every case alike.
 
-  tools/sensitivity_bench.py [--mgdriver build/mgdriver] [--repeats 7]
+With --instructions, each case runs once under valgrind's callgrind instead and the table gives the
+instructions of the integration (drivePath, inclusive): deterministic, where the wall times of these
+2-20 ms runs on shared cores are not (README, "Sensitivities", Cost).
+
+  tools/sensitivity_bench.py [--mgdriver build/mgdriver] [--repeats 7] [--instructions]
 """
 import argparse
 import json
@@ -27,12 +31,32 @@ def wall(mg, scene, params, out):
         return json.load(f)["wall_s"]
 
 
+def instructions(mg, scene, params, out):
+    """Instructions of drivePath (inclusive) in one run under callgrind."""
+    prof = out[:-4] + ".callgrind"
+    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + prof, mg, "run", scene, "-o", out]
+    if params:
+        cmd += ["--sensitivity", ",".join(params)]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", prof], check=True, capture_output=True,
+                         text=True).stdout
+    for line in ann.splitlines():
+        if "mgd::drivePath(" in line:
+            return float(line.split()[0].replace(",", ""))
+    raise RuntimeError("no drivePath in the profile of " + " ".join(cmd))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--mgdriver", default="build/mgdriver")
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--instructions", action="store_true", help="callgrind instruction counts instead of wall_s")
     a = ap.parse_args()
-    print("| scene | Np | median wall_s | ratio to Np = 0 | budget 1 + 0.6 Np |")
+    measure = instructions if a.instructions else wall
+    if a.instructions:
+        a.repeats = 1
+    print("| scene | Np | %s | ratio to Np = 0 | budget 1 + 0.6 Np |" %
+          ("instructions (drivePath)" if a.instructions else "median wall_s"))
     print("|---|---|---|---|---|")
     worst = 0.0
     with tempfile.TemporaryDirectory() as tmp:
@@ -41,14 +65,15 @@ def main():
             times = {n: [] for n in range(4)}
             for _ in range(a.repeats):
                 for n in range(4):
-                    times[n].append(wall(a.mgdriver, scene, PARAMS[:n], out))
+                    times[n].append(measure(a.mgdriver, scene, PARAMS[:n], out))
             base = statistics.median(times[0])
             for n in range(4):
                 m = statistics.median(times[n])
                 ratio = m / base
                 if n:
                     worst = max(worst, ratio / (1 + 0.6 * n))
-                print("| %s | %d | %.4f | %.2f | %.1f |" % (os.path.basename(scene), n, m, ratio, 1 + 0.6 * n))
+                shown = "%.1f M" % (m / 1e6) if a.instructions else "%.4f" % m
+                print("| %s | %d | %s | %.2f | %.1f |" % (os.path.basename(scene), n, shown, ratio, 1 + 0.6 * n))
     print("largest ratio / budget: %.2f" % worst)
     return 0
 
