@@ -478,31 +478,46 @@ OdeSystem::Kinematics OdeSystem::elasticPredictor(double t, const double* y) con
   return kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
 }
 
-double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k) const {
+double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k, ConsistencyAt* shared) const {
   const HardeningLaw& law = model_.hardening();
   auto seqMinusYield = [&](double rate) { return vonMises(deviatorOf(y, k)) - flowStress(law, flowArgs(y, k, rate)); };
-  double xiRate = 0.0;
+  // The static surface's guards: seq - sigma_y(0) -/+ surfaceTol sigma_y(0), sigma_y(0) evaluated once.
+  auto offStaticSurface = [&](double side) {
+    const double sy = flowStress(law, flowArgs(y, k, 0.0));
+    return (vonMises(deviatorOf(y, k)) - sy) + side * surfaceTol_ * sy;
+  };
+  ConsistencyAt own;
+  ConsistencyAt& ri = shared ? *shared : own;
+  auto riRate = [&] {
+    if (!ri.known) {
+      ri.rate = consistencyRate(PlasticMode::RateIndependent, t, y, k, ri.xiRate);
+      ri.known = true;
+    }
+    return ri.rate;
+  };
   switch (e) {
     case EventKind::CompressionLimit:
       return std::isfinite(etaMax_) ? kEtaLimitFraction * etaMax_ - (1.0 - k.J) : 1.0;
     case EventKind::ZeroTemperature: return y[kT];
     case EventKind::YieldOnset:
       // At seq = sigma_y (1 + surfaceTol): a state left on the surface by unloading does not re-fire.
-      return seqMinusYield(0.0) - surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+      return offStaticSurface(-1.0);
     case EventKind::Unloading: {
-      const double c = consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate);
-      return usesXiIn(PlasticMode::RateIndependent) ? xiRate : c;
+      const double c = riRate();
+      return usesXiIn(PlasticMode::RateIndependent) ? ri.xiRate : c;
     }
     case EventKind::FasterThanStatic:
-      return consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).low;
+      return riRate() - rateRange(law, flowArgs(y, k, 0.0)).low;
     case EventKind::StaticSurface:
       // At seq = sigma_y(0) (1 - surfaceTol), as YieldOnset's: a rate law whose overstress is within the
       // state's own noise (Johnson-Cook with Cjc 1e-8: C ln(edot/ep0) sigma_y = 6 Pa for copper) does not
       // cross back and forth at the restart point (CV_ILL_INPUT, "root found at and very near t").
-      return seqMinusYield(0.0) + surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+      return offStaticSurface(+1.0);
     case EventKind::CappedSurface: return seqMinusYield(std::numeric_limits<double>::infinity());
-    case EventKind::SlowerThanCap:
+    case EventKind::SlowerThanCap: {
+      double xiRate = 0.0;
       return consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
+    }
     case EventKind::Melt: return y[kT] - meltT_;
     case EventKind::Solidify: return meltT_ - y[kT];
   }
@@ -629,7 +644,8 @@ void OdeSystem::roots(double t, const double* y, double* g) const {
   const Eigen::VectorXd v = freeRates(mode_, t, y, ok);
   const Kinematics k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
   const auto& ev = events();
-  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k);
+  ConsistencyAt shared;  // elastic unloading and the static range's end read the same rate
+  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k, &shared);
 }
 
 void InvariantResiduals::merge(const InvariantResiduals& o) {
@@ -669,8 +685,10 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     const double rate1 = plasticRate(mode_, t1, y1, k1, xiDot, flowRate);
     // seq <= sigma_y(alpha, alphaDot, T, p): the largest flow stress the law allows at this state
     // (its capped surface, or its value at the current rate).
-    double syMax = flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
-    if (mode_ == PlasticMode::Viscoplastic) syMax = std::max(syMax, seq);  // seq = sigma_y(rate) by construction
+    // (Viscoplastic: seq = sigma_y(rate) by construction, the bound is seq itself.)
+    const double syMax = mode_ == PlasticMode::Viscoplastic
+                             ? seq
+                             : flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
     const double sy0 = std::max(flowStress(law, flowArgs(y1, k1, 0.0)), 1e-300);
     // Events are located in time to about 1e3 round-offs of t: a fast rise late in a path moves the
     // stress by |seq'| times that while the event is being located.  That widening of eps costs a

@@ -226,14 +226,15 @@ class OdeSolver {
   /// them: CVODE's Nordsieck array is the method's own polynomial (CVodeGetDky), as accurate as the steps;
   /// ARKODE's Hermite dense output is far less accurate than its steps, so ARKODE lands on every row.
   bool interpolatesRows() const { return isCvode(); }
-  /// The full state at t inside the last step (interpolatesRows() only); y() is left as it was.
-  std::vector<double> at(double t) {
+  /// The full state at t inside the last step (interpolatesRows() only), valid until the next call; y() is
+  /// left as it was.
+  const std::vector<double>& at(double t) {
     if (!dky_) dky_ = N_VClone(y_);  // with y_'s fused kernels
     CVodeGetDky(mem_, t, 0, dky_);
-    std::vector<double> full(pb_.y);
+    row_ = pb_.y;  // the held components (into the same buffer: no allocation per row)
     const double* z = N_VGetArrayPointer(dky_);
-    for (std::size_t i = 0; i < pb_.active.size(); ++i) full[static_cast<std::size_t>(pb_.active[i])] = z[i];
-    return full;
+    for (std::size_t i = 0; i < pb_.active.size(); ++i) row_[static_cast<std::size_t>(pb_.active[i])] = z[i];
+    return row_;
   }
 
   /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
@@ -443,6 +444,7 @@ class OdeSolver {
   std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
+  std::vector<double> row_;  ///< at()'s full state
   SUNMatrix A_ = nullptr;
   SUNLinearSolver LS_ = nullptr;
   void* mem_ = nullptr;
@@ -599,7 +601,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
         if (std::abs(outT[next] - tr) <= merge) {
           emit(sys.unpack(solver.y(), tr), tangentsAt(tr, solver.y(), sens ? sens->s() : sGood));
         } else if (solver.interpolatesRows()) {
-          const std::vector<double> yRow = solver.at(outT[next]);
+          const std::vector<double>& yRow = solver.at(outT[next]);
           emit(sys.unpack(yRow.data(), outT[next]),
                tangentsAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood));
         }

@@ -150,8 +150,13 @@ class OdeSystem {
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
   void rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const;
   double plasticRate(PlasticMode mode, double t, const double* y, const Kinematics& k, double& xiDot, double& flowRate) const;
-  /// Guard of event e at (t, y).
-  double guard(EventKind e, double t, const double* y, const Kinematics& k) const;
+  /// The rate-independent consistency rate at one state (and xi' with xi = alpha^n), for the guards that read it.
+  struct ConsistencyAt {
+    bool known = false;
+    double rate = 0.0, xiRate = 0.0;
+  };
+  /// Guard of event e at (t, y); `shared` carries what guards of one state have in common (roots).
+  double guard(EventKind e, double t, const double* y, const Kinematics& k, ConsistencyAt* shared = nullptr) const;
   /// Tolerance below which a guard counts as on its threshold (not past it).
   double guardTolerance(EventKind e, const double* y, const Kinematics& k) const;
   /// The plastic mode the state (t, y) is in, judged on the state alone.
