@@ -58,6 +58,17 @@ constexpr long kJacobianAge = 10;
 /// energy's tolerance").  The
 /// dissipation phi and the heat q are integrals too, but no rate reads them.
 constexpr double kEnergyRtolFactor = 1e-2;
+/// cvode-bdf's highest order at loose tolerances (its rtol >= kLowOrderRtol); CVODE's own limit, 5, at tighter
+/// ones.  At a loose tolerance order 5's steps are not the longer ones: on the six bench scenes at rtol 1e-3,
+/// 3e-4, 1e-4, 3e-5 and 1e-5, order 4 took fewer steps in 13 of the 17 cells where the two differ (copper
+/// 1e3 /s at 1e-4: 106 instead of 137, 1e5 /s at 1e-3: 80 instead of 149) and at most 2 more (1 %) in the
+/// others, and it was more accurate (the bench's error, copper 1e3 /s at 1e-4: 8.3e-7 instead of 9.2e-6; 1e5 /s
+/// at 1e-3: 2.6e-5 instead of 9.2e-4).  At order 5 the deviator's weighted error estimate scattered 0.05 - 1.4
+/// from step to step at a constant step (copper 1e5 /s in viscoplastic flow), and its error-test failures held
+/// the steps down.  From 3e-6 (and at 1e-6 ... 1e-10) order 5 takes fewer steps in 5 of the 6 scenes (1e-10:
+/// 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
+constexpr double kLowOrderRtol = 5e-6;
+constexpr int kLooseMaxOrder = 4;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -173,6 +184,7 @@ class OdeSolver {
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
+        if (method == OdeMethod::CvodeBdf && rtol >= kLowOrderRtol) CVodeSetMaxOrd(mem_, kLooseMaxOrder);
         if (method == OdeMethod::CvodeBdf && !pb.sys.mixedControl()) CVodeSetJacEvalFrequency(mem_, kJacobianAge);
         break;
       case OdeMethod::ArkodeErk:
