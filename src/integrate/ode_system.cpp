@@ -158,9 +158,13 @@ Mat3 OdeSystem::deviatorOf(const double* y, const Kinematics& k) const {
 }
 
 OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eigen::VectorXd& v) const {
+  const auto& freeF = plan_.freeComponents();
+  // Without stress control the motion is prescribed, a function of t alone: the Newton iterations of a step,
+  // the difference-quotient Jacobian's columns and the guards and checks at its end share one t.
+  const bool prescribed = freeF.empty();
+  if (prescribed && prescribedAt_.valid && prescribedAt_.t == t) return prescribedAt_.k;
   Mat3 Fb = plan_.Fprescribed(t);
   Mat3 Fbd = plan_.FdotPrescribed(t);
-  const auto& freeF = plan_.freeComponents();
   for (std::size_t j = 0; j < freeF.size(); ++j) {
     Fb(freeF[j] / 3, freeF[j] % 3) = y[kFree + static_cast<int>(j)];
     Fbd(freeF[j] / 3, freeF[j] % 3) = v[static_cast<Eigen::Index>(j)];
@@ -179,6 +183,7 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
   k.W = skew(L);
   k.J = k.F.determinant();
   k.Jdot = k.J * k.D.trace();
+  if (prescribed) prescribedAt_ = {true, t, k};
   return k;
 }
 
@@ -290,7 +295,7 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   const HardeningLaw& law = model_.hardening();
   const double U = y[kU], T = y[kT];
   const double p = eos.pressure(k.J, U);
-  const FlowArgs fa{alphaOf(y), 0.0, T, p, k.J};
+  const FlowArgs fa{0.0, 0.0, T, p, k.J};  // for the shear ratio G(p, T, J)/G0 only: alpha does not enter it
   const double shear = shearRatio(law, fa);
   const double G = m.G * shear;
   const Mat3 Dd = dev(k.D);
@@ -639,10 +644,22 @@ std::string OdeSystem::failureMessage(EventKind e) const {
   return o.str();
 }
 
-void OdeSystem::roots(double t, const double* y, double* g) const {
+const OdeSystem::Kinematics& OdeSystem::kinematicsAt(double t, const double* y) const {
+  StateKinematics& c = lastKinematics_;
+  const int n = size();
+  if (c.valid && c.t == t && c.mode == mode_ && std::equal(y, y + n, c.y.begin())) return c.k;
   bool ok = true;
   const Eigen::VectorXd v = freeRates(mode_, t, y, ok);
-  const Kinematics k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+  c.k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+  c.valid = true;
+  c.t = t;
+  c.mode = mode_;
+  c.y.assign(y, y + n);  // reuses the buffer
+  return c.k;
+}
+
+void OdeSystem::roots(double t, const double* y, double* g) const {
+  const Kinematics k = kinematicsAt(t, y);
   const auto& ev = events();
   ConsistencyAt shared;  // elastic unloading and the static range's end read the same rate
   for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k, &shared);
@@ -668,8 +685,7 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     if (amount > limit && !bad) bad = InvariantViolation{name, amount, limit};
   };
   bool ok = true;
-  const Eigen::VectorXd v1 = freeRates(mode_, t1, y1, ok);
-  const Kinematics k1 = kinematics(t1, y1, ok ? v1 : Eigen::VectorXd::Zero(v1.size()));
+  const Kinematics k1 = kinematicsAt(t1, y1);  // as the guards at the step's end had it
   const HardeningLaw& law = model_.hardening();
   const double a0 = alphaOf(y0), a1 = alphaOf(y1);
   // alpha and phi never decrease (dissipation >= 0): only their local integration error, rtol of their

@@ -216,6 +216,25 @@ class OdeSystem {
     double rate = 0.0, c = 0.0;
   };
   mutable StepEnd stepEnd_;
+  /// The kinematics of the state evaluated last by kinematicsAt: CVODE evaluates the guards (roots) at the
+  /// end of every step before it returns the step, so checkStep's end state is usually that state.
+  struct StateKinematics {
+    bool valid = false;
+    double t = 0.0;
+    PlasticMode mode = PlasticMode::Elastic;
+    std::vector<double> y;
+    Kinematics k;
+  };
+  mutable StateKinematics lastKinematics_;
+  /// The kinematics at the last t evaluated, when no stress is controlled (F(t) prescribed).
+  struct PrescribedKinematics {
+    bool valid = false;
+    double t = 0.0;
+    Kinematics k;
+  };
+  mutable PrescribedKinematics prescribedAt_;
+  /// The kinematics at (t, y) in the current mode, the free F rates solved (freeRates; zero where that fails).
+  const Kinematics& kinematicsAt(double t, const double* y) const;
 };
 
 }  // namespace mgd
