@@ -61,12 +61,12 @@ constexpr double kEnergyRtolFactor = 1e-2;
 /// cvode-bdf's highest order at loose tolerances (its rtol >= kLowOrderRtol); CVODE's own limit, 5, at tighter
 /// ones.  At a loose tolerance order 5's steps are not the longer ones: on the six bench scenes at rtol 1e-3,
 /// 3e-4, 1e-4, 3e-5 and 1e-5, order 4 took fewer steps in 13 of the 17 cells where the two differ (copper
-/// 1e3 /s at 1e-4: 106 instead of 137, 1e5 /s at 1e-3: 80 instead of 149) and at most 2 more (1 %) in the
-/// others, and it was more accurate (the bench's error, copper 1e3 /s at 1e-4: 8.3e-7 instead of 9.2e-6; 1e5 /s
-/// at 1e-3: 2.6e-5 instead of 9.2e-4).  At order 5 the deviator's weighted error estimate scattered 0.05 - 1.4
+/// 1e3 /s at 1e-4: 106 instead of 137, 1e5 /s at 1e-3: 80 instead of 149) and at most 1 % more in the other 4,
+/// and it was more accurate (the bench's error, copper 1e3 /s at 1e-4: 8.3e-7 instead of 9.2e-6; 1e5 /s at
+/// 1e-3: 2.6e-5 instead of 9.2e-4).  At order 5 the deviator's weighted error estimate scattered 0.05 - 1.4
 /// from step to step at a constant step (copper 1e5 /s in viscoplastic flow), and its error-test failures held
-/// the steps down.  From 3e-6 (and at 1e-6 ... 1e-10) order 5 takes fewer steps in 5 of the 6 scenes (1e-10:
-/// 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
+/// the steps down.  At 3e-6 order 5 takes fewer steps on 4 of the scenes (more on copper 1e3 /s), from 1e-6 down
+/// on all six (1e-10: 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
 constexpr double kLowOrderRtol = 5e-6;
 constexpr int kLooseMaxOrder = 4;
 
