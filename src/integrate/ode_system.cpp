@@ -157,9 +157,13 @@ Mat3 OdeSystem::deviatorOf(const double* y, const Kinematics& k) const {
 }
 
 OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eigen::VectorXd& v) const {
+  const auto& freeF = plan_.freeComponents();
+  // Without stress control the motion is prescribed, a function of t alone: the Newton iterations of a step,
+  // the difference-quotient Jacobian's columns and the guards and checks at its end share one t.
+  const bool prescribed = freeF.empty();
+  if (prescribed && prescribedAt_.valid && prescribedAt_.t == t) return prescribedAt_.k;
   Mat3 Fb = plan_.Fprescribed(t);
   Mat3 Fbd = plan_.FdotPrescribed(t);
-  const auto& freeF = plan_.freeComponents();
   for (std::size_t j = 0; j < freeF.size(); ++j) {
     Fb(freeF[j] / 3, freeF[j] % 3) = y[kFree + static_cast<int>(j)];
     Fbd(freeF[j] / 3, freeF[j] % 3) = v[static_cast<Eigen::Index>(j)];
@@ -178,6 +182,7 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
   k.W = skew(L);
   k.J = k.F.determinant();
   k.Jdot = k.J * k.D.trace();
+  if (prescribed) prescribedAt_ = {true, t, k};
   return k;
 }
 
@@ -289,7 +294,7 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   const HardeningLaw& law = model_.hardening();
   const double U = y[kU], T = y[kT];
   const double p = eos.pressure(k.J, U);
-  const FlowArgs fa{alphaOf(y), 0.0, T, p, k.J};
+  const FlowArgs fa{0.0, 0.0, T, p, k.J};  // for the shear ratio G(p, T, J)/G0 only: alpha does not enter it
   const double shear = shearRatio(law, fa);
   const double G = m.G * shear;
   const Mat3 Dd = dev(k.D);
@@ -464,31 +469,46 @@ OdeSystem::Kinematics OdeSystem::elasticPredictor(double t, const double* y) con
   return kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
 }
 
-double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k) const {
+double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k, ConsistencyAt* shared) const {
   const HardeningLaw& law = model_.hardening();
   auto seqMinusYield = [&](double rate) { return vonMises(deviatorOf(y, k)) - flowStress(law, flowArgs(y, k, rate)); };
-  double xiRate = 0.0;
+  // The static surface's guards: seq - sigma_y(0) -/+ surfaceTol sigma_y(0), sigma_y(0) evaluated once.
+  auto offStaticSurface = [&](double side) {
+    const double sy = flowStress(law, flowArgs(y, k, 0.0));
+    return (vonMises(deviatorOf(y, k)) - sy) + side * surfaceTol_ * sy;
+  };
+  ConsistencyAt own;
+  ConsistencyAt& ri = shared ? *shared : own;
+  auto riRate = [&] {
+    if (!ri.known) {
+      ri.rate = consistencyRate(PlasticMode::RateIndependent, t, y, k, ri.xiRate);
+      ri.known = true;
+    }
+    return ri.rate;
+  };
   switch (e) {
     case EventKind::CompressionLimit:
       return std::isfinite(etaMax_) ? kEtaLimitFraction * etaMax_ - (1.0 - k.J) : 1.0;
     case EventKind::ZeroTemperature: return y[kT];
     case EventKind::YieldOnset:
       // At seq = sigma_y (1 + surfaceTol): a state left on the surface by unloading does not re-fire.
-      return seqMinusYield(0.0) - surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+      return offStaticSurface(-1.0);
     case EventKind::Unloading: {
-      const double c = consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate);
-      return usesXiIn(PlasticMode::RateIndependent) ? xiRate : c;
+      const double c = riRate();
+      return usesXiIn(PlasticMode::RateIndependent) ? ri.xiRate : c;
     }
     case EventKind::FasterThanStatic:
-      return consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).low;
+      return riRate() - rateRange(law, flowArgs(y, k, 0.0)).low;
     case EventKind::StaticSurface:
       // At seq = sigma_y(0) (1 - surfaceTol), as YieldOnset's: a rate law whose overstress is within the
       // state's own noise (Johnson-Cook with Cjc 1e-8: C ln(edot/ep0) sigma_y = 6 Pa for copper) does not
       // cross back and forth at the restart point (CV_ILL_INPUT, "root found at and very near t").
-      return seqMinusYield(0.0) + surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+      return offStaticSurface(+1.0);
     case EventKind::CappedSurface: return seqMinusYield(std::numeric_limits<double>::infinity());
-    case EventKind::SlowerThanCap:
+    case EventKind::SlowerThanCap: {
+      double xiRate = 0.0;
       return consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
+    }
     case EventKind::Melt: return y[kT] - meltT_;
     case EventKind::Solidify: return meltT_ - y[kT];
   }
@@ -610,12 +630,25 @@ std::string OdeSystem::failureMessage(EventKind e) const {
   return o.str();
 }
 
-void OdeSystem::roots(double t, const double* y, double* g) const {
+const OdeSystem::Kinematics& OdeSystem::kinematicsAt(double t, const double* y) const {
+  StateKinematics& c = lastKinematics_;
+  const int n = size();
+  if (c.valid && c.t == t && c.mode == mode_ && std::equal(y, y + n, c.y.begin())) return c.k;
   bool ok = true;
   const Eigen::VectorXd v = freeRates(mode_, t, y, ok);
-  const Kinematics k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+  c.k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+  c.valid = true;
+  c.t = t;
+  c.mode = mode_;
+  c.y.assign(y, y + n);  // reuses the buffer
+  return c.k;
+}
+
+void OdeSystem::roots(double t, const double* y, double* g) const {
+  const Kinematics k = kinematicsAt(t, y);
   const auto& ev = events();
-  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k);
+  ConsistencyAt shared;  // elastic unloading and the static range's end read the same rate
+  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k, &shared);
 }
 
 void InvariantResiduals::merge(const InvariantResiduals& o) {
@@ -638,8 +671,7 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     if (amount > limit && !bad) bad = InvariantViolation{name, amount, limit};
   };
   bool ok = true;
-  const Eigen::VectorXd v1 = freeRates(mode_, t1, y1, ok);
-  const Kinematics k1 = kinematics(t1, y1, ok ? v1 : Eigen::VectorXd::Zero(v1.size()));
+  const Kinematics k1 = kinematicsAt(t1, y1);  // as the guards at the step's end had it
   const HardeningLaw& law = model_.hardening();
   const double a0 = alphaOf(y0), a1 = alphaOf(y1);
   // alpha and phi never decrease (dissipation >= 0): only their local integration error, rtol of their
@@ -655,8 +687,10 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     const double rate1 = plasticRate(mode_, t1, y1, k1, xiDot, flowRate);
     // seq <= sigma_y(alpha, alphaDot, T, p): the largest flow stress the law allows at this state
     // (its capped surface, or its value at the current rate).
-    double syMax = flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
-    if (mode_ == PlasticMode::Viscoplastic) syMax = std::max(syMax, seq);  // seq = sigma_y(rate) by construction
+    // (Viscoplastic: seq = sigma_y(rate) by construction, the bound is seq itself.)
+    const double syMax = mode_ == PlasticMode::Viscoplastic
+                             ? seq
+                             : flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
     const double sy0 = std::max(flowStress(law, flowArgs(y1, k1, 0.0)), 1e-300);
     // Events are located in time to about 1e3 round-offs of t: a fast rise late in a path moves the
     // stress by |seq'| times that while the event is being located.  That widening of eps costs a

@@ -64,6 +64,17 @@ constexpr long kJacobianAge = 10;
 /// energy's tolerance").  The
 /// dissipation phi and the heat q are integrals too, but no rate reads them.
 constexpr double kEnergyRtolFactor = 1e-2;
+/// cvode-bdf's highest order at loose tolerances (its rtol >= kLowOrderRtol); CVODE's own limit, 5, at tighter
+/// ones.  At a loose tolerance order 5's steps are not the longer ones: on the six bench scenes at rtol 1e-3,
+/// 3e-4, 1e-4, 3e-5 and 1e-5, order 4 took fewer steps in 13 of the 17 cells where the two differ (copper
+/// 1e3 /s at 1e-4: 106 instead of 137, 1e5 /s at 1e-3: 80 instead of 149) and at most 1 % more in the other 4,
+/// and it was more accurate (the bench's error, copper 1e3 /s at 1e-4: 8.3e-7 instead of 9.2e-6; 1e5 /s at
+/// 1e-3: 2.6e-5 instead of 9.2e-4).  At order 5 the deviator's weighted error estimate scattered 0.05 - 1.4
+/// from step to step at a constant step (copper 1e5 /s in viscoplastic flow), and its error-test failures held
+/// the steps down.  At 3e-6 order 5 takes fewer steps on 4 of the scenes (more on copper 1e3 /s), from 1e-6 down
+/// on all six (1e-10: 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
+constexpr double kLowOrderRtol = 5e-6;
+constexpr int kLooseMaxOrder = 4;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -193,6 +204,7 @@ class OdeSolver {
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
+        if (method == OdeMethod::CvodeBdf && rtol >= kLowOrderRtol) CVodeSetMaxOrd(mem_, kLooseMaxOrder);
         if (method == OdeMethod::CvodeBdf && !pb.sys.mixedControl()) CVodeSetJacEvalFrequency(mem_, kJacobianAge);
         break;
       case OdeMethod::ArkodeErk:
@@ -246,14 +258,15 @@ class OdeSolver {
   /// them: CVODE's Nordsieck array is the method's own polynomial (CVodeGetDky), as accurate as the steps;
   /// ARKODE's Hermite dense output is far less accurate than its steps, so ARKODE lands on every row.
   bool interpolatesRows() const { return isCvode(); }
-  /// The full state at t inside the last step (interpolatesRows() only); y() is left as it was.
-  std::vector<double> at(double t) {
+  /// The full state at t inside the last step (interpolatesRows() only), valid until the next call; y() is
+  /// left as it was.
+  const std::vector<double>& at(double t) {
     if (!dky_) dky_ = N_VClone(y_);  // with y_'s fused kernels
     CVodeGetDky(mem_, t, 0, dky_);
-    std::vector<double> full(pb_.y);
+    row_ = pb_.y;  // the held components (into the same buffer: no allocation per row)
     const double* z = N_VGetArrayPointer(dky_);
-    for (std::size_t i = 0; i < pb_.active.size(); ++i) full[static_cast<std::size_t>(pb_.active[i])] = z[i];
-    return full;
+    for (std::size_t i = 0; i < pb_.active.size(); ++i) row_[static_cast<std::size_t>(pb_.active[i])] = z[i];
+    return row_;
   }
 
   /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
@@ -465,6 +478,7 @@ class OdeSolver {
   std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
+  std::vector<double> row_;  ///< at()'s full state
   SUNMatrix A_ = nullptr;
   SUNLinearSolver LS_ = nullptr;
   void* mem_ = nullptr;
@@ -622,7 +636,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
         if (std::abs(outT[next] - tr) <= merge) {
           emit(sys.unpack(solver.y(), tr), tangentsAt(tr, solver.y(), sens ? sens->s() : sGood));
         } else if (solver.interpolatesRows()) {
-          const std::vector<double> yRow = solver.at(outT[next]);
+          const std::vector<double>& yRow = solver.at(outT[next]);
           emit(sys.unpack(yRow.data(), outT[next]),
                tangentsAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood));
         }

@@ -152,8 +152,13 @@ class OdeSystem {
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
   void rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const;
   double plasticRate(PlasticMode mode, double t, const double* y, const Kinematics& k, double& xiDot, double& flowRate) const;
-  /// Guard of event e at (t, y).
-  double guard(EventKind e, double t, const double* y, const Kinematics& k) const;
+  /// The rate-independent consistency rate at one state (and xi' with xi = alpha^n), for the guards that read it.
+  struct ConsistencyAt {
+    bool known = false;
+    double rate = 0.0, xiRate = 0.0;
+  };
+  /// Guard of event e at (t, y); `shared` carries what guards of one state have in common (roots).
+  double guard(EventKind e, double t, const double* y, const Kinematics& k, ConsistencyAt* shared = nullptr) const;
   /// Tolerance below which a guard counts as on its threshold (not past it).
   double guardTolerance(EventKind e, const double* y, const Kinematics& k) const;
   /// The plastic mode the state (t, y) is in, judged on the state alone.
@@ -212,6 +217,25 @@ class OdeSystem {
     double rate = 0.0, c = 0.0;
   };
   mutable StepEnd stepEnd_;
+  /// The kinematics of the state evaluated last by kinematicsAt: CVODE evaluates the guards (roots) at the
+  /// end of every step before it returns the step, so checkStep's end state is usually that state.
+  struct StateKinematics {
+    bool valid = false;
+    double t = 0.0;
+    PlasticMode mode = PlasticMode::Elastic;
+    std::vector<double> y;
+    Kinematics k;
+  };
+  mutable StateKinematics lastKinematics_;
+  /// The kinematics at the last t evaluated, when no stress is controlled (F(t) prescribed).
+  struct PrescribedKinematics {
+    bool valid = false;
+    double t = 0.0;
+    Kinematics k;
+  };
+  mutable PrescribedKinematics prescribedAt_;
+  /// The kinematics at (t, y) in the current mode, the free F rates solved (freeRates; zero where that fails).
+  const Kinematics& kinematicsAt(double t, const double* y) const;
 };
 
 }  // namespace mgd
