@@ -154,6 +154,8 @@ FitDataset parseDataset(const Command& cmd, const std::string& fitFile, std::siz
       if (!(ds.weight > 0.0)) throw InputError(cmd.loc, "weight", "must be > 0");
     } else if (k == "up" && ds.kind == FitDataset::Kind::Shock) {
       upRange = parseRangeArg(Token{v, false}, cmd, "up");
+      if (!(upRange->first < upRange->second))
+        throw InputError(cmd.loc, "up", "the range " + v + " is reversed or empty (need LO < HI, m/s)");
     } else if (k == "material" && ds.kind == FitDataset::Kind::Shock) materialId = v;
     else if (k.empty() && ds.kind == FitDataset::Kind::Shock && iequals(v, "strengthless")) ds.strengthless = true;
     else if (k.empty() && ds.kind == FitDataset::Kind::Shock && iequals(v, "single")) ds.single = true;

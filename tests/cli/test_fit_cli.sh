@@ -73,6 +73,9 @@ fitfile reversed 'Parameter yield 30 100:5'
 "$MGD" fit reversed.fit >out.txt 2>&1; check "reversed bounds" 2 $? "reversed.fit:1: error: 'yield'.*reversed" out.txt
 fitfile outside 'Parameter yield 300 5:100'
 "$MGD" fit outside.fit >out.txt 2>&1; check "start outside the bounds" 2 $? "outside.fit:1: .*outside the bounds" out.txt
+printf 'Parameter C0 4200 3000:5000\nDataset shock %s %s strengthless up=3000:200\n' "$SRC/materials/copper.mat" \
+  "$SRC/reference/hugoniot/copper_marsh1980.csv" >upback.fit
+"$MGD" fit upback.fit >out.txt 2>&1; check "reversed up range" 2 $? "upback.fit:2: .*3000:200 is reversed" out.txt
 printf 'Parameter yield 30 5:100\nDataset curve pmma.path truth.csv x=t_s y=seq_MPa:nope\n' >nocol.fit
 "$MGD" fit nocol.fit >out.txt 2>&1; check "missing dataset column" 2 $? "nocol.fit:2: .*no column 'nope'" out.txt
 printf 't_s,seq_MPa\n' >empty.csv
