@@ -173,6 +173,8 @@ std::vector<std::vector<double>> sweepMembers(const std::vector<SweepParam>& par
 
 std::vector<std::string> sweepParameterNames(const Scene& scene) {
   std::vector<std::string> names = materialKeywords();
+  // Not suggested: S0, the deprecated alias of S1 (accepted, with a warning, but never the one to type).
+  names.erase(std::remove(names.begin(), names.end(), std::string("S0")), names.end());
   names.push_back("Temperature");
   for (std::size_t k = 0; k < scene.path.segments.size(); ++k) {
     const std::string seg = "seg" + std::to_string(k + 1) + ".";
