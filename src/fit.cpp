@@ -686,8 +686,9 @@ class FitCost : public ceres::CostFunction {
 /// material's nairnCompat makes the driver choose the incremental scheme.
 bool sensitivityCapable(const FitSpec& spec, std::string& why) {
   const std::string& in = spec.run.integrator;
-  if (in != "cvode-bdf" && in != "cvode-adams") {
-    why = "the integrator is " + in + " (forward sensitivities need cvode-bdf or cvode-adams)";
+  std::string capable;
+  if (!hasForwardSensitivities(in, &capable)) {
+    why = "the integrator is " + in + " (forward sensitivities need " + capable + ")";
     return false;
   }
   for (const auto& ds : spec.datasets)

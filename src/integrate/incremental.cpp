@@ -130,15 +130,15 @@ const std::vector<IntegratorEntry>& integratorTable() {
   // The one list of integrators: the CLI's --integrator help and checks, makeIntegrator, the tests'
   // per-integrator loops and the bench read it.
   static const std::vector<IntegratorEntry> table = {
-      {"incremental", "NairnMPM's explicit update, fixed steps", false,
+      {"incremental", "NairnMPM's explicit update, fixed steps", false, false,
        [](std::string_view) { return std::unique_ptr<Integrator>(new IncrementalIntegrator()); }},
-      {"cvode-bdf", "SUNDIALS CVODE, variable-order BDF (stiff), error controlled", true,
+      {"cvode-bdf", "SUNDIALS CVODE, variable-order BDF (stiff), error controlled", true, true,
        [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::CvodeBdf, n)); }},
-      {"cvode-adams", "SUNDIALS CVODE, Adams-Moulton, error controlled", true,
+      {"cvode-adams", "SUNDIALS CVODE, Adams-Moulton, error controlled", true, true,
        [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::CvodeAdams, n)); }},
-      {"arkode-erk", "SUNDIALS ARKODE, explicit Dormand-Prince 5(4), error controlled", true,
+      {"arkode-erk", "SUNDIALS ARKODE, explicit Dormand-Prince 5(4), error controlled", true, false,
        [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::ArkodeErk, n)); }},
-      {"arkode-dirk", "SUNDIALS ARKODE, diagonally implicit ARK5(4)8L[2]SA, error controlled", true,
+      {"arkode-dirk", "SUNDIALS ARKODE, diagonally implicit ARK5(4)8L[2]SA, error controlled", true, false,
        [](std::string_view n) { return std::unique_ptr<Integrator>(new SundialsIntegrator(OdeMethod::ArkodeDirk, n)); }},
   };
   return table;
@@ -148,6 +148,21 @@ std::unique_ptr<Integrator> makeIntegrator(std::string_view name) {
   for (const auto& e : integratorTable())
     if (e.name == name) return e.make(e.name);
   return nullptr;
+}
+
+bool hasForwardSensitivities(std::string_view name, std::string* names) {
+  bool has = false;
+  std::vector<std::string_view> capable;
+  for (const auto& e : integratorTable()) {
+    if (e.forwardSensitivities) capable.push_back(e.name);
+    if (e.forwardSensitivities && e.name == name) has = true;
+  }
+  if (names) {
+    names->clear();
+    for (std::size_t i = 0; i < capable.size(); ++i)
+      *names += std::string(i == 0 ? "" : i + 1 == capable.size() ? " or " : ", ") + std::string(capable[i]);
+  }
+  return has;
 }
 
 std::vector<std::string> integratorNames() {

@@ -24,8 +24,9 @@ std::shared_ptr<const SensitivityHooks> sensitivityHooks() {
 std::vector<std::string> checkSensitivities(const Scene& scene, const RunOptions& options) {
   if (options.sensitivities.empty()) return {};
   const std::string integrator = scene.material().nairnCompat.any() ? "incremental" : options.integrator;
-  if (integrator != "cvode-bdf" && integrator != "cvode-adams")
-    throw InputError({}, "", "--sensitivity needs a CVODE integrator (cvode-bdf or cvode-adams), not " + integrator);
+  std::string capable;
+  if (!hasForwardSensitivities(integrator, &capable))
+    throw InputError({}, "", "--sensitivity needs a CVODE integrator (" + capable + "), not " + integrator);
   return SensitivityParameters(MGEOSModel(scene.material(), scene.path.T0), options.sensitivities, sensitivityHooks())
       .names();
 }

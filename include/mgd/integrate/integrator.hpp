@@ -157,10 +157,14 @@ struct IntegratorEntry {
   std::string_view name;
   std::string_view summary;
   bool errorControlled;
+  bool forwardSensitivities;  ///< CVODES carries d(state)/d(parameter) with the state (run --sensitivity, fit)
   std::unique_ptr<Integrator> (*make)(std::string_view name);
 };
 /// The one list of integrators (incremental.cpp).
 const std::vector<IntegratorEntry>& integratorTable();
+/// Whether the integrator of that name computes forward sensitivities; `names` gets those that do
+/// ("cvode-bdf or cvode-adams"), for messages.
+bool hasForwardSensitivities(std::string_view name, std::string* names = nullptr);
 /// The integrator of that name, or nullptr.
 std::unique_ptr<Integrator> makeIntegrator(std::string_view name);
 std::vector<std::string> integratorNames();
