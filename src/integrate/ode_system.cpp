@@ -13,8 +13,10 @@ namespace {
 constexpr double kSurfaceRelaxation = 1e-3;
 /// The invariants of an accepted step hold to this multiple of rtol (issue 8 item 2).
 constexpr double kInvariantFactor = 100.0;
+/// The strain of the absolute tolerances' floors (scales(), controlledStrainTolerance): 1 %.
+constexpr double kStrainScale = 1e-2;
 /// Squared strain of the energy scale of the absolute tolerances (scales()).
-constexpr double kEnergyScaleStrain2 = 1e-4;
+constexpr double kEnergyScaleStrain2 = kStrainScale * kStrainScale;
 /// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
 /// absolute tolerance of the free F components: checked to this fraction of the stress scale.
 constexpr double kStressTargetFloor = 1e-7;
@@ -816,6 +818,23 @@ std::vector<double> OdeSystem::scales() const {
   sc[kPhi] = energy;
   sc[kQ] = energy;
   return sc;
+}
+
+double OdeSystem::controlledStrainTolerance(double t, const double* y, double rtol, double atol) const {
+  const std::size_t m = plan_.freeComponents().size();
+  const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m)));
+  const MieGruneisen& e = model_.eos();
+  const Mat3 R = rot_.R(t);
+  const Mat3 sigma = R.transpose() * (deviatorOf(y, k) - e.pressure(k.J, y[kU]) * Mat3::Identity()) * R;
+  const auto& sIdx = plan_.controlledStress();
+  double stress = 0.0;
+  for (std::size_t j = 0; j < m; ++j)
+    stress = std::max({stress, std::abs(voigtOf(sigma, sIdx[j])), std::abs(plan_.stressTarget(j, plan_.tStart())),
+                       std::abs(plan_.stressTarget(j, plan_.tEnd()))});
+  // The bulk modulus K = -J dp/dJ (SPEC §3.1) at the state, not below K0; one free normal component alone
+  // meets the uniaxial-strain modulus K + 4G/3.
+  const double modulus = std::max(-k.J * e.dPressure_dJ(k.J), e.K0()) + 4.0 / 3.0 * model_.spec().G;
+  return std::min((rtol * stress + atol * kStrainScale * e.K0()) / modulus, rtol + atol);
 }
 
 }  // namespace mgd

@@ -168,7 +168,6 @@ class OdeSolver {
         CVodeSetErrHandlerFn(mem_, quietCvode, nullptr);
         CVodeInit(mem_, rhsFull, t0, y_);
         CVodeSVtolerances(mem_, rtol, abstol_);
-        if (method == OdeMethod::CvodeBdf) setEnergyTolerance(pb, rtol);
         CVodeSetUserData(mem_, &pb_);
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
@@ -194,6 +193,7 @@ class OdeSolver {
         setArkodeOptions();
         break;
     }
+    setComponentTolerances(pb, t0, rtol, atol);
     setRoots();
   }
   ~OdeSolver() {
@@ -384,16 +384,39 @@ class OdeSolver {
 
  private:
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
-  /// U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol), the others' rtol.
-  void setEnergyTolerance(Problem& pb, double rtol) {
-    const auto u = std::find(pb.active.begin(), pb.active.end(), OdeSystem::kU);
-    if (u == pb.active.end()) return;
-    pb.rtolOf.assign(static_cast<std::size_t>(n_), rtol);
-    pb.rtolOf[static_cast<std::size_t>(u - pb.active.begin())] = std::max(kEnergyRtolFactor * rtol, std::min(rtol, kTightestRtol));
+  /// Per-component tolerances (errorWeights) where one rtol misjudges a component, else the uniform ones:
+  /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
+  /// * under stress control, the methods that do not damp the control's relaxation (dampsControl): the
+  ///   free F components to the strain that moves the controlled stresses by their own tolerance
+  ///   (OdeSystem::controlledStrainTolerance), an absolute one.  The controlled stresses follow their
+  ///   targets through a relaxation of time tau (freeRates: sigma_c' = target' + (target - sigma_c) / tau);
+  ///   BDF and the DIRK damp that fast mode within a step, whatever the free components' error.  An
+  ///   explicit Runge-Kutta method (and Adams-Moulton above order 2) has a bounded stability region: it
+  ///   steps at its stability limit, about 2 tau, where the mode is not damped, and the controlled
+  ///   stresses carry the free components' error times the modulus, K0 rtol |F| with |F| ~ 1 (physics-fuzz
+  ///   cases 017, 018: a controlled normal stress of 0.15 MPa after shear, K0 = 5.3e5 MPa).
+  void setComponentTolerances(Problem& pb, double t0, double rtol, double atol) {
     const double* a = N_VGetArrayPointer(abstol_);
+    pb.rtolOf.assign(static_cast<std::size_t>(n_), rtol);
     pb.atolOf.assign(a, a + n_);
-    CVodeWFtolerances(mem_, errorWeights);
+    bool perComponent = false;
+    for (std::size_t i = 0; i < pb.active.size(); ++i) {
+      if (method_ == OdeMethod::CvodeBdf && pb.active[i] == OdeSystem::kU) {
+        pb.rtolOf[i] = std::max(kEnergyRtolFactor * rtol, std::min(rtol, kTightestRtol));
+        perComponent = true;
+      } else if (!dampsControl() && pb.active[i] >= OdeSystem::kFree) {
+        pb.rtolOf[i] = 0.0;
+        pb.atolOf[i] = sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol);
+        perComponent = true;
+      }
+    }
+    if (!perComponent) return;
+    if (isCvode()) CVodeWFtolerances(mem_, errorWeights);
+    else if (method_ == OdeMethod::ArkodeErk) ERKStepWFtolerances(mem_, errorWeights);
+    else ARKStepWFtolerances(mem_, errorWeights);
   }
+  /// Whether the method damps a fast decaying mode within a step (L-stable: BDF, the DIRK).
+  bool dampsControl() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::ArkodeDirk; }
   /// No rescaling of the Newton correction by the gamma ratio when the matrix is reused: with an
   /// implicit part that vanishes (elastic IMEX stages) the rescaled first iterate was accepted as
   /// converged, 6 % off (found by tests/verification/test_sundials.cpp).

@@ -135,6 +135,13 @@ class OdeSystem {
   /// Natural scale of each component, for absolute tolerances (atol_i = atol * scale_i).
   std::vector<double> scales() const;
 
+  /// Under stress control: an absolute error tolerance of the free F components that holds the controlled
+  /// stresses to their own tolerance, the strain that moves them by rtol of their size (max |sigma_c| at y
+  /// and of the targets at the segment's ends) plus their absolute tolerance (atol of a 1 % strain's
+  /// stress, as the deviator's: scales()), over the stiffest modulus of one free component,
+  /// max(K(J), K0) + 4G/3; never looser than rtol + atol (F ~ 1).
+  double controlledStrainTolerance(double t, const double* y, double rtol, double atol) const;
+
  private:
   struct Kinematics {
     Mat3 F, D, W;
