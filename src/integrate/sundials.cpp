@@ -406,7 +406,8 @@ class OdeSolver {
         perComponent = true;
       } else if (!dampsControl() && pb.active[i] >= OdeSystem::kFree) {
         pb.rtolOf[i] = 0.0;
-        pb.atolOf[i] = sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol);
+        // Not below F's round-off (F ~ 1): a stress-free start with zero targets leaves atol's floor alone.
+        pb.atolOf[i] = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
         perComponent = true;
       }
     }
