@@ -56,43 +56,91 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
   };
   auto tolerance = [&](const PointState& s) { return kStressTolAbs + kStressTolRel * s.sigma().cwiseAbs().maxCoeff(); };
 
+  // Newton on the free components from x (r = residual(x), `out` its state), with a finite-difference
+  // Jacobian and backtracking; true once the residual is within the tolerance.  False if it stalls
+  // (`last` says why if the model failed).
+  bool modelFailed = false;
+  auto newton = [&](Eigen::VectorXd& xv, Eigen::VectorXd& r) {
+    for (int it = 0; it < kMaxIterations; ++it) {
+      if (r.cwiseAbs().maxCoeff() <= tolerance(out)) return true;
+      Eigen::MatrixXd Jac(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+      PointState tmp;
+      Eigen::VectorXd rp;
+      for (std::size_t j = 0; j < m; ++j) {
+        Eigen::VectorXd xp = xv;
+        const double h = kFdStep * std::max(1.0, std::abs(xv[static_cast<Eigen::Index>(j)]));
+        xp[static_cast<Eigen::Index>(j)] += h;
+        if (!residual(xp, tmp, rp)) {
+          modelFailed = true;
+          return false;
+        }
+        Jac.col(static_cast<Eigen::Index>(j)) = (rp - r) / h;
+      }
+      ++stats.jacEvals;
+      const Eigen::VectorXd dx = Jac.completeOrthogonalDecomposition().solve(-r);  // minimum norm if singular (G = 0)
+      if (!dx.allFinite()) return false;
+      // Backtracking: accept the first step that reduces the residual norm.
+      double lambda = 1.0;
+      bool accepted = false;
+      for (int b = 0; b < 30; ++b, lambda *= 0.5) {
+        Eigen::VectorXd xn = xv + lambda * dx;
+        PointState sn;
+        Eigen::VectorXd rn;
+        if (residual(xn, sn, rn) && rn.norm() < r.norm()) {
+          xv = xn;
+          r = rn;
+          out = sn;
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) return false;
+    }
+    return false;
+  };
+  auto converged = [&] {
+    for (std::size_t j = 0; j < m; ++j)
+      lastIncrement_[j] = x[static_cast<Eigen::Index>(j)] - Fbase_n(freeF[j] / 3, freeF[j] % 3);
+    return StepStatus{};
+  };
+
+  const Eigen::VectorXd x0 = x;
   Eigen::VectorXd r;
   if (!residual(x, out, r)) return last;
-  for (int it = 0; it < kMaxIterations; ++it) {
-    if (r.cwiseAbs().maxCoeff() <= tolerance(out)) {
-      for (std::size_t j = 0; j < m; ++j)
-        lastIncrement_[j] = x[static_cast<Eigen::Index>(j)] - Fbase_n(freeF[j] / 3, freeF[j] % 3);
-      return {};
-    }
-    Eigen::MatrixXd Jac(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-    PointState tmp;
-    Eigen::VectorXd rp;
-    for (std::size_t j = 0; j < m; ++j) {
-      Eigen::VectorXd xp = x;
-      const double h = kFdStep * std::max(1.0, std::abs(x[static_cast<Eigen::Index>(j)]));
-      xp[static_cast<Eigen::Index>(j)] += h;
-      if (!residual(xp, tmp, rp)) return last;
-      Jac.col(static_cast<Eigen::Index>(j)) = (rp - r) / h;
-    }
-    ++stats.jacEvals;
-    const Eigen::VectorXd dx = Jac.completeOrthogonalDecomposition().solve(-r);  // minimum norm if singular (G = 0)
-    if (!dx.allFinite()) break;
-    // Backtracking: accept the first step that reduces the residual norm.
-    double lambda = 1.0;
-    bool accepted = false;
-    for (int b = 0; b < 30; ++b, lambda *= 0.5) {
-      Eigen::VectorXd xn = x + lambda * dx;
-      PointState sn;
-      Eigen::VectorXd rn;
-      if (residual(xn, sn, rn) && rn.norm() < r.norm()) {
-        x = xn;
-        r = rn;
-        out = sn;
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) break;
+  const Eigen::VectorXd r0 = r;
+  if (newton(x, r)) return converged();
+  if (modelFailed) return last;
+  // A stalled solve is restarted from the elastic predictor.  On the yield surface of a perfectly plastic
+  // material the finite-difference Jacobian is one-sided: the perturbations that load see no deviatoric
+  // stiffness, those that unload see 2G.  Where the targets ask for elastic unloading (physics-fuzz case
+  // 013: a stress-free hold after plastic compression, the deviator's target 1/700 of the yield stress
+  // smaller per step) the first Newton step put the whole volume change into the loading components,
+  // flowed plastically, and stalled on that branch with the deviator's part of the residual, 1.4e3 Pa, along
+  // the flow direction (singular value 2.6e4 Pa against 5.8e11).  The elastic step from x0 unloads.
+  const double J = Fbase_n.determinant();
+  const double K = std::max(-J * model_.eos().dPressure_dJ(J), model_.eos().K0());
+  const double G = model_.spec().G;
+  const Mat3 FbInv = Fbase_n.inverse();
+  Eigen::MatrixXd C(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  for (std::size_t j = 0; j < m; ++j) {
+    Mat3 dF = Mat3::Zero();
+    dF(freeF[j] / 3, freeF[j] % 3) = 1.0;
+    const Mat3 L = dF * FbInv;  // the strain increment of a unit change of the component
+    const Mat3 eps = 0.5 * (L + L.transpose());
+    const Mat3 dsig = K * eps.trace() * Mat3::Identity() + 2.0 * G * dev(eps);
+    for (std::size_t i = 0; i < m; ++i) C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = voigt(dsig, sIdx[i]);
+  }
+  const Eigen::VectorXd xe = x0 + C.completeOrthogonalDecomposition().solve(-r0);
+  Eigen::VectorXd re;
+  PointState se;
+  if (xe.allFinite() && residual(xe, se, re)) {
+    x = xe;
+    r = re;
+    out = se;
+    if (newton(x, r)) return converged();
+    if (modelFailed) return last;
+  } else if (xe.allFinite()) {
+    return last;
   }
   ++stats.convFails;
   std::ostringstream o;
