@@ -139,9 +139,7 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
     out = se;
     if (newton(x, r)) return converged();
     if (modelFailed) return last;
-  } else if (xe.allFinite()) {
-    return last;
-  }
+  }  // (a predictor the model rejects, det F <= 0 for an absurd target, leaves the first solve's residual)
   ++stats.convFails;
   std::ostringstream o;
   o.precision(6);
