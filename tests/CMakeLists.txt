@@ -120,9 +120,9 @@ gtest_discover_tests(mgd_stress_tests PROPERTIES LABELS stress TIMEOUT 300 DISCO
 
 # Physics fuzzing (issue #8 item 5): random materials, paths, integrators and tolerances, each run
 # compared with a tight reference and with incremental's extrapolated limit (tests/physics_fuzz).
-# Always built; `.ci/run` runs it for a fixed budget without gating.  The ctests (a short seeded run
-# and the replay of every regression case it found) gate only with -DMGD_PHYSICS_FUZZ_GATE=ON: the
-# current integration core still fails the cases in tests/physics_fuzz/cases.
+# Always built; `.ci/run` replays the regression cases (tests/physics_fuzz/cases, gating) and runs a
+# fixed budget (not gating).  The ctests (a short seeded run and that replay) are registered only with
+# -DMGD_PHYSICS_FUZZ_GATE=ON: they take 10-30 s on the Release build, far longer under the sanitizers.
 option(MGD_PHYSICS_FUZZ_GATE "Register the physics-fuzz ctests (label physics_fuzz)" OFF)
 add_executable(mgd_physics_fuzz physics_fuzz/physics_fuzz.cpp)
 target_link_libraries(mgd_physics_fuzz PRIVATE mgd)
