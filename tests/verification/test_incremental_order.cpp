@@ -70,3 +70,34 @@ TEST(IncrementalMixedControl, ReleaseFromAStrongCompressionConvergesAtFirstOrder
 }
 
 }  // namespace
+
+namespace {
+
+TEST(IncrementalMixedControl, StressFreeHoldAfterPerfectlyPlasticCompressionConverges) {
+  // Physics-fuzz case 013: HEMGEOS, perfectly plastic (yield 1 MPa), uniaxial strain to F11 = 0.7835, then
+  // sxx, syy, szz ramped to 0.  The hold's first stress solve starts on the yield surface, where the
+  // finite-difference Jacobian is one-sided: Newton went down the plastic-loading branch and stalled
+  // (residual 2e4 Pa) at every step count; restarted from the elastic predictor it converges.  Expected:
+  // the end state meets the targets (sxx = 0, with p = p(J, U)) and approaches cvode-bdf's (a different
+  // method) as the steps double.
+  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
+                                          "/tests/physics_fuzz/cases/013_incremental_stress_free_hold_after_compression_hemgeos.path");
+  mgd::RunOptions bdf;
+  bdf.rtol = 1e-8;
+  const auto ref = mgd::runScene(scene, bdf).result;
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  std::vector<double> errJ;
+  for (long n : {10000L, 20000L}) {
+    mgd::RunOptions inc;
+    inc.integrator = "incremental";
+    inc.steps = n;
+    const auto a = mgd::runScene(scene, inc).result;
+    ASSERT_TRUE(a.ok) << n << " steps: " << a.failure;
+    const auto& x = a.rows.back().state;
+    errJ.push_back(std::abs(x.J() - ref.rows.back().state.J()));
+    EXPECT_NEAR(x.s(0, 0) - scene.material().eos.pressure(x.J(), x.U), 0.0, 2e-2);  // Pa
+  }
+  EXPECT_LT(errJ[1], errJ[0]);
+}
+
+}  // namespace
