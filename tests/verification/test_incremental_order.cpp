@@ -36,25 +36,35 @@ TEST(IncrementalOrder, FirstOrderOnTheIsentrope) {
 
 namespace {
 
+/// A physics-fuzz regression case's scene (tests/physics_fuzz/cases).
+mgd::Scene fuzzCase(const std::string& file) {
+  return mgd::loadScene(std::string(MGD_SOURCE_DIR) + "/tests/physics_fuzz/cases/" + file);
+}
+/// The scene's run: cvode-bdf at rtol 1e-8 (steps = 0), or incremental at that many steps.
+mgd::RunResult runOf(const mgd::Scene& scene, long steps = 0) {
+  mgd::RunOptions o;
+  if (steps > 0) {
+    o.integrator = "incremental";
+    o.steps = steps;
+  } else {
+    o.rtol = 1e-8;
+  }
+  return mgd::runScene(scene, o).result;
+}
+
 TEST(IncrementalMixedControl, ReleaseFromAStrongCompressionConvergesAtFirstOrder) {
   // Physics-fuzz case 014: uniaxial strain to J = 0.4376 (p = 5.5e5 MPa), then syy = szz -> 0 while F11
   // returns to 0.7839.  A stress solve on the step's lagged pressure p(J1, U0) fed the step's work back into
   // the next step's pressure with a gain gamma0 p J / K > 1: F22 oscillated and grew until T < 0, at every
   // step count.  Expected: cvode-bdf's run (a different method), approached at first order (the error
   // halves as the steps double; measured 1.22e-4, 6.1e-5, 3.0e-5 in J).
-  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
-                                          "/tests/physics_fuzz/cases/014_incremental_release_from_strong_compression_diverges.path");
-  mgd::RunOptions bdf;
-  bdf.rtol = 1e-8;
-  const auto ref = mgd::runScene(scene, bdf).result;
+  const mgd::Scene scene = fuzzCase("014_incremental_release_from_strong_compression_diverges.path");
+  const auto ref = runOf(scene);
   ASSERT_TRUE(ref.ok) << ref.failure;
   const auto& y = ref.rows.back().state;
   std::vector<double> errJ, errU;
   for (long n : {10000L, 20000L, 40000L}) {
-    mgd::RunOptions inc;
-    inc.integrator = "incremental";
-    inc.steps = n;
-    const auto a = mgd::runScene(scene, inc).result;
+    const auto a = runOf(scene, n);
     ASSERT_TRUE(a.ok) << n << " steps: " << a.failure;
     const auto& x = a.rows.back().state;
     errJ.push_back(std::abs(x.J() - y.J()));
@@ -69,10 +79,6 @@ TEST(IncrementalMixedControl, ReleaseFromAStrongCompressionConvergesAtFirstOrder
   }
 }
 
-}  // namespace
-
-namespace {
-
 TEST(IncrementalMixedControl, StressFreeHoldAfterPerfectlyPlasticCompressionConverges) {
   // Physics-fuzz case 013: HEMGEOS, perfectly plastic (yield 1 MPa), uniaxial strain to F11 = 0.7835, then
   // sxx, syy, szz ramped to 0.  The hold's first stress solve starts on the yield surface, where the
@@ -80,18 +86,12 @@ TEST(IncrementalMixedControl, StressFreeHoldAfterPerfectlyPlasticCompressionConv
   // (residual 2e4 Pa) at every step count; restarted from the elastic predictor it converges.  Expected:
   // the end state meets the targets (sxx = 0, with p = p(J, U)) and approaches cvode-bdf's (a different
   // method) as the steps double.
-  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
-                                          "/tests/physics_fuzz/cases/013_incremental_stress_free_hold_after_compression_hemgeos.path");
-  mgd::RunOptions bdf;
-  bdf.rtol = 1e-8;
-  const auto ref = mgd::runScene(scene, bdf).result;
+  const mgd::Scene scene = fuzzCase("013_incremental_stress_free_hold_after_compression_hemgeos.path");
+  const auto ref = runOf(scene);
   ASSERT_TRUE(ref.ok) << ref.failure;
   std::vector<double> errJ;
   for (long n : {10000L, 20000L}) {
-    mgd::RunOptions inc;
-    inc.integrator = "incremental";
-    inc.steps = n;
-    const auto a = mgd::runScene(scene, inc).result;
+    const auto a = runOf(scene, n);
     ASSERT_TRUE(a.ok) << n << " steps: " << a.failure;
     const auto& x = a.rows.back().state;
     errJ.push_back(std::abs(x.J() - ref.rows.back().state.J()));

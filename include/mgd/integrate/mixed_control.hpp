@@ -1,6 +1,7 @@
 // Mixed control (SPEC §4.2): in a step, the F components freed by prescribed Cauchy stress components
-// are solved (Newton with a finite-difference Jacobian and backtracking) so that those components of
-// the end-of-step stress, in the path's frame, equal their targets.
+// are solved (Newton with a finite-difference Jacobian and backtracking, restarted from the elastic
+// predictor when it stalls) so that those components of the end-of-step stress, in the path's frame,
+// equal their targets.
 #pragma once
 
 #include <vector>
