@@ -116,7 +116,9 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
   // 013: a stress-free hold after plastic compression, the deviator's target 1/700 of the yield stress
   // smaller per step) the first Newton step put the whole volume change into the loading components,
   // flowed plastically, and stalled on that branch with the deviator's part of the residual, 1.4e3 Pa, along
-  // the flow direction (singular value 2.6e4 Pa against 5.8e11).  The elastic step from x0 unloads.
+  // the flow direction (singular value 2.6e4 Pa against 5.8e11).  The elastic step from x0 unloads: the
+  // isotropic small-strain tangent dsigma = K tr(eps) I + 2G dev(eps), K = -J dp/dJ (SPEC §3.1) not below
+  // K0, on the free components' increments (a predictor: Newton corrects it).
   const double J = Fbase_n.determinant();
   const double K = std::max(-J * model_.eos().dPressure_dJ(J), model_.eos().K0());
   const double G = model_.spec().G;
