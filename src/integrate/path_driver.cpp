@@ -59,7 +59,7 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
     if (seg.kind == SegmentKind::Shock) {
       // SPEC §3.6: one row, the jump's end state (two when it splits into an elastic precursor and a
       // plastic wave: the precursor's row first); rows inside the rise time are not output.
-      const ShockResult sr = shockJump(model, plan, rot, state, up, advancer.rise(c, state), opt.precursors.get());
+      const ShockResult sr = shockJump(model, plan, rot, state, up, advancer.rise(c, state), opt.precursors.get(), opt.rtol);
       if (!sr.ok) {
         res.ok = false;
         res.failure = segmentLabel(path, k) + ": " + sr.message + advancer.shockAdvice(sr.message);
@@ -87,7 +87,7 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
           RunResult scratch;
           OutputSchedule noRows(path);
           const SegmentContext cm{m, path, tight, rot, k, p, tSegStart, tSegEnd, noRows, scratch, nullptr};
-          return shockJump(m, p, rot, ahead, upAhead, advancer.rise(cm, ahead), nullptr);
+          return shockJump(m, p, rot, ahead, upAhead, advancer.rise(cm, ahead), nullptr, opt.rtol);  // the run's split
         };
         try {
           const ShockSensitivity ss = shockSensitivity(sens->params, sr, state, up, sens->state, sens->up, solve);

@@ -369,7 +369,7 @@ AlgebraicJump algebraicJump(const MGEOSModel& model, ShockTarget by, double valu
 }
 
 ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& rot, const PointState& s0, double up0,
-                                  double t0, double t1, const RiseRunner& rise) {
+                                  double t0, double t1, const RiseRunner& rise, double yieldTol) {
   ElasticPrecursor h;
   if (!(model.spec().G > 0.0) || isElasticOnly(model.hardening())) return h;
   const double rho0 = model.eos().rho0;
@@ -403,6 +403,7 @@ ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& 
     const ShockResult r = singleJump(model, Target{ShockTarget::Eta, 1.0 - Jel}, rot, s0, up0, t0, t1, rise);
     if (!r.ok) return h;
     if (r.state.alpha <= s0.alpha) {
+      if (vonMises(r.state.s - s0.s) <= yieldTol * vonMises(r.state.s)) return h;  // at yield to the tolerance
       h.ok = true;
       h.state = r.state;
       h.J = Jel;
@@ -418,7 +419,7 @@ ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& 
 }
 
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rot, const PointState& s0,
-                      double up0, const RiseRunner& rise, PrecursorCache* cache) {
+                      double up0, const RiseRunner& rise, PrecursorCache* cache, double yieldTol) {
   const Segment& seg = plan.segment();
   const Target target{seg.shockBy, seg.shockValue};
   const double t0 = plan.tStart(), t1 = plan.tEnd();
@@ -426,7 +427,7 @@ ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const Ri
   if (seg.shockSingle) return single();
   std::optional<ElasticPrecursor> known = cache ? cache->find(s0, up0, t0, t1, rot.rate != 0.0) : std::nullopt;
   if (!known) {
-    known = elasticPrecursor(model, rot, s0, up0, t0, t1, rise);
+    known = elasticPrecursor(model, rot, s0, up0, t0, t1, rise, yieldTol);
     if (cache) cache->store(s0, up0, t0, t1, *known);
   }
   const ElasticPrecursor& H = *known;

@@ -356,6 +356,19 @@ TEST(SundialsStressControl, ExplicitMethodsHoldASmallControlledStressToItsOwnTol
   }
 }
 
+TEST(ShockPrecursor, NoneFromAStateAtYieldToTheTolerance) {
+  // Physics-fuzz case 022: a second shock from the first one's plastic end state.  arkode-erk at rtol 5e-4
+  // left that state 1.6e-3 MPa (in sigma_L) inside the yield surface and split off a precursor of that size,
+  // an extra row 1e-15 s after the first shock.  Expected: the rows of cvode-bdf at rtol 1e-12 (one wave),
+  // at the same times.
+  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
+                                          "/tests/physics_fuzz/cases/022_arkode_erk_double_shock_extra_row.path");
+  const auto ref = runScene(scene, "cvode-bdf", 1e-12, 1e-15).rows;
+  const auto rows = runScene(scene, "arkode-erk", 5.02354e-4, -1.0).rows;
+  ASSERT_EQ(rows.size(), ref.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_NEAR(rows[i].state.t, ref[i].state.t, 1e-12 * ref.back().state.t) << i;
+}
+
 TEST(SundialsAgreement, RichardsonExtrapolatedIncrementalMatchesErrorControlled) {
   // The seed Johnson-Cook scene.  `incremental` converges at first order (test_incremental_order.cpp),
   // so x_inf = (4 x(40000) - x(10000))/3 removes the O(h) term.  Measured |x(cvode-bdf, rtol 1e-10) /

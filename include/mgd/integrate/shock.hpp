@@ -56,7 +56,9 @@ using RiseRunner = std::function<bool(const PointState& ahead, double t0, double
 
 /// The state of the jump from `ahead` to the Hugoniot elastic limit (the last elastic state), and
 /// the precursor's speeds; ok = false when there is no elastic range (no strength, elastic-only
-/// material, or the state ahead already at yield in compression).
+/// material, or the state ahead already at yield in compression: its deviator within yieldTol of the
+/// precursor's, |s_HEL - s_ahead| <= yieldTol seq_HEL, the run's rtol: a shocked state integrated at rtol
+/// sits that close inside the surface, physics-fuzz open/022).
 struct ElasticPrecursor {
   bool ok = false;
   PointState state;
@@ -65,7 +67,7 @@ struct ElasticPrecursor {
   double Us = 0.0, up = 0.0;  ///< lab-frame speed and particle velocity behind it
 };
 ElasticPrecursor elasticPrecursor(const MGEOSModel& model, const RigidRotation& rotation, const PointState& ahead,
-                                  double upAhead, double t0, double t1, const RiseRunner& rise);
+                                  double upAhead, double t0, double t1, const RiseRunner& rise, double yieldTol = 0.0);
 
 /// Precursors already computed, for runs of one material with one integrator (the hugoniot command
 /// shares one between its points: every shock from rest has the same precursor).  An entry is used
@@ -107,9 +109,11 @@ AlgebraicJump algebraicJump(const MGEOSModel& model, ShockTarget by, double valu
                             const PointState& ahead, double upAhead, double J1);
 
 /// The shock segment of `plan` from `ahead` (at particle velocity upAhead): one jump, or an elastic
-/// precursor and a plastic shock (above).  `cache` (may be null): RunOptions::precursors.
+/// precursor and a plastic shock (above).  `cache` (may be null): RunOptions::precursors; yieldTol:
+/// elasticPrecursor's.
 ShockResult shockJump(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation,
-                      const PointState& ahead, double upAhead, const RiseRunner& rise, PrecursorCache* cache = nullptr);
+                      const PointState& ahead, double upAhead, const RiseRunner& rise, PrecursorCache* cache = nullptr,
+                      double yieldTol = 0.0);
 
 /// The rise integrated with `subSteps` incremental steps (per wave).
 RiseRunner incrementalRise(const MGEOSModel& model, const RigidRotation& rotation, long subSteps,
