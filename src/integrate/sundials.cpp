@@ -386,15 +386,17 @@ class OdeSolver {
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
   /// Per-component tolerances (errorWeights) where one rtol misjudges a component, else the uniform ones:
   /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
-  /// * under stress control, the methods that do not damp the control's relaxation (dampsControl): the
-  ///   free F components to the strain that moves the controlled stresses by their own tolerance
-  ///   (OdeSystem::controlledStrainTolerance), an absolute one.  The controlled stresses follow their
-  ///   targets through a relaxation of time tau (freeRates: sigma_c' = target' + (target - sigma_c) / tau);
-  ///   BDF and the DIRK damp that fast mode within a step, whatever the free components' error.  An
-  ///   explicit Runge-Kutta method (and Adams-Moulton above order 2) has a bounded stability region: it
+  /// * arkode-erk under stress control: the free F components to the strain that moves the controlled
+  ///   stresses by their own tolerance (OdeSystem::controlledStrainTolerance), an absolute one.  The
+  ///   controlled stresses follow their targets through a relaxation of time tau (freeRates: sigma_c' =
+  ///   target' + (target - sigma_c) / tau); BDF and the DIRK damp that fast mode within a step, whatever
+  ///   the free components' error.  The explicit Runge-Kutta method has a bounded stability region: it
   ///   steps at its stability limit, about 2 tau, where the mode is not damped, and the controlled
-  ///   stresses carry the free components' error times the modulus, K0 rtol |F| with |F| ~ 1 (physics-fuzz
-  ///   cases 017, 018: a controlled normal stress of 0.15 MPa after shear, K0 = 5.3e5 MPa).
+  ///   stresses carry the free components' error times the modulus, K0 (rtol |F| + atol) with |F| ~ 1
+  ///   (physics-fuzz cases 017, 018: a controlled normal stress of 0.15 MPa after shear, K0 = 5.3e5 MPa).
+  ///   cvode-adams (Adams-Moulton, bounded above order 2) has the same mode, but there the tolerance at
+  ///   F's round-off made the state the next segment starts from worse (physics fuzz --seed 1 --case 42:
+  ///   1.35e-8 -> 2.7e-8 at rtol 1.4e-10, limit 1.38e-8), and it is left as it was.
   void setComponentTolerances(Problem& pb, double t0, double rtol, double atol) {
     const double* a = N_VGetArrayPointer(abstol_);
     pb.rtolOf.assign(static_cast<std::size_t>(n_), rtol);
@@ -404,7 +406,7 @@ class OdeSolver {
       if (method_ == OdeMethod::CvodeBdf && pb.active[i] == OdeSystem::kU) {
         pb.rtolOf[i] = std::max(kEnergyRtolFactor * rtol, std::min(rtol, kTightestRtol));
         perComponent = true;
-      } else if (!dampsControl() && pb.active[i] >= OdeSystem::kFree) {
+      } else if (method_ == OdeMethod::ArkodeErk && pb.active[i] >= OdeSystem::kFree) {
         pb.rtolOf[i] = 0.0;
         // Not below F's round-off (F ~ 1): a stress-free start with zero targets leaves atol's floor alone.
         pb.atolOf[i] = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
@@ -416,8 +418,6 @@ class OdeSolver {
     else if (method_ == OdeMethod::ArkodeErk) ERKStepWFtolerances(mem_, errorWeights);
     else ARKStepWFtolerances(mem_, errorWeights);
   }
-  /// Whether the method damps a fast decaying mode within a step (L-stable: BDF, the DIRK).
-  bool dampsControl() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::ArkodeDirk; }
   /// No rescaling of the Newton correction by the gamma ratio when the matrix is reused: with an
   /// implicit part that vanishes (elastic IMEX stages) the rescaled first iterate was accepted as
   /// converged, 6 % off (found by tests/verification/test_sundials.cpp).

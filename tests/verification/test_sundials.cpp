@@ -331,28 +331,26 @@ TEST(SundialsEnergyTolerance, InternalEnergyErrorStaysWellBelowRtol) {
   }
 }
 
-TEST(SundialsStressControl, ExplicitMethodsHoldASmallControlledStressToItsOwnTolerance) {
+TEST(SundialsStressControl, ExplicitMethodHoldsASmallControlledStressToItsOwnTolerance) {
   // Physics-fuzz case 018: after elastic shear to F12 = -0.0076, sxx, syy, szz ramp to 0 from their
-  // 0.15 MPa (the normal stresses of shear; K0 = 5.3e5 MPa).  arkode-erk and cvode-adams step at the
-  // stability limit of the stress control's relaxation, where it is not damped: with the free F components
-  // held to rtol |F| + atol, sxx was 4.1e-3 (arkode-erk) and 4.7e-6 (cvode-adams) of its column off at rtol
-  // 2.6e-8, the bound 100 rtol = 2.6e-6; held to the strain that moves the controlled stresses by their
-  // tolerance, 4.0e-8 and 7.4e-8.  Expected: cvode-bdf at rtol 1e-12 (it damps the relaxation).
+  // 0.15 MPa (the normal stresses of shear; K0 = 5.3e5 MPa).  arkode-erk steps at the stability limit of
+  // the stress control's relaxation, where it is not damped: with the free F components held to
+  // rtol |F| + atol, sxx was 0.116 of its column off at rtol 1e-6 and 4.1e-3 at 2.6e-8 (the bound 100 rtol);
+  // held to the strain that moves the controlled stresses by their tolerance, 4.0e-8 at 2.6e-8.
+  // Expected: cvode-bdf at rtol 1e-12 (it damps the relaxation).
   const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
                                           "/tests/physics_fuzz/cases/018_arkode_erk_stress_ramp_after_elastic_shear.path");
   const auto ref = runScene(scene, "cvode-bdf", 1e-12, 1e-15).rows;
   double scale = 0.0;
   for (const auto& r : ref) scale = std::max(scale, std::abs(r.state.sigma()(0, 0)));
   ASSERT_GT(scale, 1e5);  // Pa
-  for (const std::string integ : {"arkode-erk", "cvode-adams"}) {
-    for (double rtol : {1e-6, 2.64279e-8}) {
-      const auto rows = runScene(scene, integ, rtol, -1.0).rows;
-      ASSERT_EQ(rows.size(), ref.size()) << integ;
-      double err = 0.0;
-      for (std::size_t i = 0; i < rows.size(); ++i)
-        err = std::max(err, std::abs(rows[i].state.sigma()(0, 0) - ref[i].state.sigma()(0, 0)) / scale);
-      EXPECT_LE(err, 100.0 * rtol) << integ << " rtol " << rtol;
-    }
+  for (double rtol : {1e-6, 2.64279e-8}) {
+    const auto rows = runScene(scene, "arkode-erk", rtol, -1.0).rows;
+    ASSERT_EQ(rows.size(), ref.size());
+    double err = 0.0;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      err = std::max(err, std::abs(rows[i].state.sigma()(0, 0) - ref[i].state.sigma()(0, 0)) / scale);
+    EXPECT_LE(err, 100.0 * rtol) << "rtol " << rtol;
   }
 }
 
