@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/ode_system.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/run/provenance.hpp"
 #include "mgd/material/mgeos.hpp"
@@ -34,6 +35,11 @@ constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt:
 constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
 constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
 constexpr double kShockTargetRel = 1e-7;  ///< of a shock's target (the jump solver accepts 1e-8)
+constexpr double kColumnsRel = 1e-7;        ///< p and seq against the stress columns, of the stress scale
+/// A row-to-row decrease of alpha or phi allowed to an error-controlled run, in rtol of the column's
+/// maximum: its rows come from the integrator's interpolant, within its tolerance of the solution (151
+/// runs of a review at rtol 1e-3 ... 1e-12: at most 0.55 rtol, at 1e-3; none at 1e-6 or tighter).
+constexpr double kMonotonePerRtol = 2.0;
 constexpr double kErrorPerRtol = 100.0;    ///< an error-controlled run is within this many rtol (issue 11 item 1)
 
 const std::array<const char*, 9> kFNames = {"F11", "F12", "F13", "F21", "F22", "F23", "F31", "F32", "F33"};
@@ -314,6 +320,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   d.hasS = true;
   for (std::size_t j = 0; j < 6; ++j) d.hasS = column(kSNames[j], kMPa, d.s[j]) && d.hasS;
   d.hasP = column("p_MPa", kMPa, d.p);
+  const bool pInFile = d.hasP;
   if (!d.hasP && d.hasS) {
     d.p.resize(d.n);
     for (std::size_t i = 0; i < d.n; ++i) d.p[i] = -(d.s[0][i] + d.s[1][i] + d.s[2][i]) / 3.0;
@@ -321,6 +328,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     res.notes.push_back("p_MPa not in the file: -tr(sigma)/3");
   }
   d.hasSeq = column("seq_MPa", kMPa, d.seq);
+  const bool seqInFile = d.hasSeq;
   if (!d.hasSeq && d.hasS) {
     d.seq.resize(d.n);
     for (std::size_t i = 0; i < d.n; ++i) d.seq[i] = vonMises(dev(d.sigma(i)));
@@ -363,8 +371,8 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     for (std::size_t i = 0; i < d.n; ++i) d.seg[i] = tl.segmentAt(d.t[i]);
     res.notes.push_back("no segment column: rows assigned to segments by time");
   }
-  if (std::abs(d.t.back() - path.duration()) > 1e-6 * path.duration())
-    res.notes.push_back("the file ends at t = " + fmt(d.t.back(), "%.6g") + " s, the path at " +
+  if (d.t.back() > path.duration() * (1.0 + 1e-6))
+    res.notes.push_back("the file ends at t = " + fmt(d.t.back(), "%.6g") + " s, after the path's end at " +
                         fmt(path.duration(), "%.6g") + " s");
 
   const bool lagged = opt.laggedPressure.value_or(integrator == "incremental");
@@ -384,6 +392,67 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       for (std::size_t j = 0; j < 6; ++j) stressScale = std::max(stressScale, std::abs(d.s[j][i]));
   if (d.hasP)
     for (double v : d.p) stressScale = std::max(stressScale, std::abs(v));
+  // What an error-controlled run promises at its rtol (issue 11 item 1): every column within 100 rtol of
+  // its scale.  The energy, yield and monotonicity checks allow that on top of their own tolerances, as the
+  // stress targets do (0 when the rtol is not known: incremental, another code's file).
+  // The file's p and seq agree with its stress columns: p = -tr(sigma)/3, seq = von Mises of the deviator
+  // (a review: syy = szz = -1e5 MPa on one row of uniaxial strain, against -8100, passed every check: the
+  // lateral stresses enter no other check where D_yy = D_zz = 0).  1e-7 of the stress scale leaves room for a
+  // file printed to 8 digits.
+  if (d.hasS && (pInFile || seqInFile)) {
+    Worst w;
+    for (std::size_t i = 0; i < d.n; ++i) {
+      const Mat3 sig = d.sigma(i);
+      double r = 0.0;
+      if (pInFile) r = std::max(r, std::abs(d.p[i] + sig.trace() / 3.0));
+      if (seqInFile) r = std::max(r, std::abs(d.seq[i] - vonMises(dev(sig))));
+      if (std::isfinite(r)) w.add(r / kMPa, ts * kColumnsRel * stressScale / kMPa, i, d.t[i]);
+    }
+    res.checks.push_back(finish("stress-columns", "MPa", w,
+                                std::string(pInFile ? "|p + tr(sigma)/3|" : "") + (pInFile && seqInFile ? ", " : "") +
+                                    (seqInFile ? "|seq - von Mises(sigma')|" : "") + " from the stress columns"));
+  } else {
+    res.checks.push_back(skipped("stress-columns", d.hasS ? "p and seq are computed from the stress columns"
+                                                          : "needs the six stress columns"));
+  }
+  const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
+  const std::string promiseNote =
+      promised > 0.0 ? "; + 100 rtol of the scale, the run's rtol " + fmt(*opt.runRtol) + " (provenance)" : "";
+
+  // ------------------------------------------------------------------ 0. the rows themselves
+  // Every cell the checks read is a finite number: an empty, NaN or infinite cell would silently drop its
+  // row from the checks below (a review: seq_MPa = nan, T_K = nan or alpha = inf passed every check).
+  {
+    Worst w;
+    std::string first;
+    std::size_t bad = 0;
+    auto scan = [&](bool has, const std::vector<double>& v, const std::string& name) {
+      if (!has) return;
+      for (std::size_t i = 0; i < d.n; ++i)
+        if (!std::isfinite(v[i]) && bad++ == 0) first = name + " = " + fmt(v[i]) + " at row " + std::to_string(i + 1);
+    };
+    for (std::size_t c = 0; c < 9 && d.hasF; ++c) scan(true, d.F[c], kFNames[c]);
+    for (std::size_t j = 0; j < 6 && d.hasS; ++j) scan(true, d.s[j], kSNames[j]);
+    scan(d.hasJ, d.J, "J");
+    scan(d.hasP, d.p, "p_MPa");
+    scan(d.hasSeq, d.seq, "seq_MPa");
+    scan(d.hasU, d.U, "U_J_kg");
+    scan(d.hasT, d.T, "T_K");
+    scan(d.hasAlpha, d.alpha, "alpha");
+    scan(d.hasPhi, d.phi, "phi_J_kg");
+    scan(d.hasQ, d.q, "q_J_kg");
+    w.add(static_cast<double>(bad), 0.0, 0, d.t.front());
+    res.checks.push_back(finish("finite", "", w,
+                                bad ? std::to_string(bad) + " empty or non-finite cell(s), the first " + first
+                                    : "every cell of the columns read is a finite number"));
+  }
+  // The rows reach the path's end: a truncated file (a failed run's partial one) is not a result.
+  {
+    Worst w;
+    w.add(std::max(0.0, path.duration() - d.t.back()), tl.tol, d.n - 1, d.t.back());
+    res.checks.push_back(finish("path-end", "s", w, "the last row's time against the path's duration, " +
+                                                        fmt(path.duration(), "%.6g") + " s"));
+  }
 
   // ------------------------------------------------------------------ 1. EOS
   if (!d.hasP || !d.hasJ || !d.hasU) {
@@ -499,6 +568,31 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       run.push_back(i);
     }
     flush();
+    // Flow starting or stopping inside an interval (yield onset, unloading, re-yield) puts a kink in the
+    // deviatoric stress power f = J s:D / rho0 that no pair of rows resolves (a review's case: seed copper
+    // at 1e6 /s with yield 7 % into a 14 ns first interval, 63 J/kg off against a Richardson estimate of
+    // 30, at every rtol).  f is monotone across such a kink (it rises to the surface and then hardens, or
+    // falls from it), so the trapezoid's error on the deviatoric part is at most half the interval times
+    // f's change, h |f1 - f0| / 2 = |dev(tau1 - tau0) : dE| / (2 rho0).  Flow is "alpha growing" between rows:
+    // it started in the first interval where alpha grows, and stopped in the last.
+    if (d.hasAlpha) {
+      double amax = 0.0;
+      for (double a : d.alpha) amax = std::isnan(a) ? amax : std::max(amax, std::abs(a));
+      auto grows = [&](std::size_t i) { return d.alpha[i + 1] - d.alpha[i] > kMonotoneRel * amax; };
+      auto kinkBound = [&](std::size_t i) {
+        const Mat3 Fmid = 0.5 * (d.Fm(i) + d.Fm(i + 1));
+        const Mat3 dE = sym((d.Fm(i + 1) - d.Fm(i)) * Fmid.inverse());
+        const double b = std::abs(ddot(dev(Mat3(tau(i + 1) - tau(i))), dE)) / (2.0 * rho0);
+        return std::isfinite(b) ? b : 0.0;
+      };
+      for (std::size_t i = 0; i < m; ++i) {
+        if (gap[i] != Gap::Smooth && gap[i] != Gap::Boundary) continue;
+        const bool prev = i > 0 && carries(i - 1) && gap[i - 1] != Gap::Shock ? grows(i - 1) : false;
+        if (grows(i) == prev) continue;
+        if (grows(i)) est[i] += kinkBound(i);                                   // flow started in interval i
+        else if (i > 0 && counted[i - 1]) est[i - 1] += kinkBound(i - 1);        // it stopped in interval i - 1
+      }
+    }
     if (lagged)
       for (std::size_t i = 0; i < m; ++i)
         if (counted[i] && gap[i] != Gap::Shock) est[i] += eos.gamma0 * std::abs(d.U[i + 1] - d.U[i]) * std::abs(d.J[i + 1] - d.J[i]);
@@ -512,13 +606,13 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       if (!counted[i]) continue;
       r += delta[i];
       e += est[i];
-      w.add(std::abs(r), ts * (e + kEnergyFloorRel * escale), i + 1, d.t[i + 1]);
+      w.add(std::abs(r), ts * (e + (kEnergyFloorRel + promised) * escale), i + 1, d.t[i + 1]);
     }
     std::string note = "U - U0 - W - q, trapezoid over the rows; tolerance: Richardson estimate of the trapezoid error";
     if (shocks) note += "; " + std::to_string(shocks) + " shock interval(s) by Rankine-Hugoniot";
     if (boundaries) note += "; " + std::to_string(boundaries) + " segment boundary(ies) between rows";
     if (skippedGaps) note += "; " + std::to_string(skippedGaps) + " interval(s) skipped (Reset or an unresolved jump)";
-    res.checks.push_back(finish("energy", "J/kg", w, note));
+    res.checks.push_back(finish("energy", "J/kg", w, note + promiseNote));
   }
 
   // ------------------------------------------------------------------ Rankine-Hugoniot mass, momentum
@@ -544,7 +638,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
 
   // ------------------------------------------------------------------ 3. yield
   const HardeningLaw& law = model.hardening();
-  const bool kirchhoffYield = mat.type == MaterialType::MGEOS && mat.nairnCompat.kirchhoff;
+  const bool kirchhoffYield = yieldsOnKirchhoff(model.elasticity());
   if (isElasticOnly(law)) {
     res.checks.push_back(skipped("yield-bound", "no hardening law: elastic"));
     res.checks.push_back(skipped("yield-flow", "no hardening law: elastic"));
@@ -591,6 +685,14 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     };
     Worst bound, flow;
     std::size_t flowing = 0;
+    // Melt (a law with the capability): the error-controlled integrators drop the deviator once the thermal
+    // factor falls to kMeltTheta (ode_system.hpp), so near the band a row may lie that far, Theta sigma_y0,
+    // off a surface that verify evaluates without it.  Rows hotter than twice the band's factor get it, and
+    // so do the rows next to a row in the band: the interval between holds the melt, a kink in the plastic
+    // rate, and the rate estimated from it is off (the run at rtol 1e-12 of a review's path: seq 8.9e-5 MPa
+    // above sigma_y at the mean rates, 1e-3 of sigma_y, one row before the band).
+    const std::optional<double> Tnear = meltOnset(law, 2.0 * kMeltTheta), Tband = meltOnset(law, kMeltTheta);
+    std::size_t nearMelt = 0;
     for (std::size_t i = 0; i < d.n; ++i) {
       const double seq = d.seq[i] * (kirchhoffYield ? d.J[i] : 1.0);
       FlowArgs fa{d.alpha[i], 0.0, d.hasT ? d.T[i] : path.T0, d.p[i], d.J[i]};
@@ -628,7 +730,15 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         here.alphaRate = rate[bi];
         spread += std::abs(flowStress(law, prev) - flowStress(law, here));
       }
-      const double floor = kYieldFloorRel * stressScale;
+      double floor = (kYieldFloorRel + promised) * stressScale;
+      const bool bandNext = Tband && d.hasT && ((i + 1 < d.n && d.T[i + 1] >= *Tband) || (i > 0 && d.T[i - 1] >= *Tband));
+      if (Tnear && Tband && d.hasT && (d.T[i] >= *Tnear || bandNext)) {
+        FlowArgs band = fa;
+        band.T = *Tband;
+        band.alphaRate = rates.empty() ? 0.0 : *std::max_element(rates.begin(), rates.end());
+        floor += flowStress(law, band);
+        ++nearMelt;
+      }
       bound.add(std::max(0.0, seq - syMax) / kMPa, ts * (kYieldRel * syMax + spread + floor) / kMPa, i, d.t[i]);
       // On the surface: alpha grows in the two intervals on each side at rates within a factor of
       // kSteadyRatio (flow neither starts nor stops near the row).
@@ -643,15 +753,19 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       flow.add(std::abs(seq - syc) / kMPa, ts * (kYieldRel * syc + spread + floor) / kMPa, i, d.t[i]);
     }
     const std::string measure = kirchhoffYield ? "J seq (nairnCompat: Kirchhoff)" : "seq";
+    const std::string meltNote =
+        nearMelt ? "; " + std::to_string(nearMelt) + " row(s) near melt allowed the melt band's Theta sigma_y0" : "";
     res.checks.push_back(finish("yield-bound", "MPa", bound,
-                                measure + " <= sigma_y(alpha, rate, T, p, J), rate = the larger of the rates to the neighbouring rows"));
+                                measure + " <= sigma_y(alpha, rate, T, p, J), rate = the larger of the rates to the neighbouring rows" +
+                                    promiseNote + meltNote));
     res.checks.push_back(finish("yield-flow", "MPa", flow,
                                 flowing ? "|" + measure + " - sigma_y| where alpha grows steadily on both sides (central rate; "
-                                              "tolerance includes sigma_y's spread over the one-sided rates)"
-                                        : "no row where alpha grows steadily on both sides"));
+                                              "tolerance includes sigma_y's spread over the one-sided rates)" + promiseNote + meltNote
+                                        : std::string("no row where alpha grows steadily on both sides")));
   }
 
   // ------------------------------------------------------------------ 4. monotone alpha and phi
+  const double monotonePromise = opt.runRtol ? kMonotonePerRtol * *opt.runRtol : 0.0;
   auto monotone = [&](const std::string& name, bool has, const std::vector<double>& v, const std::string& col) {
     if (!has) {
       res.checks.push_back(skipped(name, "no " + col + " column"));
@@ -667,9 +781,10 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         continue;
       }
       if (std::isnan(v[i]) || std::isnan(v[i + 1])) continue;
-      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max(kMonotoneRel * vmax, 1e-300), i + 1, d.t[i + 1]);
+      w.add(std::max(0.0, v[i] - v[i + 1]), ts * std::max((kMonotoneRel + monotonePromise) * vmax, 1e-300), i + 1, d.t[i + 1]);
     }
     std::string note = "largest decrease between rows";
+    if (monotonePromise > 0.0) note += "; + 2 rtol of the maximum, the run's rtol " + fmt(*opt.runRtol) + " (provenance)";
     if (resets) note += " (" + std::to_string(resets) + " interval(s) across a Reset skipped)";
     res.checks.push_back(finish(name, "", w, note));
   };
@@ -690,7 +805,6 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       Worst w;
       std::string note = "|sigma - target| of each stress-controlled component, MPa";
       // A run at rtol r is within 100 r of each column's scale (issue 11 item 1), its targets included.
-      const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
       const double tolMPa = std::max(kTargetRel, promised) * stressScale / kMPa;
       if (promised > kTargetRel) note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale";
       for (std::size_t k = 0; k < path.segments.size(); ++k) {

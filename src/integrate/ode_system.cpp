@@ -24,10 +24,12 @@ constexpr double kStressTargetFloor = 1e-7;
 constexpr double kControlRelaxation = 1e-2;
 /// Newton iterations of the stress-control solve (freeRates).
 constexpr int kControlIterations = 4;
-/// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
-/// Theta = 1 - T*^m falls to this value: the viscoplastic flow is infinitely stiff as Theta -> 0 and
-/// the deviator left (Theta sigma_y0, < 1 MPa for copper) is dropped.  `incremental` melts at T* = 1.
-constexpr double kMeltTheta = 1e-3;
+/// freeRates' solve: sigma'_controlled is affine in the free F rates within a plastic regime, so the first
+/// Jacobian (unit steps) is exact on its piece and one step meets the targets there; the map is kinked
+/// where the consistency rate changes sign (loading <-> unloading), so up to kControlIterations steps,
+/// each linearisation exact on its piece.  No line search: a step that stays short of the targets is
+/// left to the integrator's error control.
+constexpr ConstraintSolveSettings kRateSolve{.maxIterations = kControlIterations, .testStart = false, .lineSearch = false};
 /// The compression-limit event fires at this fraction of eta_max.
 constexpr double kEtaLimitFraction = 1.0 - 1e-6;
 /// The integrator's error on the alpha state (alpha or xi) over one step, as a multiple of its absolute
@@ -51,10 +53,6 @@ void toVoigt(const Mat3& m, double* v) {
   v[3] = m(1, 2);
   v[4] = m(0, 2);
   v[5] = m(0, 1);
-}
-double voigtOf(const Mat3& s, int j) {
-  const int f = kStressComponentF[static_cast<std::size_t>(j)];
-  return s(f / 3, f % 3);
 }
 
 template <class Law>
@@ -81,7 +79,8 @@ std::string_view plasticModeName(PlasticMode m) {
 }
 
 OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
-    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), etaMax_(model.eos().etaMax()) {
+    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), constraints_(plan, rotation),
+      etaMax_(model.eos().etaMax()) {
   const HardeningLaw& law = model.hardening();
   xiN_ = std::visit([](const auto& l) { return lawXiExponent(l); }, law);
   rateDependent_ = isRateDependent(law);
@@ -160,9 +159,13 @@ Mat3 OdeSystem::deviatorOf(const double* y, const Kinematics& k) const {
 }
 
 OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eigen::VectorXd& v) const {
+  const auto& freeF = plan_.freeComponents();
+  // Without stress control the motion is prescribed, a function of t alone: the Newton iterations of a step,
+  // the difference-quotient Jacobian's columns and the guards and checks at its end share one t.
+  const bool prescribed = freeF.empty();
+  if (prescribed && prescribedAt_.valid && prescribedAt_.t == t) return prescribedAt_.k;
   Mat3 Fb = plan_.Fprescribed(t);
   Mat3 Fbd = plan_.FdotPrescribed(t);
-  const auto& freeF = plan_.freeComponents();
   for (std::size_t j = 0; j < freeF.size(); ++j) {
     Fb(freeF[j] / 3, freeF[j] % 3) = y[kFree + static_cast<int>(j)];
     Fbd(freeF[j] / 3, freeF[j] % 3) = v[static_cast<Eigen::Index>(j)];
@@ -181,6 +184,7 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
   k.W = skew(L);
   k.J = k.F.determinant();
   k.Jdot = k.J * k.D.trace();
+  if (prescribed) prescribedAt_ = {true, t, k};
   return k;
 }
 
@@ -292,7 +296,7 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   const HardeningLaw& law = model_.hardening();
   const double U = y[kU], T = y[kT];
   const double p = eos.pressure(k.J, U);
-  const FlowArgs fa{alphaOf(y), 0.0, T, p, k.J};
+  const FlowArgs fa{0.0, 0.0, T, p, k.J};  // for the shear ratio G(p, T, J)/G0 only: alpha does not enter it
   const double shear = shearRatio(law, fa);
   const double G = m.G * shear;
   const Mat3 Dd = dev(k.D);
@@ -317,9 +321,10 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   const double Tthermoelastic = -gamma0 * T * k.Jdot;
   // The heat balance per unit time (thermal.hpp heatBalance, shared with incremental); the Rayleigh line of
   // a shock prescribes the heat.
-  const ThermalMode mode = hasRayleigh_ ? ThermalMode::PrescribedHeating : plan_.effectiveThermalMode();
+  const RayleighLine* line = constraints_.rayleigh();
+  const ThermalMode mode = line ? ThermalMode::PrescribedHeating : plan_.effectiveThermalMode();
   double heat = 0.0, Tprescribed = 0.0;
-  if (hasRayleigh_) heat = rayleigh_.sigma(k.J) * (-k.Jdot) / rho0 - work;
+  if (line) heat = line->heatRate(k.J, k.Jdot, rho0, work);
   else if (mode == ThermalMode::PrescribedHeating) heat = plan_.heatRate();
   else if (mode == ThermalMode::PrescribedTemperature) Tprescribed = plan_.temperatureRate(t);
   const HeatBalance balance = heatBalance(mode, Cv, 0.0, Tthermoelastic, phidot, heat, Tprescribed);
@@ -338,23 +343,33 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   });
   // sigma' in the path frame, for mixed control (freeRates only): d/dt (R^T sigma R).
   if (!mixedControl()) return;
-  const Mat3 sigdot = r.sdot - r.pdot * Mat3::Identity();
-  if (rot_.rate == 0.0) {
-    r.sigmaDotBase = sigdot;
-    return;
-  }
-  const Mat3 sig = s - p * Mat3::Identity();
-  const Mat3 R = rot_.R(t), Rd = rot_.Rdot(t);
-  r.sigmaDotBase = Rd.transpose() * sig * R + R.transpose() * sigdot * R + R.transpose() * sig * Rd;
+  r.sigmaDotBase = constraints_.pathFrameRate(s - p * Mat3::Identity(), r.sdot - r.pdot * Mat3::Identity(), t);
 }
 
+namespace {
+/// freeRates' problem as solveConstraints sees it: x the free F rates, g(x) the controlled components of
+/// sigma' in the path frame at (t, y).
+template <class Rates>
+struct RateControl {
+  Rates controlledRates;  ///< (w, g): g = sigma'_controlled at free F rates w
+  double bound;
+  bool evaluate(const Eigen::VectorXd& w, Eigen::VectorXd& g) {
+    controlledRates(w, g);
+    return true;
+  }
+  void accept() {}
+  double tolerance() const { return bound; }
+  double fdStep(int iteration, const Eigen::VectorXd& v, std::size_t /*j*/) const {
+    return iteration == 0 ? 1.0 : 1e-6 * std::max(v.lpNorm<Eigen::Infinity>(), 1.0);
+  }
+};
+}  // namespace
+
 Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y, bool& ok) const {
-  // sigma'_controlled is affine in the free F rates v: build it from m + 1 evaluations and solve.
-  const std::size_t m = plan_.freeComponents().size();
+  const std::size_t m = constraints_.size();
   Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
   ok = true;
   if (m == 0) return v;
-  const auto& sIdx = plan_.controlledStress();
   const Kinematics k0 = kinematics(t, y, v);
   if (!(k0.J > 0.0)) {
     ok = false;
@@ -362,46 +377,22 @@ Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y
   }
   Rates r;
   rates(mode, t, y, k0, r);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(m)), target(static_cast<Eigen::Index>(m));
-  const Mat3 R = rot_.R(t);
-  const Mat3 sigBase = R.transpose() * (deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity()) * R;
-  const double d = plan_.tEnd() - plan_.tStart();
-  const double tau = std::max(kControlRelaxation * d, 1e-300);
-  for (std::size_t j = 0; j < m; ++j) {
-    b[static_cast<Eigen::Index>(j)] = voigtOf(r.sigmaDotBase, sIdx[j]);
-    const double rate = d > 0.0 ? (plan_.stressTarget(j, plan_.tEnd()) - plan_.stressTarget(j, plan_.tStart())) / d : 0.0;
-    target[static_cast<Eigen::Index>(j)] = rate + (plan_.stressTarget(j, t) - voigtOf(sigBase, sIdx[j])) / tau;
-  }
-  // The controlled stress rates at free F rates w.
-  auto controlled = [&](const Eigen::VectorXd& w, Eigen::VectorXd& out) {
+  // The targets of sigma'_controlled: the targets' own rates plus the drift from them relaxed over
+  // kControlRelaxation of the segment.
+  const Eigen::VectorXd b = constraints_.controlled(r.sigmaDotBase);
+  const Mat3 sigBase = constraints_.pathFrame(deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity(), t);
+  const double tau = std::max(kControlRelaxation * (plan_.tEnd() - plan_.tStart()), 1e-300);
+  const Eigen::VectorXd target = constraints_.targetRates() - constraints_.residual(sigBase, t) / tau;
+  auto controlledRates = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
     const Kinematics kw = kinematics(t, y, w);
     Rates rw;
     rates(mode, t, y, kw, rw);
-    for (std::size_t i = 0; i < m; ++i) out[static_cast<Eigen::Index>(i)] = voigtOf(rw.sigmaDotBase, sIdx[i]);
+    g = constraints_.controlled(rw.sigmaDotBase);
   };
-  // sigma'_controlled(v) is affine in v within a plastic regime but kinked where the consistency rate
-  // changes sign (loading <-> unloading): Newton on the piecewise-affine map, each linearisation
-  // exact on its piece, until the rates meet the targets.
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  Eigen::VectorXd f = b, fj(static_cast<Eigen::Index>(m));
-  const double tolerance = 1e-10 * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300;
-  for (int iter = 0; iter < kControlIterations; ++iter) {
-    const double h = iter == 0 ? 1.0 : 1e-6 * std::max(v.lpNorm<Eigen::Infinity>(), 1.0);
-    for (std::size_t j = 0; j < m; ++j) {
-      Eigen::VectorXd e = v;
-      e[static_cast<Eigen::Index>(j)] += h;
-      controlled(e, fj);
-      A.col(static_cast<Eigen::Index>(j)) = (fj - f) / h;
-    }
-    // Minimum-norm solution: with no shear stiffness (G = 0, melt) only the volume rate is determined
-    // (A has rank 1) and the free components share it equally, smoothly in time; a pivoting LU would
-    // put it all on one component, switching as round-off differences between them change sign.
-    v += A.completeOrthogonalDecomposition().solve(target - f);
-    if (!v.allFinite()) break;
-    controlled(v, f);
-    if ((f - target).lpNorm<Eigen::Infinity>() <= tolerance) break;
-  }
-  ok = v.allFinite();
+  RateControl<decltype(controlledRates)> control{controlledRates,
+                                                 1e-10 * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300};
+  const ConstraintSolveOutcome o = solveConstraints(control, v, b, target, kRateSolve);
+  ok = o.status != ConstraintSolveOutcome::Status::NonFiniteStep && v.allFinite();
   return v;
 }
 
@@ -480,31 +471,46 @@ OdeSystem::Kinematics OdeSystem::elasticPredictor(double t, const double* y) con
   return kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
 }
 
-double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k) const {
+double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics& k, ConsistencyAt* shared) const {
   const HardeningLaw& law = model_.hardening();
   auto seqMinusYield = [&](double rate) { return vonMises(deviatorOf(y, k)) - flowStress(law, flowArgs(y, k, rate)); };
-  double xiRate = 0.0;
+  // The static surface's guards: seq - sigma_y(0) -/+ surfaceTol sigma_y(0), sigma_y(0) evaluated once.
+  auto offStaticSurface = [&](double side) {
+    const double sy = flowStress(law, flowArgs(y, k, 0.0));
+    return (vonMises(deviatorOf(y, k)) - sy) + side * surfaceTol_ * sy;
+  };
+  ConsistencyAt own;
+  ConsistencyAt& ri = shared ? *shared : own;
+  auto riRate = [&] {
+    if (!ri.known) {
+      ri.rate = consistencyRate(PlasticMode::RateIndependent, t, y, k, ri.xiRate);
+      ri.known = true;
+    }
+    return ri.rate;
+  };
   switch (e) {
     case EventKind::CompressionLimit:
       return std::isfinite(etaMax_) ? kEtaLimitFraction * etaMax_ - (1.0 - k.J) : 1.0;
     case EventKind::ZeroTemperature: return y[kT];
     case EventKind::YieldOnset:
       // At seq = sigma_y (1 + surfaceTol): a state left on the surface by unloading does not re-fire.
-      return seqMinusYield(0.0) - surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+      return offStaticSurface(-1.0);
     case EventKind::Unloading: {
-      const double c = consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate);
-      return usesXiIn(PlasticMode::RateIndependent) ? xiRate : c;
+      const double c = riRate();
+      return usesXiIn(PlasticMode::RateIndependent) ? ri.xiRate : c;
     }
     case EventKind::FasterThanStatic:
-      return consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).low;
+      return riRate() - rateRange(law, flowArgs(y, k, 0.0)).low;
     case EventKind::StaticSurface:
       // At seq = sigma_y(0) (1 - surfaceTol), as YieldOnset's: a rate law whose overstress is within the
       // state's own noise (Johnson-Cook with Cjc 1e-8: C ln(edot/ep0) sigma_y = 6 Pa for copper) does not
       // cross back and forth at the restart point (CV_ILL_INPUT, "root found at and very near t").
-      return seqMinusYield(0.0) + surfaceTol_ * flowStress(law, flowArgs(y, k, 0.0));
+      return offStaticSurface(+1.0);
     case EventKind::CappedSurface: return seqMinusYield(std::numeric_limits<double>::infinity());
-    case EventKind::SlowerThanCap:
+    case EventKind::SlowerThanCap: {
+      double xiRate = 0.0;
       return consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
+    }
     case EventKind::Melt: return y[kT] - meltT_;
     case EventKind::Solidify: return meltT_ - y[kT];
   }
@@ -626,12 +632,25 @@ std::string OdeSystem::failureMessage(EventKind e) const {
   return o.str();
 }
 
-void OdeSystem::roots(double t, const double* y, double* g) const {
+const OdeSystem::Kinematics& OdeSystem::kinematicsAt(double t, const double* y) const {
+  StateKinematics& c = lastKinematics_;
+  const int n = size();
+  if (c.valid && c.t == t && c.mode == mode_ && std::equal(y, y + n, c.y.begin())) return c.k;
   bool ok = true;
   const Eigen::VectorXd v = freeRates(mode_, t, y, ok);
-  const Kinematics k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+  c.k = kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
+  c.valid = true;
+  c.t = t;
+  c.mode = mode_;
+  c.y.assign(y, y + n);  // reuses the buffer
+  return c.k;
+}
+
+void OdeSystem::roots(double t, const double* y, double* g) const {
+  const Kinematics k = kinematicsAt(t, y);
   const auto& ev = events();
-  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k);
+  ConsistencyAt shared;  // elastic unloading and the static range's end read the same rate
+  for (std::size_t i = 0; i < ev.size(); ++i) g[i] = guard(ev[i].kind, t, y, k, &shared);
 }
 
 void InvariantResiduals::merge(const InvariantResiduals& o) {
@@ -654,8 +673,7 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     if (amount > limit && !bad) bad = InvariantViolation{name, amount, limit};
   };
   bool ok = true;
-  const Eigen::VectorXd v1 = freeRates(mode_, t1, y1, ok);
-  const Kinematics k1 = kinematics(t1, y1, ok ? v1 : Eigen::VectorXd::Zero(v1.size()));
+  const Kinematics k1 = kinematicsAt(t1, y1);  // as the guards at the step's end had it
   const HardeningLaw& law = model_.hardening();
   const double a0 = alphaOf(y0), a1 = alphaOf(y1);
   // alpha and phi never decrease (dissipation >= 0): only their local integration error, rtol of their
@@ -671,8 +689,10 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     const double rate1 = plasticRate(mode_, t1, y1, k1, xiDot, flowRate);
     // seq <= sigma_y(alpha, alphaDot, T, p): the largest flow stress the law allows at this state
     // (its capped surface, or its value at the current rate).
-    double syMax = flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
-    if (mode_ == PlasticMode::Viscoplastic) syMax = std::max(syMax, seq);  // seq = sigma_y(rate) by construction
+    // (Viscoplastic: seq = sigma_y(rate) by construction, the bound is seq itself.)
+    const double syMax = mode_ == PlasticMode::Viscoplastic
+                             ? seq
+                             : flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
     const double sy0 = std::max(flowStress(law, flowArgs(y1, k1, 0.0)), 1e-300);
     // Events are located in time to about 1e3 round-offs of t: a fast rise late in a path moves the
     // stress by |seq'| times that while the event is being located.  That widening of eps costs a
@@ -750,15 +770,13 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     }
   }
   // Stress targets met.
-  const auto& sIdx = plan_.controlledStress();
-  if (!sIdx.empty()) {
-    const Mat3 R = rot_.R(t1);
-    const Mat3 sig = R.transpose() * (deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity()) * R;
+  if (constraints_.stressControlled()) {
+    const Mat3 sig = constraints_.pathFrame(deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity(), t1);
     const double scale = std::max({sig.norm(), plan_.startStressScale(), plastic_ ? initialYield(law) : 0.0,
                                    1e-3 * model_.eos().K0()});
-    for (std::size_t j = 0; j < sIdx.size(); ++j)
-      report("stress target", std::abs(voigtOf(sig, sIdx[j]) - plan_.stressTarget(j, t1)) / scale,
-             std::max(eps, kStressTargetFloor), res.stressTarget);
+    const Eigen::VectorXd r = constraints_.residual(sig, t1);
+    for (Eigen::Index j = 0; j < r.size(); ++j)
+      report("stress target", std::abs(r[j]) / scale, std::max(eps, kStressTargetFloor), res.stressTarget);
   }
   return bad;
 }
@@ -775,7 +793,7 @@ std::vector<double> OdeSystem::breakpoints() const {
 std::vector<int> OdeSystem::activeComponents(const double* y0) const {
   const bool reduce = model_.reducedState();
   // No heat enters an adiabatic segment (a shock rise's Rayleigh-line energy control is heat): q' = 0.
-  const bool noHeat = reduce && !hasRayleigh_ && plan_.effectiveThermalMode() == ThermalMode::Adiabatic;
+  const bool noHeat = reduce && !constraints_.rayleigh() && plan_.effectiveThermalMode() == ThermalMode::Adiabatic;
   // On an unrotated Ramp or Hold whose F (start, target, free components) and deviator are diagonal,
   // D is diagonal and W = 0, so s' (or Be_bar') and the flow direction stay diagonal (SPEC §3.5).
   bool diagonal = reduce && rot_.rate == 0.0 &&
@@ -821,16 +839,12 @@ std::vector<double> OdeSystem::scales() const {
 }
 
 double OdeSystem::controlledStrainTolerance(double t, const double* y, double rtol, double atol) const {
-  const std::size_t m = plan_.freeComponents().size();
-  const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m)));
+  const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(constraints_.size())));
   const MieGruneisen& e = model_.eos();
-  const Mat3 R = rot_.R(t);
-  const Mat3 sigma = R.transpose() * (deviatorOf(y, k) - e.pressure(k.J, y[kU]) * Mat3::Identity()) * R;
-  const auto& sIdx = plan_.controlledStress();
-  double stress = 0.0;
-  for (std::size_t j = 0; j < m; ++j)
-    stress = std::max({stress, std::abs(voigtOf(sigma, sIdx[j])), std::abs(plan_.stressTarget(j, plan_.tStart())),
-                       std::abs(plan_.stressTarget(j, plan_.tEnd()))});
+  const Mat3 sigma = constraints_.pathFrame(deviatorOf(y, k) - e.pressure(k.J, y[kU]) * Mat3::Identity(), t);
+  const double stress = std::max({constraints_.controlled(sigma).lpNorm<Eigen::Infinity>(),
+                                  constraints_.targets(plan_.tStart()).lpNorm<Eigen::Infinity>(),
+                                  constraints_.targets(plan_.tEnd()).lpNorm<Eigen::Infinity>()});
   // The bulk modulus K = -J dp/dJ (SPEC §3.1) at the state, not below K0; one free normal component alone
   // meets the uniaxial-strain modulus K + 4G/3.
   const double modulus = std::max(-k.J * e.dPressure_dJ(k.J), e.K0()) + 4.0 / 3.0 * model_.spec().G;

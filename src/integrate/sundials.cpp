@@ -29,7 +29,13 @@ constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
 constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
-constexpr double kSensitivityRtolFloor = 1e-8;   ///< the sensitivities' error test: see initSensitivities
+/// Under stress control the sensitivities' error test is this much looser (RunOptions::sensitivityRtol):
+/// each moved right-hand side there solves for the free F rates (freeRates), whose round-off, divided by
+/// the difference quotient's step, is noise the test at 1e-8 chased: copper_hugoniot with S1 took 105300
+/// steps (33585 without sensitivities), at 5e-8 45017, 2.6x faster, the derivatives unchanged but for
+/// copper_shock_release's Ajc (4.4e-6 -> 6.7e-6 of the FD's) and the stress-controlled S1 already off by
+/// 1e-4 (tools/sensitivity_check.py; 1e-7 took 39188 steps but put the first at 1.02e-5).
+constexpr double kMixedControlSensitivityRtolFactor = 5.0;
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -58,6 +64,17 @@ constexpr long kJacobianAge = 10;
 /// energy's tolerance").  The
 /// dissipation phi and the heat q are integrals too, but no rate reads them.
 constexpr double kEnergyRtolFactor = 1e-2;
+/// cvode-bdf's highest order at loose tolerances (its rtol >= kLowOrderRtol); CVODE's own limit, 5, at tighter
+/// ones.  At a loose tolerance order 5's steps are not the longer ones: on the six bench scenes at rtol 1e-3,
+/// 3e-4, 1e-4, 3e-5 and 1e-5, order 4 took fewer steps in 13 of the 17 cells where the two differ (copper
+/// 1e3 /s at 1e-4: 106 instead of 137, 1e5 /s at 1e-3: 80 instead of 149) and at most 1 % more in the other 4,
+/// and it was more accurate (the bench's error, copper 1e3 /s at 1e-4: 8.3e-7 instead of 9.2e-6; 1e5 /s at
+/// 1e-3: 2.6e-5 instead of 9.2e-4).  At order 5 the deviator's weighted error estimate scattered 0.05 - 1.4
+/// from step to step at a constant step (copper 1e5 /s in viscoplastic flow), and its error-test failures held
+/// the steps down.  At 3e-6 order 5 takes fewer steps on 4 of the scenes (more on copper 1e3 /s), from 1e-6 down
+/// on all six (1e-10: 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
+constexpr double kLowOrderRtol = 5e-6;
+constexpr int kLooseMaxOrder = 4;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -85,38 +102,52 @@ struct Problem {
 
   // Forward sensitivities (CVODES only; null: none).
   SegmentSensitivity* sens = nullptr;
-  /// The full sensitivities from the integrator's (active) ones in zs, the held components from sens.
-  std::vector<std::vector<double>> expandSens(const std::vector<const double*>& zs) const {
-    std::vector<std::vector<double>> full = sens->s();
-    for (std::size_t k = 0; k < full.size(); ++k)
+  /// The full sensitivities into `full` from the integrator's (active) ones in zs, the held components
+  /// from sens.  `full` keeps its storage from call to call (no allocation once sized).
+  void expandSens(const double* const* zs, std::vector<std::vector<double>>& full) const {
+    const auto& held = sens->s();
+    full.resize(held.size());
+    for (std::size_t k = 0; k < held.size(); ++k) {
+      if (&full != &held) full[k].assign(held[k].begin(), held[k].end());
       for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
+    }
+  }
+  std::vector<std::vector<double>> expandSens(const double* const* zs) const {
+    std::vector<std::vector<double>> full;
+    expandSens(zs, full);
     return full;
   }
-  int sensRhs(double t, const double* z, const std::vector<const double*>& zs, const std::vector<double*>& zsd) const {
+  /// s_k' for the integrator's sensitivities zs[0 .. ns) at (t, z), into zsd (it runs at least once per step:
+  /// its work vectors are kept from call to call).
+  int sensRhs(double t, const double* z, int ns, N_Vector* zs, N_Vector* zsd) const {
     expand(z);
-    const auto full = expandSens(zs);
-    std::vector<const double*> in;
-    for (const auto& v : full) in.push_back(v.data());
-    std::vector<std::vector<double>> outFull(full.size(), std::vector<double>(y.size(), 0.0));
-    std::vector<double*> out;
-    for (auto& v : outFull) out.push_back(v.data());
-    const int r = sens->rhs(t, y.data(), in, out);
-    for (std::size_t k = 0; k < outFull.size(); ++k) compress(outFull[k], zsd[k]);
+    zsIn_.clear();
+    for (int k = 0; k < ns; ++k) zsIn_.push_back(N_VGetArrayPointer(zs[k]));
+    expandSens(zsIn_.data(), sFull_);
+    sdFull_.resize(sFull_.size());
+    sIn_.clear();
+    sOut_.clear();
+    for (std::size_t k = 0; k < sFull_.size(); ++k) {
+      sdFull_[k].assign(y.size(), 0.0);
+      sIn_.push_back(sFull_[k].data());
+      sOut_.push_back(sdFull_[k].data());
+    }
+    const int r = sens->rhs(t, y.data(), sIn_, sOut_);
+    for (std::size_t k = 0; k < sdFull_.size(); ++k) compress(sdFull_[k], N_VGetArrayPointer(zsd[static_cast<int>(k)]));
     return r;
   }
+
+ private:
+  mutable std::vector<std::vector<double>> sFull_, sdFull_;
+  mutable std::vector<const double*> zsIn_, sIn_;
+  mutable std::vector<double*> sOut_;
 };
 
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
 int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
-  std::vector<const double*> in;
-  std::vector<double*> out;
-  for (int k = 0; k < ns; ++k) {
-    in.push_back(N_VGetArrayPointer(yS[k]));
-    out.push_back(N_VGetArrayPointer(ySd[k]));
-  }
-  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), in, out);
+  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), ns, yS, ySd);
 }
 /// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i).
 int errorWeights(N_Vector y, N_Vector w, void* ud) {
@@ -172,6 +203,7 @@ class OdeSolver {
         CVodeSetLinearSolver(mem_, LS_, A_);
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
+        if (method == OdeMethod::CvodeBdf && rtol >= kLowOrderRtol) CVodeSetMaxOrd(mem_, kLooseMaxOrder);
         if (method == OdeMethod::CvodeBdf && !pb.sys.mixedControl()) CVodeSetJacEvalFrequency(mem_, kJacobianAge);
         break;
       case OdeMethod::ArkodeErk:
@@ -226,14 +258,15 @@ class OdeSolver {
   /// them: CVODE's Nordsieck array is the method's own polynomial (CVodeGetDky), as accurate as the steps;
   /// ARKODE's Hermite dense output is far less accurate than its steps, so ARKODE lands on every row.
   bool interpolatesRows() const { return isCvode(); }
-  /// The full state at t inside the last step (interpolatesRows() only); y() is left as it was.
-  std::vector<double> at(double t) {
+  /// The full state at t inside the last step (interpolatesRows() only), valid until the next call; y() is
+  /// left as it was.
+  const std::vector<double>& at(double t) {
     if (!dky_) dky_ = N_VClone(y_);  // with y_'s fused kernels
     CVodeGetDky(mem_, t, 0, dky_);
-    std::vector<double> full(pb_.y);
+    row_ = pb_.y;  // the held components (into the same buffer: no allocation per row)
     const double* z = N_VGetArrayPointer(dky_);
-    for (std::size_t i = 0; i < pb_.active.size(); ++i) full[static_cast<std::size_t>(pb_.active[i])] = z[i];
-    return full;
+    for (std::size_t i = 0; i < pb_.active.size(); ++i) row_[static_cast<std::size_t>(pb_.active[i])] = z[i];
+    return row_;
   }
 
   /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
@@ -242,6 +275,7 @@ class OdeSolver {
     pb_.sens = &sens;
     ns_ = static_cast<int>(sens.count());
     yS_ = N_VCloneVectorArray(ns_, y_);
+    ySData_ = pointers(yS_);
     loadSens();
     CVodeSensInit(mem_, ns_, CV_STAGGERED, sensRhsFn, yS_);
     // The error test of s_k: the state's tolerances, at most rtolFloor tight (the difference quotient of
@@ -267,13 +301,13 @@ class OdeSolver {
   void readSens() {
     double tr = 0.0;
     CVodeGetSens(mem_, &tr, yS_);
-    pb_.sens->s() = pb_.expandSens(pointers(yS_));
+    pb_.expandSens(ySData_.data(), pb_.sens->s());
   }
   /// The full sensitivities at t inside the last step.
   std::vector<std::vector<double>> sensAt(double t) {
     if (!dkyS_) dkyS_ = N_VCloneVectorArray(ns_, y_);
     CVodeGetSensDky(mem_, t, 0, dkyS_);
-    return pb_.expandSens(pointers(dkyS_));
+    return pb_.expandSens(pointers(dkyS_).data());
   }
 
   void setStopTime(double t) {
@@ -463,10 +497,12 @@ class OdeSolver {
   double rtol_;
   int ns_ = 0;
   N_Vector* yS_ = nullptr;
+  std::vector<const double*> ySData_;  ///< the arrays of yS_
   N_Vector* dkyS_ = nullptr;
   std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
+  std::vector<double> row_;  ///< at()'s full state
   SUNMatrix A_ = nullptr;
   SUNLinearSolver LS_ = nullptr;
   void* mem_ = nullptr;
@@ -513,7 +549,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
   if (sens) {
     sens->setActive(pb.active);
-    solver.initSensitivities(*sens, sens->scales(), kSensitivityRtolFloor);
+    solver.initSensitivities(*sens, sens->scales(),
+                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0));
   }
   // The tangents of the state at t (sens only), and a row emitted with them.
   auto tangentsAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
@@ -623,7 +660,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
         if (std::abs(outT[next] - tr) <= merge) {
           emit(sys.unpack(solver.y(), tr), tangentsAt(tr, solver.y(), sens ? sens->s() : sGood));
         } else if (solver.interpolatesRows()) {
-          const std::vector<double> yRow = solver.at(outT[next]);
+          const std::vector<double>& yRow = solver.at(outT[next]);
           emit(sys.unpack(yRow.data(), outT[next]),
                tangentsAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood));
         }

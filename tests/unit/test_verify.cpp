@@ -12,6 +12,7 @@
 
 #include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
+#include "mgd/io/lexer.hpp"
 #include "mgd/diagnostics.hpp"
 #include "mgd/io/scene.hpp"
 #include "mgd/verify.hpp"
@@ -49,6 +50,14 @@ double& cell(mgd::CsvTable& t, std::size_t row, const std::string& col) {
   const int c = t.columnIndex(col);
   EXPECT_GE(c, 0) << col;
   return t.rows[row][static_cast<std::size_t>(c)];
+}
+
+/// The row's deviator (and seq) times f, p kept: the stress columns stay consistent with p and seq.
+void scaleDeviator(mgd::CsvTable& t, std::size_t row, double f) {
+  const double p = cell(t, row, "p_MPa");
+  for (const char* c : {"sxx_MPa", "syy_MPa", "szz_MPa"}) cell(t, row, c) = f * (cell(t, row, c) + p) - p;
+  for (const char* c : {"syz_MPa", "sxz_MPa", "sxy_MPa"}) cell(t, row, c) *= f;
+  cell(t, row, "seq_MPa") *= f;
 }
 
 /// Every check but those in `except` passes (or is skipped for a documented reason).
@@ -113,12 +122,75 @@ TEST(Verify, CoarserRowsStillPassTheirWiderTolerance) {
   EXPECT_GT(v.find("energy")->tolerance, 4.0 * fine.find("energy")->tolerance);
 }
 
+TEST(Verify, YieldKinkInsideACoarseFirstIntervalPassesEnergy) {
+  // Seed copper at 1e6 /s, 101 rows over 0.7 us: yield onset lies 7 % into the first 14 ns interval, a
+  // kink in the stress power that the pair's Richardson estimate sees only as a whole (a review's case:
+  // it failed, 63 J/kg against 30, at every rtol and integrator, with the estimate split half and half).
+  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
+  const std::string material = text.substr(0, text.find("Path"));
+  SceneRun r{mgd::parseScene(material + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n"
+                                        "  Ramp erate 1e6 F11 0.8\n  Ramp erate 1e6 F11 1.01\n  Hold 1e-6\nDone\n",
+                             "kink.path"),
+             {}, {}};
+  const mgd::RunReport rep = mgd::runScene(r.scene, {});
+  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
+  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), "kink.csv");
+  r.integrator = rep.result.integrator;
+  ASSERT_GT(cell(r.table, 1, "alpha"), 0.0);  // flowing at the first row after the start
+  const auto v = verify(r);
+  EXPECT_EQ(status(v, "energy"), mgd::CheckStatus::Pass) << mgd::verifyReport(v);
+  EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
+}
+
+TEST(Verify, RowsNearJohnsonCookMeltAreAllowedTheDroppedDeviator) {
+  // Seed copper heated through Tm = 1356 K while compressed (a review's path): the ODE integrators drop the
+  // deviator at Theta = kMeltTheta, so the rows next to the band were 0.053 MPa (and at rtol 1e-12,
+  // 8.9e-5 MPa) off the surface verify evaluates; seq 1 MPa on a melted row is still a failure.
+  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
+  const std::string material = text.substr(0, text.find("Path"));
+  SceneRun r{mgd::parseScene(material + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n"
+                                        "  Ramp 1e-4 F11 0.95 thermal temperature 1500\n"
+                                        "  Ramp 1e-4 F11 0.9 thermal temperature 400\nDone\n",
+                             "melt.path"),
+             {}, {}};
+  const mgd::RunReport rep = mgd::runScene(r.scene, {});
+  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
+  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), "melt.csv");
+  r.integrator = rep.result.integrator;
+  ASSERT_GT(cell(r.table, 47, "T_K"), 1356.0);
+  const auto v = verify(r);
+  EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
+  EXPECT_NE(v.find("yield-bound")->note.find("near melt"), std::string::npos) << v.find("yield-bound")->note;
+  cell(r.table, 47, "seq_MPa") = 1.0;
+  const auto bad = verify(r);
+  EXPECT_EQ(status(bad, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(bad);
+  EXPECT_EQ(bad.find("yield-bound")->worstRow, 48u);  // 1-based
+}
+
+TEST(Verify, ARunIsAllowedWhatItsRtolPromisesAndNoMore) {
+  // At rtol 1e-5 every column is promised within 100 rtol of its scale (issue 11 item 1): verify allows
+  // that on the yield, energy and monotonicity checks; seq 50 % above the surface is far beyond it.
+  mgd::RunOptions ro;
+  ro.rtol = 1e-5;
+  SceneRun r = runDefault("copper_uniaxial_strain_1e3", ro);
+  mgd::VerifyOptions vo;
+  vo.runRtol = 1e-5;
+  const auto v = verify(r, vo);
+  EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
+  EXPECT_NE(v.find("yield-bound")->note.find("the run's rtol 1e-05"), std::string::npos) << v.find("yield-bound")->note;
+  scaleDeviator(r.table, 150, 1.5);
+  const auto bad = verify(r, vo);
+  EXPECT_EQ(status(bad, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(bad);
+}
+
 // ------------------------------------------------------------------ each corruption fails its check
 
 TEST(VerifyCorrupted, PressureOffByOnePercentFailsEos) {
   SceneRun r = runDefault("copper_uniaxial_strain_1e3");
   ASSERT_EQ(status(verify(r), "eos"), mgd::CheckStatus::Pass);
-  cell(r.table, 120, "p_MPa") *= 1.01;
+  const double dp = 0.01 * cell(r.table, 120, "p_MPa");
+  cell(r.table, 120, "p_MPa") += dp;
+  for (const char* c : {"sxx_MPa", "syy_MPa", "szz_MPa"}) cell(r.table, 120, c) -= dp;  // sigma = s - p I
   const auto v = verify(r);
   EXPECT_EQ(status(v, "eos"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(v.find("eos")->worstRow, 121u);
@@ -149,7 +221,7 @@ TEST(VerifyCorrupted, SeqAboveTheSurfaceFailsYield) {
   const auto clean = verify(r);
   ASSERT_EQ(status(clean, "yield-bound"), mgd::CheckStatus::Pass);
   ASSERT_EQ(status(clean, "yield-flow"), mgd::CheckStatus::Pass);
-  cell(r.table, 150, "seq_MPa") *= 1.01;  // steady flow at F11 = 0.925: 1 % above sigma_y
+  scaleDeviator(r.table, 150, 1.01);  // steady flow at F11 = 0.925: 1 % above sigma_y
   const auto v = verify(r);
   EXPECT_EQ(status(v, "yield-bound"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(status(v, "yield-flow"), mgd::CheckStatus::Fail);
@@ -159,7 +231,7 @@ TEST(VerifyCorrupted, SeqAboveTheSurfaceFailsYield) {
 
 TEST(VerifyCorrupted, SeqBelowTheSurfaceWhileFlowingFailsYieldFlowOnly) {
   SceneRun r = runDefault("pmma_uniaxial_strain_1e3");  // Linear: rate independent, sigma_y = 40 + 1500 alpha MPa
-  cell(r.table, 150, "seq_MPa") *= 0.99;
+  scaleDeviator(r.table, 150, 0.99);
   const auto v = verify(r);
   EXPECT_EQ(status(v, "yield-flow"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(status(v, "yield-bound"), mgd::CheckStatus::Pass);
@@ -221,6 +293,33 @@ TEST(VerifyCorrupted, ShockEnergyOffFailsEnergyAndWaveSpeedFailsRankineHugoniot)
   const auto vw = verify(w);
   EXPECT_EQ(status(vw, "rankine-hugoniot"), mgd::CheckStatus::Fail) << mgd::verifyReport(vw);
   expectOthersPass(vw, "rankine-hugoniot");
+}
+
+TEST(VerifyCorrupted, NonFiniteCellsTruncatedRowsAndInconsistentStressColumnsFail) {
+  // A review's cases: each had passed every check (the row dropped from the others, the file cut short,
+  // the lateral stresses of uniaxial strain entering no check).
+  const SceneRun clean = runDefault("copper_uniaxial_strain_1e3");
+  for (const char* name : {"finite", "path-end", "stress-columns"})
+    ASSERT_EQ(status(verify(clean), name), mgd::CheckStatus::Pass) << name;
+  for (const char* col : {"seq_MPa", "T_K", "alpha"}) {
+    SceneRun r = clean;
+    cell(r.table, 100, col) = std::string(col) == "alpha" ? HUGE_VAL : std::nan("");
+    const auto v = verify(r);
+    EXPECT_EQ(status(v, "finite"), mgd::CheckStatus::Fail) << col << "\n" << mgd::verifyReport(v);
+    EXPECT_NE(v.find("finite")->note.find(std::string(col) + " = "), std::string::npos) << v.find("finite")->note;
+    EXPECT_NE(v.find("finite")->note.find("row 101"), std::string::npos) << v.find("finite")->note;
+  }
+  SceneRun cut = clean;
+  cut.table.rows.resize(100);
+  auto v = verify(cut);
+  EXPECT_EQ(status(v, "path-end"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  expectOthersPass(v, "path-end");
+  SceneRun lateral = clean;
+  cell(lateral.table, 100, "syy_MPa") = -1e5;
+  cell(lateral.table, 100, "szz_MPa") = -1e5;
+  v = verify(lateral);
+  EXPECT_EQ(status(v, "stress-columns"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  EXPECT_EQ(v.find("stress-columns")->worstRow, 101u);
 }
 
 TEST(VerifyCorrupted, TolScaleLoosensEveryTolerance) {

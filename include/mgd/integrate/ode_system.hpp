@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "mgd/integrate/integrator.hpp"
+#include "mgd/integrate/path_constraints.hpp"
 
 namespace mgd {
 
@@ -62,11 +63,11 @@ struct InvariantViolation {
   double limit = 0.0;
 };
 
-/// Energy control of a shock's rise: U' follows the Rayleigh line sigma_R(J), linear in J.
-struct RayleighLine {
-  double J0 = 1.0, J1 = 1.0, sigL0 = 0.0, sigL1 = 0.0;
-  double sigma(double J) const { return sigL0 + (sigL1 - sigL0) * (J0 - J) / (J0 - J1); }
-};
+/// The continuous integrators treat Johnson-Cook melt as reached when the thermal factor
+/// Theta = 1 - T*^m falls to this value: the viscoplastic flow is infinitely stiff as Theta -> 0 and
+/// the deviator left (Theta sigma_y0, < 1 MPa for copper) is dropped.  `incremental` melts at T* = 1.
+/// (verify allows rows near the band that deviator.)
+inline constexpr double kMeltTheta = 1e-3;
 
 class OdeSystem {
  public:
@@ -91,7 +92,8 @@ class OdeSystem {
   /// Back to the mode a saved state was packed in (a rejected step restarts there).
   void restoreMode(PlasticMode m) { mode_ = m; }
   bool usesXi() const { return usesXiIn(mode_); }
-  void setRayleigh(const RayleighLine& r) { rayleigh_ = r; hasRayleigh_ = true; }
+  /// A shock's rise: U held on the Rayleigh line by heat (PathConstraints).
+  void setRayleigh(const RayleighLine& r) { constraints_.setRayleigh(r); }
 
   /// Pack a point state (at time t) into y for the current mode; unpack y at t.
   void pack(const PointState& s, double t, double* y) const;
@@ -157,8 +159,13 @@ class OdeSystem {
   Kinematics kinematics(double t, const double* y, const Eigen::VectorXd& freeRates) const;
   void rates(PlasticMode mode, double t, const double* y, const Kinematics& k, Rates& r) const;
   double plasticRate(PlasticMode mode, double t, const double* y, const Kinematics& k, double& xiDot, double& flowRate) const;
-  /// Guard of event e at (t, y).
-  double guard(EventKind e, double t, const double* y, const Kinematics& k) const;
+  /// The rate-independent consistency rate at one state (and xi' with xi = alpha^n), for the guards that read it.
+  struct ConsistencyAt {
+    bool known = false;
+    double rate = 0.0, xiRate = 0.0;
+  };
+  /// Guard of event e at (t, y); `shared` carries what guards of one state have in common (roots).
+  double guard(EventKind e, double t, const double* y, const Kinematics& k, ConsistencyAt* shared = nullptr) const;
   /// Tolerance below which a guard counts as on its threshold (not past it).
   double guardTolerance(EventKind e, const double* y, const Kinematics& k) const;
   /// The plastic mode the state (t, y) is in, judged on the state alone.
@@ -183,7 +190,7 @@ class OdeSystem {
   double dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const;
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
-  /// their targets, for the current mode.
+  /// their targets (PathConstraints, solveConstraints), for the given mode.
   Eigen::VectorXd freeRates(PlasticMode mode, double t, const double* y, bool& ok) const;
   /// The plastic rate that keeps seq on sigma_y (static, or capped in RateCapped), with the drift
   /// seq - sigma_y relaxed over kSurfaceRelaxation of the segment (Baumgarte stabilisation).
@@ -194,12 +201,11 @@ class OdeSystem {
   const Elasticity& elastic_;  ///< the model's elasticity kind
   const SegmentPlan& plan_;
   const RigidRotation& rot_;
+  PathConstraints constraints_;  ///< the stress targets and the Rayleigh line
   PlasticMode mode_ = PlasticMode::Elastic;
   double xiN_ = 0.0;          ///< n of the xi = alpha^n substitution (0: none)
   bool rateDependent_ = false;
   bool hasCap_ = false;       ///< the law has a finite RateRange::high (SL)
-  bool hasRayleigh_ = false;
-  RayleighLine rayleigh_;
   double etaMax_;
   double meltT_ = std::numeric_limits<double>::infinity();  ///< JC: where Melted begins
   bool plastic_ = false;      ///< the material can yield (a law and G > 0)
@@ -218,6 +224,25 @@ class OdeSystem {
     double rate = 0.0, c = 0.0;
   };
   mutable StepEnd stepEnd_;
+  /// The kinematics of the state evaluated last by kinematicsAt: CVODE evaluates the guards (roots) at the
+  /// end of every step before it returns the step, so checkStep's end state is usually that state.
+  struct StateKinematics {
+    bool valid = false;
+    double t = 0.0;
+    PlasticMode mode = PlasticMode::Elastic;
+    std::vector<double> y;
+    Kinematics k;
+  };
+  mutable StateKinematics lastKinematics_;
+  /// The kinematics at the last t evaluated, when no stress is controlled (F(t) prescribed).
+  struct PrescribedKinematics {
+    bool valid = false;
+    double t = 0.0;
+    Kinematics k;
+  };
+  mutable PrescribedKinematics prescribedAt_;
+  /// The kinematics at (t, y) in the current mode, the free F rates solved (freeRates; zero where that fails).
+  const Kinematics& kinematicsAt(double t, const double* y) const;
 };
 
 }  // namespace mgd
