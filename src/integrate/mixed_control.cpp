@@ -62,11 +62,34 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
   const Eigen::VectorXd start = constraints_.freeOf(Fbase_n);
   StepControl control{model_, constraints_, n, Fpres, rot_.R(t1), t1, t1 - n.t, th, stats, out, {}, {}};
 
+  const Eigen::VectorXd target = constraints_.targets(t1);
   Eigen::VectorXd x = start + lastIncrement_, g;
   if (!control.evaluate(x, g)) return control.last;
   control.accept();
-  const ConstraintSolveOutcome o = solveConstraints(control, x, g, constraints_.targets(t1), kStepSolve);
+  const Eigen::VectorXd r0 = g - target;
+  ConstraintSolveOutcome o = solveConstraints(control, x, g, target, kStepSolve);
   stats.jacEvals += o.jacobians;
+  if (o.status == ConstraintSolveOutcome::Status::NotConverged) {
+    // A stalled solve is restarted from the elastic predictor.  On the yield surface of a perfectly plastic
+    // material the finite-difference Jacobian is one-sided: the perturbations that load see no deviatoric
+    // stiffness, those that unload see 2G.  Where the targets ask for elastic unloading (physics-fuzz case
+    // 013: a stress-free hold after plastic compression, the deviator's target 1/700 of the yield stress
+    // smaller per step) the first Newton step put the whole volume change into the loading components,
+    // flowed plastically, and stalled on that branch with the deviator's part of the residual, 1.4e3 Pa,
+    // along the flow direction (singular value 2.6e4 Pa against 5.8e11).  The elastic step from the start
+    // unloads: the isotropic small-strain tangent dsigma = K tr(eps) I + 2G dev(eps), K = -J dp/dJ
+    // (SPEC §3.1) not below K0, on the free components' increments (a predictor: Newton corrects it).  A
+    // predictor the model rejects (det F <= 0 for an absurd target) leaves the first solve's residual.
+    const Eigen::VectorXd xe = start + lastIncrement_ + elasticTangent(Fbase_n).completeOrthogonalDecomposition().solve(-r0);
+    Eigen::VectorXd ge;
+    if (xe.allFinite() && control.evaluate(xe, ge)) {
+      control.accept();
+      x = xe;
+      const ConstraintSolveOutcome again = solveConstraints(control, x, ge, target, kStepSolve);
+      stats.jacEvals += again.jacobians;
+      o = again;
+    }
+  }
   if (o.converged()) {
     lastIncrement_ = x - start;
     return {};
@@ -74,6 +97,23 @@ StepStatus MixedControlSolver::step(const PointState& n, double t1, const Therma
   if (o.status == ConstraintSolveOutcome::Status::EvaluationFailed) return control.last;
   ++stats.convFails;
   return {StepStatus::Code::StressSolveFailed, constraints_.failureMessage(o.r)};
+}
+
+Eigen::MatrixXd MixedControlSolver::elasticTangent(const Mat3& Fpath) const {
+  const double J = Fpath.determinant();
+  const double K = std::max(-J * model_.eos().dPressure_dJ(J), model_.eos().K0());
+  const double G = model_.spec().G;
+  const Mat3 FInv = Fpath.inverse();
+  const Eigen::Index m = lastIncrement_.size();
+  Eigen::MatrixXd C(m, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    Mat3 dF = Mat3::Zero();
+    constraints_.setFree(dF, Eigen::VectorXd::Unit(m, j));
+    const Mat3 L = dF * FInv;  // the strain increment of a unit change of the component
+    const Mat3 eps = 0.5 * (L + L.transpose());
+    C.col(j) = constraints_.controlled(K * eps.trace() * Mat3::Identity() + 2.0 * G * dev(eps));
+  }
+  return C;
 }
 
 }  // namespace mgd

@@ -331,6 +331,42 @@ TEST(SundialsEnergyTolerance, InternalEnergyErrorStaysWellBelowRtol) {
   }
 }
 
+TEST(SundialsStressControl, ExplicitMethodHoldsASmallControlledStressToItsOwnTolerance) {
+  // Physics-fuzz case 018: after elastic shear to F12 = -0.0076, sxx, syy, szz ramp to 0 from their
+  // 0.15 MPa (the normal stresses of shear; K0 = 5.3e5 MPa).  arkode-erk steps at the stability limit of
+  // the stress control's relaxation, where it is not damped: with the free F components held to
+  // rtol |F| + atol, sxx was 0.116 of its column off at rtol 1e-6 and 4.1e-3 at 2.6e-8 (the bound 100 rtol);
+  // held to the strain that moves the controlled stresses by their tolerance, 4.0e-8 at 2.6e-8.
+  // Expected: cvode-bdf at rtol 1e-12 (it damps the relaxation).
+  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
+                                          "/tests/physics_fuzz/cases/018_arkode_erk_stress_ramp_after_elastic_shear.path");
+  const auto ref = runScene(scene, "cvode-bdf", 1e-12, 1e-15).rows;
+  double scale = 0.0;
+  for (const auto& r : ref) scale = std::max(scale, std::abs(r.state.sigma()(0, 0)));
+  ASSERT_GT(scale, 1e5);  // Pa
+  for (double rtol : {1e-6, 2.64279e-8}) {
+    const auto rows = runScene(scene, "arkode-erk", rtol, -1.0).rows;
+    ASSERT_EQ(rows.size(), ref.size());
+    double err = 0.0;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      err = std::max(err, std::abs(rows[i].state.sigma()(0, 0) - ref[i].state.sigma()(0, 0)) / scale);
+    EXPECT_LE(err, 100.0 * rtol) << "rtol " << rtol;
+  }
+}
+
+TEST(ShockPrecursor, NoneFromAStateAtYieldToTheTolerance) {
+  // Physics-fuzz case 022: a second shock from the first one's plastic end state.  arkode-erk at rtol 5e-4
+  // left that state 1.6e-3 MPa (in sigma_L) inside the yield surface and split off a precursor of that size,
+  // an extra row 1e-15 s after the first shock.  Expected: the rows of cvode-bdf at rtol 1e-12 (one wave),
+  // at the same times.
+  const mgd::Scene scene = mgd::loadScene(std::string(MGD_SOURCE_DIR) +
+                                          "/tests/physics_fuzz/cases/022_arkode_erk_double_shock_extra_row.path");
+  const auto ref = runScene(scene, "cvode-bdf", 1e-12, 1e-15).rows;
+  const auto rows = runScene(scene, "arkode-erk", 5.02354e-4, -1.0).rows;
+  ASSERT_EQ(rows.size(), ref.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_NEAR(rows[i].state.t, ref[i].state.t, 1e-12 * ref.back().state.t) << i;
+}
+
 TEST(SundialsAgreement, RichardsonExtrapolatedIncrementalMatchesErrorControlled) {
   // The seed Johnson-Cook scene.  `incremental` converges at first order (test_incremental_order.cpp),
   // so x_inf = (4 x(40000) - x(10000))/3 removes the O(h) term.  Measured |x(cvode-bdf, rtol 1e-10) /

@@ -1,7 +1,7 @@
 // Mixed control (SPEC §4.2) for `incremental`: in a step, the F components freed by prescribed Cauchy
 // stress components are solved (solveConstraints: Newton with a finite-difference Jacobian and
-// backtracking) so that those components of the end-of-step stress, in the path's frame, equal their
-// targets (PathConstraints).
+// backtracking, restarted from the elastic predictor when it stalls) so that those components of the
+// end-of-step stress, in the path's frame, equal their targets (PathConstraints).
 #pragma once
 
 #include <vector>
@@ -19,6 +19,9 @@ class MixedControlSolver {
   StepStatus step(const PointState& n, double t1, const ThermalStep& th, PointState& out, IntegratorStats& stats);
 
  private:
+  /// The controlled stresses' change per unit change of each free component (path frame) from Fpath, for
+  /// an isotropic elastic response: the elastic predictor of a stalled solve.
+  Eigen::MatrixXd elasticTangent(const Mat3& Fpath) const;
   const MGEOSModel& model_;
   const SegmentPlan& plan_;
   const RigidRotation& rot_;
