@@ -36,6 +36,20 @@ SceneRun runDefault(const std::string& name, const mgd::RunOptions& opt = {}) {
   return r;
 }
 
+/// Seed copper (the shipped copper scene's material block) from 298 K along the test's own segments, 101
+/// rows, at the defaults.
+SceneRun runSeedCopper(const std::string& segments, const std::string& name) {
+  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
+  const std::string scene =
+      text.substr(0, text.find("Path")) + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n" + segments + "Done\n";
+  SceneRun r{mgd::parseScene(scene, name + ".path"), {}, {}};
+  const mgd::RunReport rep = mgd::runScene(r.scene, {});
+  EXPECT_TRUE(rep.result.ok) << name << ": " << rep.result.failure;
+  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), name + ".csv");
+  r.integrator = rep.result.integrator;
+  return r;
+}
+
 mgd::VerifyResult verify(const SceneRun& r, const mgd::VerifyOptions& opt = {}) {
   return mgd::verifyTable(r.scene, r.table, "run.csv", opt, r.integrator);
 }
@@ -126,16 +140,7 @@ TEST(Verify, YieldKinkInsideACoarseFirstIntervalPassesEnergy) {
   // Seed copper at 1e6 /s, 101 rows over 0.7 us: yield onset lies 7 % into the first 14 ns interval, a
   // kink in the stress power that the pair's Richardson estimate sees only as a whole (a review's case:
   // it failed, 63 J/kg against 30, at every rtol and integrator, with the estimate split half and half).
-  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
-  const std::string material = text.substr(0, text.find("Path"));
-  SceneRun r{mgd::parseScene(material + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n"
-                                        "  Ramp erate 1e6 F11 0.8\n  Ramp erate 1e6 F11 1.01\n  Hold 1e-6\nDone\n",
-                             "kink.path"),
-             {}, {}};
-  const mgd::RunReport rep = mgd::runScene(r.scene, {});
-  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
-  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), "kink.csv");
-  r.integrator = rep.result.integrator;
+  const SceneRun r = runSeedCopper("  Ramp erate 1e6 F11 0.8\n  Ramp erate 1e6 F11 1.01\n  Hold 1e-6\n", "kink");
   ASSERT_GT(cell(r.table, 1, "alpha"), 0.0);  // flowing at the first row after the start
   const auto v = verify(r);
   EXPECT_EQ(status(v, "energy"), mgd::CheckStatus::Pass) << mgd::verifyReport(v);
@@ -146,17 +151,8 @@ TEST(Verify, RowsNearJohnsonCookMeltAreAllowedTheDroppedDeviator) {
   // Seed copper heated through Tm = 1356 K while compressed (a review's path): the ODE integrators drop the
   // deviator at Theta = kMeltTheta, so the rows next to the band were 0.053 MPa (and at rtol 1e-12,
   // 8.9e-5 MPa) off the surface verify evaluates; seq 1 MPa on a melted row is still a failure.
-  const std::string text = mgd::readTextFile(scenePath("copper_uniaxial_strain_1e3"));
-  const std::string material = text.substr(0, text.find("Path"));
-  SceneRun r{mgd::parseScene(material + "Path \"copper\"\n  Temperature 298\n  Output rows 101\n"
-                                        "  Ramp 1e-4 F11 0.95 thermal temperature 1500\n"
-                                        "  Ramp 1e-4 F11 0.9 thermal temperature 400\nDone\n",
-                             "melt.path"),
-             {}, {}};
-  const mgd::RunReport rep = mgd::runScene(r.scene, {});
-  ASSERT_TRUE(rep.result.ok) << rep.result.failure;
-  r.table = mgd::parseCsv(mgd::renderCsv(rep.result.rows, false, rep.physics.columns), "melt.csv");
-  r.integrator = rep.result.integrator;
+  SceneRun r = runSeedCopper("  Ramp 1e-4 F11 0.95 thermal temperature 1500\n  Ramp 1e-4 F11 0.9 thermal temperature 400\n",
+                             "melt");
   ASSERT_GT(cell(r.table, 47, "T_K"), 1356.0);
   const auto v = verify(r);
   EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
