@@ -35,6 +35,7 @@ constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt:
 constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
 constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
 constexpr double kShockTargetRel = 1e-7;  ///< of a shock's target (the jump solver accepts 1e-8)
+constexpr double kTemperatureRel = 1e-9;  ///< of the file's largest T, the temperature law per interval
 constexpr double kColumnsRel = 1e-7;        ///< p and seq against the stress columns, of the stress scale
 /// A row-to-row decrease of alpha or phi allowed to an error-controlled run, in rtol of the column's
 /// maximum: its rows come from the integrator's interpolant, within its tolerance of the solution (151
@@ -790,6 +791,45 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   };
   monotone("alpha-monotone", d.hasAlpha, d.alpha, "alpha");
   monotone("phi-monotone", d.hasPhi, d.phi, "phi_J_kg");
+
+  // ------------------------------------------------------------------ 4b. the temperature law
+  // SPEC §3.3: T' = -gamma0 T J' + (Phi' + Q')/Cv.  With the integrating factor e^(gamma0 J), over an interval
+  // T1 e^(gamma0 (J1 - J0)) - T0 = integral of e^(gamma0 (J - J0)) dH / Cv, dH = dPhi + dq; the weight lies
+  // between its end values, so the trapezoid of them errs by at most half their difference times |dH| / Cv
+  // when H is monotone across the interval.  Each interval is checked from the file's own T0.
+  {
+    const bool qKnownT = d.hasQ || adiabaticPath(path);
+    if (!d.hasT || !d.hasJ || !d.hasPhi || !qKnownT) {
+      res.checks.push_back(skipped("temperature", !qKnownT ? "no q_J_kg column and the path is not adiabatic"
+                                                           : "needs T_K, J and phi_J_kg"));
+    } else if (mat.nairnCompat.any()) {
+      res.checks.push_back(skipped("temperature", "nairnCompat: NairnMPM's own temperature update"));
+    } else {
+      auto q = [&](std::size_t i) { return d.hasQ ? d.q[i] : 0.0; };
+      double Tscale = 0.0;
+      for (double T : d.T) Tscale = std::isfinite(T) ? std::max(Tscale, std::abs(T)) : Tscale;
+      Worst w;
+      std::size_t skippedGaps = 0;
+      for (std::size_t i = 0; i + 1 < d.n; ++i) {
+        if (gap[i] == Gap::Shock || gap[i] == Gap::Reset || gap[i] == Gap::Unresolved) {
+          ++skippedGaps;
+          continue;
+        }
+        const double dJ = d.J[i + 1] - d.J[i], dH = (d.phi[i + 1] - d.phi[i]) + (q(i + 1) - q(i));
+        const double e = std::exp(eos.gamma0 * dJ);
+        const double r = d.T[i + 1] * e - d.T[i] - 0.5 * (1.0 + e) * dH / mat.Cv;
+        double tol = 0.5 * std::abs(e - 1.0) * std::abs(dH) / mat.Cv + (kTemperatureRel + promised) * Tscale;
+        // An explicit update (NairnMPM, `incremental`) lets a step's temperature change reach T a step later:
+        // at most one row's change, and one row's heat (NairnMPM HEAD's PMMA archive, 50 steps a row: T is
+        // 2 % of the first row's thermoelastic rise short, 0.0054 K).
+        if (lagged) tol += std::abs(dH) / mat.Cv + std::abs(d.T[i + 1] - d.T[i]);
+        if (std::isfinite(r)) w.add(std::abs(r), ts * tol, i + 1, d.t[i + 1]);
+      }
+      std::string note = "T1 e^(gamma0 dJ) - T0 - (1 + e^(gamma0 dJ)) (dPhi + dq) / (2 Cv) per interval (SPEC §3.3)";
+      if (skippedGaps) note += "; " + std::to_string(skippedGaps) + " interval(s) skipped (a shock, Reset or an unresolved jump)";
+      res.checks.push_back(finish("temperature", "K", w, note + promiseNote));
+    }
+  }
 
   // ------------------------------------------------------------------ 5. stress (and shock) targets
   {

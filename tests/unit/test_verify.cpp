@@ -94,7 +94,7 @@ TEST_P(ShippedScene, DefaultRunPassesEveryCheck) {
   const auto v = verify(r);
   EXPECT_TRUE(v.pass()) << mgd::verifyReport(v);
   // The checks that always apply did run.
-  for (const char* name : {"eos", "energy", "alpha-monotone", "phi-monotone"})
+  for (const char* name : {"eos", "energy", "alpha-monotone", "phi-monotone", "temperature"})
     EXPECT_EQ(status(v, name), mgd::CheckStatus::Pass) << name << "\n" << mgd::verifyReport(v);
 }
 
@@ -140,7 +140,7 @@ TEST(Verify, YieldKinkInsideACoarseFirstIntervalPassesEnergy) {
   // Seed copper at 1e6 /s, 101 rows over 0.7 us: yield onset lies 7 % into the first 14 ns interval, a
   // kink in the stress power that the pair's Richardson estimate sees only as a whole (a review's case:
   // it failed, 63 J/kg against 30, at every rtol and integrator, with the estimate split half and half).
-  const SceneRun r = runSeedCopper("  Ramp erate 1e6 F11 0.8\n  Ramp erate 1e6 F11 1.01\n  Hold 1e-6\n", "kink");
+  SceneRun r = runSeedCopper("  Ramp erate 1e6 F11 0.8\n  Ramp erate 1e6 F11 1.01\n  Hold 1e-6\n", "kink");
   ASSERT_GT(cell(r.table, 1, "alpha"), 0.0);  // flowing at the first row after the start
   const auto v = verify(r);
   EXPECT_EQ(status(v, "energy"), mgd::CheckStatus::Pass) << mgd::verifyReport(v);
@@ -209,7 +209,7 @@ TEST(VerifyCorrupted, NegativeDissipationFailsPhiMonotone) {
   cell(r.table, 150, "phi_J_kg") = cell(r.table, 149, "phi_J_kg") - 1e-3;
   const auto v = verify(r);
   EXPECT_EQ(status(v, "phi-monotone"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
-  expectOthersPass(v, "phi-monotone");
+  expectOthersPass(v, std::vector<std::string>{"phi-monotone", "temperature"});  // Phi heats T
 }
 
 TEST(VerifyCorrupted, SeqAboveTheSurfaceFailsYield) {
@@ -316,6 +316,19 @@ TEST(VerifyCorrupted, NonFiniteCellsTruncatedRowsAndInconsistentStressColumnsFai
   v = verify(lateral);
   EXPECT_EQ(status(v, "stress-columns"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
   EXPECT_EQ(v.find("stress-columns")->worstRow, 101u);
+}
+
+TEST(VerifyCorrupted, TemperatureOffByAHundredthOfAKelvinFailsTemperature) {
+  // PMMA's Linear law does not depend on T, so T enters no other check: before the temperature law's
+  // check, T + 10 K from mid-path on passed (a review).
+  SceneRun r = runDefault("pmma_uniaxial_strain_1e3");
+  ASSERT_EQ(status(verify(r), "temperature"), mgd::CheckStatus::Pass) << mgd::verifyReport(verify(r));
+  for (std::size_t i = 100; i < r.table.rows.size(); ++i) cell(r.table, i, "T_K") += 0.01;
+  const auto v = verify(r);
+  EXPECT_EQ(status(v, "temperature"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  EXPECT_EQ(v.find("temperature")->worstRow, 101u);
+  EXPECT_NEAR(v.find("temperature")->residual, 0.01, 1e-3);
+  expectOthersPass(v, "temperature");
 }
 
 TEST(VerifyCorrupted, TolScaleLoosensEveryTolerance) {
