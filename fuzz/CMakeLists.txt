@@ -43,6 +43,9 @@ set(MGD_FUZZ_LIBRARY_SOURCES
   ${MGD_ROOT}/src/material/material.cpp
   ${MGD_ROOT}/src/eos/mie_gruneisen.cpp
 )
+# The elasticity kinds (the material types come from their variant), found as the main build finds them.
+file(GLOB MGD_FUZZ_ELASTICITY_SOURCES CONFIGURE_DEPENDS ${MGD_ROOT}/src/elasticity/*.cpp)
+list(APPEND MGD_FUZZ_LIBRARY_SOURCES ${MGD_FUZZ_ELASTICITY_SOURCES})
 
 set(MGD_FUZZ_SANITIZE address,undefined)
 set(MGD_FUZZ_COMMON_FLAGS -g -O1 -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -20,7 +20,7 @@ constexpr const char* kFile = "fuzz.material";
 
 void checkMaterial(const mgd::MaterialSpec& m) {
   if (m.id.empty()) mgd_fuzz::bug(kTarget, "material parsed with an empty id");
-  if (m.type == mgd::MaterialType::HEMGEOS) {
+  if (mgd::hasEosTensionOptions(m.type)) {  // HEMGEOSMaterial's UJOption and Kmax
     if (m.eos.tensionLaw < 0 || m.eos.tensionLaw > 2) mgd_fuzz::bug(kTarget, "HEMGEOS tension branch outside UJOption 0..2");
     if (!(m.eos.etaCap > 0.0)) mgd_fuzz::bug(kTarget, "Kmax cap eta_cap <= 0 or NaN");
     if (m.eos.etaCap < 1e300 && !(m.eos.bulkModulusRatio(m.eos.etaCap) <= m.Kmax * (1.0 + 1e-9)))

@@ -394,8 +394,12 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   if (d.hasP)
     for (double v : d.p) stressScale = std::max(stressScale, std::abs(v));
   // What an error-controlled run promises at its rtol (issue 11 item 1): every column within 100 rtol of
-  // its scale.  The energy, yield and monotonicity checks allow that on top of their own tolerances, as the
-  // stress targets do (0 when the rtol is not known: incremental, another code's file).
+  // its scale.  The stress-column, energy, yield and temperature checks allow that on top of their own
+  // tolerances, as the stress targets do, and alpha and phi may dip by kMonotonePerRtol rtol (0 when the rtol
+  // is not known: incremental, another code's file; an atol looser than rtol stands in for it).
+  const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
+  const std::string promiseNote =
+      promised > 0.0 ? "; + 100 rtol of the scale, the run's rtol " + fmt(*opt.runRtol) + " (provenance)" : "";
   // The file's p and seq agree with its stress columns: p = -tr(sigma)/3, seq = von Mises of the deviator
   // (a review: syy = szz = -1e5 MPa on one row of uniaxial strain, against -8100, passed every check: the
   // lateral stresses enter no other check where D_yy = D_zz = 0).  1e-7 of the stress scale leaves room for a
@@ -407,18 +411,15 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       double r = 0.0;
       if (pInFile) r = std::max(r, std::abs(d.p[i] + sig.trace() / 3.0));
       if (seqInFile) r = std::max(r, std::abs(d.seq[i] - vonMises(dev(sig))));
-      if (std::isfinite(r)) w.add(r / kMPa, ts * kColumnsRel * stressScale / kMPa, i, d.t[i]);
+      if (std::isfinite(r)) w.add(r / kMPa, ts * (kColumnsRel + promised) * stressScale / kMPa, i, d.t[i]);
     }
     res.checks.push_back(finish("stress-columns", "MPa", w,
                                 std::string(pInFile ? "|p + tr(sigma)/3|" : "") + (pInFile && seqInFile ? ", " : "") +
-                                    (seqInFile ? "|seq - von Mises(sigma')|" : "") + " from the stress columns"));
+                                    (seqInFile ? "|seq - von Mises(sigma')|" : "") + " from the stress columns" + promiseNote));
   } else {
     res.checks.push_back(skipped("stress-columns", d.hasS ? "p and seq are computed from the stress columns"
                                                           : "needs the six stress columns"));
   }
-  const double promised = opt.runRtol ? kErrorPerRtol * *opt.runRtol : 0.0;
-  const std::string promiseNote =
-      promised > 0.0 ? "; + 100 rtol of the scale, the run's rtol " + fmt(*opt.runRtol) + " (provenance)" : "";
 
   // ------------------------------------------------------------------ 0. the rows themselves
   // Every cell the checks read is a finite number: an empty, NaN or infinite cell would silently drop its
@@ -818,7 +819,12 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         const double dJ = d.J[i + 1] - d.J[i], dH = (d.phi[i + 1] - d.phi[i]) + (q(i + 1) - q(i));
         const double e = std::exp(eos.gamma0 * dJ);
         const double r = d.T[i + 1] * e - d.T[i] - 0.5 * (1.0 + e) * dH / mat.Cv;
-        double tol = 0.5 * std::abs(e - 1.0) * std::abs(dH) / mat.Cv + (kTemperatureRel + promised) * Tscale;
+        // J may turn inside the interval (uniaxial stress once flow starts): the weight's range is then
+        // bounded by the largest |Delta J| of the interval and its neighbours.
+        double dJmax = std::abs(dJ);
+        if (i > 0) dJmax = std::max(dJmax, std::abs(d.J[i] - d.J[i - 1]));
+        if (i + 2 < d.n) dJmax = std::max(dJmax, std::abs(d.J[i + 2] - d.J[i + 1]));
+        double tol = 0.5 * std::expm1(eos.gamma0 * dJmax) * std::abs(dH) / mat.Cv + (kTemperatureRel + promised) * Tscale;
         // An explicit update (NairnMPM, `incremental`) lets a step's temperature change reach T a step later:
         // at most one row's change, and one row's heat (NairnMPM HEAD's PMMA archive, 50 steps a row: T is
         // 2 % of the first row's thermoelastic rise short, 0.0054 K).
@@ -945,6 +951,15 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
       if (end != text.c_str() + v && rtol > 0.0 && std::isfinite(rtol)) {
         opt.runRtol = rtol;
         notes.push_back("provenance " + prov + ": rtol " + fmt(rtol));
+        // An absolute tolerance looser than rtol (atol is in units of each state's scale) is the promise.
+        if (const std::size_t a = valueOf("atol"); a != std::string::npos) {
+          char* aend = nullptr;
+          const double atol = std::strtod(text.c_str() + a, &aend);
+          if (aend != text.c_str() + a && atol > rtol && std::isfinite(atol)) {
+            opt.runRtol = atol;
+            notes.push_back("provenance " + prov + ": atol " + fmt(atol) + ", looser than rtol: the run's tolerance");
+          }
+        }
       }
     }
   }
