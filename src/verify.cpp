@@ -79,6 +79,13 @@ struct Data {
     m(0, 1) = m(1, 0) = s[5][i];
     return m;
   }
+  /// The smallest alpha increase above round-off: kMonotoneRel of the column's largest |alpha| (NaN cells
+  /// left out).  "alpha grows" in an interval means an increase above it (energy kinks, yield-flow).
+  double alphaRoundoff() const {
+    double amax = 0.0;
+    for (double a : alpha) amax = std::isnan(a) ? amax : std::max(amax, std::abs(a));
+    return kMonotoneRel * amax;
+  }
 };
 
 /// Tracks the row with the largest residual / tolerance.
@@ -578,9 +585,8 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     // f's change, h |f1 - f0| / 2 = |dev(tau1 - tau0) : dE| / (2 rho0).  Flow is "alpha growing" between rows:
     // it started in the first interval where alpha grows, and stopped in the last.
     if (d.hasAlpha) {
-      double amax = 0.0;
-      for (double a : d.alpha) amax = std::isnan(a) ? amax : std::max(amax, std::abs(a));
-      auto grows = [&](std::size_t i) { return d.alpha[i + 1] - d.alpha[i] > kMonotoneRel * amax; };
+      const double dA = d.alphaRoundoff();
+      auto grows = [&](std::size_t i) { return d.alpha[i + 1] - d.alpha[i] > dA; };
       auto kinkBound = [&](std::size_t i) {
         const Mat3 Fmid = 0.5 * (d.Fm(i) + d.Fm(i + 1));
         const Mat3 dE = sym((d.Fm(i + 1) - d.Fm(i)) * Fmid.inverse());
@@ -649,9 +655,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     res.checks.push_back(skipped("yield-bound", why));
     res.checks.push_back(skipped("yield-flow", why));
   } else {
-    double amax = 0.0;
-    for (double a : d.alpha) amax = std::max(amax, std::abs(a));
-    const double dA = kMonotoneRel * amax;  // an increase above round-off
+    const double dA = d.alphaRoundoff();  // an increase above round-off
     // Plastic rate of each interval: the alpha increase over its duration (a shock's: its rise time).
     const std::size_t m = d.n - 1;
     std::vector<double> rate(m, 0.0);
