@@ -135,26 +135,41 @@ TEST(ToleranceProportionality, JohnsonCookWithATinyRateConstantRunsAsItsRateInde
 }
 
 TEST(ToleranceProportionality, RowsDoNotDependOnTheOutputSchedule) {
-  // Issue 8 mechanism F: rows at common times agree within the tolerance whatever the Output schedule.
-  const std::string base = std::string(MGD_SOURCE_DIR) + "/paths/copper_uniaxial_strain_1e3.path";
-  mgd::Scene s201 = mgd::loadScene(base);
-  mgd::Scene s51 = s201;
-  s51.path.output.rows = 51;
-  mgd::RunOptions opt;
-  opt.rtol = 1e-3;
-  const auto a = mgd::runScene(s201, opt).result;
-  const auto b = mgd::runScene(s51, opt).result;
-  ASSERT_TRUE(a.ok && b.ok);
-  ASSERT_EQ(a.rows.size(), 201u);
-  ASSERT_EQ(b.rows.size(), 51u);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < b.rows.size(); ++i) {
-    const auto& x = a.rows[4 * i].state;
-    const auto& y = b.rows[i].state;
-    ASSERT_NEAR(x.t, y.t, 1e-15);
-    worst = std::max(worst, std::abs(mgd::vonMises(x.s) - mgd::vonMises(y.s)) / 240e6);
+  // Issue 8 mechanism F: rows at common times agree within the tolerance whatever the Output schedule
+  // (copper 1e3 /s at rtol 1e-3 was wrong with `Output rows 201` and right with 51).  Every
+  // error-controlled integrator, on a strain-controlled and a stress-controlled path: 201 rows against 51
+  // (every fourth row in common).  CVODE's rows come from its interpolating polynomial, its steps do not
+  // see the schedule: the rows are the same numbers; ARKODE stops at each output time: within 100 rtol.
+  for (const char* rel : {"paths/copper_uniaxial_strain_1e3.path", "paths/pmma_uniaxial_stress_1e3.path"}) {
+    const mgd::Scene s201 = mgd::loadScene(std::string(MGD_SOURCE_DIR) + "/" + rel);
+    ASSERT_EQ(s201.path.output.rows, 201) << rel;
+    mgd::Scene s51 = s201;
+    s51.path.output.rows = 51;
+    for (const mgd::IntegratorEntry& entry : mgd::integratorTable()) {
+      if (!entry.errorControlled) continue;
+      const std::string integ(entry.name);
+      for (double rtol : {1e-3, 1e-6}) {
+        mgd::RunOptions opt;
+        opt.integrator = integ;
+        opt.integratorGiven = true;
+        opt.rtol = rtol;
+        const auto a = mgd::runScene(s201, opt).result;
+        const auto b = mgd::runScene(s51, opt).result;
+        ASSERT_EQ(a.ok, b.ok) << rel << " " << integ << " " << rtol << ": " << a.failure << b.failure;
+        if (!a.ok) continue;  // both said the tolerance is too loose (checked by the test above)
+        ASSERT_EQ(a.rows.size(), 201u);
+        ASSERT_EQ(b.rows.size(), 51u);
+        mgd::RunResult a51 = a;
+        a51.rows.clear();
+        for (std::size_t i = 0; i < b.rows.size(); ++i) {
+          ASSERT_NEAR(a.rows[4 * i].state.t, b.rows[i].state.t, 1e-15);
+          a51.rows.push_back(a.rows[4 * i]);
+        }
+        const bool cvode = integ.rfind("cvode", 0) == 0;
+        EXPECT_LE(benchError(b, a51), cvode ? 0.0 : 100.0 * rtol) << rel << " " << integ << " rtol " << rtol;
+      }
+    }
   }
-  EXPECT_LE(worst, 0.1);  // 100 rtol of the flow stress
 }
 
 }  // namespace
