@@ -455,12 +455,34 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
                                 bad ? std::to_string(bad) + " empty or non-finite cell(s), the first " + first
                                     : "every cell of the columns read is a finite number"));
   }
-  // The rows reach the path's end: a truncated file (a failed run's partial one) is not a result.
+  // The rows end at the path's end: a truncated file (a failed run's partial one) is not a result, nor
+  // one with rows past it (a review: every t_s x 1.5 passed).
   {
     Worst w;
-    w.add(std::max(0.0, path.duration() - d.t.back()), tl.tol, d.n - 1, d.t.back());
-    res.checks.push_back(finish("path-end", "s", w, "the last row's time against the path's duration, " +
-                                                        fmt(path.duration(), "%.6g") + " s"));
+    const double D = path.duration();
+    w.add(std::abs(D - d.t.back()), tl.tol, d.n - 1, d.t.back());
+    for (std::size_t i = 0; i + 1 < d.n; ++i) w.add(std::max(0.0, d.t[i] - D), tl.tol, i, d.t[i]);
+    res.checks.push_back(finish("path-end", "s", w, "the rows' times against the path's duration, " + fmt(D, "%.6g") +
+                                                        " s: the last row at it, none after it"));
+  }
+  // J = det F on every row (J enters the EOS, the energy and the yield checks; F the energy's D dt: a
+  // review's F11 x 0.999 on half the rows with J unchanged passed).  The tolerance is the round-off of a
+  // determinant of 8-digit cells: kColumnsRel of the sum of the |products| in det F.
+  if (d.hasF && d.hasJ) {
+    Worst w;
+    for (std::size_t i = 0; i < d.n; ++i) {
+      const Mat3 F = d.Fm(i);
+      double terms = 0.0;  // the sum of the six |products| of det F (the permanent of |F|)
+      for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        terms += std::abs(F(0, a) * F(1, b) * F(2, c)) + std::abs(F(0, a) * F(1, c) * F(2, b));
+      }
+      const double r = std::abs(d.J[i] - F.determinant());
+      if (std::isfinite(r)) w.add(r, ts * kColumnsRel * std::max(terms, 1e-300), i, d.t[i]);
+    }
+    res.checks.push_back(finish("kinematics", "", w, "|J - det F| on every row"));
+  } else {
+    res.checks.push_back(skipped("kinematics", "needs J and the nine F columns"));
   }
 
   // ------------------------------------------------------------------ 1. EOS

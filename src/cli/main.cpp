@@ -114,7 +114,7 @@ struct RunTiming {
   std::size_t bytes = 0;
 };
 
-void printSummary(const mgd::RunReport& rep, const std::string& out, const RunTiming& tm) {
+void printSummary(const mgd::RunReport& rep, const mgd::PathSpec& path, const std::string& out, const RunTiming& tm) {
   const auto& r = rep.result;
   const mgd::PointState& s = r.rows.back().state;
   const mgd::Mat3 sig = s.sigma();
@@ -123,9 +123,14 @@ void printSummary(const mgd::RunReport& rep, const std::string& out, const RunTi
               std::string(mgd::mgdriverVersion()).c_str(), r.integrator.c_str(), r.stepsUsed, r.rows.size(), out.c_str(),
               tm.wallSeconds, rep.wallSeconds, tm.writeSeconds,
               tm.writeSeconds > 0 ? static_cast<double>(tm.bytes) / tm.writeSeconds * 1e-6 : 0.0);
-  std::printf("final: t = %.6g s, J = %.6g, sxx = %.6g MPa, syy = %.6g MPa, p = %.6g MPa, seq = %.6g MPa,\n"
+  // The last row is the final state unless the Output times stop before the path's end (a review: `Output
+  // times 0` printed "final: t = 0 s" after a whole run).
+  const double D = path.duration();
+  if (s.t < D - mgd::kTimeMerge * D)
+    std::printf("(the Output times end at t = %.6g s, before the path's end at %.6g s: the rows stop there)\n", s.t, D);
+  std::printf("%s: t = %.6g s, J = %.6g, sxx = %.6g MPa, syy = %.6g MPa, p = %.6g MPa, seq = %.6g MPa,\n"
               "       U = %.6g J/kg, T = %.6g K, alpha = %.6g\n",
-              s.t, s.J(), sig(0, 0) * 1e-6, sig(1, 1) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.U, s.T,
+              s.t < D - mgd::kTimeMerge * D ? "last row" : "final", s.t, s.J(), sig(0, 0) * 1e-6, sig(1, 1) * 1e-6, s.p * 1e-6, mgd::vonMises(s.s) * 1e-6, s.U, s.T,
               s.alpha);
   if (rep.errorEstimate) {
     const mgd::ErrorEstimate& e = *rep.errorEstimate;
@@ -183,7 +188,7 @@ int cmdRun(const std::string& pathFile, std::string out, const mgd::RunOptions& 
   tm.writeSeconds = since(w0);
   mgd::writeFileAtomically(prov, mgd::provenanceJson(scene, rep, out, domain));
   tm.wallSeconds = since(t0);
-  printSummary(rep, out, tm);
+  printSummary(rep, scene.path, out, tm);
   for (const auto& w : domain) std::printf("warning: %s%s\n", mgd::formatLoc(w.loc).c_str(), w.message.c_str());
   return kExitOk;
 }

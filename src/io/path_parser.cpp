@@ -310,8 +310,11 @@ void parseOutput(const Command& c, OutputControl& out) {
   } else if (iequals(mode, "rows")) {
     if (c.args.size() != 2) throw InputError(c.loc, c.keyword, "expected 'Output rows N'");
     out.mode = OutputControl::Mode::Rows;
-    out.rows = parseCount(c.args[1], c, "the row count");
-    if (out.rows < 2) throw InputError(c.loc, c.keyword, "'Output rows' needs at least 2 rows (start and end)");
+    const double rows = parseNumber(c.args[1], c, "the row count");
+    if (rows < 2 || rows != std::floor(rows) || rows > 1e9)
+      throw InputError(c.loc, c.keyword, "'Output rows' needs a whole number >= 2 (the start and the end), got '" +
+                                             c.args[1].text + "'");
+    out.rows = static_cast<long>(rows);
   } else if (iequals(mode, "times")) {
     if (c.args.size() < 2) throw InputError(c.loc, c.keyword, "expected 'Output times t1 t2 ...'");
     out.mode = OutputControl::Mode::Times;

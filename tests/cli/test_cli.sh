@@ -47,6 +47,9 @@ check "unknown integrator" 2 $? "unknown integrator" out.txt
 head -1 good.csv | grep -q '^t_s,F11,F12,F13,F21,F22,F23,F31,F32,F33,J,sxx_MPa,syy_MPa,szz_MPa,syz_MPa,sxz_MPa,sxy_MPa,p_MPa,seq_MPa,U_J_kg,T_K,alpha,phi_J_kg'
 check "CSV header" 0 $?
 [ "$(wc -l <good.csv)" = 202 ]; check "201 rows + header" 0 $?
+# Output times ending before the path's end: the summary says its state is the last row's, not the final one
+sed 's/^ *Output rows .*/  Output times 0 5e-5/' "$SRC/paths/pmma_uniaxial_strain_1e3.path" >early.path
+"$MGD" run early.path -o early.csv >out.txt 2>&1; check "early Output times: last row, not final" 0 $? "^last row: t = 5e-05 s" out.txt
 grep -q '"integrator": "cvode-bdf"' good.provenance.json; check "provenance sidecar (default integrator)" 0 $?
 ls ./*.tmp-* >/dev/null 2>&1; check "no temporary left" 2 $?
 "$MGD" check "$SRC/paths/copper_uniaxial_strain_1e3.path" >out.txt 2>&1; check "check" 0 $? "HEL" out.txt

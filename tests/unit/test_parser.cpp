@@ -1087,7 +1087,12 @@ TEST(ParserPath, OutputBadMode) {
 
 TEST(ParserPath, OutputRowsAndEvery) {
   EXPECT_TRUE(failsWith(copperScene().replace("Output rows 201", "  Output rows 1").text(), 22, "Output",
-                        {"at least 2 rows"}));
+                        {"a whole number >= 2"}));
+  // One message for every count below 2 (a review: 0 asked for ">= 1", then 1 was refused).
+  for (const char* n : {"0", "-3", "2.5"})
+    EXPECT_TRUE(failsWith(copperScene().replace("Output rows 201", std::string("  Output rows ") + n).text(), 22, "Output",
+                          {"a whole number >= 2", std::string("got '") + n + "'"}))
+        << n;
   EXPECT_TRUE(failsWith(copperScene().replace("Output rows 201", "  Output rows").text(), 22, "Output",
                         {"expected 'Output rows N'"}));
   EXPECT_TRUE(failsWith(copperScene().replace("Output rows 201", "  Output every 5").text(), 22, "Output",

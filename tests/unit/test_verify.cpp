@@ -318,6 +318,27 @@ TEST(VerifyCorrupted, NonFiniteCellsTruncatedRowsAndInconsistentStressColumnsFai
   EXPECT_EQ(v.find("stress-columns")->worstRow, 101u);
 }
 
+TEST(VerifyCorrupted, RowsPastThePathEndAndJOffDetFFail) {
+  // A review's cases (review3 D5, D6): every t_s x 1.5 passed (path-end caught only a file cut short), and
+  // F11 x 0.999 on the second half of the rows with J unchanged passed every check.
+  const SceneRun clean = runDefault("copper_uniaxial_strain_1e3");
+  for (const char* name : {"path-end", "kinematics"})
+    ASSERT_EQ(status(verify(clean), name), mgd::CheckStatus::Pass) << name;
+  SceneRun late = clean;
+  for (std::size_t i = 0; i < late.table.rows.size(); ++i) cell(late.table, i, "t_s") *= 1.5;
+  auto v = verify(late);
+  EXPECT_EQ(status(v, "path-end"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  SceneRun last = clean;  // only the last row past the end
+  cell(last.table, last.table.rows.size() - 1, "t_s") *= 1.0 + 1e-9;
+  v = verify(last);
+  EXPECT_EQ(status(v, "path-end"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  SceneRun shifted = clean;
+  for (std::size_t i = 100; i < shifted.table.rows.size(); ++i) cell(shifted.table, i, "F11") *= 1.0 + 1e-6;
+  v = verify(shifted);
+  EXPECT_EQ(status(v, "kinematics"), mgd::CheckStatus::Fail) << mgd::verifyReport(v);
+  EXPECT_GE(v.find("kinematics")->worstRow, 101u);  // a corrupted row
+}
+
 TEST(VerifyCorrupted, TemperatureOffByAHundredthOfAKelvinFailsTemperature) {
   // PMMA's Linear law does not depend on T, so T enters no other check: before the temperature law's
   // check, T + 10 K from mid-path on passed (a review).
