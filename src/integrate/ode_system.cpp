@@ -32,6 +32,11 @@ constexpr int kControlIterations = 4;
 constexpr ConstraintSolveSettings kRateSolve{.maxIterations = kControlIterations, .testStart = false, .lineSearch = false};
 /// The compression-limit event fires at this fraction of eta_max.
 constexpr double kEtaLimitFraction = 1.0 - 1e-6;
+/// Under stress control a plastic mode fails when its plastic rate would take this plastic strain over the
+/// segment's duration: the prescribed stresses exceed what the material carries (a review: a Johnson-Cook
+/// hold at prescribed stresses heated towards melt, sigma_y -> 0 under a 40 MPa deviator, alpha 0.38 -> 1.8
+/// in 0.4 us and the integrators stalling for minutes, or failing with "tighten --rtol").
+constexpr double kRunawayStrain = 100.0;
 /// The integrator's error on the alpha state (alpha or xi) over one step, as a multiple of its absolute
 /// tolerance.  Right after yield onset with xi = alpha^n (n < 1) and a small B (physics-fuzz case 011:
 /// B = 0.024 MPa, 3G = 5e3 MPa) xi' falls from 3G edot / B = 4e9 /s to edot / w within alpha ~ 1e-29:
@@ -457,6 +462,7 @@ std::vector<ModeEvent> OdeSystem::buildEvents(PlasticMode m) const {
       return e;
   }
   if (melts_) e.push_back({K::Melt, "melt", +1, false, P::Melted});
+  if (m != P::Elastic && mixedControl()) e.push_back({K::FlowRunaway, "plastic flow running away", +1, true, m});
   return e;
 }
 
@@ -513,6 +519,11 @@ double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics
     }
     case EventKind::Melt: return y[kT] - meltT_;
     case EventKind::Solidify: return meltT_ - y[kT];
+    case EventKind::FlowRunaway: {
+      double xiDot = 0.0, flowRate = 0.0;
+      const double adot = mode_ == PlasticMode::RateIndependent ? riRate() : plasticRate(mode_, t, y, k, xiDot, flowRate);
+      return std::min(adot * plan_.segment().duration / kRunawayStrain - 1.0, 1e3);  // finite for the root finder
+    }
   }
   return 1.0;
 }
@@ -627,6 +638,10 @@ std::string OdeSystem::failureMessage(EventKind e) const {
   if (e == EventKind::CompressionLimit)
     o << "compression limit reached: eta -> eta_max = " << etaMax_
       << " (the MG denominator 1 - S1 eta - S2 eta^2 - S3 eta^3 vanishes)";
+  else if (e == EventKind::FlowRunaway)
+    o << "the plastic flow ran away under the prescribed stresses: at its rate the segment would take a plastic "
+         "strain above "
+      << kRunawayStrain << " (the stress targets exceed what the material can carry, e.g. near melt)";
   else
     o << "temperature reached 0 K";
   return o.str();

@@ -388,6 +388,37 @@ TEST(StressCompressionLimitRun, LimitReachedDuringTheRunIsACleanFailure) {
   }
 }
 
+TEST(StressRunaway, PrescribedStressesHeatedTowardsMeltFailCleanlyOnEveryIntegrator) {
+  // A review's case (review3 D4): a Johnson-Cook HEMGEOS copper hold at prescribed normal stresses, heated
+  // towards melt: sigma_y -> 0 under a 40 MPa prescribed deviator, so the plastic rate grows without bound
+  // (alpha 0.38 -> 1.8 in 0.4 us).  Before, arkode-erk and arkode-dirk ran for minutes and the others failed
+  // on a stress-target invariant saying "tighten --rtol".  Every error-controlled integrator now stops where
+  // the rate would take a plastic strain of 100 over the segment (one moment: at most 1 % of the hold apart).
+  const std::string text =
+      "Material \"cu\",\"Copper\",\"HEMGEOSMaterial\"\n C0 3933\n S1 1.5\n gamma0 1.99\n rho 8.96\n G 48000\n"
+      " Cv 385\n hardening \"JohnsonCook\"\n Ajc 90\n Bjc 292\n njc .31\n Cjc 0.025\n ep0jc 1\n Tmjc 1356\n mjc 1.09\n"
+      "Done\nPath \"cu\"\n Output rows 101\n Ramp 1e-5 F11 0.97\n"
+      " Hold 1e-5 sxx -2000 syy -2000 szz -2000 thermal heating 500000\n Ramp 1e-5 F11 0.9\nDone\n";
+  std::vector<double> stops;
+  for (const mgd::IntegratorEntry& e : mgd::integratorTable()) {
+    if (!e.errorControlled) continue;
+    for (double rtol : {1e-3, 1e-6, 1e-10}) {
+      const std::string what = std::string(e.name) + " rtol " + num(rtol);
+      mgd::RunOptions opt;
+      opt.integrator = std::string(e.name);
+      opt.integratorGiven = true;
+      opt.rtol = rtol;
+      const auto r = mgd::runScene(mgd::parseScene(text, "runaway.path"), opt).result;
+      expectCleanFailure(r, "the plastic flow ran away under the prescribed stresses", what);
+      EXPECT_NE(r.failure.find("segment 2"), std::string::npos) << what << ": " << r.failure;
+      if (!r.rows.empty()) stops.push_back(r.rows.back().state.t);
+    }
+  }
+  ASSERT_FALSE(stops.empty());
+  const auto [lo, hi] = std::minmax_element(stops.begin(), stops.end());
+  EXPECT_LE(*hi - *lo, 0.01 * 1e-5);
+}
+
 // ================================================================== 2. the explicit scheme, step by step
 TEST(StressIncrementalSteps, WholePathInOneStepThenMore) {
   // G = 0 copper to eta = 0.2 (F11 0.8) and to 0.9 eta_max (F11 0.4), in N = 1, 10, ..., 1e5 steps.
@@ -993,7 +1024,8 @@ namespace {
 // finite for every eta < eta_max, so only such absurd targets are unreachable): every integrator stops
 // with a clean, explained failure naming time, segment and cause, never NaN and never a hang.
 // Measured: incremental "mixed-control stress solve did not converge" at the first step; cvode-bdf
-// "compression limit reached" at t = 3.1e-5 s.
+// "the plastic flow ran away under the prescribed stresses" at t = 2.6e-19 s (before that event:
+// "compression limit reached" at t = 3.1e-5 s).
 TEST(StressFailures, UnreachableStressTargetFailsCleanly) {
   const std::string text = material(seed()) + "Path\n Output rows 11\n Ramp 1e-4 F22 1 sxx -1e17\nDone\n";
   // (arkode-erk also fails cleanly, "ARK_TOO_MUCH_WORK", but only after its 2e6-step budget: too slow
@@ -1007,7 +1039,8 @@ TEST(StressFailures, UnreachableStressTargetFailsCleanly) {
     EXPECT_TRUE(r.failure.find("compression limit") != std::string::npos ||
                 r.failure.find("stress solve did not converge") != std::string::npos ||
                 r.failure.find("invariant '") != std::string::npos ||
-                r.failure.find("the integrator failed") != std::string::npos)
+                r.failure.find("the integrator failed") != std::string::npos ||
+                r.failure.find("the plastic flow ran away") != std::string::npos)
         << integ << ": " << r.failure;
     for (const auto& row : r.rows) EXPECT_TRUE(std::isfinite(row.state.p) && std::isfinite(row.state.T)) << integ;
   }

@@ -47,6 +47,7 @@ enum class EventKind {
   SlowerThanCap,     ///< RateCapped: the consistency rate falls below RateRange::high
   Melt,              ///< JC: T reaches the melt threshold
   Solidify,          ///< Melted: T falls below it
+  FlowRunaway,       ///< stress control, plastic: alpha-dot x the segment's duration exceeds kRunawayStrain (failure)
 };
 struct ModeEvent {
   EventKind kind;
