@@ -94,6 +94,9 @@ void printStats(const mgd::RunReport& rep) {
                "convergence failures %ld, events %ld, plastic steps %ld\n",
                rep.result.integrator.c_str(), st.steps, st.rhsEvals, st.jacEvals, st.errTestFails, st.convFails,
                st.events, st.plasticSteps);
+  if (st.sensRhsEvals)
+    std::fprintf(stderr, "sensitivities: rhs evals %ld (2 model evaluations per parameter each), corrector iterations %ld, "
+                 "error-test failures %ld\n", st.sensRhsEvals, st.sensCorrectorIters, st.sensErrTestFails);
   const auto& iv = rep.result.invariants;
   std::fprintf(stderr,
                "invariants (largest residuals): seq over sigma_y %.3g, off the surface while flowing %.3g, alpha "

@@ -383,8 +383,13 @@ class OdeSolver {
 
   /// Add this solver's counters (since creation or the last reinit) to stats.
   void collect(IntegratorStats* into = nullptr) {
-    long nst = 0, nfe = 0, nfi = 0, nje = 0, netf = 0, ncf = 0;
+    long nst = 0, nfe = 0, nfi = 0, nje = 0, netf = 0, ncf = 0, nfSe = 0, nniS = 0, netfS = 0;
     if (isCvode()) {
+      if (yS_) {
+        CVodeGetSensNumRhsEvals(mem_, &nfSe);
+        CVodeGetSensNumNonlinSolvIters(mem_, &nniS);
+        CVodeGetSensNumErrTestFails(mem_, &netfS);
+      }
       CVodeGetNumSteps(mem_, &nst);
       CVodeGetNumRhsEvals(mem_, &nfe);
       CVodeGetNumJacEvals(mem_, &nje);
@@ -406,12 +411,18 @@ class OdeSolver {
     pending_.jacEvals += nje;
     pending_.errTestFails += netf;
     pending_.convFails += ncf;
+    pending_.sensRhsEvals += nfSe;
+    pending_.sensCorrectorIters += nniS;
+    pending_.sensErrTestFails += netfS;
     if (into) {
       into->steps += pending_.steps;
       into->rhsEvals += pending_.rhsEvals;
       into->jacEvals += pending_.jacEvals;
       into->errTestFails += pending_.errTestFails;
       into->convFails += pending_.convFails;
+      into->sensRhsEvals += pending_.sensRhsEvals;
+      into->sensCorrectorIters += pending_.sensCorrectorIters;
+      into->sensErrTestFails += pending_.sensErrTestFails;
       pending_ = {};
     }
   }

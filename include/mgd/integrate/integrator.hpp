@@ -76,6 +76,11 @@ struct IntegratorStats {
   long convFails = 0;
   long events = 0;
   long plasticSteps = 0;   ///< steps that needed the return map
+  /// Forward sensitivities (CVODES; 0 without): calls of their right-hand side (each 2 model evaluations
+  /// per parameter, SegmentSensitivity::rhs), their corrector's iterations and error-test failures.
+  long sensRhsEvals = 0;
+  long sensCorrectorIters = 0;
+  long sensErrTestFails = 0;
 };
 
 /// Largest residual of each model invariant over the accepted steps of a run (issue 8 item 2):
