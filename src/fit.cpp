@@ -43,6 +43,10 @@ constexpr double kCentralFdStep = 1e-4;
 constexpr double kFitSensitivityRtol = 1e-6;
 /// A scaled Jacobian singular value below this fraction of the largest: the parameter is not determined.
 constexpr double kRankTol = 1e-8;
+/// Ceres' parameter tolerance: it stops when a candidate's step |p - x| <= tol (|x| + tol), x the point of the
+/// last Jacobian (trust_region_minimizer.cc, ParameterToleranceReached), after the candidate's residuals and
+/// before its Jacobian (FitCost runs such a candidate without sensitivities).
+constexpr double kParameterTolerance = 1e-10;
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -620,8 +624,10 @@ class FitCost : public ceres::CostFunction {
       const bool known = p == lastP_;  // the residuals are known: only the Jacobian's extra runs
       // The sensitivities come with the runs that give the residuals: after an accepted step the next
       // candidate is run with them, so if it is accepted too its Jacobian costs nothing more (one sensitivity
-      // run per step instead of a run and a sensitivity run; after a rejection, residuals only).
-      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_);
+      // run per step instead of a run and a sensitivity run; after a rejection, residuals only).  Not a
+      // candidate Ceres stops at whatever its cost (a step within the parameter tolerance): its Jacobian is
+      // never asked for (JC fit of examples/fit/: 1 of 7 sensitivity runs).
+      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_ && !lastStep(p));
       bool ok = false;
       try {  // nothing may be thrown through Ceres: a parameter value the material rejects is a failed step
         ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr);
@@ -662,6 +668,16 @@ class FitCost : public ceres::CostFunction {
     }
   }
   const std::string& lastError() const { return lastError_; }
+  /// Whether Ceres stops after the candidate p's residuals by its parameter tolerance (kParameterTolerance).
+  bool lastStep(const std::vector<double>& p) const {
+    if (jacP_.empty()) return false;
+    double step = 0.0, norm = 0.0;
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      step += (p[j] - jacP_[j]) * (p[j] - jacP_[j]);
+      norm += jacP_[j] * jacP_[j];
+    }
+    return std::sqrt(step) <= kParameterTolerance * (std::sqrt(norm) + kParameterTolerance);
+  }
   mutable std::vector<bool> outcomes_;  ///< each evaluation's success, in order
   /// The kept evaluation at p with its Jacobian, if there is one.
   bool cached(const std::vector<double>& p, std::vector<double>& model, std::vector<double>& dmodel) const {
@@ -776,7 +792,7 @@ FitResult runFit(const FitSpec& spec) {
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = spec.maxIterations;
   so.function_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
+  so.parameter_tolerance = kParameterTolerance;
   so.gradient_tolerance = 1e-14;
   so.num_threads = 1;  // our evaluator runs the datasets on threads
   // No projected line search along the step (with bounds Ceres runs one, and it asks for the Jacobian at every
