@@ -41,6 +41,13 @@ constexpr double kCentralFdStep = 1e-4;
 /// instructions than at 1e-8 (the JC fit of examples/fit/, callgrind), their sensitivities' error test no
 /// longer setting the steps the state's would not.
 constexpr double kFitSensitivityRtol = 1e-6;
+/// The Jacobians that only steer Levenberg-Marquardt (at the start and at each accepted step) come from a
+/// curve's second run at this relative tolerance (when looser than the fit's own), beside the run at the fit's
+/// tolerance that gives the residuals; the Jacobian at the best point, the standard errors', from a run at the
+/// fit's tolerance with the sensitivities error-controlled (kFitSensitivityRtol).  At 1e-4 the copper run's
+/// d(seq)/dp agree with the 1e-10 run's to 3e-5 of their largest, and take 160 steps instead of 662 (README
+/// "Fitting", Speed).
+constexpr double kSteeringRtol = 1e-4;
 /// A scaled Jacobian singular value below this fraction of the largest: the parameter is not determined.
 constexpr double kRankTol = 1e-8;
 /// Ceres' parameter tolerance: it stops when a candidate's step |p - x| <= tol (|x| + tol), x the point of the
@@ -337,16 +344,25 @@ class Evaluator {
   std::size_t offset(std::size_t d) const { return offset_[d]; }
   long evaluations() const { return evaluations_; }
   long jacobians() const { return jacobians_; }
+  /// Whether the steering Jacobians come from runs of their own (a curve dataset, and kSteeringRtol looser
+  /// than the fit's rtol).
+  bool steers() const {
+    return spec_.economicalJacobians && kSteeringRtol > spec_.run.rtol &&
+           std::any_of(spec_.datasets.begin(), spec_.datasets.end(), [](const FitDataset& d) { return d.kind == FitDataset::Kind::Curve; });
+  }
 
   /// Model values (length size()); with jac, d(model_i)/dp_j row-major.  Returns false and sets err on a
   /// failed run.
-  /// base: the model at p already computed (FD then runs only the perturbed vectors).
+  /// base: the model at p already computed (FD then runs only the perturbed vectors, steering sensitivities
+  /// only the curves' Jacobian runs).  steering (sensitivities): a curve's Jacobian from its own run at
+  /// kSteeringRtol, the residuals from a run without sensitivities (the two on threads).
   bool evaluate(const std::vector<double>& p, std::vector<double>& model, std::vector<double>* jac,
-                JacobianSource src, EvalError& err, const std::vector<double>* base = nullptr) {
+                JacobianSource src, EvalError& err, const std::vector<double>* base = nullptr, bool steering = false) {
     const std::size_t n = p.size();
     const bool fd = jac && (src == JacobianSource::FiniteDifference || src == JacobianSource::CentralDifference);
-    if (!fd) base = nullptr;
     const bool sens = jac && src == JacobianSource::Sensitivity;
+    const bool steer = sens && steering && steers();
+    if (!fd && !steer) base = nullptr;
     // Parameter vectors: p, then the differences' moved vectors; d(model)/dp_j = (sum over its terms of
     // w * model(vector v)) / divisor[j].
     std::vector<std::vector<double>> vec{p};
@@ -390,14 +406,25 @@ class Evaluator {
     // Tasks: a curve is one run; a shock dataset one task per datum.
     struct Task {
       std::size_t v, d, i;
+      bool jacobianRun = false;  ///< a curve's steering run (kSteeringRtol): its Jacobian, its values discarded
     };
+    std::vector<double> discarded(steer ? m_ : 0);
     std::vector<Task> tasks;
     if (base) values[0] = *base;
+    if (steer && base)  // the residuals are known: the curves' Jacobian runs, and the shock data (one run each)
+      for (std::size_t d = 0; d < nd; ++d) {
+        const FitDataset& ds = spec_.datasets[d];
+        if (ds.kind == FitDataset::Kind::Curve) tasks.push_back({0, d, 0, true});
+        else
+          for (std::size_t i = 0; i < ds.x.size(); ++i) tasks.push_back({0, d, i});
+      }
     for (std::size_t v = base ? 1 : 0; v < nv; ++v)
       for (std::size_t d = 0; d < nd; ++d) {
         const FitDataset& ds = spec_.datasets[d];
-        if (ds.kind == FitDataset::Kind::Curve) tasks.push_back({v, d, 0});
-        else
+        if (ds.kind == FitDataset::Kind::Curve) {
+          tasks.push_back({v, d, 0});
+          if (steer) tasks.push_back({v, d, 0, true});
+        } else
           for (std::size_t i = 0; i < ds.x.size(); ++i) tasks.push_back({v, d, i});
       }
     std::mutex mu;
@@ -407,13 +434,14 @@ class Evaluator {
       for (std::size_t t; (t = next++) < tasks.size();) {
         const Task& k = tasks[t];
         const FitDataset& ds = spec_.datasets[k.d];
-        double* out = values[k.v].data() + offset_[k.d];
-        double* dout = sens ? dmodel.data() + offset_[k.d] * n : nullptr;
+        const bool curveSens = ds.kind == FitDataset::Kind::Curve && sens && (!steer || k.jacobianRun);
+        double* out = (k.jacobianRun ? discarded.data() : values[k.v].data()) + offset_[k.d];
+        double* dout = sens && (ds.kind != FitDataset::Kind::Curve || curveSens) ? dmodel.data() + offset_[k.d] * n : nullptr;
         EvalError e;
         bool ok = false;
         try {
           ok = ds.kind == FitDataset::Kind::Curve
-                   ? curve(ds, scenes[k.v * nd + k.d], out, dout, sens, e)
+                   ? curve(ds, scenes[k.v * nd + k.d], out, dout, curveSens, e, k.jacobianRun ? kSteeringRtol : 0.0)
                    : shock(ds, scenes[k.v * nd + k.d], caches[k.v * nd + k.d], k.i, out, dout, sens, e);
         } catch (const InputError& ex) {
           e = {ex.what(), true};
@@ -457,7 +485,8 @@ class Evaluator {
   /// sensitivities: with x_a, x_b the bracketing rows and th = (x - x_a)/(x_b - x_a),
   /// dy/dp = (1 - th) dy_a/dp + th dy_b/dp + (y_b - y_a) dth/dp, dth/dp = -((1 - th) dx_a/dp + th dx_b/dp)/(x_b - x_a):
   /// the chain rule dr/dp = dy/dp - (dy/dx)(dx/dp) along the run where x is a state column).
-  bool curve(const FitDataset& ds, Scene sc, double* out, double* dout, bool sens, EvalError& e) const {
+  /// rtol: the run's relative tolerance when looser than the fit's (a steering run), its atol the default for it.
+  bool curve(const FitDataset& ds, Scene sc, double* out, double* dout, bool sens, EvalError& e, double rtol = 0.0) const {
     if (ds.xColumn == "t_s") {  // output exactly at the data's times
       std::vector<double> t = ds.x;
       t.push_back(0.0);
@@ -469,9 +498,14 @@ class Evaluator {
       sc.path.output.times = t;
     }
     RunOptions opt = spec_.run;
+    if (rtol > opt.rtol) {
+      opt.rtol = rtol;
+      opt.atol = -1.0;
+    }
     if (sens) {
       opt.sensitivities = names_;
       opt.sensitivityRtol = kFitSensitivityRtol;
+      opt.sensitivityForwardDifferences = spec_.economicalJacobians;
     }
     const RunReport rep = runScene(sc, opt);
     if (!rep.result.ok) {
@@ -548,6 +582,7 @@ class Evaluator {
     if (sens) {
       o.run.sensitivities = names_;
       o.run.sensitivityRtol = kFitSensitivityRtol;
+      o.run.sensitivityForwardDifferences = spec_.economicalJacobians;
     }
     o.run.shockSpeedSensitivitiesOnly = true;  // the datum reads dUs/dp alone
     const auto pts = computeHugoniot(sc, o);
@@ -630,7 +665,7 @@ class FitCost : public ceres::CostFunction {
       const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_ && !lastStep(p));
       bool ok = false;
       try {  // nothing may be thrown through Ceres: a parameter value the material rejects is a failed step
-        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr);
+        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr, true);
       } catch (const std::exception& e) {
         err.what = e.what();
       }
@@ -736,7 +771,7 @@ FitResult runFit(const FitSpec& spec) {
   // The start: model and Jacobian, rank check (a parameter the data cannot determine is bad input).
   std::vector<double> model, dmodel;
   EvalError err;
-  const bool ok = ev.evaluate(p0, model, &dmodel, src, err);
+  const bool ok = ev.evaluate(p0, model, &dmodel, src, err, nullptr, true);
   res.jacobianUsed = src;
   if (!ok) {
     if (err.bad) throw InputError({spec.file, 0}, "Dataset", err.what);
@@ -823,7 +858,9 @@ FitResult runFit(const FitSpec& spec) {
     res.message = "no convergence in " + std::to_string(spec.maxIterations) + " iterations (" + summary.message + ")";
 
   // At the best point: model, Jacobian, s^2 (J^T J)^-1.
-  if (!cost->cached(res.values, model, dmodel) && !ev.evaluate(res.values, model, &dmodel, src, err)) {
+  // The steering Jacobians (sensitivities) are not the one the standard errors come from: a run at the fit's tolerance.
+  const bool steered = src == JacobianSource::Sensitivity && ev.steers();
+  if ((steered || !cost->cached(res.values, model, dmodel)) && !ev.evaluate(res.values, model, &dmodel, src, err)) {
     res.converged = false;
     res.message += "; the model failed at the best point: " + err.what;
   } else {

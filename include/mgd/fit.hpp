@@ -67,6 +67,11 @@ struct FitSpec {
   RunOptions run;            ///< integrator and tolerances of every run
   int maxIterations = 50;
   int jobs = 0;              ///< threads (0: all cores)
+  /// The fit's economies with sensitivity Jacobians (README "Fitting", Speed): forward differences in the
+  /// sensitivities (RunOptions::sensitivityForwardDifferences), and the Jacobians that only steer the steps
+  /// from curve runs at a looser tolerance.  false: every Jacobian from the run at the fit's tolerance with
+  /// central differences, as `run --sensitivity` (the tests compare the two fits' standard errors).
+  bool economicalJacobians = true;
 };
 
 /// Read and check a fit file (parameters exist in every dataset's material, bounds ordered and around the

@@ -23,7 +23,9 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
   // Forward sensitivities (issue 13): the tangents of the state carried along with it.
   std::optional<RunSensitivity> sens;
   if (!opt.sensitivities.empty()) {
-    sens.emplace(SensitivityParameters(model, opt.sensitivities, opt.sensitivityHooks));
+    sens.emplace(SensitivityParameters(model, opt.sensitivities, opt.sensitivityHooks,
+                                       opt.sensitivityForwardDifferences ? SensitivityParameters::Differences::Forward
+                                                                         : SensitivityParameters::Differences::Central));
     res.sensitivityParams = opt.sensitivities;
   }
   auto pushRow = [&](OutputRow row) {

@@ -83,8 +83,8 @@ PointState displacedState(const PointState& s, const std::vector<double>& d, dou
 
 // ------------------------------------------------------------------ parameters
 SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std::vector<std::string>& names,
-                                             std::shared_ptr<const SensitivityHooks> hooks)
-    : names_(names), hooks_(std::move(hooks)) {
+                                             std::shared_ptr<const SensitivityHooks> hooks, Differences differences)
+    : names_(names), differences_(differences), hooks_(std::move(hooks)) {
   if (!hooks_) throw std::logic_error("sensitivities without their hooks (RunOptions::sensitivityHooks)");
   for (const std::string& name : names) {
     if (std::count_if(names.begin(), names.end(), [&](const std::string& n) { return iequals(n, name); }) > 1)
@@ -130,7 +130,7 @@ double SensitivityParameters::step(std::size_t k, Variant v) const {
   switch (v) {
     case Plus: return kCentralStep * scale_[k];
     case Minus: return -kCentralStep * scale_[k];
-    case RatePlus: return kRateStep * scale_[k];
+    case RatePlus: return (differences_ == Differences::Forward ? kForwardRateStep : kRateStep) * scale_[k];
     case RateMinus: return -kRateStep * scale_[k];
     case ShockPlus: return kShockStep * scale_[k];
     case ShockMinus: return -kShockStep * scale_[k];
@@ -150,12 +150,18 @@ StateTangents SensitivityParameters::initialTangents() const {
 std::vector<std::vector<double>> SensitivityParameters::columnDerivatives(const OutputRow& row,
                                                                           const StateTangents& d) const {
   std::vector<std::vector<double>> out;
+  const bool forward = differences_ == Differences::Forward;
+  const std::vector<double> nominal = forward ? hooks_->columns(row) : std::vector<double>{};
   for (std::size_t k = 0; k < size(); ++k) {
     const double h = step(k, Plus);
     OutputRow a = row, b = row;
     a.state = displacedState(row.state, d[k], h);
-    b.state = displacedState(row.state, d[k], -h);
-    std::vector<double> dc = difference(hooks_->columns(a), hooks_->columns(b), 2.0 * h);
+    std::vector<double> dc;
+    if (forward) dc = difference(hooks_->columns(a), nominal, h);
+    else {
+      b.state = displacedState(row.state, d[k], -h);
+      dc = difference(hooks_->columns(a), hooks_->columns(b), 2.0 * h);
+    }
     dc.back() = 0.0;  // the segment number
     out.push_back(std::move(dc));
   }
@@ -206,16 +212,21 @@ void SegmentSensitivity::follow(PlasticMode m) {
   for (Moved& mv : moved_) mv.sys->restoreMode(m);
 }
 
-int SegmentSensitivity::rhs(double t, const double* y, const std::vector<const double*>& sk,
+int SegmentSensitivity::rhs(double t, const double* y, const double* f, const std::vector<const double*>& sk,
                             const std::vector<double*>& sdot) const {
   const std::size_t n = s_.empty() ? 0 : s_[0].size();
   work_.resize(n);
   workRate_.resize(n);
   workMinus_.resize(n);
+  const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
   for (std::size_t k = 0; k < count(); ++k) {
     const double h = params_.step(k, SensitivityParameters::RatePlus);
     for (std::size_t i = 0; i < n; ++i) work_[i] = y[i] + h * sk[k][i];
     if (const int r = moved(k, SensitivityParameters::RatePlus).sys->rhs(t, work_.data(), workRate_.data())) return r;
+    if (forward) {  // [f(t, y + h s; p + h) - f(t, y; p)] / h
+      for (std::size_t i = 0; i < n; ++i) sdot[k][i] = (workRate_[i] - f[i]) / h;
+      continue;
+    }
     for (std::size_t i = 0; i < n; ++i) work_[i] = y[i] - h * sk[k][i];
     if (const int r = moved(k, SensitivityParameters::RateMinus).sys->rhs(t, work_.data(), workMinus_.data())) return r;
     for (std::size_t i = 0; i < n; ++i) sdot[k][i] = (workRate_[i] - workMinus_[i]) / (2.0 * h);
@@ -282,10 +293,12 @@ void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex
   follow(after);
 }
 
-StateTangents SegmentSensitivity::tangents(double t, const double* y,
+StateTangents SegmentSensitivity::tangents(double t, const double* y, const PointState& nominal,
                                            const std::vector<std::vector<double>>& sFull) const {
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
+  const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
+  const std::vector<double> base = forward ? flattenState(nominal) : std::vector<double>{};
   std::vector<double> ya(n), yb(n);
   for (std::size_t k = 0; k < count(); ++k) {
     const double h = params_.step(k, SensitivityParameters::Plus);
@@ -293,8 +306,10 @@ StateTangents SegmentSensitivity::tangents(double t, const double* y,
       ya[i] = y[i] + h * sFull[k][i];
       yb[i] = y[i] - h * sFull[k][i];
     }
-    d.push_back(difference(flattenState(moved(k, SensitivityParameters::Plus).sys->unpack(ya.data(), t)),
-                           flattenState(moved(k, SensitivityParameters::Minus).sys->unpack(yb.data(), t)), 2.0 * h));
+    const std::vector<double> a = flattenState(moved(k, SensitivityParameters::Plus).sys->unpack(ya.data(), t));
+    d.push_back(forward ? difference(a, base, h)
+                        : difference(a, flattenState(moved(k, SensitivityParameters::Minus).sys->unpack(yb.data(), t)),
+                                     2.0 * h));
   }
   return d;
 }

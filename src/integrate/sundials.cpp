@@ -119,8 +119,10 @@ struct Problem {
   }
   /// s_k' for the integrator's sensitivities zs[0 .. ns) at (t, z), into zsd (it runs at least once per step:
   /// its work vectors are kept from call to call).
-  int sensRhs(double t, const double* z, int ns, N_Vector* zs, N_Vector* zsd) const {
+  int sensRhs(double t, const double* z, const double* zd, int ns, N_Vector* zs, N_Vector* zsd) const {
     expand(z);
+    fFull_.assign(y.size(), 0.0);  // f(t, y) of the active components (the held ones' sensitivities are not integrated)
+    for (std::size_t i = 0; i < active.size(); ++i) fFull_[static_cast<std::size_t>(active[i])] = zd[i];
     zsIn_.clear();
     for (int k = 0; k < ns; ++k) zsIn_.push_back(N_VGetArrayPointer(zs[k]));
     expandSens(zsIn_.data(), sFull_);
@@ -132,13 +134,14 @@ struct Problem {
       sIn_.push_back(sFull_[k].data());
       sOut_.push_back(sdFull_[k].data());
     }
-    const int r = sens->rhs(t, y.data(), sIn_, sOut_);
+    const int r = sens->rhs(t, y.data(), fFull_.data(), sIn_, sOut_);
     for (std::size_t k = 0; k < sdFull_.size(); ++k) compress(sdFull_[k], N_VGetArrayPointer(zsd[static_cast<int>(k)]));
     return r;
   }
 
  private:
   mutable std::vector<std::vector<double>> sFull_, sdFull_;
+  mutable std::vector<double> fFull_;
   mutable std::vector<const double*> zsIn_, sIn_;
   mutable std::vector<double*> sOut_;
 };
@@ -146,8 +149,10 @@ struct Problem {
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
-int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
-  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), ns, yS, ySd);
+/// CVODES passes ydot = f(t, y) (the staggered corrector evaluates it at the corrected state): Forward
+/// differences difference against it.
+int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
+  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), ns, yS, ySd);
 }
 /// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i).
 int errorWeights(N_Vector y, N_Vector w, void* ud) {
@@ -563,9 +568,10 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     solver.initSensitivities(*sens, sens->scales(),
                              opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0));
   }
-  // The tangents of the state at t (sens only), and a row emitted with them.
-  auto tangentsAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
-    return sens ? std::optional<StateTangents>(sens->tangents(tt, yy, sFull)) : std::nullopt;
+  // A row at (tt, yy), with the state's tangents for the sensitivities sFull (sens only).
+  auto emitAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
+    const PointState st = sys.unpack(yy, tt);
+    emit(st, sens ? std::optional<StateTangents>(sens->tangents(tt, yy, st, sFull)) : std::nullopt);
   };
   solver.setStopTime(tEnd);
   std::size_t next = 0;
@@ -669,11 +675,10 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
         if (std::abs(outT[next] - tr) <= merge) {
-          emit(sys.unpack(solver.y(), tr), tangentsAt(tr, solver.y(), sens ? sens->s() : sGood));
+          emitAt(tr, solver.y(), sens ? sens->s() : sGood);
         } else if (solver.interpolatesRows()) {
           const std::vector<double>& yRow = solver.at(outT[next]);
-          emit(sys.unpack(yRow.data(), outT[next]),
-               tangentsAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood));
+          emitAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood);
         }
         ++next;
       }
@@ -710,7 +715,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       if (sens) solver.loadSens();
       solver.reinit(t);  // a kink of the prescribed data: restart rather than carry the history across
     }
-    if (every && t < tEnd - merge) emit(sys.unpack(solver.y(), t), tangentsAt(t, solver.y(), sens ? sens->s() : sGood));
+    if (every && t < tEnd - merge) emitAt(t, solver.y(), sens ? sens->s() : sGood);
     if (t > tGood) hLast = t - tGood;
     if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
@@ -722,7 +727,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
   out.end.t = tEnd;
-  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), sens->s());
+  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), out.end, sens->s());
   return out;
 }
 

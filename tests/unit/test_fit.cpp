@@ -281,13 +281,14 @@ TEST(FitJacobian, SensitivityEqualsFiniteDifferencesOnTime) {
   compareJacobianSources(kSrc + "/examples/fit/copper_jc_converged.fit");
 }
 
-TEST(FitJacobian, SensitivityEqualsFiniteDifferencesOnAStateColumn) {
+/// A fit reading x = F22 in uniaxial stress (a state column that moves with the parameters), sxx with noise.
+std::string stateColumnFit() {
   const std::string dir = scratch("jacobian_state_x");
   std::string text = mgd::readTextFile(kSrc + "/paths/pmma_nonlinear2_uniaxial_stress_1e3.path");
   text.replace(text.find("Output rows 201"), 15, "Output rows 41");
   writeText(dir + "/stress.path", text);
   const auto rep = mgd::runScene(mgd::loadScene(dir + "/stress.path"), mgd::RunOptions{});
-  ASSERT_TRUE(rep.result.ok);
+  EXPECT_TRUE(rep.result.ok);
   Gaussian g(7);
   std::string csv = "F22,sxx_MPa\n";
   char b[96];
@@ -301,7 +302,37 @@ TEST(FitJacobian, SensitivityEqualsFiniteDifferencesOnAStateColumn) {
   writeText(dir + "/data.csv", csv);
   writeText(dir + "/state_x.fit", "Parameter yield 50 5:200\nParameter G 1200 200:5000\n"
                                   "Dataset curve stress.path data.csv x=F22 y=sxx_MPa\n");
-  compareJacobianSources(dir + "/state_x.fit");
+  return dir + "/state_x.fit";
+}
+
+TEST(FitJacobian, SensitivityEqualsFiniteDifferencesOnAStateColumn) { compareJacobianSources(stateColumnFit()); }
+
+// The fit's economies with sensitivity Jacobians (forward differences; steering Jacobians from runs at a looser
+// tolerance, the final one at the fit's) against every Jacobian from the run at the fit's tolerance with central
+// differences: the same optimum, and the reported standard errors (README "Fitting": the ones the economies must
+// not change) to 1e-4 relative.  Noisy data, so the residual is not integration noise: PMMA's curve (0.5 MPa)
+// and the uniaxial-stress fit above (stress control, x a state column).
+void compareEconomies(mgd::FitSpec spec) {
+  spec.jobs = 2;
+  spec.economicalJacobians = true;
+  const mgd::FitResult economical = mgd::runFit(spec);
+  spec.economicalJacobians = false;
+  const mgd::FitResult controlled = mgd::runFit(spec);
+  ASSERT_TRUE(economical.converged && controlled.converged) << economical.message << " / " << controlled.message;
+  EXPECT_EQ(economical.jacobianUsed, mgd::JacobianSource::Sensitivity);
+  for (std::size_t j = 0; j < spec.params.size(); ++j) {
+    std::printf("%s: economical %.12g +- %.8g, controlled %.12g +- %.8g\n", spec.params[j].name.c_str(),
+                economical.values[j], economical.stdErrors[j], controlled.values[j], controlled.stdErrors[j]);
+    EXPECT_NEAR(economical.values[j], controlled.values[j], 1e-3 * controlled.stdErrors[j]);
+    EXPECT_NEAR(economical.stdErrors[j], controlled.stdErrors[j], 1e-4 * controlled.stdErrors[j]);
+  }
+}
+
+TEST(FitJacobian, EconomiesKeepTheStandardErrors) {
+  mgd::FitSpec spec;
+  fitSynthetic(syntheticTruth(), 3, &spec);
+  compareEconomies(spec);
+  compareEconomies(mgd::loadFitSpec(stateColumnFit()));
 }
 
 }  // namespace

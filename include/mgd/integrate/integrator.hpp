@@ -60,6 +60,9 @@ struct RunOptions {
   /// is a difference quotient whose rounding noise a tighter test would chase (README "Sensitivities").  The
   /// fit loosens it for its Jacobians (kFitSensitivityRtol, src/fit.cpp).
   double sensitivityRtol = kSensitivityRtol;
+  /// Forward differences in the sensitivities' right-hand side and output maps instead of central ones
+  /// (SensitivityParameters::Differences): the fit's Jacobians.
+  bool sensitivityForwardDifferences = false;
   /// What the sensitivities need from the layers above the core (material properties by keyword, a
   /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.
   std::shared_ptr<const SensitivityHooks> sensitivityHooks;

@@ -54,14 +54,24 @@ class SensitivityParameters {
   static constexpr double kCentralStep = 1e-6;
   static constexpr double kRateStep = 1e-5;
   static constexpr double kShockStep = 1e-4;
+  /// How the right-hand side f_y s_k + f_p_k and the maps to the output (the point state's tangents, the
+  /// columns' derivatives) are differenced: Central (`run --sensitivity`, second order), or Forward from the
+  /// nominal values the integrator already has, [f(t, y + h s_k; p + h e_k) - f(t, y; p)] / h with CVODES's
+  /// f(t, y): one moved evaluation per parameter instead of two, first order (the fit's Jacobians, README
+  /// "Fitting").  Events' state maps, the packed start and shocks stay central.
+  enum class Differences { Central, Forward };
+  /// Forward differences' relative step of the right-hand side: their truncation error is O(h), their
+  /// rounding eps |f| / h.
+  static constexpr double kForwardRateStep = 1e-7;
   /// The smallest scale of a parameter, in its input units (a value at or near 0 takes this one).
   static constexpr double kScaleFloor = 1e-2;
   enum Variant { Plus, Minus, RatePlus, RateMinus, ShockPlus, ShockMinus, kVariants };
 
   /// Throws InputError("--sensitivity", ...) for a name that is no numeric property of the material.
   SensitivityParameters(const MGEOSModel& model, const std::vector<std::string>& names,
-                        std::shared_ptr<const SensitivityHooks> hooks);
+                        std::shared_ptr<const SensitivityHooks> hooks, Differences differences = Differences::Central);
   std::size_t size() const { return names_.size(); }
+  Differences differences() const { return differences_; }
   const std::vector<std::string>& names() const { return names_; }
   double value(std::size_t k) const { return value_[k]; }
   /// The signed step of variant v of parameter k, in input units.
@@ -79,6 +89,7 @@ class SensitivityParameters {
 
  private:
   std::vector<std::string> names_;
+  Differences differences_;
   std::vector<double> value_, scale_;
   std::vector<std::unique_ptr<MGEOSModel>> models_;
   std::shared_ptr<const SensitivityHooks> hooks_;
@@ -111,8 +122,10 @@ class SegmentSensitivity {
   /// The components the integrator carries (the others keep their values and sensitivities).
   void setActive(const std::vector<int>& active) { active_ = active; }
   std::vector<std::vector<double>>& s() { return s_; }
-  /// s_k' for every k at (t, y) (full vectors); 0, or > 0 on failure.
-  int rhs(double t, const double* y, const std::vector<const double*>& sk, const std::vector<double*>& sdot) const;
+  /// s_k' for every k at (t, y) (full vectors), f = f(t, y) of the nominal system (read by Forward
+  /// differences); 0, or > 0 on failure.
+  int rhs(double t, const double* y, const double* f, const std::vector<const double*>& sk,
+          const std::vector<double*>& sdot) const;
   /// The moved systems follow the nominal mode (after a restart in a given mode).
   void follow(PlasticMode m);
   /// The nominal system went from mode `before` to its present mode at t: yMinus before the state map,
@@ -120,8 +133,10 @@ class SegmentSensitivity {
   /// at a fixed time (no dtau/dp term).  Updates s.
   void jump(OdeSystem& sys, PlasticMode before, int eventIndex, double t, const std::vector<double>& yMinus,
             const std::vector<double>& yPlus, double duration);
-  /// The point state's tangents at (t, y) for the sensitivities sFull.
-  StateTangents tangents(double t, const double* y, const std::vector<std::vector<double>>& sFull) const;
+  /// The point state's tangents at (t, y) for the sensitivities sFull; nominal = sys.unpack(y, t) (read by
+  /// Forward differences).
+  StateTangents tangents(double t, const double* y, const PointState& nominal,
+                         const std::vector<std::vector<double>>& sFull) const;
 
  private:
   struct Moved {
