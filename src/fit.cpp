@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <utility>
 #include <mutex>
 #include <thread>
 
@@ -48,6 +49,11 @@ constexpr double kFitSensitivityRtol = 1e-6;
 /// d(seq)/dp agree with the 1e-10 run's to 3e-5 of their largest, and take 160 steps instead of 662 (README
 /// "Fitting", Speed).
 constexpr double kSteeringRtol = 1e-4;
+/// A candidate less than this (|p - x| / |x|, x the last Jacobian's point) from the last Jacobian's point is near
+/// the optimum: its Jacobian comes from its run at the fit's tolerance, no steering run, so Levenberg-Marquardt's
+/// last steps are taken with accurate Jacobians (a steering one's 3e-5 error had the noisy uniaxial-stress fit
+/// of the tests take 19 iterations instead of 10) and the best point's is usually at hand.
+constexpr double kSteeringStep = 1e-5;
 /// A scaled Jacobian singular value below this fraction of the largest: the parameter is not determined.
 constexpr double kRankTol = 1e-8;
 /// Ceres' parameter tolerance: it stops when a candidate's step |p - x| <= tol (|x| + tol), x the point of the
@@ -644,7 +650,7 @@ class FitCost : public ceres::CostFunction {
     const std::size_t n = spec_.params.size();
     const std::vector<double> p(parameters[0], parameters[0] + n);
     const bool wantJ = jacobians && jacobians[0];
-    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &jacJ_);  // back at the last Jacobian's point
+    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &jacJ_, jacSteered_);  // back at the last Jacobian's point
     // Ceres asks for a candidate's residuals, then, if it accepts the step, for the Jacobian there.
     if (wantJ) {
       accepted_ = true;
@@ -662,10 +668,13 @@ class FitCost : public ceres::CostFunction {
       // run per step instead of a run and a sensitivity run; after a rejection, residuals only).  Not a
       // candidate Ceres stops at whatever its cost (a step within the parameter tolerance): its Jacobian is
       // never asked for (JC fit of examples/fit/: 1 of 7 sensitivity runs).
-      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_ && !lastStep(p));
+      const auto [step, norm] = stepFromJacobianPoint(p);
+      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_ &&
+                                   !(step <= kParameterTolerance * (norm + kParameterTolerance)));
+      const bool steering = !(step < kSteeringStep * norm);
       bool ok = false;
       try {  // nothing may be thrown through Ceres: a parameter value the material rejects is a failed step
-        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr, true);
+        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr, steering);
       } catch (const std::exception& e) {
         err.what = e.what();
       }
@@ -677,9 +686,12 @@ class FitCost : public ceres::CostFunction {
       lastP_ = p;
       lastModel_ = model;
       hasJ_ = withJ;
-      if (withJ) lastJ_ = dmodel;
+      if (withJ) {
+        lastJ_ = dmodel;
+        lastSteered_ = steering && steers();
+      }
     }
-    if (wantJ) seed(p, lastModel_, &lastJ_);
+    if (wantJ) seed(p, lastModel_, &lastJ_, lastSteered_);
     Residuals{spec_, ev_}.apply(lastModel_, &lastJ_, residuals, wantJ ? jacobians[0] : nullptr, n);
     outcomes_.push_back(true);
     return true;
@@ -690,33 +702,40 @@ class FitCost : public ceres::CostFunction {
       if (!outcomes_[i]) return true;
     return false;
   }
-  /// Keep an evaluation (the start's, computed for the rank check, is Ceres' first).
-  void seed(const std::vector<double>& p, const std::vector<double>& model, const std::vector<double>* dmodel) const {
+  /// Keep an evaluation (the start's, computed for the rank check, is Ceres' first); steered: its Jacobian a
+  /// steering one (Evaluator::evaluate).
+  void seed(const std::vector<double>& p, const std::vector<double>& model, const std::vector<double>* dmodel,
+            bool steered) const {
     lastP_ = p;
     lastModel_ = model;
     hasJ_ = dmodel != nullptr;
     if (dmodel) {
       lastJ_ = *dmodel;
+      lastSteered_ = steered;
       jacP_ = p;
       jacModel_ = model;
       jacJ_ = *dmodel;
+      jacSteered_ = steered;
     }
   }
   const std::string& lastError() const { return lastError_; }
-  /// Whether Ceres stops after the candidate p's residuals by its parameter tolerance (kParameterTolerance).
-  bool lastStep(const std::vector<double>& p) const {
-    if (jacP_.empty()) return false;
+  /// Whether a Jacobian asked for steering is a steering one (the sensitivities, Evaluator::steers).
+  bool steers() const { return src_ == JacobianSource::Sensitivity && ev_.steers(); }
+  /// |p - x| and |x|, x the last Jacobian's point (none yet: infinite): Ceres stops after the candidate p's
+  /// residuals when |p - x| <= tol (|x| + tol) (kParameterTolerance).
+  std::pair<double, double> stepFromJacobianPoint(const std::vector<double>& p) const {
+    if (jacP_.empty()) return {std::numeric_limits<double>::infinity(), 0.0};
     double step = 0.0, norm = 0.0;
     for (std::size_t j = 0; j < p.size(); ++j) {
       step += (p[j] - jacP_[j]) * (p[j] - jacP_[j]);
       norm += jacP_[j] * jacP_[j];
     }
-    return std::sqrt(step) <= kParameterTolerance * (std::sqrt(norm) + kParameterTolerance);
+    return {std::sqrt(step), std::sqrt(norm)};
   }
   mutable std::vector<bool> outcomes_;  ///< each evaluation's success, in order
-  /// The kept evaluation at p with its Jacobian, if there is one.
+  /// The kept evaluation at p with its Jacobian, if there is one and it is not a steering one.
   bool cached(const std::vector<double>& p, std::vector<double>& model, std::vector<double>& dmodel) const {
-    if (jacP_.empty() || p != jacP_) return false;
+    if (jacP_.empty() || p != jacP_ || jacSteered_) return false;
     model = jacModel_;
     dmodel = jacJ_;
     return true;
@@ -729,6 +748,7 @@ class FitCost : public ceres::CostFunction {
   mutable std::vector<double> lastP_, lastModel_, lastJ_;  ///< the last evaluation (lastJ_ when hasJ_)
   mutable std::vector<double> jacP_, jacModel_, jacJ_;     ///< the last point Ceres took the Jacobian of
   mutable bool hasJ_ = false;
+  mutable bool lastSteered_ = false, jacSteered_ = false;  ///< lastJ_, jacJ_ steering Jacobians
   mutable bool accepted_ = true, pending_ = false;  ///< the last step accepted; a candidate not yet judged
   mutable std::string lastError_;
 };
@@ -814,7 +834,7 @@ FitResult runFit(const FitSpec& spec) {
   rankCheck(p0, dmodel);
 
   FitCost* cost = new FitCost(spec, ev, src);
-  cost->seed(p0, model, &dmodel);
+  cost->seed(p0, model, &dmodel, cost->steers());
   std::vector<double> p = p0;
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, p.data());
@@ -858,9 +878,8 @@ FitResult runFit(const FitSpec& spec) {
     res.message = "no convergence in " + std::to_string(spec.maxIterations) + " iterations (" + summary.message + ")";
 
   // At the best point: model, Jacobian, s^2 (J^T J)^-1.
-  // The steering Jacobians (sensitivities) are not the one the standard errors come from: a run at the fit's tolerance.
-  const bool steered = src == JacobianSource::Sensitivity && ev.steers();
-  if ((steered || !cost->cached(res.values, model, dmodel)) && !ev.evaluate(res.values, model, &dmodel, src, err)) {
+  // A steering Jacobian (sensitivities) is not the one the standard errors come from: a run at the fit's tolerance.
+  if (!cost->cached(res.values, model, dmodel) && !ev.evaluate(res.values, model, &dmodel, src, err)) {
     res.converged = false;
     res.message += "; the model failed at the best point: " + err.what;
   } else {
