@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <utility>
 #include <mutex>
 #include <thread>
 
@@ -41,8 +42,24 @@ constexpr double kCentralFdStep = 1e-4;
 /// instructions than at 1e-8 (the JC fit of examples/fit/, callgrind), their sensitivities' error test no
 /// longer setting the steps the state's would not.
 constexpr double kFitSensitivityRtol = 1e-6;
+/// The Jacobians that only steer Levenberg-Marquardt (at the start and at each accepted step) come from a
+/// curve's second run at this relative tolerance (when looser than the fit's own), beside the run at the fit's
+/// tolerance that gives the residuals; the Jacobian at the best point, the standard errors', from a run at the
+/// fit's tolerance with the sensitivities error-controlled (kFitSensitivityRtol).  At 1e-4 the copper run's
+/// d(seq)/dp agree with the 1e-10 run's to 3e-5 of their largest, and take 160 steps instead of 662 (README
+/// "Fitting", Speed).
+constexpr double kSteeringRtol = 1e-4;
+/// A candidate less than this (|p - x| / |x|, x the last Jacobian's point) from the last Jacobian's point is near
+/// the optimum: its Jacobian comes from its run at the fit's tolerance, no steering run, so Levenberg-Marquardt's
+/// last steps are taken with accurate Jacobians (a steering one's 3e-5 error had the noisy uniaxial-stress fit
+/// of the tests take 19 iterations instead of 10) and the best point's is usually at hand.
+constexpr double kSteeringStep = 1e-5;
 /// A scaled Jacobian singular value below this fraction of the largest: the parameter is not determined.
 constexpr double kRankTol = 1e-8;
+/// Ceres' parameter tolerance: it stops when a candidate's step |p - x| <= tol (|x| + tol), x the point of the
+/// last Jacobian (trust_region_minimizer.cc, ParameterToleranceReached), after the candidate's residuals and
+/// before its Jacobian (FitCost runs such a candidate without sensitivities).
+constexpr double kParameterTolerance = 1e-10;
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -333,16 +350,25 @@ class Evaluator {
   std::size_t offset(std::size_t d) const { return offset_[d]; }
   long evaluations() const { return evaluations_; }
   long jacobians() const { return jacobians_; }
+  /// Whether the steering Jacobians come from runs of their own (a curve dataset, and kSteeringRtol looser
+  /// than the fit's rtol).
+  bool steers() const {
+    return spec_.economicalJacobians && kSteeringRtol > spec_.run.rtol &&
+           std::any_of(spec_.datasets.begin(), spec_.datasets.end(), [](const FitDataset& d) { return d.kind == FitDataset::Kind::Curve; });
+  }
 
   /// Model values (length size()); with jac, d(model_i)/dp_j row-major.  Returns false and sets err on a
   /// failed run.
-  /// base: the model at p already computed (FD then runs only the perturbed vectors).
+  /// base: the model at p already computed (FD then runs only the perturbed vectors, steering sensitivities
+  /// only the curves' Jacobian runs).  steering (sensitivities): a curve's Jacobian from its own run at
+  /// kSteeringRtol, the residuals from a run without sensitivities (the two on threads).
   bool evaluate(const std::vector<double>& p, std::vector<double>& model, std::vector<double>* jac,
-                JacobianSource src, EvalError& err, const std::vector<double>* base = nullptr) {
+                JacobianSource src, EvalError& err, const std::vector<double>* base = nullptr, bool steering = false) {
     const std::size_t n = p.size();
     const bool fd = jac && (src == JacobianSource::FiniteDifference || src == JacobianSource::CentralDifference);
-    if (!fd) base = nullptr;
     const bool sens = jac && src == JacobianSource::Sensitivity;
+    const bool steer = sens && steering && steers();
+    if (!fd && !steer) base = nullptr;
     // Parameter vectors: p, then the differences' moved vectors; d(model)/dp_j = (sum over its terms of
     // w * model(vector v)) / divisor[j].
     std::vector<std::vector<double>> vec{p};
@@ -386,14 +412,25 @@ class Evaluator {
     // Tasks: a curve is one run; a shock dataset one task per datum.
     struct Task {
       std::size_t v, d, i;
+      bool jacobianRun = false;  ///< a curve's steering run (kSteeringRtol): its Jacobian, its values discarded
     };
+    std::vector<double> discarded(steer ? m_ : 0);
     std::vector<Task> tasks;
     if (base) values[0] = *base;
+    if (steer && base)  // the residuals are known: the curves' Jacobian runs, and the shock data (one run each)
+      for (std::size_t d = 0; d < nd; ++d) {
+        const FitDataset& ds = spec_.datasets[d];
+        if (ds.kind == FitDataset::Kind::Curve) tasks.push_back({0, d, 0, true});
+        else
+          for (std::size_t i = 0; i < ds.x.size(); ++i) tasks.push_back({0, d, i});
+      }
     for (std::size_t v = base ? 1 : 0; v < nv; ++v)
       for (std::size_t d = 0; d < nd; ++d) {
         const FitDataset& ds = spec_.datasets[d];
-        if (ds.kind == FitDataset::Kind::Curve) tasks.push_back({v, d, 0});
-        else
+        if (ds.kind == FitDataset::Kind::Curve) {
+          tasks.push_back({v, d, 0});
+          if (steer) tasks.push_back({v, d, 0, true});
+        } else
           for (std::size_t i = 0; i < ds.x.size(); ++i) tasks.push_back({v, d, i});
       }
     std::mutex mu;
@@ -403,13 +440,14 @@ class Evaluator {
       for (std::size_t t; (t = next++) < tasks.size();) {
         const Task& k = tasks[t];
         const FitDataset& ds = spec_.datasets[k.d];
-        double* out = values[k.v].data() + offset_[k.d];
-        double* dout = sens ? dmodel.data() + offset_[k.d] * n : nullptr;
+        const bool curveSens = ds.kind == FitDataset::Kind::Curve && sens && (!steer || k.jacobianRun);
+        double* out = (k.jacobianRun ? discarded.data() : values[k.v].data()) + offset_[k.d];
+        double* dout = sens && (ds.kind != FitDataset::Kind::Curve || curveSens) ? dmodel.data() + offset_[k.d] * n : nullptr;
         EvalError e;
         bool ok = false;
         try {
           ok = ds.kind == FitDataset::Kind::Curve
-                   ? curve(ds, scenes[k.v * nd + k.d], out, dout, sens, e)
+                   ? curve(ds, scenes[k.v * nd + k.d], out, dout, curveSens, e, k.jacobianRun ? kSteeringRtol : 0.0)
                    : shock(ds, scenes[k.v * nd + k.d], caches[k.v * nd + k.d], k.i, out, dout, sens, e);
         } catch (const InputError& ex) {
           e = {ex.what(), true};
@@ -453,7 +491,8 @@ class Evaluator {
   /// sensitivities: with x_a, x_b the bracketing rows and th = (x - x_a)/(x_b - x_a),
   /// dy/dp = (1 - th) dy_a/dp + th dy_b/dp + (y_b - y_a) dth/dp, dth/dp = -((1 - th) dx_a/dp + th dx_b/dp)/(x_b - x_a):
   /// the chain rule dr/dp = dy/dp - (dy/dx)(dx/dp) along the run where x is a state column).
-  bool curve(const FitDataset& ds, Scene sc, double* out, double* dout, bool sens, EvalError& e) const {
+  /// rtol: the run's relative tolerance when looser than the fit's (a steering run), its atol the default for it.
+  bool curve(const FitDataset& ds, Scene sc, double* out, double* dout, bool sens, EvalError& e, double rtol = 0.0) const {
     if (ds.xColumn == "t_s") {  // output exactly at the data's times
       std::vector<double> t = ds.x;
       t.push_back(0.0);
@@ -465,9 +504,14 @@ class Evaluator {
       sc.path.output.times = t;
     }
     RunOptions opt = spec_.run;
+    if (rtol > opt.rtol) {
+      opt.rtol = rtol;
+      opt.atol = -1.0;
+    }
     if (sens) {
       opt.sensitivities = names_;
       opt.sensitivityRtol = kFitSensitivityRtol;
+      opt.sensitivityForwardDifferences = spec_.economicalJacobians;
     }
     const RunReport rep = runScene(sc, opt);
     if (!rep.result.ok) {
@@ -544,6 +588,7 @@ class Evaluator {
     if (sens) {
       o.run.sensitivities = names_;
       o.run.sensitivityRtol = kFitSensitivityRtol;
+      o.run.sensitivityForwardDifferences = spec_.economicalJacobians;
     }
     o.run.shockSpeedSensitivitiesOnly = true;  // the datum reads dUs/dp alone
     const auto pts = computeHugoniot(sc, o);
@@ -605,7 +650,7 @@ class FitCost : public ceres::CostFunction {
     const std::size_t n = spec_.params.size();
     const std::vector<double> p(parameters[0], parameters[0] + n);
     const bool wantJ = jacobians && jacobians[0];
-    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &jacJ_);  // back at the last Jacobian's point
+    if (wantJ && !jacP_.empty() && p == jacP_) seed(p, jacModel_, &jacJ_, jacSteered_);  // back at the last Jacobian's point
     // Ceres asks for a candidate's residuals, then, if it accepts the step, for the Jacobian there.
     if (wantJ) {
       accepted_ = true;
@@ -620,11 +665,16 @@ class FitCost : public ceres::CostFunction {
       const bool known = p == lastP_;  // the residuals are known: only the Jacobian's extra runs
       // The sensitivities come with the runs that give the residuals: after an accepted step the next
       // candidate is run with them, so if it is accepted too its Jacobian costs nothing more (one sensitivity
-      // run per step instead of a run and a sensitivity run; after a rejection, residuals only).
-      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_);
+      // run per step instead of a run and a sensitivity run; after a rejection, residuals only).  Not a
+      // candidate Ceres stops at whatever its cost (a step within the parameter tolerance): its Jacobian is
+      // never asked for (JC fit of examples/fit/: 1 of 7 sensitivity runs).
+      const auto [step, norm] = stepFromJacobianPoint(p);
+      const bool withJ = wantJ || (src_ == JacobianSource::Sensitivity && accepted_ &&
+                                   !(step <= kParameterTolerance * (norm + kParameterTolerance)));
+      const bool steering = !(step < kSteeringStep * norm);
       bool ok = false;
       try {  // nothing may be thrown through Ceres: a parameter value the material rejects is a failed step
-        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr);
+        ok = ev_.evaluate(p, model, withJ ? &dmodel : nullptr, src_, err, known ? &lastModel_ : nullptr, steering);
       } catch (const std::exception& e) {
         err.what = e.what();
       }
@@ -636,9 +686,12 @@ class FitCost : public ceres::CostFunction {
       lastP_ = p;
       lastModel_ = model;
       hasJ_ = withJ;
-      if (withJ) lastJ_ = dmodel;
+      if (withJ) {
+        lastJ_ = dmodel;
+        lastSteered_ = steering && steers();
+      }
     }
-    if (wantJ) seed(p, lastModel_, &lastJ_);
+    if (wantJ) seed(p, lastModel_, &lastJ_, lastSteered_);
     Residuals{spec_, ev_}.apply(lastModel_, &lastJ_, residuals, wantJ ? jacobians[0] : nullptr, n);
     outcomes_.push_back(true);
     return true;
@@ -649,23 +702,40 @@ class FitCost : public ceres::CostFunction {
       if (!outcomes_[i]) return true;
     return false;
   }
-  /// Keep an evaluation (the start's, computed for the rank check, is Ceres' first).
-  void seed(const std::vector<double>& p, const std::vector<double>& model, const std::vector<double>* dmodel) const {
+  /// Keep an evaluation (the start's, computed for the rank check, is Ceres' first); steered: its Jacobian a
+  /// steering one (Evaluator::evaluate).
+  void seed(const std::vector<double>& p, const std::vector<double>& model, const std::vector<double>* dmodel,
+            bool steered) const {
     lastP_ = p;
     lastModel_ = model;
     hasJ_ = dmodel != nullptr;
     if (dmodel) {
       lastJ_ = *dmodel;
+      lastSteered_ = steered;
       jacP_ = p;
       jacModel_ = model;
       jacJ_ = *dmodel;
+      jacSteered_ = steered;
     }
   }
   const std::string& lastError() const { return lastError_; }
+  /// Whether a Jacobian asked for steering is a steering one (the sensitivities, Evaluator::steers).
+  bool steers() const { return src_ == JacobianSource::Sensitivity && ev_.steers(); }
+  /// |p - x| and |x|, x the last Jacobian's point (none yet: infinite): Ceres stops after the candidate p's
+  /// residuals when |p - x| <= tol (|x| + tol) (kParameterTolerance).
+  std::pair<double, double> stepFromJacobianPoint(const std::vector<double>& p) const {
+    if (jacP_.empty()) return {std::numeric_limits<double>::infinity(), 0.0};
+    double step = 0.0, norm = 0.0;
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      step += (p[j] - jacP_[j]) * (p[j] - jacP_[j]);
+      norm += jacP_[j] * jacP_[j];
+    }
+    return {std::sqrt(step), std::sqrt(norm)};
+  }
   mutable std::vector<bool> outcomes_;  ///< each evaluation's success, in order
-  /// The kept evaluation at p with its Jacobian, if there is one.
+  /// The kept evaluation at p with its Jacobian, if there is one and it is not a steering one.
   bool cached(const std::vector<double>& p, std::vector<double>& model, std::vector<double>& dmodel) const {
-    if (jacP_.empty() || p != jacP_) return false;
+    if (jacP_.empty() || p != jacP_ || jacSteered_) return false;
     model = jacModel_;
     dmodel = jacJ_;
     return true;
@@ -678,6 +748,7 @@ class FitCost : public ceres::CostFunction {
   mutable std::vector<double> lastP_, lastModel_, lastJ_;  ///< the last evaluation (lastJ_ when hasJ_)
   mutable std::vector<double> jacP_, jacModel_, jacJ_;     ///< the last point Ceres took the Jacobian of
   mutable bool hasJ_ = false;
+  mutable bool lastSteered_ = false, jacSteered_ = false;  ///< lastJ_, jacJ_ steering Jacobians
   mutable bool accepted_ = true, pending_ = false;  ///< the last step accepted; a candidate not yet judged
   mutable std::string lastError_;
 };
@@ -720,7 +791,7 @@ FitResult runFit(const FitSpec& spec) {
   // The start: model and Jacobian, rank check (a parameter the data cannot determine is bad input).
   std::vector<double> model, dmodel;
   EvalError err;
-  const bool ok = ev.evaluate(p0, model, &dmodel, src, err);
+  const bool ok = ev.evaluate(p0, model, &dmodel, src, err, nullptr, true);
   res.jacobianUsed = src;
   if (!ok) {
     if (err.bad) throw InputError({spec.file, 0}, "Dataset", err.what);
@@ -763,7 +834,7 @@ FitResult runFit(const FitSpec& spec) {
   rankCheck(p0, dmodel);
 
   FitCost* cost = new FitCost(spec, ev, src);
-  cost->seed(p0, model, &dmodel);
+  cost->seed(p0, model, &dmodel, cost->steers());
   std::vector<double> p = p0;
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, p.data());
@@ -776,7 +847,7 @@ FitResult runFit(const FitSpec& spec) {
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = spec.maxIterations;
   so.function_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
+  so.parameter_tolerance = kParameterTolerance;
   so.gradient_tolerance = 1e-14;
   so.num_threads = 1;  // our evaluator runs the datasets on threads
   // No projected line search along the step (with bounds Ceres runs one, and it asks for the Jacobian at every
@@ -807,6 +878,7 @@ FitResult runFit(const FitSpec& spec) {
     res.message = "no convergence in " + std::to_string(spec.maxIterations) + " iterations (" + summary.message + ")";
 
   // At the best point: model, Jacobian, s^2 (J^T J)^-1.
+  // A steering Jacobian (sensitivities) is not the one the standard errors come from: a run at the fit's tolerance.
   if (!cost->cached(res.values, model, dmodel) && !ev.evaluate(res.values, model, &dmodel, src, err)) {
     res.converged = false;
     res.message += "; the model failed at the best point: " + err.what;

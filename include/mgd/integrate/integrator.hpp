@@ -60,6 +60,9 @@ struct RunOptions {
   /// is a difference quotient whose rounding noise a tighter test would chase (README "Sensitivities").  The
   /// fit loosens it for its Jacobians (kFitSensitivityRtol, src/fit.cpp).
   double sensitivityRtol = kSensitivityRtol;
+  /// Forward differences in the sensitivities' right-hand side and output maps instead of central ones
+  /// (SensitivityParameters::Differences): the fit's Jacobians.
+  bool sensitivityForwardDifferences = false;
   /// What the sensitivities need from the layers above the core (material properties by keyword, a
   /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.
   std::shared_ptr<const SensitivityHooks> sensitivityHooks;
@@ -76,6 +79,11 @@ struct IntegratorStats {
   long convFails = 0;
   long events = 0;
   long plasticSteps = 0;   ///< steps that needed the return map
+  /// Forward sensitivities (CVODES; 0 without): calls of their right-hand side (each 2 model evaluations
+  /// per parameter, SegmentSensitivity::rhs), their corrector's iterations and error-test failures.
+  long sensRhsEvals = 0;
+  long sensCorrectorIters = 0;
+  long sensErrTestFails = 0;
 };
 
 /// Largest residual of each model invariant over the accepted steps of a run (issue 8 item 2):
