@@ -57,6 +57,7 @@ def sensitivity_run(mg, scene, param, out):
 def fd_runs(mg, scene, param, value, h, folder):
     vals = [value - 2 * h, value - h, value + h, value + 2 * h]
     spec = param + "=" + ",".join(repr(v) for v in vals)
+    os.makedirs(folder, exist_ok=True)  # sweep -o writes into an existing folder only
     r = run([mg, "sweep", scene, "--param", spec, "--rtol", "1e-12", "--jobs", "2", "-o",
              os.path.join(folder, "summary.csv"), "--each", folder])
     if r.returncode != 0:

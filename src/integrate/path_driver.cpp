@@ -77,20 +77,41 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
         res.rows.back().dUs = ss.dUs;
         res.rows.back().dup = ss.dup;
       } else if (sens) {
-        // The jump's derivatives: the same solve with each parameter moved (its plan from the moved state ahead),
-        // at most kShockSensitivityRtol: the difference of two solves divides their noise by the step.
+        // The jump's derivatives, from solves at most kShockSensitivityRtol (a difference of two of them
+        // divides their noise by the step).  A single jump: the implicit function theorem at its solution, from
+        // rises without the search (implicitJumpSensitivity).  A split one: the same solve with each parameter
+        // moved (its plan from the moved state ahead).
         RunOptions tight = opt;
         tight.rtol = std::min(opt.rtol, kShockSensitivityRtol);
         if (opt.atol >= 0.0) tight.atol = opt.atol * tight.rtol / opt.rtol;
-        auto solve = [&](const MGEOSModel& m, const PointState& ahead, double upAhead) {
-          const SegmentPlan p(path, k, R0.transpose() * ahead.F, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
+        auto context = [&](const MGEOSModel& m, const RunOptions& o, const SegmentPlan& p, RunResult& scratch,
+                           OutputSchedule& noRows) {
+          return SegmentContext{m, path, o, rot, k, p, tSegStart, tSegEnd, noRows, scratch, nullptr};
+        };
+        auto movedPlan = [&](const PointState& ahead) {
+          return SegmentPlan(path, k, R0.transpose() * ahead.F, R0.transpose() * ahead.sigma() * R0, ahead.T, tSegStart);
+        };
+        auto at = [&](const MGEOSModel& m, const PointState& ahead, double upAhead, double z) {
+          const SegmentPlan p = movedPlan(ahead);
           RunResult scratch;
           OutputSchedule noRows(path);
-          const SegmentContext cm{m, path, tight, rot, k, p, tSegStart, tSegEnd, noRows, scratch, nullptr};
+          const SegmentContext cm = context(m, tight, p, scratch, noRows);
+          return jumpAt(m, seg.shockBy, seg.shockValue, rot, ahead, upAhead, plan.tStart(), plan.tEnd(),
+                        advancer.rise(cm, ahead), z);
+        };
+        auto solve = [&](const MGEOSModel& m, const PointState& ahead, double upAhead) {
+          const SegmentPlan p = movedPlan(ahead);
+          RunResult scratch;
+          OutputSchedule noRows(path);
+          const SegmentContext cm = context(m, tight, p, scratch, noRows);
           return shockJump(m, p, rot, ahead, upAhead, advancer.rise(cm, ahead), nullptr, opt.rtol);  // the run's split
         };
         try {
-          const ShockSensitivity ss = shockSensitivity(sens->params, sr, state, up, sens->state, sens->up, solve);
+          const ShockSensitivity ss =
+              sr.split ? shockSensitivity(sens->params, sr, state, up, sens->state, sens->up, solve)
+                       : implicitJumpSensitivity(sens->params, model, jumpUnknown(seg.shockBy, rot, sr),
+                                                 SensitivityParameters::kShockStep * jumpUnknownScale(seg.shockBy, rot, state, sr), state, up,
+                                                 sens->state, sens->up, SensitivityParameters::ShockPlus, true, at);
           if (sr.split) {
             sens->attach(res.rows[firstRow], ss.precursor);
             res.rows[firstRow].dUs = ss.dUsPrecursor;

@@ -284,17 +284,21 @@ void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex
 
 StateTangents SegmentSensitivity::tangents(double t, const double* y,
                                            const std::vector<std::vector<double>>& sFull) const {
+  // With the right-hand side's step (kRateStep, 10x kCentralStep): unpack's pressure p(J, U) from F rounds off
+  // at about eps K0 / h, and where a parameter moves F little (S1 under uniaxial stress) that was the largest
+  // error of the stresses' derivatives (pmma_uniaxial_stress_1e3, dsxx/dS1: 6.9e-5 of the differences at
+  // kCentralStep, 2.5e-5 at kRateStep; tools/sensitivity_check.py).
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   std::vector<double> ya(n), yb(n);
   for (std::size_t k = 0; k < count(); ++k) {
-    const double h = params_.step(k, SensitivityParameters::Plus);
+    const double h = params_.step(k, SensitivityParameters::RatePlus);
     for (std::size_t i = 0; i < n; ++i) {
       ya[i] = y[i] + h * sFull[k][i];
       yb[i] = y[i] - h * sFull[k][i];
     }
-    d.push_back(difference(flattenState(moved(k, SensitivityParameters::Plus).sys->unpack(ya.data(), t)),
-                           flattenState(moved(k, SensitivityParameters::Minus).sys->unpack(yb.data(), t)), 2.0 * h));
+    d.push_back(difference(flattenState(moved(k, SensitivityParameters::RatePlus).sys->unpack(ya.data(), t)),
+                           flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)), 2.0 * h));
   }
   return d;
 }
@@ -332,32 +336,64 @@ ShockSensitivity shockSensitivity(const SensitivityParameters& params, const Sho
   return out;
 }
 
+ShockSensitivity implicitJumpSensitivity(const SensitivityParameters& params, const MGEOSModel& model, double z,
+                                         double dz, const PointState& ahead, double upAhead,
+                                         const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
+                                         SensitivityParameters::Variant plus, bool withState, const JumpEvaluator& at) {
+  const SensitivityParameters::Variant minus =
+      plus == SensitivityParameters::Plus ? SensitivityParameters::Minus : SensitivityParameters::ShockMinus;
+  auto evaluated = [](JumpAt j, const std::string& what) {
+    if (!j.ok) throw std::runtime_error("the shock's jump with " + what + " failed: " + j.message);
+    return j;
+  };
+  // The partials in z at the nominal parameters and state ahead (one pair for every k).
+  const JumpAt zPlus = evaluated(at(model, ahead, upAhead, z + dz), "its unknown moved by +" + std::to_string(dz));
+  const JumpAt zMinus = evaluated(at(model, ahead, upAhead, z - dz), "its unknown moved by -" + std::to_string(dz));
+  const double Rz = (zPlus.residual - zMinus.residual) / (2.0 * dz);
+  if (!(Rz != 0.0) || !std::isfinite(Rz))
+    throw std::runtime_error("the shock's residual does not change with its unknown: no derivative");
+  const double Usz = (zPlus.Us - zMinus.Us) / (2.0 * dz), upz = (zPlus.up - zMinus.up) / (2.0 * dz);
+  const std::vector<double> Ez =
+      withState ? difference(flattenState(zPlus.state), flattenState(zMinus.state), 2.0 * dz) : std::vector<double>{};
+  ShockSensitivity out;
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    // The partials in p_k at fixed z: the jump with p_k and the state ahead (and its up) moved by +-h.
+    const double h = params.step(k, plus);
+    auto moved = [&](SensitivityParameters::Variant v, double sign) {
+      return evaluated(at(params.model(k, v), displacedState(ahead, aheadTangents[k], sign * h),
+                          upAhead + sign * h * dupAhead[k], z),
+                       params.names()[k] + " moved by " + std::to_string(sign * h));
+    };
+    const JumpAt a = moved(plus, 1.0), b = moved(minus, -1.0);
+    const double dzdp = -((a.residual - b.residual) / (2.0 * h)) / Rz;  // R(z(p); p) = 0
+    out.dUs.push_back((a.Us - b.Us) / (2.0 * h) + Usz * dzdp);
+    out.dup.push_back((a.up - b.up) / (2.0 * h) + upz * dzdp);
+    if (withState) {
+      std::vector<double> d = difference(flattenState(a.state), flattenState(b.state), 2.0 * h);
+      for (std::size_t i = 0; i < d.size(); ++i) d[i] += Ez[i] * dzdp;
+      out.state.push_back(std::move(d));
+    }
+  }
+  return out;
+}
+
 ShockSensitivity algebraicShockSensitivity(const SensitivityParameters& params, const MGEOSModel& model,
                                            const ShockResult& nominal, ShockTarget by, double value,
                                            const RigidRotation& rot, const PointState& ahead, double upAhead,
                                            const StateTangents& aheadTangents, const std::vector<double>& dupAhead) {
   const double J1 = (rot.R(nominal.state.t).transpose() * nominal.state.F).determinant();
   const double J0 = (rot.R(ahead.t).transpose() * ahead.F).determinant();
-  // The partials in J1 at the nominal parameters and state ahead (one pair for every k).
-  const double dJ = SensitivityParameters::kCentralStep * (J0 - J1);
-  const AlgebraicJump jPlus = algebraicJump(model, by, value, rot, ahead, upAhead, J1 + dJ);
-  const AlgebraicJump jMinus = algebraicJump(model, by, value, rot, ahead, upAhead, J1 - dJ);
-  const double RJ = (jPlus.residual - jMinus.residual) / (2.0 * dJ);
-  const double UsJ = (jPlus.Us - jMinus.Us) / (2.0 * dJ), upJ = (jPlus.up - jMinus.up) / (2.0 * dJ);
-  ShockSensitivity out;
-  for (std::size_t k = 0; k < params.size(); ++k) {
-    // The partials in p_k at fixed J1: the jump with p_k and the state ahead (and its up) moved by +-h.
-    const double h = params.step(k, SensitivityParameters::Plus);
-    auto moved = [&](SensitivityParameters::Variant v, double sign) {
-      return algebraicJump(params.model(k, v), by, value, rot, displacedState(ahead, aheadTangents[k], sign * h),
-                           upAhead + sign * h * dupAhead[k], J1);
-    };
-    const AlgebraicJump a = moved(SensitivityParameters::Plus, 1.0), b = moved(SensitivityParameters::Minus, -1.0);
-    const double dJ1 = -((a.residual - b.residual) / (2.0 * h)) / RJ;  // R(J1(p); p) = 0
-    out.dUs.push_back((a.Us - b.Us) / (2.0 * h) + UsJ * dJ1);
-    out.dup.push_back((a.up - b.up) / (2.0 * h) + upJ * dJ1);
-  }
-  return out;
+  auto at = [&](const MGEOSModel& m, const PointState& a, double upA, double J) {
+    const AlgebraicJump aj = algebraicJump(m, by, value, rot, a, upA, J);
+    JumpAt j;
+    j.ok = true;
+    j.residual = aj.residual;
+    j.Us = aj.Us;
+    j.up = aj.up;
+    return j;
+  };
+  return implicitJumpSensitivity(params, model, J1, SensitivityParameters::kCentralStep * (J0 - J1), ahead, upAhead,
+                                 aheadTangents, dupAhead, SensitivityParameters::Plus, false, at);
 }
 
 }  // namespace mgd

@@ -83,6 +83,53 @@ struct Target {
   double value = 0.0;
 };
 
+/// What one wave's jump from s0 (particle velocity up0) over [t0, t1] refers to: the state ahead's J0 and
+/// sigma_L0 in the path frame, and the frame R(t1) at the end of the rise.
+struct JumpFrame {
+  JumpFrame(const MGEOSModel& m, const RigidRotation& rot, const PointState& ahead, double upAhead, double t0, double t1)
+      : model(m), s0(ahead), up0(upAhead), rho0(m.eos().rho0), R1(rot.R(t1)) {
+    const Mat3 R0 = rot.R(t0);
+    J0 = (R0.transpose() * s0.F).determinant();
+    sigL0 = -(R0.transpose() * s0.sigma() * R0)(0, 0);
+  }
+  double longitudinal(const PointState& s) const { return -(R1.transpose() * s.sigma() * R1)(0, 0); }
+  /// Close the jump exactly: with the rise's deviator s and J1, the energy condition
+  /// U1 = U0 + (sigL0 + sigL1)(J0 - J1)/(2 rho0) and sigL1 = -s_xx + p(J1, U1) are linear in U1.
+  /// Returns sigma_L1.
+  double close(double J1, PointState& end) const {
+    const MieGruneisen& e = model.eos();
+    const Mat3 sB = R1.transpose() * end.s * R1;
+    const double U1 = jumpEnergy(e, J0, sigL0, s0.U, J1, sB(0, 0));
+    end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
+    end.q += U1 - end.U;
+    end.U = U1;
+    end.p = e.pressure(J1, U1);
+    return longitudinal(end);
+  }
+  /// The Lagrangian speed of the jump to (J1, sigma_L1) (mass and momentum, SPEC §3.6).
+  double UL(double J1, double sigL1) const { return std::sqrt(std::max(0.0, (sigL1 - sigL0) / (rho0 * (J0 - J1)))); }
+  /// Us and up behind the jump to (J1, sigma_L1) into `r`.
+  void speeds(double J1, double sigL1, double& Us, double& up) const {
+    const double u = UL(J1, sigL1);
+    up = up0 + u * (J0 - J1);
+    Us = up0 + u * J0;
+  }
+  /// The end stress of the Rayleigh line a velocity or stress target gives at J1: the target itself, or
+  /// sigma_L1 = sigma_L0 + rho0 (up_target - up0)^2 / (J0 - J1) (mass and momentum).
+  double lineEnd(ShockTarget by, double value, double J1) const {
+    const double dup = value - up0;
+    return by == ShockTarget::LongitudinalStress ? value : sigL0 + rho0 * dup * dup / (J0 - J1);
+  }
+  /// The residual of a velocity or stress target at the closed end (J1, sigma_L1).
+  double targetResidual(ShockTarget by, double value, double J1, double sigL1) const {
+    return by == ShockTarget::LongitudinalStress ? sigL1 - value : up0 + UL(J1, sigL1) * (J0 - J1) - value;
+  }
+  const MGEOSModel& model;
+  const PointState& s0;
+  double up0, rho0, J0 = 1.0, sigL0 = 0.0;
+  Mat3 R1;
+};
+
 /// One Rankine-Hugoniot jump from s0 (particle velocity up0) over [t0, t1] to the target.
 /// guessJ: a first trial for J1 (velocity and stress targets; else the hydrodynamic estimate).
 ShockResult singleJump(const MGEOSModel& model, const Target& target, const RigidRotation& rot, const PointState& s0,
@@ -95,28 +142,14 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
     ShockTarget shockBy;
     double shockValue;
   } seg{target.by, target.value};
-  const double rho0 = model.eos().rho0;
+  const JumpFrame frame(model, rot, s0, up0, t0, t1);
+  const double J0 = frame.J0, sigL0 = frame.sigL0;
   const Mat3 Fb0 = rot.R(t0).transpose() * s0.F;
-  const double J0 = Fb0.determinant();
-  const Mat3 sigB0 = rot.R(t0).transpose() * s0.sigma() * rot.R(t0);
-  const double sigL0 = -sigB0(0, 0);
-  const Mat3 R1 = rot.R(t1);
-  auto longitudinal = [&](const PointState& s) { return -(R1.transpose() * s.sigma() * R1)(0, 0); };
+  const Mat3 R1 = frame.R1;
+  auto longitudinal = [&](const PointState& s) { return frame.longitudinal(s); };
+  auto close = [&](double J1, PointState& end) { return frame.close(J1, end); };
 
   ShockResult out;
-  // Close the jump exactly: with the rise's deviator s and J1, the energy condition
-  // U1 = U0 + (sigL0 + sigL1)(J0 - J1)/(2 rho0) and sigL1 = -s_xx + p(J1, U1) are linear in U1.
-  // Returns sigma_L1.
-  auto close = [&](double J1, PointState& end) {
-    const MieGruneisen& e = model.eos();
-    const Mat3 sB = R1.transpose() * end.s * R1;
-    const double U1 = jumpEnergy(e, J0, sigL0, s0.U, J1, sB(0, 0));
-    end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
-    end.q += U1 - end.U;
-    end.U = U1;
-    end.p = e.pressure(J1, U1);
-    return longitudinal(end);
-  };
   // Solve sigma_L1 = sigma_L(end state) for a given J1: start from the adiabatic ramp's end stress
   // (the Rayleigh chord of a convex stress-volume curve lies above it, so the heat added is >= 0),
   // one fixed-point step (the map is increasing: more Rayleigh energy, more pressure), then secant.
@@ -194,10 +227,8 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   };
 
   auto finish = [&](double J1, const PointState& end, double sigL1) {
-    const double UL = std::sqrt((sigL1 - sigL0) / (rho0 * (J0 - J1)));
     out.state = end;
-    out.up = up0 + UL * (J0 - J1);
-    out.Us = up0 + UL * J0;
+    frame.speeds(J1, sigL1, out.Us, out.up);
     return out;
   };
   auto failed = [&](const std::string& why) {
@@ -223,22 +254,16 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
   // the closed end stress is the line's, the jump's condition and the target hold together (one rise per
   // trial instead of the secant on sigma_L1 inside each trial).  A trial whose line the rise cannot follow
   // (far from the root: the line's heat drives T to 0 or the rise fails) falls back to that secant.
-  auto lineEnd = [&](double J1) {
-    const double dup = seg.shockValue - up0;
-    return seg.shockBy == ShockTarget::LongitudinalStress ? seg.shockValue : sigL0 + rho0 * dup * dup / (J0 - J1);
-  };
   auto measure = [&](double J1, PointState& e, double& sL) -> double {
     std::string ignored;
-    const double sR = lineEnd(J1);
+    const double sR = frame.lineEnd(seg.shockBy, seg.shockValue, J1);
     bool measured = false;
     if (sR > sigL0 && std::isfinite(sR) && rise(J1, RayleighLine{J0, J1, sigL0, sR}, e, ignored)) {
       sL = close(J1, e);
       measured = sL > sigL0;
     }
     if (!measured && !jump(J1, e, sL, why)) return std::nan("");
-    if (seg.shockBy == ShockTarget::LongitudinalStress) return sL - seg.shockValue;
-    const double UL = std::sqrt(std::max(0.0, (sL - sigL0) / (rho0 * (J0 - J1))));
-    return up0 + UL * (J0 - J1) - seg.shockValue;
+    return frame.targetResidual(seg.shockBy, seg.shockValue, J1, sL);
   };
   const double current = seg.shockBy == ShockTarget::LongitudinalStress ? sigL0 : up0;
   if (!(seg.shockValue > current))
@@ -307,9 +332,7 @@ ShockResult singleJump(const MGEOSModel& model, const Target& target, const Rigi
     if (secant && std::abs((Jn - J) * (Jn - Jprev)) <= kInterpolateDistance2 * c * c) {
       PointState mid = interpolatedEnd(end, endPrev, (Jn - J) / (Jprev - J), Jn);
       const double sL = close(Jn, mid);
-      const double UL = std::sqrt(std::max(0.0, (sL - sigL0) / (rho0 * c)));
-      const double fn = seg.shockBy == ShockTarget::LongitudinalStress ? sL - seg.shockValue
-                                                                       : up0 + UL * c - seg.shockValue;
+      const double fn = frame.targetResidual(seg.shockBy, seg.shockValue, Jn, sL);
       if (std::abs(fn) <= kTargetTolRel * std::abs(seg.shockValue)) return finish(Jn, mid, sL);
     }
     Jprev = J;
@@ -362,6 +385,29 @@ AlgebraicJump algebraicJump(const MGEOSModel& model, ShockTarget by, double valu
   j.Us = upAhead + UL * J0;
   j.up = upAhead + UL * (J0 - J1);
   j.residual = by == ShockTarget::Eta ? (1.0 - J1) - value : by == ShockTarget::ParticleVelocity ? j.up - value : sigL1 - value;
+  return j;
+}
+
+double jumpUnknown(ShockTarget by, const RigidRotation& rot, const ShockResult& r) {
+  return by == ShockTarget::Eta ? longitudinalStress(rot, r.state) : baseJ(rot, r.state);
+}
+
+double jumpUnknownScale(ShockTarget by, const RigidRotation& rot, const PointState& ahead, const ShockResult& r) {
+  return std::abs(jumpUnknown(by, rot, r) - (by == ShockTarget::Eta ? longitudinalStress(rot, ahead) : baseJ(rot, ahead)));
+}
+
+JumpAt jumpAt(const MGEOSModel& model, ShockTarget by, double value, const RigidRotation& rot, const PointState& ahead,
+              double upAhead, double t0, double t1, const RiseRunner& rise, double z) {
+  const JumpFrame frame(model, rot, ahead, upAhead, t0, t1);
+  JumpAt j;
+  const double J1 = by == ShockTarget::Eta ? 1.0 - value : z;
+  const double sR = by == ShockTarget::Eta ? z : frame.lineEnd(by, value, J1);
+  j.ok = rise(ahead, t0, t1, J1, RayleighLine{frame.J0, J1, frame.sigL0, sR}, j.state, j.message);
+  if (!j.ok) return j;
+  const double riseEnd = frame.longitudinal(j.state);  // before the closure: the line's residual (singleJump's jump)
+  const double sigL1 = frame.close(J1, j.state);
+  j.residual = by == ShockTarget::Eta ? riseEnd - z : frame.targetResidual(by, value, J1, sigL1);
+  frame.speeds(J1, sigL1, j.Us, j.up);
   return j;
 }
 

@@ -103,6 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"copper_uniaxial_strain_1e3.path", "S1", 1e-12},
                       Case{"pmma_uniaxial_stress_1e3.path", "yield", 1e-12},  // stress control
                       Case{"copper_shock_release.path", "S1", 1e-11},         // shock, release (1e-12: 4x the time)
+                      Case{"copper_shock_release.path", "Ajc", 1e-11},        // the jump's strength: implicitJumpSensitivity
                       Case{"copper_uniaxial_strain_1e3.path", "Temperature", 1e-12}),
     [](const auto& tp) {
       std::string n = std::string(tp.param.scene) + "_" + tp.param.param;

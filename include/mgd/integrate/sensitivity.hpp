@@ -159,10 +159,25 @@ ShockSensitivity shockSensitivity(const SensitivityParameters& params, const Sho
                                   double upAhead, const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
                                   const ShockSolve& solve);
 
+/// A single jump at its unknown z (jumpAt) for a moved model and state ahead.
+using JumpEvaluator = std::function<JumpAt(const MGEOSModel& model, const PointState& ahead, double upAhead, double z)>;
+/// The implicit function theorem at a single jump's solution z (jumpUnknown): its residual R(z; p, ahead) = 0
+/// (jumpAt) gives dz/dp_k = -R_p / R_z, and Us, up and the state behind X(z; p, ahead) (withState) follow,
+/// dX/dp_k = X_p + X_z dz/dp_k.  Each partial a central difference: in z by +-dz at the nominal model and
+/// state ahead, in p_k by the variant `plus` (Plus: kCentralStep, ShockPlus: kShockStep) and its minus, with
+/// the state ahead (and its up) moved along its tangent.  Two evaluations of the jump per parameter and two
+/// more, against the whole solve's (a search over rises) two per parameter.  Throws std::runtime_error naming
+/// the parameter when an evaluation fails.  At the overdrive point (a moved jump that would split) the
+/// derivative is the single jump's, one-sided.
+ShockSensitivity implicitJumpSensitivity(const SensitivityParameters& params, const MGEOSModel& model, double z,
+                                         double dz, const PointState& ahead, double upAhead,
+                                         const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
+                                         SensitivityParameters::Variant plus, bool withState, const JumpEvaluator& at);
+
 /// d(Us)/dp and d(up)/dp only (the state's tangents left empty) of a single jump that is algebraic in J1
 /// (isAlgebraicJump: no deviator): the implicit function theorem at the converged J1, whose target residual
-/// R(J1; p, ahead) = 0 (algebraicJump) gives dJ1/dp_k = -R_p / R_J, and Us, up follow by the chain rule; each
-/// partial derivative a central difference of the algebraic jump (relative step kCentralStep), no rise.
+/// R(J1; p, ahead) = 0 (algebraicJump) through implicitJumpSensitivity, each partial a central difference of
+/// the algebraic jump (relative step kCentralStep), no rise.
 /// model: the nominal one (the partials in J1 are taken there).
 ShockSensitivity algebraicShockSensitivity(const SensitivityParameters& params, const MGEOSModel& model,
                                            const ShockResult& nominal, ShockTarget by, double value,

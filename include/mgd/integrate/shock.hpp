@@ -108,6 +108,25 @@ struct AlgebraicJump {
 AlgebraicJump algebraicJump(const MGEOSModel& model, ShockTarget by, double value, const RigidRotation& rotation,
                             const PointState& ahead, double upAhead, double J1);
 
+/// One wave's jump at the unknown z of singleJump's search, without the search: for a velocity or stress target
+/// z is the trial J1 and the Rayleigh line ends at the stress the target gives there (mass and momentum, or
+/// the target), the residual the target's; for an eta target z is the line's end stress sigma_L1 at the fixed
+/// J1, the residual the rise's end stress less z.  One rise on that line, the end state closed exactly (the
+/// energy condition), and Us, up behind it.  The residual is 0 at the solution (jumpUnknown of a result).
+/// For the implicit function theorem (shock sensitivities: jumpSensitivity).
+struct JumpAt {
+  bool ok = false;
+  std::string message;
+  PointState state;
+  double residual = 0.0, Us = 0.0, up = 0.0;
+};
+JumpAt jumpAt(const MGEOSModel& model, ShockTarget by, double value, const RigidRotation& rotation,
+              const PointState& ahead, double upAhead, double t0, double t1, const RiseRunner& rise, double z);
+/// The unknown z (jumpAt) of a single jump's solution r: J1, or sigma_L1 of an eta target.
+double jumpUnknown(ShockTarget by, const RigidRotation& rotation, const ShockResult& r);
+/// Its scale across the jump from `ahead`: the compression J0 - J1, or the rise of sigma_L.
+double jumpUnknownScale(ShockTarget by, const RigidRotation& rotation, const PointState& ahead, const ShockResult& r);
+
 /// The shock segment of `plan` from `ahead` (at particle velocity upAhead): one jump, or an elastic
 /// precursor and a plastic shock (above).  `cache` (may be null): RunOptions::precursors; yieldTol:
 /// elasticPrecursor's.
