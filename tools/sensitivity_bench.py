@@ -8,7 +8,9 @@ With --instructions, each case runs once under valgrind's callgrind instead and 
 instructions of the integration (drivePath, inclusive): deterministic, where the wall times of these
 2-20 ms runs on shared cores are not (README, "Sensitivities", Cost).
 
-  tools/sensitivity_bench.py [--mgdriver build/mgdriver] [--repeats 7] [--instructions]
+  tools/sensitivity_bench.py [--mgdriver build/mgdriver] [--repeats 7] [--instructions] [--scenes a.path ...]
+
+The parameters are the scene's strength parameter (Ajc, else yield), S1 and Temperature, in that order.
 """
 import argparse
 import json
@@ -18,8 +20,14 @@ import subprocess
 import sys
 import tempfile
 
-SCENES = ["paths/copper_uniaxial_strain_1e3.path", "paths/copper_uniaxial_strain_1e5.path"]
-PARAMS = ["Ajc", "S1", "Temperature"]
+SCENES = ["paths/copper_uniaxial_strain_1e3.path", "paths/copper_uniaxial_strain_1e5.path",
+          "paths/pmma_uniaxial_stress_1e3.path", "paths/copper_shock_release.path", "paths/copper_hugoniot.path"]
+
+
+def params_of(scene):
+    with open(scene) as f:
+        words = {line.split()[0].lower() for line in f if line.split()}
+    return ["Ajc" if "ajc" in words else "yield", "S1", "Temperature"]
 
 
 def wall(mg, scene, params, out):
@@ -51,6 +59,7 @@ def main():
     ap.add_argument("--mgdriver", default="build/mgdriver")
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--instructions", action="store_true", help="callgrind instruction counts instead of wall_s")
+    ap.add_argument("--scenes", nargs="*", default=SCENES)
     a = ap.parse_args()
     measure = instructions if a.instructions else wall
     if a.instructions:
@@ -61,11 +70,12 @@ def main():
     worst = 0.0
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "run.csv")
-        for scene in SCENES:
+        for scene in a.scenes:
+            params = params_of(scene)
             times = {n: [] for n in range(4)}
             for _ in range(a.repeats):
                 for n in range(4):
-                    times[n].append(measure(a.mgdriver, scene, PARAMS[:n], out))
+                    times[n].append(measure(a.mgdriver, scene, params[:n], out))
             base = statistics.median(times[0])
             for n in range(4):
                 m = statistics.median(times[n])

@@ -253,10 +253,13 @@ void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex
     gDot = (ga[static_cast<std::size_t>(eventIndex)] - gb[static_cast<std::size_t>(eventIndex)]) / (2.0 * dt);
   }
   sys.restoreMode(after);
+  // The guard's and the state map's differences at the right-hand side's step (kRateStep), as tangents():
+  // at kCentralStep pmma_uniaxial_stress_1e3's dsxx/dS1 (which yields once) was off by 2.5e-5 of the
+  // differences, at kRateStep by 7.1e-6 (tools/sensitivity_check.py).
   for (std::size_t k = 0; k < count(); ++k) {
-    const double h = params_.step(k, SensitivityParameters::Plus);
-    const Moved& a = moved(k, SensitivityParameters::Plus);
-    const Moved& b = moved(k, SensitivityParameters::Minus);
+    const double h = params_.step(k, SensitivityParameters::RatePlus);
+    const Moved& a = moved(k, SensitivityParameters::RatePlus);
+    const Moved& b = moved(k, SensitivityParameters::RateMinus);
     std::vector<double>& sk = s_[k];
     double tauP = 0.0;  // dtau/dp = -(g_y s- + g_p) / (g_t + g_y f-)
     if (eventIndex >= 0 && gDot != 0.0) {
@@ -287,7 +290,7 @@ StateTangents SegmentSensitivity::tangents(double t, const double* y,
   // With the right-hand side's step (kRateStep, 10x kCentralStep): unpack's pressure p(J, U) from F rounds off
   // at about eps K0 / h, and where a parameter moves F little (S1 under uniaxial stress) that was the largest
   // error of the stresses' derivatives (pmma_uniaxial_stress_1e3, dsxx/dS1: 6.9e-5 of the differences at
-  // kCentralStep, 2.5e-5 at kRateStep; tools/sensitivity_check.py).
+  // kCentralStep, 2.5e-5 at kRateStep, 7.1e-6 with jump() at kRateStep too; tools/sensitivity_check.py).
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   std::vector<double> ya(n), yb(n);

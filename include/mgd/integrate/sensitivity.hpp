@@ -47,10 +47,11 @@ struct SensitivityHooks {
 /// The parameters of a sensitivity run and the models with each one moved.
 class SensitivityParameters {
  public:
-  /// Relative steps of the central differences: of maps (the packed state, unpack, csvValues, the
-  /// state maps at events), of the right-hand side (larger: its rounding noise, eps |f| / h, must stay
-  /// well below the sensitivities' error test), and of a shock's solve (an iteration over integrated
-  /// rises: the difference must stand above the solve's tolerance).
+  /// Relative steps of the central differences: of maps (the packed state, csvValues), of the right-hand
+  /// side (larger: its rounding noise, eps |f| / h, must stay well below the sensitivities' error test; also
+  /// of unpack and of the guards and state maps at events, whose round-off at kCentralStep showed in the
+  /// stresses' derivatives under stress control), and of a shock's jump (rises integrated to a tolerance:
+  /// the difference must stand above their noise).
   static constexpr double kCentralStep = 1e-6;
   static constexpr double kRateStep = 1e-5;
   static constexpr double kShockStep = 1e-4;
