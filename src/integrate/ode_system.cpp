@@ -25,13 +25,12 @@ constexpr double kControlRelaxation = 1e-2;
 /// Newton iterations of the stress-control solve (freeRates).
 constexpr int kControlIterations = 4;
 /// freeRates' convergence bound on the controlled stress rates, relative to their targets' and their rates at
-/// zero free rates.  Its first Jacobian's unit steps carry round-off of about eps |sigma'| / (1 /s), 1e-10 of
-/// the rates in the Hugoniot's releases (1e6 /s), so at a bound of 1e-10 the solve stopped after one step or
-/// took a second as that round-off fell: the free rates jumped by up to 1e-10 between nearby states.  The
-/// integrator at the state's tolerance under stress control (rtol 3e-12) and the sensitivities' difference
-/// quotient (the jump divided by its step, 1e-5) chased that noise: copper_hugoniot took 33585 steps, 45017
-/// with --sensitivity S1 and 109480 with S1,Ajc; at 1e-12 32299, 32543 and 32833 (1e-13, 1e-14: the same
-/// within 1 %).
+/// zero free rates.  The solve stops once within it, after one Newton step or two as the state moves, so its
+/// result moves by up to the bound between nearby states: noise that the integrator at the state's tolerance
+/// under stress control (rtol 3e-12) and the sensitivities' difference quotient (divided by its step, 1e-5)
+/// chased.  At 1e-10 copper_hugoniot took 33585 steps, 45017 with --sensitivity S1 and 109480 with S1,Ajc;
+/// at 1e-12 32299, 32639 and 32742 (1e-13, 1e-14: the same within 1 %), for 1.2 % more instructions without
+/// sensitivities (callgrind, drivePath: 1.226 against 1.212 G).
 constexpr double kControlRateBound = 1e-12;
 /// freeRates' solve: sigma'_controlled is affine in the free F rates within a plastic regime, so the first
 /// Jacobian (unit steps) is exact on its piece and one step meets the targets there; the map is kinked

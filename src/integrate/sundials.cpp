@@ -29,12 +29,11 @@ constexpr long kMaxEvents = 100000;        ///< per segment
 constexpr double kLooseRtol = 1e-3;
 constexpr double kMixedControlRtolFactor = 0.03; ///< see integrateSegment
 constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is never tighter than this
-/// Under stress control the sensitivities' error test is this much looser (RunOptions::sensitivityRtol):
-/// each moved right-hand side there solves for the free F rates (freeRates), whose round-off, divided by
-/// the difference quotient's step, is noise the test at 1e-8 chased: copper_hugoniot with S1 took 105300
-/// steps (33585 without sensitivities), at 5e-8 45017, 2.6x faster, the derivatives unchanged but for
-/// copper_shock_release's Ajc (4.4e-6 -> 6.7e-6 of the FD's) and the stress-controlled S1 already off by
-/// 1e-4 (tools/sensitivity_check.py; 1e-7 took 39188 steps but put the first at 1.02e-5).
+/// Under stress control the sensitivities' error test is this much looser (RunOptions::sensitivityRtol).
+/// It was set while the free-rate solve's noise (kControlRateBound in ode_system.cpp, then 1e-10) made the
+/// test at 1e-8 chase it (copper_hugoniot with S1: 105300 steps at 1e-8, 45017 at 5e-8).  With that bound
+/// at 1e-12: 32807 steps at 1e-8, 32486 at 5e-8 (S1, Ajc: 33604, 32719); pmma_uniaxial_stress_1e3 with S1
+/// 832 and 477 (257 without), its dsxx/dS1 the same either way (tools/sensitivity_check.py).
 constexpr double kMixedControlSensitivityRtolFactor = 5.0;
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -35,8 +37,7 @@ mgd::RunResult runWith(const mgd::Scene& base, const std::string& param, double 
 /// |derivative| (the stress columns sxx..seq share the largest of theirs: a stress held at its target has a
 /// derivative that is zero but for noise; columns whose derivative is zero to 1e-9 of their own scale over
 /// |p| skipped).
-double worstError(const std::string& sceneFile, const std::string& param, double fdRtol, std::string& worstColumn) {
-  const mgd::Scene scene = mgd::loadScene(kPaths + sceneFile);
+double worstErrorOf(const mgd::Scene& scene, const std::string& param, double fdRtol, std::string& worstColumn) {
   const double p = param == "Temperature" ? scene.path.T0 : *mgd::materialPropertyValue(scene.material(), param);
   const double h = 1e-4 * std::abs(p);
   const mgd::RunResult plus = runWith(scene, param, p + h, fdRtol), minus = runWith(scene, param, p - h, fdRtol);
@@ -83,6 +84,10 @@ double worstError(const std::string& sceneFile, const std::string& param, double
   return worst;
 }
 
+double worstError(const std::string& sceneFile, const std::string& param, double fdRtol, std::string& worstColumn) {
+  return worstErrorOf(mgd::loadScene(kPaths + sceneFile), param, fdRtol, worstColumn);
+}
+
 struct Case {
   const char* scene;
   const char* param;
@@ -102,6 +107,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"copper_uniaxial_strain_1e3.path", "Ajc", 1e-12},   // yield onset, xi = alpha^n
                       Case{"copper_uniaxial_strain_1e3.path", "S1", 1e-12},
                       Case{"pmma_uniaxial_stress_1e3.path", "yield", 1e-12},  // stress control
+                      Case{"pmma_uniaxial_stress_1e3.path", "S1", 1e-12},     // 6.9e-5 with the 1e-6 step in unpack and events
                       Case{"copper_shock_release.path", "S1", 1e-11},         // shock, release (1e-12: 4x the time)
                       Case{"copper_shock_release.path", "Ajc", 1e-11},        // the jump's strength: implicitJumpSensitivity
                       Case{"copper_uniaxial_strain_1e3.path", "Temperature", 1e-12}),
@@ -111,6 +117,23 @@ INSTANTIATE_TEST_SUITE_P(
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n;
     });
+
+// The implicit function theorem's other unknowns (jumpAt): an eta target (z = the Rayleigh line's end stress)
+// and a stress target from a shocked state (z = J1, the line's end the target), the seed copper with strength.
+TEST(SensitivityVsFiniteDifferencesShock, EtaAndStressTargets) {
+  std::ifstream in(kPaths + "copper_shock_release.path");  // its material block, another path
+  ASSERT_TRUE(in.good());
+  std::stringstream whole;
+  whole << in.rdbuf();
+  std::string text = whole.str();
+  text = text.substr(0, text.find("Path \"copper\""));
+  text += "Path \"copper\"\n  Temperature 298\n  Output rows 5\n  Shock eta 0.03 single\n  Shock stress 20000\nDone\n";
+  const mgd::Scene scene = mgd::parseScene(text, "eta_stress.path");
+  for (const char* p : {"S1", "Ajc"}) {
+    std::string column;
+    EXPECT_LE(worstErrorOf(scene, p, 1e-12, column), 1e-5) << "d/d" << p << ": worst column " << column;
+  }
+}
 
 TEST(SensitivityInput, NeedsCvodeIntegrator) {
   const mgd::Scene scene = mgd::loadScene(kPaths + "copper_uniaxial_strain_1e3.path");
