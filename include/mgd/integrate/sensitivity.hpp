@@ -8,9 +8,10 @@
 // mode's state map) are differentiated by central differences along the tangent; at a state event
 // g(t, y, p) = 0 with rates f- before and f+ after, the jump conditions
 //   dtau/dp = -(g_y s- + g_p) / (g_t + g_y f-),   s+ = M_y (s- + f- dtau/dp) + M_p - f+ dtau/dp
-// (M the state map applied there: alpha <-> xi = alpha^n, melt s = 0).  A shock's jump (an
-// iterative Rankine-Hugoniot solve over integrated rises) is differentiated by central differences
-// of the whole solve along the state ahead's tangent and the parameter.
+// (M the state map applied there: alpha <-> xi = alpha^n, melt s = 0).  A shock's single jump (an
+// iterative Rankine-Hugoniot solve over integrated rises) is differentiated by the implicit function
+// theorem at its solution (implicitJumpSensitivity: rises at the solution's unknown, no search); a split
+// one by central differences of the whole solve along the state ahead's tangent and the parameter.
 #pragma once
 
 #include <functional>
