@@ -24,6 +24,14 @@ constexpr double kStressTargetFloor = 1e-7;
 constexpr double kControlRelaxation = 1e-2;
 /// Newton iterations of the stress-control solve (freeRates).
 constexpr int kControlIterations = 4;
+/// freeRates' convergence bound on the controlled stress rates, relative to their targets' and their rates at
+/// zero free rates.  The solve stops once within it, after one Newton step or two as the state moves, so its
+/// result moves by up to the bound between nearby states: noise that the integrator at the state's tolerance
+/// under stress control (rtol 3e-12) and the sensitivities' difference quotient (divided by its step, 1e-5)
+/// chased.  At 1e-10 copper_hugoniot took 33585 steps, 45017 with --sensitivity S1 and 109480 with S1,Ajc;
+/// at 1e-12 32299, 32639 and 32742 (1e-13, 1e-14: the same within 1 %), for 1.2 % more instructions without
+/// sensitivities (callgrind, drivePath: 1.226 against 1.212 G).
+constexpr double kControlRateBound = 1e-12;
 /// freeRates' solve: sigma'_controlled is affine in the free F rates within a plastic regime, so the first
 /// Jacobian (unit steps) is exact on its piece and one step meets the targets there; the map is kinked
 /// where the consistency rate changes sign (loading <-> unloading), so up to kControlIterations steps,
@@ -395,7 +403,7 @@ Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y
     g = constraints_.controlled(rw.sigmaDotBase);
   };
   RateControl<decltype(controlledRates)> control{controlledRates,
-                                                 1e-10 * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300};
+                                                 kControlRateBound * (target.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()) + 1e-300};
   const ConstraintSolveOutcome o = solveConstraints(control, v, b, target, kRateSolve);
   ok = o.status != ConstraintSolveOutcome::Status::NonFiniteStep && v.allFinite();
   return v;

@@ -8,9 +8,10 @@
 // mode's state map) are differentiated by central differences along the tangent; at a state event
 // g(t, y, p) = 0 with rates f- before and f+ after, the jump conditions
 //   dtau/dp = -(g_y s- + g_p) / (g_t + g_y f-),   s+ = M_y (s- + f- dtau/dp) + M_p - f+ dtau/dp
-// (M the state map applied there: alpha <-> xi = alpha^n, melt s = 0).  A shock's jump (an
-// iterative Rankine-Hugoniot solve over integrated rises) is differentiated by central differences
-// of the whole solve along the state ahead's tangent and the parameter.
+// (M the state map applied there: alpha <-> xi = alpha^n, melt s = 0).  A shock's single jump (an
+// iterative Rankine-Hugoniot solve over integrated rises) is differentiated by the implicit function
+// theorem at its solution (implicitJumpSensitivity: rises at the solution's unknown, no search); a split
+// one by central differences of the whole solve along the state ahead's tangent and the parameter.
 #pragma once
 
 #include <functional>
@@ -47,10 +48,11 @@ struct SensitivityHooks {
 /// The parameters of a sensitivity run and the models with each one moved.
 class SensitivityParameters {
  public:
-  /// Relative steps of the central differences: of maps (the packed state, unpack, csvValues, the
-  /// state maps at events), of the right-hand side (larger: its rounding noise, eps |f| / h, must stay
-  /// well below the sensitivities' error test), and of a shock's solve (an iteration over integrated
-  /// rises: the difference must stand above the solve's tolerance).
+  /// Relative steps of the central differences: of maps (the packed state, csvValues), of the right-hand
+  /// side (larger: its rounding noise, eps |f| / h, must stay well below the sensitivities' error test; also
+  /// of unpack and of the guards and state maps at events, whose round-off at kCentralStep showed in the
+  /// stresses' derivatives under stress control), and of a shock's jump (rises integrated to a tolerance:
+  /// the difference must stand above their noise).
   static constexpr double kCentralStep = 1e-6;
   static constexpr double kRateStep = 1e-5;
   static constexpr double kShockStep = 1e-4;
@@ -174,10 +176,25 @@ ShockSensitivity shockSensitivity(const SensitivityParameters& params, const Sho
                                   double upAhead, const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
                                   const ShockSolve& solve);
 
+/// A single jump at its unknown z (jumpAt) for a moved model and state ahead.
+using JumpEvaluator = std::function<JumpAt(const MGEOSModel& model, const PointState& ahead, double upAhead, double z)>;
+/// The implicit function theorem at a single jump's solution z (jumpUnknown): its residual R(z; p, ahead) = 0
+/// (jumpAt) gives dz/dp_k = -R_p / R_z, and Us, up and the state behind X(z; p, ahead) (withState) follow,
+/// dX/dp_k = X_p + X_z dz/dp_k.  Each partial a central difference: in z by +-dz at the nominal model and
+/// state ahead, in p_k by the variant `plus` (Plus: kCentralStep, ShockPlus: kShockStep) and its minus, with
+/// the state ahead (and its up) moved along its tangent.  Two evaluations of the jump per parameter and two
+/// more, against the whole solve's (a search over rises) two per parameter.  Throws std::runtime_error naming
+/// the parameter when an evaluation fails.  At the overdrive point (a moved jump that would split) the
+/// derivative is the single jump's, one-sided.
+ShockSensitivity implicitJumpSensitivity(const SensitivityParameters& params, const MGEOSModel& model, double z,
+                                         double dz, const PointState& ahead, double upAhead,
+                                         const StateTangents& aheadTangents, const std::vector<double>& dupAhead,
+                                         SensitivityParameters::Variant plus, bool withState, const JumpEvaluator& at);
+
 /// d(Us)/dp and d(up)/dp only (the state's tangents left empty) of a single jump that is algebraic in J1
 /// (isAlgebraicJump: no deviator): the implicit function theorem at the converged J1, whose target residual
-/// R(J1; p, ahead) = 0 (algebraicJump) gives dJ1/dp_k = -R_p / R_J, and Us, up follow by the chain rule; each
-/// partial derivative a central difference of the algebraic jump (relative step kCentralStep), no rise.
+/// R(J1; p, ahead) = 0 (algebraicJump) through implicitJumpSensitivity, each partial a central difference of
+/// the algebraic jump (relative step kCentralStep), no rise.
 /// model: the nominal one (the partials in J1 are taken there).
 ShockSensitivity algebraicShockSensitivity(const SensitivityParameters& params, const MGEOSModel& model,
                                            const ShockResult& nominal, ShockTarget by, double value,
