@@ -78,8 +78,16 @@ std::string_view plasticModeName(PlasticMode m) {
   return "?";
 }
 
+namespace {
+/// The state is carried in the path frame (pack, unpack), where the stress targets also live: constraints_
+/// see no rotation.
+const RigidRotation kPathFrame{};
+/// R a R^T: a path-frame tensor seen in the lab frame (R = R(t)).
+Mat3 toLab(const Mat3& a, const Mat3& R) { return R * a * R.transpose(); }
+}  // namespace
+
 OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const RigidRotation& rotation)
-    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), constraints_(plan, rotation),
+    : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), constraints_(plan, kPathFrame),
       etaMax_(model.eos().etaMax()) {
   const HardeningLaw& law = model.hardening();
   xiN_ = std::visit([](const auto& l) { return lawXiExponent(l); }, law);
@@ -101,14 +109,17 @@ double OdeSystem::alphaOf(const double* y) const {
 }
 
 void OdeSystem::pack(const PointState& s, double t, double* y) const {
-  toVoigt(std::visit([&](const auto& kind) { return kind.stateBlock(s); }, elastic_), y + kS);
+  // The lab-frame tensors of s rotated back into the path frame: X_b = R^T X R, Fb = R^T F.
+  const Mat3 R = rot_.R(t);
+  const Mat3 block = std::visit([&](const auto& kind) { return kind.stateBlock(s); }, elastic_);
+  toVoigt(rot_.rate == 0.0 ? block : Mat3(R.transpose() * block * R), y + kS);
   y[kU] = s.U;
   y[kT] = s.T;
   y[kA] = usesXi() ? std::pow(s.alpha, xiN_) : s.alpha;
   y[kPhi] = s.phi;
   y[kQ] = s.q;
-  toVoigt(s.plasticStrain, y + kEp);
-  const Mat3 Fb = rot_.R(t).transpose() * s.F;
+  toVoigt(rot_.rate == 0.0 ? s.plasticStrain : Mat3(R.transpose() * s.plasticStrain * R), y + kEp);
+  const Mat3 Fb = R.transpose() * s.F;
   const auto& freeF = plan_.freeComponents();
   for (std::size_t j = 0; j < freeF.size(); ++j) y[kFree + static_cast<int>(j)] = Fb(freeF[j] / 3, freeF[j] % 3);
 }
@@ -117,16 +128,25 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   PointState s;
   s.t = t;
   const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan_.freeComponents().size())));
-  s.F = k.F;
-  s.s = deviatorOf(y, k);
   s.U = y[kU];
   s.T = y[kT];
   s.p = model_.eos().pressure(k.J, s.U);
   s.alpha = alphaOf(y);
   s.phi = y[kPhi];
   s.q = y[kQ];
+  // The path-frame state seen in the lab frame, F = R Fb and X = R X_b R^T with R = R(t) in closed form.
+  Mat3 X = elasticState(y), epsP = fromVoigt(y + kEp);
+  s.F = k.F;
+  s.s = deviatorOf(y, k);
+  if (rot_.rate != 0.0) {
+    const Mat3 R = rot_.R(t);
+    s.F = R * k.F;
+    s.s = toLab(s.s, R);
+    X = toLab(X, R);
+    epsP = toLab(epsP, R);
+  }
   // The kind's own fields: Be_bar and its plastic strain, or the integrated plastic strain.
-  std::visit([&](const auto& kind) { kind.unpack(elasticState(y), k.F, fromVoigt(y + kEp), s); }, elastic_);
+  std::visit([&](const auto& kind) { kind.unpack(X, s.F, epsP, s); }, elastic_);
   return s;
 }
 
@@ -170,16 +190,12 @@ OdeSystem::Kinematics OdeSystem::kinematics(double t, const double* y, const Eig
     Fb(freeF[j] / 3, freeF[j] % 3) = y[kFree + static_cast<int>(j)];
     Fbd(freeF[j] / 3, freeF[j] % 3) = v[static_cast<Eigen::Index>(j)];
   }
+  // The path frame's motion: a superposed rigid rotation R(t) (F = R Fb) adds the spin R' R^T to the lab
+  // frame's L and rotates D and W by R; the rates of SPEC §3.5 are objective, so the path-frame state X_b =
+  // R^T X R follows them with the path frame's own L = Fb' Fb^-1 (unpack rotates it back exactly).
   Kinematics k;
-  Mat3 Fd = Fbd;
-  if (rot_.rate == 0.0) {
-    k.F = Fb;  // no rigid spin: R = I, R' = 0 (the common case, and the cheap one)
-  } else {
-    const Mat3 R = rot_.R(t);
-    k.F = R * Fb;
-    Fd = rot_.Rdot(t) * Fb + R * Fbd;
-  }
-  const Mat3 L = Fd * k.F.inverse();
+  k.F = Fb;
+  const Mat3 L = Fbd * k.F.inverse();
   k.D = sym(L);
   k.W = skew(L);
   k.J = k.F.determinant();
@@ -794,9 +810,9 @@ std::vector<int> OdeSystem::activeComponents(const double* y0) const {
   const bool reduce = model_.reducedState();
   // No heat enters an adiabatic segment (a shock rise's Rayleigh-line energy control is heat): q' = 0.
   const bool noHeat = reduce && !constraints_.rayleigh() && plan_.effectiveThermalMode() == ThermalMode::Adiabatic;
-  // On an unrotated Ramp or Hold whose F (start, target, free components) and deviator are diagonal,
-  // D is diagonal and W = 0, so s' (or Be_bar') and the flow direction stay diagonal (SPEC §3.5).
-  bool diagonal = reduce && rot_.rate == 0.0 &&
+  // On a Ramp or Hold whose path-frame F (start, target, free components) and deviator are diagonal, D is
+  // diagonal and W = 0 in the path frame, so s' (or Be_bar') and the flow direction stay diagonal (SPEC §3.5).
+  bool diagonal = reduce &&
                   (plan_.segment().kind == SegmentKind::Ramp || plan_.segment().kind == SegmentKind::Hold);
   if (diagonal) {
     for (double t : {plan_.tStart(), plan_.tEnd()}) {

@@ -14,6 +14,9 @@
 //   RateCapped: alphaDot from the consistency condition on sigma_y(alphaRate = inf) (SL above the
 //   rate at which Y_T reaches Y_P);  Melted: s = 0 (JC T* >= 1).
 // Stress-controlled F components are states whose rates solve the affine condition on sigma'.
+// A superposed rigid rotation R(t) (F = R Fb) is applied in closed form: the state is carried in the path
+// frame (X_b = R^T X R, where these rates are the unrotated path's), and pack/unpack rotate it.  In the lab
+// frame the integrator would follow the rotation itself, its phase error growing with the turns made.
 #pragma once
 
 #include <limits>
@@ -145,7 +148,7 @@ class OdeSystem {
   double controlledStrainTolerance(double t, const double* y, double rtol, double atol) const;
 
  private:
-  struct Kinematics {
+  struct Kinematics {  ///< of the path frame (Fb, its D and W)
     Mat3 F, D, W;
     double J, Jdot;
   };
@@ -200,8 +203,8 @@ class OdeSystem {
   const MGEOSModel& model_;
   const Elasticity& elastic_;  ///< the model's elasticity kind
   const SegmentPlan& plan_;
-  const RigidRotation& rot_;
-  PathConstraints constraints_;  ///< the stress targets and the Rayleigh line
+  const RigidRotation& rot_;     ///< from the path frame of the state to the lab frame (pack, unpack)
+  PathConstraints constraints_;  ///< the stress targets (in the path frame, the state's) and the Rayleigh line
   PlasticMode mode_ = PlasticMode::Elastic;
   double xiN_ = 0.0;          ///< n of the xi = alpha^n substitution (0: none)
   bool rateDependent_ = false;
