@@ -6,12 +6,15 @@
 // coaxial with the strain rate, so the spin terms matter), then a hold, 1.1e-3 s in all, adiabatic.
 // The lab-frame F is R(t) F(t), with R about z at a constant rate.  Each rotated run is compared with
 // the unrotated run of the same scene at every output row.  Exact for the equations (the Jaumann rate
-// and the Lie derivative of Be_bar are objective); the differences are the integrator's error of
-// following the rotating components, which falls with the tolerance.  Bounds (relative to the
-// unrotated run's largest value of each quantity): 2e-4 at 1000 turns (measured <= 5e-5), 1e-7 at one
-// turn.
+// and the Lie derivative of Be_bar are objective).  The continuous integrators carry the state in the path
+// frame and rotate it by R(t) in closed form (ode_system.hpp), so the bound is the run's promise, 100 rtol
+// at the default rtol, relative to the unrotated run's largest value of each quantity, at any number of
+// turns (measured <= 1.1e-10, HEMGEOS SL; the rest <= 1.1e-13).  When the state was integrated in the lab
+// frame the integrator followed the rotation and its error grew with the turns: up to 2.5e-8 at one turn
+// and 1.7e-5 at 1000.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -89,7 +92,7 @@ TEST_P(Objectivity, RigidRotationLeavesInvariantsAndRotatesStress) {
     const mgd::RunResult a = run(scene(type, law, turns));
     ASSERT_TRUE(a.ok) << turns << " turns: " << a.failure;
     ASSERT_EQ(a.rows.size(), b.rows.size());
-    const double bound = turns > 1.0 ? 2e-4 : 1e-7;
+    const double bound = 100.0 * mgd::kDefaultRtol;
     double dp = 0, dseq = 0, dU = 0, dT = 0, dA = 0, dSigma = 0;
     for (std::size_t i = 0; i < a.rows.size(); ++i) {
       const auto& sa = a.rows[i].state;
@@ -109,8 +112,9 @@ TEST_P(Objectivity, RigidRotationLeavesInvariantsAndRotatesStress) {
       ASSERT_LT((sa.F - R * sb.F).cwiseAbs().maxCoeff(), 1e-12) << "t = " << sa.t;
     }
     const std::string what = type + " " + law.name + ", " + std::to_string(static_cast<int>(turns)) + " turns";
-    RecordProperty(std::string(law.name) + "_" + std::to_string(static_cast<int>(turns)) + "_seq",
-                   std::to_string(dseq / seqMax));
+    const double worst = std::max({dp / pMax, dseq / seqMax, dU / UMax, dT / std::max(dTMax, 1.0),
+                                   dA / std::max(aMax, 1e-3), dSigma / (pMax + seqMax)});
+    RecordProperty(std::string(law.name) + "_" + std::to_string(static_cast<int>(turns)), std::to_string(worst));
     EXPECT_LE(dp, bound * pMax) << what;
     EXPECT_LE(dseq, bound * seqMax) << what;
     EXPECT_LE(dU, bound * UMax) << what;

@@ -99,6 +99,42 @@ TEST(ToleranceProportionality, NonlinearPmmaCyclesAtTheDefaultRtolAreWithin100Rt
   }
 }
 
+TEST(ToleranceProportionality, ShearUnderAFastRigidRotationAtTheDefaultRtolIsWithin100Rtol) {
+  // Review 3 (D2): PMMA HEMGEOS simple shear with a reversal under a rigid rotation.  Integrated in the lab
+  // frame, the integrator followed the rotation itself and its phase error grew with the turns: on this
+  // path (4.8 turns) cvode-bdf was 152 rtol off at the default rtol.  The reference is exact objectivity
+  // (SPEC §3.5): the unrotated path's tight run (cvode-bdf, rtol 1e-13, atol 1e-16) with its stress turned
+  // by R(t) = rotation by rate t about z, computed here; p, U, T and alpha are the unrotated ones.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/pmma_hemgeos_shear_reversal_rotation.path";
+  const mgd::Scene rotated = mgd::loadScene(file);
+  ASSERT_TRUE(rotated.path.rotation && rotated.path.rotation->axis == 2);
+  const double rate = rotated.path.rotation->rate;
+  mgd::Scene fixed = rotated;
+  fixed.path.rotation.reset();
+  mgd::RunOptions tight;
+  tight.rtol = 1e-13;
+  tight.atol = 1e-16;
+  mgd::RunResult ref = mgd::runScene(fixed, tight).result;
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  for (auto& row : ref.rows) {
+    const mgd::Mat3 R = Eigen::AngleAxisd(rate * row.state.t, mgd::Vec3::UnitZ()).toRotationMatrix();
+    row.state.s = R * row.state.s * R.transpose();
+  }
+  const auto check = [&](const std::string& integ, double rtol) {
+    mgd::RunOptions opt;
+    opt.integrator = integ;
+    opt.integratorGiven = true;
+    opt.rtol = rtol;
+    const mgd::RunResult r = mgd::runScene(rotated, opt).result;
+    ASSERT_TRUE(r.ok) << integ << " rtol " << rtol << ": " << r.failure;
+    EXPECT_LE(benchError(r, ref), 100.0 * rtol) << integ << " rtol " << rtol;
+  };
+  for (const std::string& integ : mgd::integratorNames())
+    if (integ != "incremental") check(integ, mgd::kDefaultRtol);
+  check("cvode-bdf", 1e-8);
+  check("cvode-bdf", 1e-12);
+}
+
 TEST(ToleranceProportionality, JohnsonCookCopperKeepsFlowingAtRtol1e3) {
   // Issue 8 mechanism A: at rtol 1e-3 the earlier core ended at seq = 8422 MPa with alpha 0.0118
   // (plastic flow stopped at the static surface); the flow stress there is about 240 MPa.
