@@ -80,7 +80,7 @@ std::string_view plasticModeName(PlasticMode m) {
 
 namespace {
 /// The state is carried in the path frame (pack, unpack), where the stress targets also live: constraints_
-/// see no rotation.
+/// see no rotation, and the state's stress is the path-frame stress they control.
 const RigidRotation kPathFrame{};
 /// R a R^T: a path-frame tensor seen in the lab frame (R = R(t)).
 Mat3 toLab(const Mat3& a, const Mat3& R) { return R * a * R.transpose(); }
@@ -357,9 +357,9 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
     const FlowSlopes gs = shearRatioSlopes(law, fa);
     return gs.dP * r.pdot + gs.dT * Tdot + gs.dJ * k.Jdot;
   });
-  // sigma' in the path frame, for mixed control (freeRates only): d/dt (R^T sigma R).
+  // sigma' in the path frame (the state's), for mixed control (freeRates only).
   if (!mixedControl()) return;
-  r.sigmaDotBase = constraints_.pathFrameRate(s - p * Mat3::Identity(), r.sdot - r.pdot * Mat3::Identity(), t);
+  r.sigmaDotBase = r.sdot - r.pdot * Mat3::Identity();
 }
 
 namespace {
@@ -396,7 +396,7 @@ Eigen::VectorXd OdeSystem::freeRates(PlasticMode mode, double t, const double* y
   // The targets of sigma'_controlled: the targets' own rates plus the drift from them relaxed over
   // kControlRelaxation of the segment.
   const Eigen::VectorXd b = constraints_.controlled(r.sigmaDotBase);
-  const Mat3 sigBase = constraints_.pathFrame(deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity(), t);
+  const Mat3 sigBase = deviatorOf(y, k0) - model_.eos().pressure(k0.J, y[kU]) * Mat3::Identity();
   const double tau = std::max(kControlRelaxation * (plan_.tEnd() - plan_.tStart()), 1e-300);
   const Eigen::VectorXd target = constraints_.targetRates() - constraints_.residual(sigBase, t) / tau;
   auto controlledRates = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
@@ -787,7 +787,7 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
   }
   // Stress targets met.
   if (constraints_.stressControlled()) {
-    const Mat3 sig = constraints_.pathFrame(deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity(), t1);
+    const Mat3 sig = deviatorOf(y1, k1) - model_.eos().pressure(k1.J, y1[kU]) * Mat3::Identity();
     const double scale = std::max({sig.norm(), plan_.startStressScale(), plastic_ ? initialYield(law) : 0.0,
                                    1e-3 * model_.eos().K0()});
     const Eigen::VectorXd r = constraints_.residual(sig, t1);
@@ -857,7 +857,7 @@ std::vector<double> OdeSystem::scales() const {
 double OdeSystem::controlledStrainTolerance(double t, const double* y, double rtol, double atol) const {
   const Kinematics k = kinematics(t, y, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(constraints_.size())));
   const MieGruneisen& e = model_.eos();
-  const Mat3 sigma = constraints_.pathFrame(deviatorOf(y, k) - e.pressure(k.J, y[kU]) * Mat3::Identity(), t);
+  const Mat3 sigma = deviatorOf(y, k) - e.pressure(k.J, y[kU]) * Mat3::Identity();
   const double stress = std::max({constraints_.controlled(sigma).lpNorm<Eigen::Infinity>(),
                                   constraints_.targets(plan_.tStart()).lpNorm<Eigen::Infinity>(),
                                   constraints_.targets(plan_.tEnd()).lpNorm<Eigen::Infinity>()});

@@ -21,13 +21,6 @@ Mat3 PathConstraints::pathFrame(const Mat3& a, double t) const {
   return R.transpose() * a * R;
 }
 
-Mat3 PathConstraints::pathFrameRate(const Mat3& sigma, const Mat3& sigmaDot, double t) const {
-  if (rot_.rate == 0.0) return sigmaDot;
-  // d/dt (R^T sigma R) = R'^T sigma R + R^T sigma' R + R^T sigma R'.
-  const Mat3 R = rot_.R(t), Rd = rot_.Rdot(t);
-  return Rd.transpose() * sigma * R + R.transpose() * sigmaDot * R + R.transpose() * sigma * Rd;
-}
-
 Eigen::VectorXd PathConstraints::controlled(const Mat3& sigmaPath) const {
   const auto& sIdx = controlledStress();
   Eigen::VectorXd c(static_cast<Eigen::Index>(sIdx.size()));

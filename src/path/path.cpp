@@ -29,17 +29,6 @@ Mat3 RigidRotation::R(double t) const {
   return Rm;
 }
 
-Mat3 RigidRotation::Rdot(double t) const {
-  const double a = rate * t, c = std::cos(a), s = std::sin(a);
-  const int i = (axis + 1) % 3, j = (axis + 2) % 3;
-  Mat3 Rm = Mat3::Zero();
-  Rm(i, i) = -s * rate;
-  Rm(j, j) = -s * rate;
-  Rm(i, j) = -c * rate;
-  Rm(j, i) = c * rate;
-  return Rm;
-}
-
 double PathSpec::duration() const {
   double d = 0.0;
   for (const auto& s : segments) d += s.duration;

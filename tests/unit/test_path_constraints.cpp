@@ -128,7 +128,7 @@ TEST(RayleighLine, EnergyIsTheRankineHugoniotJumpAndItsRateTheLine) {
               1e-8);
 }
 
-TEST(PathConstraints, ResidualAndStressRateInTheRotatingPathFrame) {
+TEST(PathConstraints, ResidualInTheRotatingPathFrame) {
   mgd::Segment seg;
   seg.kind = mgd::SegmentKind::Hold;
   seg.duration = 1e-3;
@@ -155,9 +155,6 @@ TEST(PathConstraints, ResidualAndStressRateInTheRotatingPathFrame) {
   const mgd::Mat3 R = rot.R(t);
   const mgd::Mat3 lab = R * sPath * R.transpose();
   EXPECT_LE(c.residual(c.pathFrame(lab, t), t).lpNorm<Eigen::Infinity>(), 1e-7);
-  // The path-frame rate of a lab stress that rotates with the frame and does not change in it is zero.
-  const mgd::Mat3 labRate = rot.Rdot(t) * sPath * R.transpose() + R * sPath * rot.Rdot(t).transpose();
-  EXPECT_LE(c.pathFrameRate(lab, labRate, t).norm(), 1e-6 * sPath.norm() * rot.rate);
   // The free components of a path-frame F, and back.
   mgd::Mat3 F = I;
   F(1, 1) = 1.01;

@@ -140,9 +140,8 @@ class PathConstraints {
   Eigen::VectorXd freeOf(const Mat3& Fpath) const;
   void setFree(Mat3& Fpath, const Eigen::VectorXd& x) const;
 
-  /// A lab-frame tensor in the path frame at t, R^T a R, and the rate of R^T sigma R from sigma and sigma'.
+  /// A lab-frame tensor in the path frame at t, R^T a R.
   Mat3 pathFrame(const Mat3& a, double t) const;
-  Mat3 pathFrameRate(const Mat3& sigma, const Mat3& sigmaDot, double t) const;
 
   /// The controlled components of a path-frame tensor; the targets at t and their rates over the segment
   /// (linear in time); the residual of a path-frame stress at t, controlled - target.

@@ -81,7 +81,6 @@ struct RigidRotation {
   double rate = 0.0;  ///< rad/s
   int axis = 2;       ///< 0 x, 1 y, 2 z
   Mat3 R(double t) const;
-  Mat3 Rdot(double t) const;
 };
 
 struct PathSpec {
