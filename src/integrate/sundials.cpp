@@ -75,6 +75,8 @@ constexpr double kEnergyRtolFactor = 1e-2;
 /// on all six (1e-10: 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
 constexpr double kLowOrderRtol = 5e-6;
 constexpr int kLooseMaxOrder = 4;
+/// The state block's absolute-tolerance floor (errorWeights) never falls below this fraction of atol x its natural scale.
+constexpr double kBlockFloorMin = 1e-3;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -87,6 +89,11 @@ struct Problem {
   int n() const { return static_cast<int>(active.size()); }
   /// The error weights' relative and absolute tolerances per integrated component (errorWeights).
   std::vector<double> rtolOf, atolOf;
+  /// The state block's running magnitudes (errorWeights): each active component's largest |z_i| so far in
+  /// the segment (empty: the block's weights are the plain ones), and the block's natural scale.
+  std::vector<double> peakOf;
+  std::vector<bool> inBlock;
+  double blockScale = 0.0;
   void expand(const double* z) const {
     for (std::size_t i = 0; i < active.size(); ++i) y[static_cast<std::size_t>(active[i])] = z[i];
   }
@@ -149,13 +156,25 @@ int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
 int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
   return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), ns, yS, ySd);
 }
-/// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i).
+/// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i); where the
+/// state block follows its running magnitudes (peakOf), its components' are 1 / (rtol_i peak_i + atol_i
+/// min(1, max(P / scale, kBlockFloorMin))), peak_i = max(|y_i|, its largest so far), P the block's largest
+/// peak (setComponentTolerances).
 int errorWeights(N_Vector y, N_Vector w, void* ud) {
-  const auto* pb = static_cast<const Problem*>(ud);
+  auto* pb = static_cast<Problem*>(ud);
   const double* z = N_VGetArrayPointer(y);
   double* ew = N_VGetArrayPointer(w);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < pb->peakOf.size(); ++i) {
+    if (!pb->inBlock[i]) continue;
+    pb->peakOf[i] = std::max(pb->peakOf[i], std::abs(z[i]));
+    largest = std::max(largest, pb->peakOf[i]);
+  }
+  const double blockFloor = pb->peakOf.empty() ? 1.0 : std::clamp(largest / pb->blockScale, kBlockFloorMin, 1.0);
   for (std::size_t i = 0; i < pb->rtolOf.size(); ++i) {
-    const double tol = pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
+    const bool block = !pb->peakOf.empty() && pb->inBlock[i];
+    const double tol = block ? pb->rtolOf[i] * pb->peakOf[i] + pb->atolOf[i] * blockFloor
+                             : pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
     if (!(tol > 0.0)) return -1;  // as CVODE's own tolerances: a zero weight's denominator is an error
     ew[i] = 1.0 / tol;
   }
@@ -436,6 +455,13 @@ class OdeSolver {
     pb.rtolOf.assign(static_cast<std::size_t>(n_), rtol);
     pb.atolOf.assign(a, a + n_);
     bool perComponent = false;
+    if (isCvode()) {
+      pb.inBlock.assign(pb.active.size(), false);
+      pb.peakOf.assign(pb.active.size(), 0.0);
+      pb.blockScale = sys_.scales()[OdeSystem::kS];
+      for (std::size_t i = 0; i < pb.active.size(); ++i) pb.inBlock[i] = pb.active[i] >= OdeSystem::kS && pb.active[i] < OdeSystem::kS + 6;
+      perComponent = true;
+    }
     for (std::size_t i = 0; i < pb.active.size(); ++i) {
       if (method_ == OdeMethod::CvodeBdf && pb.active[i] == OdeSystem::kU) {
         pb.rtolOf[i] = std::max(kEnergyRtolFactor * rtol, std::min(rtol, kTightestRtol));
