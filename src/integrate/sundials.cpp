@@ -76,7 +76,7 @@ constexpr double kEnergyRtolFactor = 1e-2;
 constexpr double kLowOrderRtol = 5e-6;
 constexpr int kLooseMaxOrder = 4;
 /// The state block's absolute-tolerance floor (errorWeights) never falls below this fraction of atol x its natural scale.
-constexpr double kBlockFloorMin = 1e-3;
+constexpr double kBlockFloorMin = 1e-6;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
