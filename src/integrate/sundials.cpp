@@ -75,8 +75,21 @@ constexpr double kEnergyRtolFactor = 1e-2;
 /// on all six (1e-10: 667 instead of 1079 on copper 1e3 /s), so the cap ends between 1e-5 and 3e-6.
 constexpr double kLowOrderRtol = 5e-6;
 constexpr int kLooseMaxOrder = 4;
-/// The state block's absolute-tolerance floor (errorWeights) never falls below this fraction of atol x its natural scale.
+/// CVODE's error weights of the state block (the deviator, or Be_bar - I) follow each component's running
+/// magnitude and take their absolute floor from the block's largest component (errorWeights):
+///   tol_i = rtol peak_i + max(atol scale min(1, max(P / scale, kBlockFloorMin)), kBlockRoundoff P),
+/// peak_i = the largest |z_i| so far in the segment, P = max_i peak_i, scale = K0/100 (OdeSystem::scales).
+/// The error the issue and the fuzz measure is per column (max|x - ref| / max|ref|), and the normal stresses of
+/// simple shear are 1e-2 .. 1e-4 of the shear stress: with the floor atol K0/100 alone they were held to it,
+/// above rtol |s_xx| for a weak material (physics-fuzz 019: 0.16 Pa against rtol |s_xx| = 2.7e-3 Pa, 1.04x the
+/// limit; 020: 123x).  peak_i keeps a component through zero (a reversal) at rtol of its size; the floor never
+/// falls below kBlockFloorMin of atol K0/100 (a block at rest: a strain of 1e-8's stress) nor below the largest
+/// component's round-off, kBlockRoundoff P: without that a stress-controlled segment at rtol 1e-12, atol 1e-15
+/// chased noise (physics fuzz --seed 1 --case 42, cvode-bdf: 30781 steps, error 6.6e-10 against cvode-adams at
+/// 1e-13 with the old floor; 82368, 1.6e-8 without a round-off bound; 47657, 2.4e-9 at 1e-14 P; 12022, 7.9e-10 at
+/// 1e-13 P).
 constexpr double kBlockFloorMin = 1e-6;
+constexpr double kBlockRoundoff = 1e-13;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -157,9 +170,7 @@ int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* 
   return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), ns, yS, ySd);
 }
 /// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i); where the
-/// state block follows its running magnitudes (peakOf), its components' are 1 / (rtol_i peak_i + atol_i
-/// min(1, max(P / scale, kBlockFloorMin))), peak_i = max(|y_i|, its largest so far), P the block's largest
-/// peak (setComponentTolerances).
+/// state block follows its running magnitudes (peakOf), its components' are those of kBlockFloorMin's comment.
 int errorWeights(N_Vector y, N_Vector w, void* ud) {
   auto* pb = static_cast<Problem*>(ud);
   const double* z = N_VGetArrayPointer(y);
@@ -173,7 +184,7 @@ int errorWeights(N_Vector y, N_Vector w, void* ud) {
   const double blockFloor = pb->peakOf.empty() ? 1.0 : std::clamp(largest / pb->blockScale, kBlockFloorMin, 1.0);
   for (std::size_t i = 0; i < pb->rtolOf.size(); ++i) {
     const bool block = !pb->peakOf.empty() && pb->inBlock[i];
-    const double tol = block ? pb->rtolOf[i] * pb->peakOf[i] + pb->atolOf[i] * blockFloor
+    const double tol = block ? pb->rtolOf[i] * pb->peakOf[i] + std::max(pb->atolOf[i] * blockFloor, kBlockRoundoff * largest)
                              : pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
     if (!(tol > 0.0)) return -1;  // as CVODE's own tolerances: a zero weight's denominator is an error
     ew[i] = 1.0 / tol;
@@ -438,6 +449,8 @@ class OdeSolver {
  private:
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
   /// Per-component tolerances (errorWeights) where one rtol misjudges a component, else the uniform ones:
+  /// * cvode-bdf and cvode-adams: the state block's weights from its running magnitudes (kBlockFloorMin;
+  ///   arkode-dirk and arkode-erk met 019 and 020 with the plain weights: at most 1.1e-7 against 1.2e-6);
   /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
   /// * arkode-erk under stress control: the free F components to the strain that moves the controlled
   ///   stresses by their own tolerance (OdeSystem::controlledStrainTolerance), an absolute one.  The
