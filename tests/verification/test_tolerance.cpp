@@ -157,4 +157,34 @@ TEST(ToleranceProportionality, RowsDoNotDependOnTheOutputSchedule) {
   EXPECT_LE(worst, 0.1);  // 100 rtol of the flow stress
 }
 
+TEST(ToleranceProportionality, TheNormalStressOfSimpleShearIsHeldToRtolOfItsOwnColumn) {
+  // Physics-fuzz cases 019 and 020: in simple shear of a weak material sxx is 1e-2 .. 4e-4 of the shear
+  // stress, and the deviator's absolute floor (atol K0/100) alone held it to that, above rtol |s_xx|: cvode-bdf
+  // 1.04x and 123x the column's 100 rtol, cvode-adams 17x on 020.  The reference is an independent integrator,
+  // arkode-dirk at rtol 1e-12, atol 1e-15 (cvode-bdf's agrees with it to 1.1e-10 and 1.5e-8 there); the error is
+  // sxx's column alone, max |x - ref| / max |ref| (the bench's measure restricted to it).
+  struct Shear {
+    const char* file;
+    double rtol;  // the case's own (its "# fuzz:" line)
+  };
+  const Shear cases[] = {{"tests/physics_fuzz/cases/019_cvode_bdf_shear_normal_stress_atol_floor.path", 9.36108e-08},
+                         {"tests/physics_fuzz/cases/020_cvode_bdf_isothermal_shear_tiny_normal_stress.path", 1.16945e-08}};
+  for (const Shear& c : cases) {
+    const std::string file = std::string(MGD_SOURCE_DIR) + "/" + c.file;
+    const mgd::RunResult ref = runFile(file, "arkode-dirk", 1e-12, 1e-15);
+    ASSERT_TRUE(ref.ok) << c.file << ": " << ref.failure;
+    double scale = 0.0;
+    for (const auto& row : ref.rows) scale = std::max(scale, std::abs(row.state.sigma()(0, 0)));
+    for (const char* integ : {"cvode-bdf", "cvode-adams"}) {
+      const mgd::RunResult r = runFile(file, integ, c.rtol);
+      ASSERT_TRUE(r.ok) << c.file << " " << integ << ": " << r.failure;
+      ASSERT_EQ(r.rows.size(), ref.rows.size()) << c.file << " " << integ;
+      double err = 0.0;
+      for (std::size_t i = 0; i < r.rows.size(); ++i)
+        err = std::max(err, std::abs(r.rows[i].state.sigma()(0, 0) - ref.rows[i].state.sigma()(0, 0)) / scale);
+      EXPECT_LE(err, 100.0 * c.rtol) << c.file << " " << integ;
+    }
+  }
+}
+
 }  // namespace
