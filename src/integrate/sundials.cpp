@@ -84,10 +84,15 @@ constexpr int kLooseMaxOrder = 4;
 /// above rtol |s_xx| for a weak material (physics-fuzz 019: 0.16 Pa against rtol |s_xx| = 2.7e-3 Pa, 1.04x the
 /// limit; 020: 123x).  peak_i keeps a component through zero (a reversal) at rtol of its size; the floor never
 /// falls below kBlockFloorMin of atol K0/100 (a block at rest: a strain of 1e-8's stress) nor below the largest
-/// component's round-off, kBlockRoundoff P: without that a stress-controlled segment at rtol 1e-12, atol 1e-15
-/// chased noise (physics fuzz --seed 1 --case 42, cvode-bdf: 30781 steps, error 6.6e-10 against cvode-adams at
-/// 1e-13 with the old floor; 82368, 1.6e-8 without a round-off bound; 47657, 2.4e-9 at 1e-14 P; 12022, 7.9e-10 at
-/// 1e-13 P).
+/// component's round-off, kBlockRoundoff P (physics fuzz --seed 1 --case 42's reference, cvode-bdf rtol 1e-12,
+/// atol 1e-15: its first segment, shear under rotation, 262 steps with the plain weights, 517 without the bound,
+/// 306 with it; the whole path's error against cvode-adams at 1e-13: 6.6e-10, 1.0e-9, 1.7e-10).  Not under
+/// stress control: there the stresses are held by the
+/// control and carry the free F components' error times K0 (hence kMixedControlRtolFactor), and the deviator of
+/// a stress-free state is round-off, which a floor relative to it chases (physics fuzz --seed 6 --case 49, a
+/// stress-free hold at a prescribed T, reference cvode-bdf rtol 1e-12: 318 steps with the plain weights, more
+/// than 2e6 with these; --seed 1 --case 42, segment 2: 30781 steps and an error of 6.6e-10 against cvode-adams
+/// at 1e-13 with the plain weights, 82368 and 1.6e-8 with these).
 constexpr double kBlockFloorMin = 1e-6;
 constexpr double kBlockRoundoff = 1e-13;
 
@@ -449,7 +454,7 @@ class OdeSolver {
  private:
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
   /// Per-component tolerances (errorWeights) where one rtol misjudges a component, else the uniform ones:
-  /// * cvode-bdf and cvode-adams: the state block's weights from its running magnitudes (kBlockFloorMin;
+  /// * cvode-bdf and cvode-adams outside stress control: the state block's weights from its running magnitudes (kBlockFloorMin;
   ///   arkode-dirk and arkode-erk met 019 and 020 with the plain weights: at most 1.1e-7 against 1.2e-6);
   /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
   /// * arkode-erk under stress control: the free F components to the strain that moves the controlled
@@ -468,7 +473,7 @@ class OdeSolver {
     pb.rtolOf.assign(static_cast<std::size_t>(n_), rtol);
     pb.atolOf.assign(a, a + n_);
     bool perComponent = false;
-    if (isCvode()) {
+    if (isCvode() && !sys_.mixedControl()) {
       pb.inBlock.assign(pb.active.size(), false);
       pb.peakOf.assign(pb.active.size(), 0.0);
       pb.blockScale = sys_.scales()[OdeSystem::kS];

@@ -16,6 +16,7 @@
 // child process with a time limit, so a crash or a hang is reported as that case's result.
 //
 //   mgd_physics_fuzz --seconds S [--seed X] [--case K] [--verbose] [--log FILE.csv] [--timeout T]
+//                    [--known CATEGORY ...]   (failures of a known open family: printed, counted, not failing)
 //   mgd_physics_fuzz --seed X --case K --dump   (the case as a path file, with the header --replay reads)
 //   mgd_physics_fuzz --replay FILE.path ...     (the regression cases in tests/physics_fuzz/cases)
 // A case that runs longer than the time limit is stopped and counted as a timeout (reported, not failed);
@@ -42,6 +43,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <set>
 #include <random>
 #include <sstream>
 #include <string>
@@ -1004,6 +1006,7 @@ int replay(const std::vector<std::string>& files, double timeout) {
 int usage() {
   std::fprintf(stderr,
                "usage: mgd_physics_fuzz --seconds S [--seed X] [--case K] [--verbose] [--log FILE.csv] [--timeout T]\n"
+               "                        [--known CATEGORY ...]   (failures of CATEGORY reported, not failing)\n"
                "       mgd_physics_fuzz --seed X --case K --dump    (print the case's path file)\n"
                "       mgd_physics_fuzz [--timeout T] --replay FILE.path ...   (header: # fuzz: integrator NAME rtol X [atol Y])\n");
   return 2;
@@ -1019,6 +1022,7 @@ int main(int argc, char** argv) {
   std::string logFile;
   std::vector<std::string> replayFiles;
   bool replayMode = false, dump = false;
+  std::set<std::string> known;  // failure categories reported but not failing the run (--known)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -1036,6 +1040,7 @@ int main(int argc, char** argv) {
     else if (a == "--timeout") timeout = std::strtod(value().c_str(), nullptr);
     else if (a == "--replay") replayMode = true;
     else if (a == "--dump") dump = true;
+    else if (a == "--known") known.insert(value());
     else if (replayMode && a.rfind("--", 0) != 0) replayFiles.push_back(a);
     else return usage();
   }
@@ -1058,7 +1063,7 @@ int main(int argc, char** argv) {
     log << "seed,case,status,category,material,law,integrator,rtol,error,richardson_E,richardson_D,ref_wall_s,wall_s,N,features,detail\n";
   }
   const auto start = std::chrono::steady_clock::now();
-  long cases = 0, failed = 0, clean = 0, invalid = 0, timeouts = 0;
+  long cases = 0, failed = 0, knownFailed = 0, clean = 0, invalid = 0, timeouts = 0;
   std::map<std::string, long> byCategory;
   for (long k = onlyCase >= 0 ? onlyCase : 0;; ++k) {
     if (onlyCase >= 0 && k != onlyCase) break;
@@ -1067,7 +1072,8 @@ int main(int argc, char** argv) {
     const Result r = isolated([&] { return check(c.text, "fuzz_case_" + std::to_string(k) + ".path", c.integrator, c.rtol); },
                               timeout);
     ++cases;
-    if (r.status == "fail" || r.status == "invalid") ++failed;  // the generator must write valid input
+    if (r.status == "fail" && known.count(r.category)) ++knownFailed;
+    else if (r.status == "fail" || r.status == "invalid") ++failed;  // the generator must write valid input
     if (r.status == "clean") ++clean;
     if (r.status == "invalid") ++invalid;
     if (r.status == "timeout") ++timeouts;
@@ -1083,8 +1089,11 @@ int main(int argc, char** argv) {
   for (const auto& [cat, n] : byCategory) std::printf(" %s %ld", cat.c_str(), n);
   std::printf("%s\n", byCategory.empty() ? " none" : "");
   std::printf("%ld timeouts, %ld invalid generated inputs, %.1f s\n", timeouts, invalid, wall);
-  std::printf("physics fuzz: %ld cases, %ld failed, %ld clean failures, seed %llu\n", cases, failed, clean,
+  std::printf("physics fuzz: %ld cases, %ld failed, %ld clean failures, seed %llu\n", cases, failed + knownFailed, clean,
               static_cast<unsigned long long>(seed));
-  std::printf("%ld passed, %ld failed\n", cases - failed, failed);
+  if (!known.empty())
+    std::printf("%ld of the failures in known categories, not failing the run (--known %s)\n", knownFailed,
+                joined(std::vector<std::string>(known.begin(), known.end()), ", ").c_str());
+  std::printf("%ld passed, %ld failed\n", cases - failed - knownFailed, failed);
   return failed ? 1 : 0;
 }
