@@ -76,25 +76,31 @@ constexpr double kEnergyRtolFactor = 1e-2;
 constexpr double kLowOrderRtol = 5e-6;
 constexpr int kLooseMaxOrder = 4;
 /// CVODE's error weights of the state block (the deviator, or Be_bar - I) follow each component's running
-/// magnitude and take their absolute floor from the block's largest component (errorWeights):
-///   tol_i = rtol peak_i + max(atol scale min(1, max(P / scale, kBlockFloorMin)), kBlockRoundoff P),
+/// magnitude, and its absolute floor shrinks for a component far smaller than the block's largest (errorWeights):
+///   tol_i = rtol peak_i + max(min(atol scale, max(atol P, kBlockFloorShare rtol peak_i)), kBlockFloorMin atol scale,
+///                             kBlockRoundoff P),
 /// peak_i = the largest |z_i| so far in the segment, P = max_i peak_i, scale = K0/100 (OdeSystem::scales).
 /// The error the issue and the fuzz measure is per column (max|x - ref| / max|ref|), and the normal stresses of
 /// simple shear are 1e-2 .. 1e-4 of the shear stress: with the floor atol K0/100 alone they were held to it,
 /// above rtol |s_xx| for a weak material (physics-fuzz 019: 0.16 Pa against rtol |s_xx| = 2.7e-3 Pa, 1.04x the
-/// limit; 020: 123x).  peak_i keeps a component through zero (a reversal) at rtol of its size; the floor never
-/// falls below kBlockFloorMin of atol K0/100 (a block at rest: a strain of 1e-8's stress) nor below the largest
-/// component's round-off, kBlockRoundoff P (physics fuzz --seed 1 --case 42's reference, cvode-bdf rtol 1e-12,
-/// atol 1e-15: its first segment, shear under rotation, 262 steps with the plain weights, 517 without the bound,
-/// 306 with it; the whole path's error against cvode-adams at 1e-13: 6.6e-10, 1.0e-9, 1.7e-10).  Not under
-/// stress control: there the stresses are held by the
-/// control and carry the free F components' error times K0 (hence kMixedControlRtolFactor), and the deviator of
-/// a stress-free state is round-off, which a floor relative to it chases (physics fuzz --seed 6 --case 49, a
-/// stress-free hold at a prescribed T, reference cvode-bdf rtol 1e-12: 318 steps with the plain weights, more
-/// than 2e6 with these; --seed 1 --case 42, segment 2: 30781 steps and an error of 6.6e-10 against cvode-adams
-/// at 1e-13 with the plain weights, 82368 and 1.6e-8 with these).
-constexpr double kBlockFloorMin = 1e-6;
+/// limit; 020: 123x).  peak_i keeps a component through zero (a reversal) at rtol of its size.  The floor stays
+/// atol K0/100 where that is below a tenth of the component's own rtol part (every component of copper in
+/// uniaxial strain: a floor of atol P there instead moved the step sequence and U's error at rtol 1e-4 from
+/// 5.9e-7 to 5.1e-6 on copper 1e3 /s); else it falls to atol P, not below kBlockFloorMin of atol K0/100 (a
+/// block at rest or melted: with 1e-6 there seed copper melted and cooled while compressed stayed melted, seq 0
+/// for 205 MPa of flow stress, at the default rtol; with 1e-3 that run is as on main) nor below the largest
+/// component's round-off, kBlockRoundoff P
+/// (physics fuzz --seed 1 --case 42's reference, cvode-bdf rtol 1e-12, atol 1e-15: its first segment, shear
+/// under rotation, 262 steps with the plain weights, 517 without the bound, 306 with it; the whole path's error
+/// against cvode-adams at 1e-13: 6.6e-10, 1.0e-9, 1.7e-10).  Not under stress control: there the stresses are
+/// held by the control and carry the free F components' error times K0 (hence kMixedControlRtolFactor), and the
+/// deviator of a stress-free state is round-off, which a floor relative to it chases (physics fuzz --seed 6
+/// --case 49, a stress-free hold at a prescribed T, reference cvode-bdf rtol 1e-12: 318 steps with the plain
+/// weights, more than 2e6 with these; --seed 1 --case 42, segment 2: 30781 steps and an error of 6.6e-10
+/// against cvode-adams at 1e-13 with the plain weights, 82368 and 1.6e-8 with these).
+constexpr double kBlockFloorMin = 1e-3;
 constexpr double kBlockRoundoff = 1e-13;
+constexpr double kBlockFloorShare = 0.1;
 
 // ------------------------------------------------------------------ the integrated problem
 /// The system restricted to its active components: the integrator's vector z holds those, the
@@ -186,11 +192,13 @@ int errorWeights(N_Vector y, N_Vector w, void* ud) {
     pb->peakOf[i] = std::max(pb->peakOf[i], std::abs(z[i]));
     largest = std::max(largest, pb->peakOf[i]);
   }
-  const double blockFloor = pb->peakOf.empty() ? 1.0 : std::clamp(largest / pb->blockScale, kBlockFloorMin, 1.0);
   for (std::size_t i = 0; i < pb->rtolOf.size(); ++i) {
-    const bool block = !pb->peakOf.empty() && pb->inBlock[i];
-    const double tol = block ? pb->rtolOf[i] * pb->peakOf[i] + std::max(pb->atolOf[i] * blockFloor, kBlockRoundoff * largest)
-                             : pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
+    double tol = pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
+    if (!pb->peakOf.empty() && pb->inBlock[i]) {
+      const double own = pb->rtolOf[i] * pb->peakOf[i];
+      const double shrunk = std::max(pb->atolOf[i] / pb->blockScale * largest, kBlockFloorShare * own);
+      tol = own + std::max({std::min(pb->atolOf[i], shrunk), kBlockFloorMin * pb->atolOf[i], kBlockRoundoff * largest});
+    }
     if (!(tol > 0.0)) return -1;  // as CVODE's own tolerances: a zero weight's denominator is an error
     ew[i] = 1.0 / tol;
   }
@@ -363,6 +371,10 @@ class OdeSolver {
   /// Restart at (t, y()) after an event changed the mode (and maybe y).
   void reinit(double t) {
     collect();
+    // The running magnitudes start again from the restart state (errorWeights): a mode change may map the
+    // state (entering Melted sets s = 0), and a deviator that restarts from 0 held to rtol of its size before
+    // was not resolved (seed copper melted and cooled while compressed: seq 205 MPa off its flow stress).
+    std::fill(pb_.peakOf.begin(), pb_.peakOf.end(), 0.0);
     if (isCvode()) {
       CVodeReInit(mem_, t, y_);
       if (yS_) CVodeSensReInit(mem_, CV_STAGGERED, yS_);  // loadSens() gave the state's sensitivities
