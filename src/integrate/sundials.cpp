@@ -77,9 +77,10 @@ constexpr double kLowOrderRtol = 5e-6;
 constexpr int kLooseMaxOrder = 4;
 /// CVODE's error weights of the state block (the deviator, or Be_bar - I) follow each component's running
 /// magnitude, and its absolute floor shrinks for a component far smaller than the block's largest (errorWeights):
-///   tol_i = rtol peak_i + max(min(atol scale, max(atol P, kBlockFloorShare rtol peak_i)), kBlockFloorMin atol scale,
-///                             kBlockRoundoff P),
-/// peak_i = the largest |z_i| so far in the segment, P = max_i peak_i, scale = K0/100 (OdeSystem::scales).
+///   tol_i = rtol peak_i + max(min(atol scale, max(atol P, kBlockFloorShare rtol peak_i)),
+///                             kBlockFloorMin atol scale, kBlockRoundoff P),
+/// peak_i = the largest |z_i| since the segment's start or the last restart (OdeSolver::reinit), P = max_i peak_i,
+/// scale = K0/100 (OdeSystem::scales).
 /// The error the issue and the fuzz measure is per column (max|x - ref| / max|ref|), and the normal stresses of
 /// simple shear are 1e-2 .. 1e-4 of the shear stress: with the floor atol K0/100 alone they were held to it,
 /// above rtol |s_xx| for a weak material (physics-fuzz 019: 0.16 Pa against rtol |s_xx| = 2.7e-3 Pa, 1.04x the
@@ -88,16 +89,16 @@ constexpr int kLooseMaxOrder = 4;
 /// uniaxial strain: a floor of atol P there instead moved the step sequence and U's error at rtol 1e-4 from
 /// 5.9e-7 to 5.1e-6 on copper 1e3 /s); else it falls to atol P, not below kBlockFloorMin of atol K0/100 (a
 /// block at rest or melted: with 1e-6 there seed copper melted and cooled while compressed stayed melted, seq 0
-/// for 205 MPa of flow stress, at the default rtol; with 1e-3 that run is as on main) nor below the largest
-/// component's round-off, kBlockRoundoff P
-/// (physics fuzz --seed 1 --case 42's reference, cvode-bdf rtol 1e-12, atol 1e-15: its first segment, shear
-/// under rotation, 262 steps with the plain weights, 517 without the bound, 306 with it; the whole path's error
-/// against cvode-adams at 1e-13: 6.6e-10, 1.0e-9, 1.7e-10).  Not under stress control: there the stresses are
-/// held by the control and carry the free F components' error times K0 (hence kMixedControlRtolFactor), and the
-/// deviator of a stress-free state is round-off, which a floor relative to it chases (physics fuzz --seed 6
-/// --case 49, a stress-free hold at a prescribed T, reference cvode-bdf rtol 1e-12: 318 steps with the plain
-/// weights, more than 2e6 with these; --seed 1 --case 42, segment 2: 30781 steps and an error of 6.6e-10
-/// against cvode-adams at 1e-13 with the plain weights, 82368 and 1.6e-8 with these).
+/// for 205 MPa of flow stress, at the default rtol; with 1e-3 it passes verify as on main) nor below the largest
+/// component's round-off, kBlockRoundoff P (physics fuzz --seed 1 --case 42's reference, cvode-bdf rtol 1e-12,
+/// atol 1e-15: its first segment, shear under rotation, 262 steps with the plain weights, 517 without the bound,
+/// 305 with it; the whole path's error against cvode-adams at 1e-13: 6.6e-10 with the plain weights, 1.7e-9 with
+/// these).  Not under stress control: there the stresses are held by the control and carry the free F
+/// components' error times K0 (hence kMixedControlRtolFactor), and the deviator of a stress-free state is
+/// round-off, which a floor relative to it chases (physics fuzz --seed 6 --case 49, a stress-free hold at a
+/// prescribed T, reference cvode-bdf rtol 1e-12: 318 steps with the plain weights, more than 2e6 with these;
+/// --seed 1 --case 42, segment 2: 30781 steps and an error of 6.6e-10 against cvode-adams at 1e-13 with the
+/// plain weights, 82368 and 1.6e-8 with these).
 constexpr double kBlockFloorMin = 1e-3;
 constexpr double kBlockRoundoff = 1e-13;
 constexpr double kBlockFloorShare = 0.1;
@@ -113,8 +114,9 @@ struct Problem {
   int n() const { return static_cast<int>(active.size()); }
   /// The error weights' relative and absolute tolerances per integrated component (errorWeights).
   std::vector<double> rtolOf, atolOf;
-  /// The state block's running magnitudes (errorWeights): each active component's largest |z_i| so far in
-  /// the segment (empty: the block's weights are the plain ones), and the block's natural scale.
+  /// The state block's running magnitudes (errorWeights): each active component's largest |z_i| since the
+  /// segment's start or the last restart (empty: the block's weights are the plain ones), and the block's
+  /// natural scale.
   std::vector<double> peakOf;
   std::vector<bool> inBlock;
   double blockScale = 0.0;
@@ -372,8 +374,7 @@ class OdeSolver {
   void reinit(double t) {
     collect();
     // The running magnitudes start again from the restart state (errorWeights): a mode change may map the
-    // state (entering Melted sets s = 0), and a deviator that restarts from 0 held to rtol of its size before
-    // was not resolved (seed copper melted and cooled while compressed: seq 205 MPa off its flow stress).
+    // state (entering Melted sets s = 0), and the magnitudes before it say nothing about the state after.
     std::fill(pb_.peakOf.begin(), pb_.peakOf.end(), 0.0);
     if (isCvode()) {
       CVodeReInit(mem_, t, y_);
@@ -466,8 +467,9 @@ class OdeSolver {
  private:
   bool isCvode() const { return method_ == OdeMethod::CvodeBdf || method_ == OdeMethod::CvodeAdams; }
   /// Per-component tolerances (errorWeights) where one rtol misjudges a component, else the uniform ones:
-  /// * cvode-bdf and cvode-adams outside stress control: the state block's weights from its running magnitudes (kBlockFloorMin;
-  ///   arkode-dirk and arkode-erk met 019 and 020 with the plain weights: at most 1.1e-7 against 1.2e-6);
+  /// * cvode-bdf and cvode-adams outside stress control: the state block's weights from its running
+  ///   magnitudes (kBlockFloorMin; arkode-dirk and arkode-erk met 019 and 020 with the plain weights: at most
+  ///   1.1e-7 against 1.2e-6);
   /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
   /// * arkode-erk under stress control: the free F components to the strain that moves the controlled
   ///   stresses by their own tolerance (OdeSystem::controlledStrainTolerance), an absolute one.  The
@@ -489,7 +491,8 @@ class OdeSolver {
       pb.inBlock.assign(pb.active.size(), false);
       pb.peakOf.assign(pb.active.size(), 0.0);
       pb.blockScale = sys_.scales()[OdeSystem::kS];
-      for (std::size_t i = 0; i < pb.active.size(); ++i) pb.inBlock[i] = pb.active[i] >= OdeSystem::kS && pb.active[i] < OdeSystem::kS + 6;
+      for (std::size_t i = 0; i < pb.active.size(); ++i)
+        pb.inBlock[i] = pb.active[i] >= OdeSystem::kS && pb.active[i] < OdeSystem::kS + 6;
       perComponent = true;
     }
     for (std::size_t i = 0; i < pb.active.size(); ++i) {
