@@ -464,10 +464,9 @@ const std::vector<ModeEvent>& OdeSystem::eventsOf(PlasticMode m) const {
   return events_[static_cast<int>(m)];
 }
 
-OdeSystem::Kinematics OdeSystem::elasticPredictor(double t, const double* y) const {
-  // Loading is judged on the elastic predictor: the free (stress-controlled) F rates of an elastic step.
+OdeSystem::Kinematics OdeSystem::modeKinematics(PlasticMode m, double t, const double* y) const {
   bool ok = true;
-  const Eigen::VectorXd v = freeRates(PlasticMode::Elastic, t, y, ok);
+  const Eigen::VectorXd v = freeRates(m, t, y, ok);
   return kinematics(t, y, ok ? v : Eigen::VectorXd::Zero(v.size()));
 }
 
@@ -539,19 +538,26 @@ double OdeSystem::guardTolerance(EventKind e, const double* y, const Kinematics&
   }
 }
 
-PlasticMode OdeSystem::classify(double t, const double* y, const Kinematics& k, bool solidifying,
-                                bool onSurface) const {
+PlasticMode OdeSystem::classify(double t, const double* y, bool solidifying, bool onSurface) const {
   const HardeningLaw& law = model_.hardening();
   const double inf = std::numeric_limits<double>::infinity();
   if (melts_ && !solidifying && y[kT] >= meltT_) return PlasticMode::Melted;
   if (!plastic_) return PlasticMode::Elastic;
+  // Loading is judged on the elastic predictor (the free, stress-controlled F rates of an elastic step);
+  // a consistency rate compared with a threshold of the law's rate range is the one the mode itself
+  // flows at, with its own free F rates (as its guards see it once entered, roots()).  Under stress
+  // control the two differ: the free components take up the plastic flow (uniaxial stress, perfectly
+  // plastic: the elastic predictor's rate is 3K/(3K + G) of the flowing one, physics-fuzz case 023).
+  const Kinematics k = modeKinematics(PlasticMode::Elastic, t, y);
+  const bool mixed = constraints_.size() > 0;
   const double seq = vonMises(deviatorOf(y, k));
   const FlowArgs fa = flowArgs(y, k, 0.0);
   const double sy = flowStress(law, fa);
   const RateRange range = rateDependent_ ? rateRange(law, fa) : RateRange{};
   double xiRate = 0.0;
   if (hasCap_ && seq >= flowStress(law, flowArgs(y, k, inf)) * (1.0 - surfaceTol_) &&
-      consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) > range.high)
+      consistencyRate(PlasticMode::RateCapped, t, y, mixed ? modeKinematics(PlasticMode::RateCapped, t, y) : k,
+                      xiRate) > range.high)
     return PlasticMode::RateCapped;  // on the capped surface and loading faster than its rate
   // Outside the static surface a rate-dependent law flows at its overstress rate, whatever the
   // loading direction (unloading from a shocked state keeps flowing until seq falls to sigma_y).
@@ -561,16 +567,19 @@ PlasticMode OdeSystem::classify(double t, const double* y, const Kinematics& k, 
   const double c = consistencyRate(PlasticMode::RateIndependent, t, y, k, xiRate);
   const bool loading = usesXiIn(PlasticMode::RateIndependent) ? xiRate > 0.0 : c > 0.0;
   if (!loading) return PlasticMode::Elastic;
-  return (rateDependent_ && c > range.low) ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
+  if (!rateDependent_) return PlasticMode::RateIndependent;
+  const double cFlowing =
+      mixed ? consistencyRate(PlasticMode::RateIndependent, t, y, modeKinematics(PlasticMode::RateIndependent, t, y), xiRate)
+            : c;
+  return cFlowing > range.low ? PlasticMode::Viscoplastic : PlasticMode::RateIndependent;
 }
 
 bool OdeSystem::selectMode(double t, double* y, const std::vector<EventKind>& fired) {
   const PlasticMode old = mode_;
-  const Kinematics k = elasticPredictor(t, y);
   // The candidate: the target of the event that fired (its guard sits on its threshold, so its
   // direction, not a re-evaluation to round-off, decides), else the state's own classification.
   auto firedKind = [&](EventKind e) { return std::find(fired.begin(), fired.end(), e) != fired.end(); };
-  PlasticMode next = classify(t, y, k, firedKind(EventKind::Solidify),
+  PlasticMode next = classify(t, y, firedKind(EventKind::Solidify),
                               firedKind(EventKind::YieldOnset) || firedKind(EventKind::StaticSurface));
   for (EventKind e : fired)
     for (const ModeEvent& ev : eventsOf(old))
@@ -585,6 +594,8 @@ bool OdeSystem::selectMode(double t, double* y, const std::vector<EventKind>& fi
   for (int iter = 0; iter < 8; ++iter) {
     visited[nVisited++] = next;
     const ModeEvent* past = nullptr;
+    // The guards as roots() will evaluate them in that mode: with its own free F rates.
+    const Kinematics k = modeKinematics(next, t, y);
     for (const ModeEvent& ev : eventsOf(next)) {
       if (ev.failure) continue;
       const double g = guard(ev.kind, t, y, k);
@@ -595,7 +606,7 @@ bool OdeSystem::selectMode(double t, double* y, const std::vector<EventKind>& fi
     }
     if (!past) break;
     PlasticMode to = past->target;
-    if (past->kind == EventKind::StaticSurface || past->kind == EventKind::Solidify) to = classify(t, y, k, past->kind == EventKind::Solidify, false);
+    if (past->kind == EventKind::StaticSurface || past->kind == EventKind::Solidify) to = classify(t, y, past->kind == EventKind::Solidify, false);
     if (to == PlasticMode::Viscoplastic && past->kind == EventKind::StaticSurface) to = PlasticMode::Elastic;
     if (std::find(visited, visited + nVisited, to) != visited + nVisited) {
       // No mode has every guard inside (the state is off the surface by more than the event
@@ -687,12 +698,14 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
     const double inf = std::numeric_limits<double>::infinity();
     double xiDot = 0.0, flowRate = 0.0;
     const double rate1 = plasticRate(mode_, t1, y1, k1, xiDot, flowRate);
-    // seq <= sigma_y(alpha, alphaDot, T, p): the largest flow stress the law allows at this state
-    // (its capped surface, or its value at the current rate).
-    // (Viscoplastic: seq = sigma_y(rate) by construction, the bound is seq itself.)
-    const double syMax = mode_ == PlasticMode::Viscoplastic
-                             ? seq
-                             : flowStress(law, flowArgs(y1, k1, hasCap_ ? inf : std::max(rate1, 0.0)));
+    // seq <= sigma_y(alpha, alphaDot, T, p): the largest flow stress the law allows at this state: its
+    // capped surface (SL: Y_T <= Y_P), else its value at the current rate.  Viscoplastic flow without a
+    // cap (Johnson-Cook) has seq = sigma_y(rate) by construction: the bound is seq itself.  With a cap
+    // the viscoplastic rate saturates at the cap's rate, and a seq above the capped surface is a
+    // missed hand-over to RateCapped (physics-fuzz case 023: seq 397.5 MPa against 163.5).
+    const double syMax = hasCap_ ? flowStress(law, flowArgs(y1, k1, inf))
+                         : mode_ == PlasticMode::Viscoplastic ? seq
+                                                              : flowStress(law, flowArgs(y1, k1, std::max(rate1, 0.0)));
     const double sy0 = std::max(flowStress(law, flowArgs(y1, k1, 0.0)), 1e-300);
     // Events are located in time to about 1e3 round-offs of t: a fast rise late in a path moves the
     // stress by |seq'| times that while the event is being located.  That widening of eps costs a

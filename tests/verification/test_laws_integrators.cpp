@@ -13,6 +13,7 @@
 #include <cmath>
 #include <string>
 
+#include "mgd/integrate/integrator.hpp"
 #include "mgd/run/driver.hpp"
 #include "mgd/io/lexer.hpp"
 #include "mgd/io/scene.hpp"
@@ -95,6 +96,50 @@ TEST(LawIntegratorsSL, RateRegimesAgree) {
     RecordProperty("difference_rate_" + std::to_string(static_cast<long>(rate)), std::to_string(e));
     EXPECT_LT(e, 1e-4) << "total strain rate " << rate << " /s";
     EXPECT_GT(ra.rows.back().state.alpha, 0.05) << rate;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Steinberg-Lund in uniaxial stress above the cap's rate (physics-fuzz case 023, reduced).  With
+// betahard = 0 (sigma_y's athermal part Y0), G'_P = G'_T = 0 (G/G0 = 1) and a plastic rate above
+// edot(Y_P) = 1/(1/C1 + C2/Y_P) = 9901 /s, Y_T is capped at Y_P and the flow stress is Y0 + Y_P = 300 MPa
+// whatever the temperature (SPEC §3.5, notes §3.6): in steady uniaxial-stress flow the stress is constant,
+// so the plastic rate is the axial strain rate, here 1.05e4 .. 1.07e4 /s.  The rate lies in the window
+// edot(Y_P) < edot < edot(Y_P) (3K + G)/(3K) (K = rho C0^2 = 128 GPa, G = 60 GPa: up to 11450 /s) where the
+// elastic predictor's consistency rate, 3K/(3K + G) of the flowing one (the free F22, F33 take up the
+// plastic flow), is below the cap's rate: the SUNDIALS integrators judged the hand-over to the capped
+// surface on it, stayed viscoplastic with the rate clamped at edot(Y_P), and seq rose to 476.5 MPa
+// (cvode-bdf, rtol 1e-10; `incremental` 300.0).  Every integrator must end on the capped surface and
+// never exceed it.
+TEST(LawIntegratorsSL, UniaxialStressAboveTheCapFlowsOnTheCappedSurface) {
+  const std::string text =
+      "Material \"m\",\"SL uniaxial stress above the cap\",\"MGEOSMaterial\"\n"
+      "  rho 8\n  C0 4000\n  S1 1.5\n  gamma0 2\n  Cv 400\n  G 60000\n"
+      "  hardening SL\n  yield 100\n  yieldMax 100\n  betahard 0\n  nhard 1\n  GPpG0 0\n  GTpG0 0\n"
+      "  Uk 0.31\n  YP 200\n  C1SL 1e6\n  C2SL 0.02\n"
+      "Done\n"
+      "Path \"m\"\n  Temperature 300\n  Output rows 11\n  Ramp 1.905e-6 F11 0.98 syy 0 szz 0\nDone\n";
+  const mgd::Scene scene = mgd::parseScene(text, "sl_uniaxial_stress_cap.path");
+  const double Y0 = 100e6, YP = 200e6, C1 = 1e6, C2 = 0.02e6;
+  const double capRate = 1.0 / (1.0 / C1 + C2 / YP);
+  const double capped = Y0 + YP;
+  for (const auto& e : mgd::integratorTable()) {
+    mgd::RunOptions opt;
+    opt.integrator = std::string(e.name);
+    opt.integratorGiven = true;
+    opt.rtol = 1e-8;
+    const mgd::RunResult r = mgd::runScene(scene, opt).result;
+    ASSERT_TRUE(r.ok) << e.name << ": " << r.failure;
+    const double tol = e.errorControlled ? 1e-6 : 1e-4;  // incremental: first order in its 10000 steps
+    for (const auto& row : r.rows)
+      EXPECT_LE(mgd::vonMises(row.state.s), capped * (1.0 + tol)) << e.name << " at t = " << row.state.t;
+    const auto& last = r.rows.back().state;
+    const auto& before = r.rows[r.rows.size() - 2].state;
+    EXPECT_GT((last.alpha - before.alpha) / (last.t - before.t), capRate) << e.name << ": not above the cap's rate";
+    EXPECT_NEAR(mgd::vonMises(last.s), capped, tol * capped) << e.name;
   }
 }
 

@@ -169,8 +169,10 @@ class OdeSystem {
   /// Tolerance below which a guard counts as on its threshold (not past it).
   double guardTolerance(EventKind e, const double* y, const Kinematics& k) const;
   /// The plastic mode the state (t, y) is in, judged on the state alone.
-  PlasticMode classify(double t, const double* y, const Kinematics& k, bool solidifying, bool onSurface) const;
-  Kinematics elasticPredictor(double t, const double* y) const;
+  PlasticMode classify(double t, const double* y, bool solidifying, bool onSurface) const;
+  /// The kinematics of mode m's rates at (t, y): with the free (stress-controlled) F rates that mode
+  /// solves for (Elastic: the elastic predictor).
+  Kinematics modeKinematics(PlasticMode m, double t, const double* y) const;
   std::vector<ModeEvent> buildEvents(PlasticMode m) const;
   /// All rates for a given plastic rate alphaDot (xiDot when xi is carried); flowRate is the rate
   /// at which sigma_y is evaluated (0 in RateIndependent, inf in RateCapped, alphaDot otherwise).
