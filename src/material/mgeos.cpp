@@ -111,6 +111,52 @@ ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G,
   return r;
 }
 
+double overstressRelaxation(const HardeningLaw& law, double seqStart, double seqTrial, double G,
+                            const FlowArgs& atStart, double dt) {
+  // Along the step seq falls as the trial does, at 3G u with u = (seqStart - seqTrial)/(3G dt), and as the
+  // point flows, at 3G r, r = alphaDot the law gives the overstress (SPEC §3.5: seq = sigma_y(alpha, r, T, p)
+  // while flowing):  d seq/dt = -3G (u + r).  Parametrised by x = ln r, falling from the start's rate to
+  // the top of the law's static range (JC: ep0; SL: edot(Y_Tmin)), where seq reaches the static surface
+  // and the flow stops, the time and the plastic strain of the relaxation are
+  //   dt = -(d sigma_y/dx) dx / (3G (u + e^x)),   d alpha = e^x dt,
+  // integrated over panels in x on which sigma_y is taken linear (slope S = its secant; exact for JC,
+  // whose sigma_y is linear in ln r):
+  //   t = S/(3G u) [ln(1 + u/r_low) - ln(1 + u/r_high)],   alpha = S/(3G) ln((u + r_high)/(u + r_low)),
+  // until the step's time is used up.  Right for any relaxation time tau = (d sigma_y/dr)/(3G) against
+  // dt, where the backward-Euler return of the step's end state (no flow: it is inside the static
+  // surface) misses the flow of the first ~tau of the step, and its error stays at that size until
+  // dt < tau (physics-fuzz cases 021, 024: alpha 8e-6 off at 1e4 and 4e4 steps).
+  const double threeG = 3.0 * G;
+  const double u = (seqStart - seqTrial) / (threeG * dt);
+  FlowArgs a = atStart;
+  a.alphaRate = 0.0;
+  const double rStatic = rateRange(law, a).low;
+  const double rStart = rateForStress(law, seqStart, a);
+  if (!(u > 0.0) || !(rStart > rStatic) || !(rStatic > 0.0)) return 0.0;
+  constexpr double kPanelsPerELog = 32.0;  // panels per factor e of the rate (SL's sigma_y is curved in ln r)
+  const double span = std::log(rStart / rStatic);
+  const double h = span / std::ceil(kPanelsPerELog * span);
+  double rHigh = rStart, sHigh = seqStart, time = 0.0, dAlpha = 0.0;
+  while (rHigh > rStatic) {
+    const double rLow = std::max(rHigh * std::exp(-h), rStatic);
+    a.alphaRate = rLow;
+    const double sLow = flowStress(law, a);
+    const double slope = std::max(sHigh - sLow, 0.0) / std::log(rHigh / rLow);  // d sigma_y/d ln r
+    const double logHigh = std::log1p(u / rHigh);
+    const double panelTime = slope / (threeG * u) * (std::log1p(u / rLow) - logHigh);
+    if (time + panelTime >= dt) {
+      // The step ends inside the panel, at the rate where its time is used up.
+      const double rEnd = u / std::expm1(logHigh + threeG * u * (dt - time) / slope);
+      return std::min(dAlpha + slope / threeG * std::log((u + rHigh) / (u + rEnd)), seqTrial / threeG);
+    }
+    time += panelTime;
+    dAlpha += slope / threeG * std::log((u + rHigh) / (u + rLow));
+    rHigh = rLow;
+    sHigh = sLow;
+  }
+  return std::min(dAlpha, seqTrial / threeG);  // the seq of the step's end, seqTrial - 3G dAlpha, stays >= 0
+}
+
 MGEOSModel::MGEOSModel(const MaterialSpec& spec, double Tref)
     : spec_(spec), law_(spec.hardening), elasticity_(makeElasticity(spec.type, spec.nairnCompat)), Tref_(Tref),
       etaMax_(0.0) {
@@ -173,9 +219,22 @@ StepStatus MGEOSModel::mechanicalPass(const Kind& elastic, const PointState& n, 
   double dAlpha = 0.0;
   Mat3 devEnd = trial;
   Mat3 flowDir = Mat3::Zero();
+  // A step that unloads a point from viscoplastic overstress (its start above the static surface, the
+  // trial below the start) flows while the overstress relaxes (overstressRelaxation); SPEC's update only:
+  // NairnMPM's (nairnCompat) checks the trial against the static surface and stops the flow at once.
+  const double sigmaStatic = flowStress(law_, atStart);
+  const double seqStart = vonMises(n.s);
+  const bool relaxes = !nc.any() && isRateDependent(law_) && Gn > 0.0 && sigmaStatic > 0.0 &&
+                       seqStart > sigmaStatic && seqTrial < seqStart && ddot(trial, n.s) > 0.0;
   if (!deviatoricActive_) {
     devEnd = Mat3::Zero();
-  } else if (Gn > 0.0 && seqTrial > flowStress(law_, atStart)) {
+  } else if (relaxes) {
+    dAlpha = overstressRelaxation(law_, seqStart, seqTrial, Greturn, atStart, dt);
+    if (dAlpha > 0.0) {
+      flowDir = trial / seqTrial;
+      devEnd = trial - 3.0 * Greturn * dAlpha * flowDir;
+    }
+  } else if (Gn > 0.0 && seqTrial > sigmaStatic) {
     double H = 0.0, y0 = 0.0;
     ReturnMapResult rr;
     if (nc.returnMap && !isLinearWithoutFloor(law_, H, y0))  // Linear: closed form in both codes

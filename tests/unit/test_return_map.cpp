@@ -54,6 +54,46 @@ TEST(RadialReturn, MeltRelaxesTheDeviator) {
   EXPECT_DOUBLE_EQ(r.dAlpha, 300e6 / (3 * G));
 }
 
+// The flow of a step that unloads a point from viscoplastic overstress (overstressRelaxation): for
+// Johnson-Cook without hardening (B = 0) at T = Tref, sigma_y = A (1 + C ln(r/ep0)) above ep0, so with
+// x = (seq - A)/(C A) the rate is r = ep0 e^x and d seq/dt = -3G (u + r) integrates in closed form
+// (k = 3G/(C A)):  t(x) = [(x_n - x) - ln((u + ep0 e^x_n)/(u + ep0 e^x))]/(k u),
+// alpha(x) = ln((u + ep0 e^x_n)/(u + ep0 e^x))/k, the relaxation ending at x = 0 (seq = A).
+TEST(OverstressRelaxation, JohnsonCookClosedForm) {
+  mgd::JohnsonCookHardening jc;
+  jc.A = 90e6;
+  jc.B = 0.0;
+  jc.C = 0.025;
+  jc.ep0 = 1.0;
+  jc.Tm = 1356.0;
+  jc.Tref = 298.0;
+  const mgd::HardeningLaw law = jc;
+  const mgd::FlowArgs start{0.01, 0.0, 298.0, 0.0, 1.0};
+  const double k = 3.0 * G / (jc.C * jc.A), rStart = 1e4, u = 100.0;
+  const double xStart = std::log(rStart / jc.ep0), seqStart = jc.A * (1.0 + jc.C * xStart);
+  auto timeTo = [&](double x) {
+    return ((xStart - x) - std::log((u + jc.ep0 * std::exp(xStart)) / (u + jc.ep0 * std::exp(x)))) / (k * u);
+  };
+  auto alphaTo = [&](double x) { return std::log((u + jc.ep0 * std::exp(xStart)) / (u + jc.ep0 * std::exp(x))) / k; };
+  // A step longer than the relaxation (t(0) = 7.2e-7 s): the whole of it, then elastic unloading.
+  {
+    const double dt = 1e-6;
+    ASSERT_LT(timeTo(0.0), dt);
+    const double dAlpha = mgd::overstressRelaxation(law, seqStart, seqStart - 3.0 * G * u * dt, G, start, dt);
+    EXPECT_NEAR(dAlpha, alphaTo(0.0), 1e-6 * alphaTo(0.0));
+  }
+  // A step shorter than the relaxation: it ends at the x where t(x) = dt (bisection on the closed form).
+  for (double dt : {2e-7, 1e-8, 1e-10}) {
+    double lo = 0.0, hi = xStart;
+    for (int i = 0; i < 200; ++i) (timeTo(0.5 * (lo + hi)) > dt ? lo : hi) = 0.5 * (lo + hi);
+    const double expected = alphaTo(0.5 * (lo + hi));
+    const double dAlpha = mgd::overstressRelaxation(law, seqStart, seqStart - 3.0 * G * u * dt, G, start, dt);
+    EXPECT_NEAR(dAlpha, expected, 1e-6 * expected) << "dt = " << dt;
+  }
+  // Loading (the trial above the start) is not a relaxation.
+  EXPECT_EQ(mgd::overstressRelaxation(law, seqStart, seqStart + 1e6, G, start, 1e-7), 0.0);
+}
+
 // Exactness for linear hardening, any step size: drive uniaxial strain F11: 1 -> 1 - 0.005 in N steps
 // with G and H constant.  The closed form (tests/data/README.md §5e) is sigma_eq = Y0 + H (2G e - Y0)/(3G + H),
 // alpha = (2G e - Y0)/(3G + H), with e the accumulated axial strain increment the scheme applies,

@@ -101,3 +101,44 @@ TEST(IncrementalMixedControl, StressFreeHoldAfterPerfectlyPlasticCompressionConv
 }
 
 }  // namespace
+
+namespace {
+
+// A reversal of a rate-dependent law (physics-fuzz cases 021, 024, reduced): Johnson-Cook without
+// hardening (A 100 MPa, C 0.05, ep0 1 /s), isothermal uniaxial strain at 1e3 /s to F11 = 0.99 and back
+// to 0.995.  At the reversal the overstress (C A ln(1e3) = 35 MPa) keeps the point flowing until seq
+// falls to A, for about 2.9e-7 s (cvode-bdf: the elastic-unloading event 2.88e-7 s after the
+// reversal) with an alpha of 2.3e-5; the flow stops once seq is below the static surface.  A
+// backward-Euler return judged on the step's end state misses that flow at every step longer than
+// it (alpha 3.7e-5 off at 100 steps, 1.4e-5 at 400: the missed flow doubles through the re-yield);
+// `incremental` integrates the relaxation over the step (overstressRelaxation) and converges at
+// first order through it.  Measured: alpha 1.1e-9 and 7.9e-11 off at 100 and 400 steps.
+TEST(IncrementalOrder, RateDependentReversalConverges) {
+  const std::string text =
+      "Material \"m\",\"JC reversal\",\"MGEOSMaterial\"\n  rho 8\n  C0 4000\n  S1 1.5\n  gamma0 2\n  Cv 400\n"
+      "  G 50000\n  hardening JohnsonCook\n  Ajc 100\n  Bjc 0\n  njc 1\n  Cjc 0.05\n  ep0jc 1\n  Tmjc 2000\n"
+      "  mjc 1\nDone\n"
+      "Path \"m\"\n  Temperature 300\n  Thermal isothermal\n  Output rows 7\n  Ramp 1e-5 F11 0.99\n"
+      "  Ramp 5e-6 F11 0.995\nDone\n";
+  const mgd::Scene scene = mgd::parseScene(text, "jc_reversal.path");
+  mgd::RunOptions tight;
+  tight.integrator = "cvode-bdf";
+  tight.integratorGiven = true;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-15;
+  const auto ref = mgd::runScene(scene, tight);
+  ASSERT_TRUE(ref.result.ok) << ref.result.failure;
+  std::vector<double> err;
+  for (long n : {100L, 400L}) {
+    mgd::RunOptions opt;
+    opt.integrator = "incremental";
+    opt.steps = n;
+    const auto rep = mgd::runScene(scene, opt);
+    ASSERT_TRUE(rep.result.ok) << rep.result.failure;
+    err.push_back(std::abs(rep.result.rows.back().state.alpha - ref.result.rows.back().state.alpha));
+  }
+  EXPECT_LT(err[0], 1e-8) << "alpha after the reversal, 100 steps";
+  EXPECT_GT(err[0] / err[1], 3.0) << err[0] << " -> " << err[1];
+}
+
+}  // namespace

@@ -36,6 +36,12 @@ struct ReturnMapResult {
 ReturnMapResult radialReturn(const HardeningLaw& law, double seqTrial, double G, const FlowArgs& atStart,
                              double dt);
 
+/// The plastic increment of a step that unloads a point from viscoplastic overstress (a rate-dependent
+/// law, seqStart above the static surface sigma_y(alpha_n, 0), seqTrial < seqStart): the flow the
+/// overstress keeps up while the step unloads, with alpha, T and p frozen over the step (mgeos.cpp).
+double overstressRelaxation(const HardeningLaw& law, double seqStart, double seqTrial, double G,
+                            const FlowArgs& atStart, double dt);
+
 /// A material bound to a path: the reference temperature is known, so the law is complete.
 class MGEOSModel {
  public:
