@@ -10,6 +10,18 @@ namespace {
 
 constexpr double G = 48e9;
 
+/// Copper-like Johnson-Cook (A 90 MPa, C 0.025, Tm 1356 K, m 1.09) with the given hardening B, n.
+mgd::JohnsonCookHardening copperJC(double B, double n) {
+  mgd::JohnsonCookHardening jc;
+  jc.A = 90e6;
+  jc.B = B;
+  jc.n = n;
+  jc.C = 0.025;
+  jc.Tm = 1356.0;
+  jc.m = 1.09;
+  return jc;
+}
+
 TEST(RadialReturn, LinearClosedForm) {
   mgd::LinearHardening lin;
   lin.yield = 120e6;
@@ -24,13 +36,7 @@ TEST(RadialReturn, LinearClosedForm) {
 }
 
 TEST(RadialReturn, JohnsonCookRateDependentRoot) {
-  mgd::JohnsonCookHardening jc;
-  jc.A = 90e6;
-  jc.B = 292e6;
-  jc.n = 0.31;
-  jc.C = 0.025;
-  jc.Tm = 1356.0;
-  jc.m = 1.09;
+  const mgd::JohnsonCookHardening jc = copperJC(292e6, 0.31);
   const mgd::HardeningLaw law = jc;
   for (double dt : {1e-9, 1e-6, 1e-3})
     for (double alphaN : {0.0, 0.05}) {
@@ -60,12 +66,8 @@ TEST(RadialReturn, MeltRelaxesTheDeviator) {
 // (k = 3G/(C A)):  t(x) = [(x_n - x) - ln((u + ep0 e^x_n)/(u + ep0 e^x))]/(k u),
 // alpha(x) = ln((u + ep0 e^x_n)/(u + ep0 e^x))/k, the relaxation ending at x = 0 (seq = A).
 TEST(OverstressRelaxation, JohnsonCookClosedForm) {
-  mgd::JohnsonCookHardening jc;
-  jc.A = 90e6;
-  jc.B = 0.0;
-  jc.C = 0.025;
+  mgd::JohnsonCookHardening jc = copperJC(0.0, 1.0);
   jc.ep0 = 1.0;
-  jc.Tm = 1356.0;
   jc.Tref = 298.0;
   const mgd::HardeningLaw law = jc;
   const mgd::FlowArgs start{0.01, 0.0, 298.0, 0.0, 1.0};
