@@ -31,7 +31,7 @@ struct StepControl {
   bool evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     Mat3 Fb = Fpres;
     constraints.setFree(Fb, x);
-    last = model.incrementalStep(n, R1 * Fb, dt, th, candidate);
+    last = model.incrementalStep(n, R1 * Fb, dt, th, candidate, /*relaxOverstress=*/false);
     ++stats.rhsEvals;
     if (!last.ok()) return false;
     // The targets are met by the step's end state, p = p(J1, U1): the step's own pressure is the start's

@@ -180,7 +180,8 @@ PointState MGEOSModel::initialState() const {
 
 template <class Kind>
 StepStatus MGEOSModel::mechanicalPass(const Kind& elastic, const PointState& n, const Mat3& F1, const Mat3* usavgDF,
-                                      double dt, double Tthermo, PointState& out, PassResult& r) const {
+                                      double dt, double Tthermo, bool relaxOverstress, PointState& out,
+                                      PassResult& r) const {
   const MieGruneisen& eos = spec_.eos;
   const double rho0 = eos.rho0;
   const double G = spec_.G;
@@ -221,10 +222,13 @@ StepStatus MGEOSModel::mechanicalPass(const Kind& elastic, const PointState& n, 
   Mat3 flowDir = Mat3::Zero();
   // A step that unloads a point from viscoplastic overstress (its start above the static surface, the
   // trial below the start) flows while the overstress relaxes (overstressRelaxation); SPEC's update only:
-  // NairnMPM's (nairnCompat) checks the trial against the static surface and stops the flow at once.
+  // NairnMPM's (nairnCompat) checks the trial against the static surface and stops the flow at once.  Not
+  // in a stress-controlled step: the switch between this branch and the return (at seqTrial = seqStart, a
+  // stress-free hold) is a jump of the response in the free F components that the stress solve's Newton
+  // cannot cross to its 1e-2 Pa (physics-fuzz --seed 1 --case 3, --seed 3 --case 2: SL, stress-free holds).
   const double sigmaStatic = flowStress(law_, atStart);
   const double seqStart = vonMises(n.s);
-  const bool relaxes = !nc.any() && isRateDependent(law_) && Gn > 0.0 && sigmaStatic > 0.0 &&
+  const bool relaxes = relaxOverstress && !nc.any() && isRateDependent(law_) && Gn > 0.0 && sigmaStatic > 0.0 &&
                        seqStart > sigmaStatic && seqTrial < seqStart && ddot(trial, n.s) > 0.0;
   if (!deviatoricActive_) {
     devEnd = Mat3::Zero();
@@ -282,18 +286,20 @@ StepStatus MGEOSModel::mechanicalPass(const Kind& elastic, const PointState& n, 
 }
 
 StepStatus MGEOSModel::mechanicalPass(const PointState& n, const Mat3& F1, const Mat3* usavgDF, double dt,
-                                      double Tthermo, PointState& out, PassResult& r) const {
-  return std::visit([&](const auto& elastic) { return mechanicalPass(elastic, n, F1, usavgDF, dt, Tthermo, out, r); },
+                                      double Tthermo, bool relaxOverstress, PointState& out, PassResult& r) const {
+  return std::visit([&](const auto& elastic) {
+                      return mechanicalPass(elastic, n, F1, usavgDF, dt, Tthermo, relaxOverstress, out, r);
+                    },
                     elasticity_);
 }
 
 StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, double dt, const ThermalStep& th,
-                                       PointState& out) const {
+                                       PointState& out, bool relaxOverstress) const {
   PassResult r;
   double dTthermoelastic = 0.0;
   bool lagged = false;  // the adiabatic USAVG temperature (below) is already in out.T
   if (!twoPassStep(elasticity_)) {
-    const StepStatus st = mechanicalPass(n, F1, nullptr, dt, n.T, out, r);
+    const StepStatus st = mechanicalPass(n, F1, nullptr, dt, n.T, relaxOverstress, out, r);
     if (!st.ok()) return st;
     dTthermoelastic = r.dTthermoelastic;
   } else {
@@ -313,14 +319,14 @@ StepStatus MGEOSModel::incrementalStep(const PointState& n, const Mat3& F1, doub
     const double Cv0 = spec_.Cv;
     PointState a;
     PassResult ra;
-    StepStatus st = mechanicalPass(n, Fa, &dFp, 0.5 * dt, n.T, a, ra);
+    StepStatus st = mechanicalPass(n, Fa, &dFp, 0.5 * dt, n.T, false, a, ra);  // nairnCompat: no relaxation
     if (!st.ok()) return st;
     a.U = n.U + ra.dWork;  // the second pass's pressure uses the energy after the first
     double Tmid = n.T;
     if (adiabatic) Tmid = n.T + n.pendingHeatK + ra.dTthermoelastic + ra.dPhi / Cv0;
     PointState b;
     PassResult rb;
-    st = mechanicalPass(a, F1, &dFp, 0.5 * dt, Tmid, b, rb);
+    st = mechanicalPass(a, F1, &dFp, 0.5 * dt, Tmid, false, b, rb);
     if (!st.ok()) return st;
     out = b;
     out.t = n.t + dt;

@@ -76,9 +76,11 @@ class MGEOSModel {
   /// c = (J/rho0) sigma_y(0; rate, T, p, J) (the plastic power less the energy stored by hardening), or
   /// beta (J/rho0) seq with a Taylor-Quinney fraction beta.
   double dissipationPerAlpha(double J, double T, double p, double seq, double rate) const;
-  /// One explicit step from state n to the prescribed F at t + dt (SPEC §5 incremental).
+  /// One explicit step from state n to the prescribed F at t + dt (SPEC §5 incremental).  relaxOverstress:
+  /// a step that unloads from viscoplastic overstress integrates its relaxation (overstressRelaxation);
+  /// false keeps the backward-Euler return, whose response is continuous in F1 (the stress solve's Newton).
   StepStatus incrementalStep(const PointState& n, const Mat3& Fnext, double dt, const ThermalStep& th,
-                             PointState& out) const;
+                             PointState& out, bool relaxOverstress = true) const;
 
  private:
   /// What one mechanical update leaves for the thermal part of the step.
@@ -92,10 +94,10 @@ class MGEOSModel {
   /// Tthermo: the temperature of the thermoelastic term.
   template <class Kind>
   StepStatus mechanicalPass(const Kind& elastic, const PointState& n, const Mat3& F1, const Mat3* usavgDF, double dt,
-                            double Tthermo, PointState& out, PassResult& r) const;
+                            double Tthermo, bool relaxOverstress, PointState& out, PassResult& r) const;
   /// The same for the model's kind.
   StepStatus mechanicalPass(const PointState& n, const Mat3& F1, const Mat3* usavgDF, double dt, double Tthermo,
-                            PointState& out, PassResult& r) const;
+                            bool relaxOverstress, PointState& out, PassResult& r) const;
 
   MaterialSpec spec_;
   HardeningLaw law_;
