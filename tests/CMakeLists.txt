@@ -124,14 +124,14 @@ gtest_discover_tests(mgd_stress_tests PROPERTIES LABELS stress TIMEOUT 300 DISCO
 # Physics fuzzing (issue #8 item 5): random materials, paths, integrators and tolerances, each run
 # compared with a tight reference and with incremental's extrapolated limit (tests/physics_fuzz).
 # Always built; `.ci/run` replays the regression cases (tests/physics_fuzz/cases, gating) and runs a
-# fixed budget (gating but for the known richardson family).  The ctests (a short seeded run and that replay) are registered only with
+# fixed budget.  The ctests (a short seeded run and that replay) are registered only with
 # -DMGD_PHYSICS_FUZZ_GATE=ON: they take 10-30 s on the Release build, far longer under the sanitizers.
 option(MGD_PHYSICS_FUZZ_GATE "Register the physics-fuzz ctests (label physics_fuzz)" OFF)
 add_executable(mgd_physics_fuzz physics_fuzz/physics_fuzz.cpp)
 target_link_libraries(mgd_physics_fuzz PRIVATE mgd)
 target_compile_options(mgd_physics_fuzz PRIVATE ${MGD_WARNINGS})
 if(MGD_PHYSICS_FUZZ_GATE)
-  add_test(NAME physics_fuzz.short COMMAND $<TARGET_FILE:mgd_physics_fuzz> --seconds 30 --seed 1 --timeout 60 --known richardson)
+  add_test(NAME physics_fuzz.short COMMAND $<TARGET_FILE:mgd_physics_fuzz> --seconds 30 --seed 1 --timeout 60)
   file(GLOB MGD_PHYSICS_FUZZ_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics_fuzz/cases/*.path)
   add_test(NAME physics_fuzz.regressions COMMAND $<TARGET_FILE:mgd_physics_fuzz> --replay ${MGD_PHYSICS_FUZZ_CASES})
   set_tests_properties(physics_fuzz.short physics_fuzz.regressions PROPERTIES LABELS physics_fuzz TIMEOUT 600)

@@ -486,8 +486,9 @@ class OdeSolver {
   ///   magnitudes (kBlockFloorMin; arkode-dirk and arkode-erk met 019 and 020 with the plain weights: at most
   ///   1.1e-7 against 1.2e-6);
   /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
-  /// * arkode-erk under stress control: the free F components to the strain that moves the controlled
-  ///   stresses by their own tolerance (OdeSystem::controlledStrainTolerance), an absolute one.  The
+  /// * arkode-erk under stress control (and cvode-bdf where it is tighter than rtol |F| + atol): the free F
+  ///   components to the strain that moves the controlled stresses by their own tolerance
+  ///   (OdeSystem::controlledStrainTolerance), an absolute one.  The
   ///   controlled stresses follow their targets through a relaxation of time tau (freeRates: sigma_c' =
   ///   target' + (target - sigma_c) / tau); BDF and the DIRK damp that fast mode within a step, whatever
   ///   the free components' error.  The explicit Runge-Kutta method has a bounded stability region: it
@@ -519,6 +520,17 @@ class OdeSolver {
         // Not below F's round-off (F ~ 1): a stress-free start with zero targets leaves atol's floor alone.
         pb.atolOf[i] = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
         perComponent = true;
+      } else if (method_ == OdeMethod::CvodeBdf && pb.active[i] >= OdeSystem::kFree) {
+        // cvode-bdf: the same strain where it is tighter than the plain tolerance (F ~ 1): a stiff material
+        // with a low flow stress (K0 = 7.2e5 MPa, yield 61 MPa; physics-fuzz case 027, uniaxial stress at
+        // rtol 3.1e-4) carried its free F22's error times K0 into syy, 12 MPa off its target 0.
+        const double plain = rtol * std::abs(pb.y[static_cast<std::size_t>(pb.active[i])]) + pb.atolOf[i];
+        const double strain = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
+        if (strain < plain) {
+          pb.rtolOf[i] = 0.0;
+          pb.atolOf[i] = strain;
+          perComponent = true;
+        }
       }
     }
     if (!perComponent) return;
