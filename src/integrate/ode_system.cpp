@@ -584,7 +584,7 @@ PlasticMode OdeSystem::classify(double t, const double* y, bool solidifying, boo
   // control the two differ: the free components take up the plastic flow (uniaxial stress, perfectly
   // plastic: the elastic predictor's rate is 3K/(3K + G) of the flowing one, physics-fuzz case 023).
   const Kinematics k = modeKinematics(PlasticMode::Elastic, t, y);
-  const bool mixed = constraints_.size() > 0;
+  const bool mixed = mixedControl();
   const double seq = vonMises(deviatorOf(y, k));
   const FlowArgs fa = flowArgs(y, k, 0.0);
   const double sy = flowStress(law, fa);

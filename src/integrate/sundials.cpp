@@ -511,21 +511,27 @@ class OdeSolver {
         pb.inBlock[i] = pb.active[i] >= OdeSystem::kS && pb.active[i] < OdeSystem::kS + 6;
       perComponent = true;
     }
+    // The free F components' absolute tolerance (the same for each), computed once: not below F's round-off
+    // (F ~ 1), so a stress-free start with zero targets leaves atol's floor alone.
+    std::optional<double> freeStrain;
+    auto freeStrainTolerance = [&] {
+      if (!freeStrain) freeStrain = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
+      return *freeStrain;
+    };
     for (std::size_t i = 0; i < pb.active.size(); ++i) {
       if (method_ == OdeMethod::CvodeBdf && pb.active[i] == OdeSystem::kU) {
         pb.rtolOf[i] = std::max(kEnergyRtolFactor * rtol, std::min(rtol, kTightestRtol));
         perComponent = true;
       } else if (method_ == OdeMethod::ArkodeErk && pb.active[i] >= OdeSystem::kFree) {
         pb.rtolOf[i] = 0.0;
-        // Not below F's round-off (F ~ 1): a stress-free start with zero targets leaves atol's floor alone.
-        pb.atolOf[i] = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
+        pb.atolOf[i] = freeStrainTolerance();
         perComponent = true;
       } else if (method_ == OdeMethod::CvodeBdf && pb.active[i] >= OdeSystem::kFree) {
         // cvode-bdf: the same strain where it is tighter than the plain tolerance (F ~ 1): a stiff material
         // with a low flow stress (K0 = 7.2e5 MPa, yield 61 MPa; physics-fuzz case 027, uniaxial stress at
         // rtol 3.1e-4) carried its free F22's error times K0 into syy, 12 MPa off its target 0.
         const double plain = rtol * std::abs(pb.y[static_cast<std::size_t>(pb.active[i])]) + pb.atolOf[i];
-        const double strain = std::max(sys_.controlledStrainTolerance(t0, pb.y.data(), rtol, atol), kTightestRtol);
+        const double strain = freeStrainTolerance();
         if (strain < plain) {
           pb.rtolOf[i] = 0.0;
           pb.atolOf[i] = strain;
