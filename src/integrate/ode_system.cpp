@@ -69,11 +69,6 @@ void toVoigt(const Mat3& m, double* v) {
 }
 
 template <class Law>
-double lawXiExponent(const Law& l) {
-  if constexpr (requires { l.xiExponent(); }) return l.xiExponent();
-  return 0.0;
-}
-template <class Law>
 double lawXiSlope(const Law& l, const FlowArgs& a) {
   if constexpr (requires { l.dFlowStress_dXi(a); }) return l.dFlowStress_dXi(a);
   return 0.0;
@@ -103,7 +98,7 @@ OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const Rig
     : model_(model), elastic_(model.elasticity()), plan_(plan), rot_(rotation), constraints_(plan, kPathFrame),
       etaMax_(model.eos().etaMax()) {
   const HardeningLaw& law = model.hardening();
-  xiN_ = std::visit([](const auto& l) { return lawXiExponent(l); }, law);
+  xiN_ = xiExponent(law);
   rateDependent_ = isRateDependent(law);
   hasCap_ = std::isfinite(rateRange(law, FlowArgs{0.0, 0.0, model.Tref(), 0.0, 1.0}).high);
   plastic_ = !isElasticOnly(law) && model.spec().G > 0.0;

@@ -1,6 +1,8 @@
 #include "mgd/run/driver.hpp"
 
 #include <chrono>
+#include <sstream>
+#include <variant>
 
 #include "mgd/integrate/sensitivity.hpp"
 #include "mgd/integrate/shock.hpp"
@@ -20,6 +22,28 @@ std::shared_ptr<const SensitivityHooks> sensitivityHooks() {
   return hooks;
 }
 }  // namespace
+
+/// arkode-dirk refuses a power-law hardening exponent at and above this (README, Integrators: "arkode-dirk and
+/// a hardening exponent near 1").  With xi = alpha^n carried (hardening.hpp xiExponent) the flow rate after
+/// yield onset, alpha' = w xi', has w = alpha^(1-n)/n, which varies like xi^((1-n)/n) over the decades of xi the
+/// steps cover from the onset on: a nearly logarithmic kink that arkode-dirk's error estimate does not see
+/// (its embedded solution is made of the same implicit stages); its error grew with the step, not with rtol
+/// (physics-fuzz cases 028, 029: 3e-5 .. 2e-4 at rtol 1e-6 .. 1e-12; Nonlinear2 in uniaxial stress and
+/// strain: n 0.7 .. 0.88 within 14 rtol at rtol 1e-4 .. 1e-12, n 0.9 32 rtol at 1e-4, n 0.92 .. 0.99 up to
+/// 1e3 .. 1e7 rtol).  The other integrators met 23 rtol on the same paths at n 0.95 .. 0.999.
+constexpr double kDirkXiExponentLimit = 0.85;
+
+void checkIntegratorForMaterial(const Scene& scene, const std::string& integrator) {
+  const MaterialSpec& m = scene.material();
+  const double n = xiExponent(m.hardening);
+  if (integrator != "arkode-dirk" || n < kDirkXiExponentLimit) return;
+  const std::string key = std::holds_alternative<JohnsonCookHardening>(m.hardening) ? "njc" : "nhard";
+  std::ostringstream o;
+  o << "is " << n << ": arkode-dirk does not integrate the onset of flow of a hardening exponent in [" << kDirkXiExponentLimit
+    << ", 1) within its tolerance (the flow rate grows like alpha^(1-n) from yield onset, a kink its error estimate "
+       "does not see; README, Integrators); use cvode-bdf (the default), cvode-adams or arkode-erk";
+  throw InputError(m.locOf(key), key, o.str());
+}
 
 std::vector<std::string> checkSensitivities(const Scene& scene, const RunOptions& options) {
   if (options.sensitivities.empty()) return {};
@@ -48,6 +72,7 @@ RunReport runScene(const Scene& scene, const RunOptions& given) {
   if (!integ)
     throw InputError({}, "--integrator", "unknown integrator '" + options.integrator + "'" +
                                              suggestion(options.integrator, integratorNames()));
+  checkIntegratorForMaterial(scene, options.integrator);
   options.sensitivities = checkSensitivities(scene, options);
   MGEOSModel model(scene.material(), scene.path.T0);
   // Shocks from the same state (a Hugoniot made of Reset and Shock segments) share their elastic precursor.

@@ -147,6 +147,13 @@ check "run --sensitivity: one parameter twice in two cases" 2 $? "given twice" o
 check "sweep --param another law's keyword" 2 $? "not a property of material 'pmma'.*belongs to JohnsonCook hardening; this material has Linear" out.txt
 "$MGD" run "$SRC/paths/pmma_uniaxial_strain_1e3.path" --sensitivity yield --integrator arkode-dirk -o bad.csv >out.txt 2>&1
 check "run --sensitivity with ARKODE" 2 $? "needs a CVODE integrator" out.txt
+# arkode-dirk refuses a hardening exponent in [0.85, 1) at the exponent's line (README, Integrators); 0.84 runs.
+dirk_case="$SRC/tests/physics_fuzz/cases/029_arkode_dirk_nonlinear2_xi_uniaxial_stress_newton.path"
+"$MGD" run "$dirk_case" --integrator arkode-dirk -o bad.csv >out.txt 2>&1
+check "arkode-dirk refuses nhard 0.93" 2 $? "029_arkode_dirk_nonlinear2_xi_uniaxial_stress_newton.path:[0-9]*: error: 'nhard': is 0.933844: arkode-dirk does not integrate" out.txt
+sed 's/^  nhard 0.933844/  nhard 0.84/' "$dirk_case" > dirk084.path
+"$MGD" run dirk084.path --integrator arkode-dirk --rtol 1e-6 -o dirk084.csv >out.txt 2>&1
+check "arkode-dirk runs nhard 0.84" 0 $?
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yieldd --jobs 1 -o bad.csv >out.txt 2>&1
 check "sweep --sensitivity bad name" 2 $? "did you mean 'yield'" out.txt
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yield --jobs 1 -o ssum.csv >out.txt 2>&1

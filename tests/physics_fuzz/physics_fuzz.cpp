@@ -677,6 +677,13 @@ Result check(const std::string& text, const std::string& name, const std::string
   to.atol = atol;
   to.integratorGiven = true;
   mgd::RunReport run;
+  try {
+    mgd::checkIntegratorForMaterial(scene, integrator);
+  } catch (const mgd::InputError& e) {
+    // A refusal the README documents (exit 2 at the material's line) is a clean outcome, not a wrong answer.
+    res.set("clean", "refused", integrator + " refuses the material: " + e.what());
+    return res;
+  }
   if (!guardedRun(scene, to, run, why)) {
     res.set("fail", "throw", integrator + " rtol " + num(rtol) + " " + why);
     return res;
@@ -993,7 +1000,9 @@ int replay(const std::vector<std::string>& files, double timeout) {
     double atol = -1.0;  // optional "atol Y"; < 0: the default
     if (hdr >> word && word == "atol") hdr >> atol;
     const Result r = isolated([&] { return check(text, f, integrator, rtol, atol); }, timeout);
-    const bool ok = r.status == "pass";
+    // A documented refusal (exit 2 with the README's reason) is the case's expected outcome too: the finding
+    // was a wrong answer reported ok, and a refusal is not one.
+    const bool ok = r.status == "pass" || (r.status == "clean" && r.category == "refused");
     std::printf("%s: %s [%s] integrator %s rtol %s, error %s, extrapolation %s vs %s%s%s\n", f.c_str(), ok ? "ok" : r.status.c_str(),
                 r.category.c_str(), integrator.c_str(), num(rtol).c_str(), fmtE(r.err).c_str(), fmtE(r.E).c_str(),
                 fmtE(r.D).c_str(), r.detail.empty() ? "" : "\n    ", r.detail.c_str());

@@ -75,6 +75,16 @@ inline bool isTemperatureDependent(const HardeningLaw& law) {
 inline bool isRateDependent(const HardeningLaw& law) {
   return std::visit([](const auto& l) { return l.rateDependent(); }, law);
 }
+/// The exponent n of a law whose d sigma_y/d alpha is infinite at alpha = 0 (a power alpha^n, n < 1): the
+/// continuous integrators carry xi = alpha^n in its rate-independent flow; 0 for a law that needs none.
+template <class Law>
+double xiExponentOf(const Law& l) {
+  if constexpr (requires { l.xiExponent(); }) return l.xiExponent();
+  return 0.0;
+}
+inline double xiExponent(const HardeningLaw& law) {
+  return std::visit([](const auto& l) { return xiExponentOf(l); }, law);
+}
 
 /// Melt, an optional capability of a law (one that defines temperatureAtThermalFactor, e.g. JC): the
 /// temperature at which its thermal softening factor has fallen to Theta; none for laws that do not melt.

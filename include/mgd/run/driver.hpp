@@ -22,6 +22,9 @@ struct RunReport {
 /// incremental) and names of numeric properties of the material (or Temperature); throws InputError.
 /// Returns the names spelled as the input keywords (ajc -> Ajc), as the columns name them.
 std::vector<std::string> checkSensitivities(const Scene& scene, const RunOptions& options);
+/// Throws InputError (at the material's line) where `integrator` refuses the scene's material: arkode-dirk and a
+/// hardening exponent in [0.85, 1) (driver.cpp kDirkXiExponentLimit).  runScene calls it.
+void checkIntegratorForMaterial(const Scene& scene, const std::string& integrator);
 
 /// Run a scene; throws InputError (no file line) for an unknown integrator name.
 RunReport runScene(const Scene& scene, const RunOptions& options);
