@@ -677,6 +677,22 @@ std::string OdeSystem::failureMessage(EventKind e) const {
   return o.str();
 }
 
+std::optional<std::string> OdeSystem::softeningInstability(double t, const double* y) const {
+  if (!plastic_) return std::nullopt;
+  const Kinematics& k = kinematicsAt(t, y);
+  const double H = flowSlopes(model_.hardening(), flowArgs(y, k, 0.0)).dAlpha;
+  const double G = shearModulus(y, k);
+  if (!(H <= -3.0 * G)) return std::nullopt;
+  std::ostringstream o;
+  constexpr double kMPa = 1e6;  // the model's stresses are in Pa
+  o << "the hardening law softens faster than the material unloads elastically: d sigma_y/d alpha = " << H / kMPa
+    << " MPa at alpha = " << alphaOf(y) << ", at or below -3G = " << -3.0 * G / kMPa
+    << " MPa, so rate-independent flow has no continuous solution here (a snap-back) and no tolerance repairs it; "
+       "soften more gently (e.g. a smaller |Khard|) or use --integrator incremental, whose return map jumps to the "
+       "softened surface";
+  return o.str();
+}
+
 const OdeSystem::Kinematics& OdeSystem::kinematicsAt(double t, const double* y) const {
   StateKinematics& c = lastKinematics_;
   const int n = size();

@@ -732,6 +732,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       ++inv.rejected;
       if (++rejections > kMaxRejections || tr - tGood < 1e-14 * D) {
         t = tr;
+        if (const auto why = sys.softeningInstability(tGood, yGood.data())) return fail(*why);
         std::ostringstream o;
         o << "invariant '" << bad->name << "' violated by " << bad->amount << " (limit " << bad->limit
           << ") and not repaired by smaller steps: the tolerance is too loose for this path (rtol " << opt.rtol

@@ -154,6 +154,31 @@ check "arkode-dirk refuses nhard 0.93" 2 $? "029_arkode_dirk_nonlinear2_xi_uniax
 sed 's/^  nhard 0.933844/  nhard 0.84/' "$dirk_case" > dirk084.path
 "$MGD" run dirk084.path --integrator arkode-dirk --rtol 1e-6 -o dirk084.csv >out.txt 2>&1
 check "arkode-dirk runs nhard 0.84" 0 $?
+# Linear softening steeper than -3G (review 4, D3): exit 1 naming the snap-back, not "tighten --rtol".
+cat > soften.path <<'PATHEOF'
+Material "pm","PMMA","HEMGEOSMaterial"
+  C0 2300
+  S1 1.82
+  gamma0 1.82
+  rho 1.18
+  G 1075
+  Cv 1466
+  hardening Linear
+  yield 60
+  Khard -100
+  yieldMin 30
+Done
+Path "pm"
+  Temperature 298
+  Output rows 51
+  Ramp 1e-4 F11 0.85 syy 0 szz 0
+Done
+PATHEOF
+"$MGD" run soften.path -o soften.csv >out.txt 2>&1
+check "softening faster than -3G" 1 $? "d sigma_y/d alpha = -6000 MPa at alpha = 0, at or below -3G = -3225 MPa" out.txt
+sed -i 's/Khard -100/Khard -50/' soften.path
+"$MGD" run soften.path -o soften.csv >out.txt 2>&1
+check "softening gentler than -3G runs" 0 $?
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yieldd --jobs 1 -o bad.csv >out.txt 2>&1
 check "sweep --sensitivity bad name" 2 $? "did you mean 'yield'" out.txt
 "$MGD" sweep "$SRC/paths/pmma_uniaxial_strain_1e3.path" --param yield=30,50 --sensitivity yield --jobs 1 -o ssum.csv >out.txt 2>&1

@@ -124,6 +124,10 @@ class OdeSystem {
   const std::vector<ModeEvent>& eventsOf(PlasticMode m) const;
   void roots(double t, const double* y, double* g) const;
   std::string failureMessage(EventKind e) const;
+  /// Where rate-independent flow at (t, y) cannot exist: the law softens faster than the elastic response
+  /// unloads (d sigma_y/d alpha <= -3G, so the consistency condition gives no plastic rate >= 0: a snap-back
+  /// no tolerance resolves).  The message for the failure, or nothing.
+  std::optional<std::string> softeningInstability(double t, const double* y) const;
 
   /// The model's invariants after an accepted step from (t0, y0) to (t1, y1) in the current mode;
   /// adds the residuals to `res` and returns the first one beyond its limit, if any.
