@@ -486,7 +486,7 @@ class OdeSolver {
   ///   magnitudes (kBlockFloorMin; arkode-dirk and arkode-erk met 019 and 020 with the plain weights: at most
   ///   1.1e-7 against 1.2e-6);
   /// * cvode-bdf: U's relative tolerance kEnergyRtolFactor x rtol (not below kTightestRtol);
-  /// * arkode-erk under stress control (and cvode-bdf where it is tighter than rtol |F| + atol): the free F
+  /// * arkode-erk under stress control (and the other three where it is tighter than rtol |F| + atol): the free F
   ///   components to the strain that moves the controlled stresses by their own tolerance
   ///   (OdeSystem::controlledStrainTolerance), an absolute one.  The
   ///   controlled stresses follow their targets through a relaxation of time tau (freeRates: sigma_c' =
@@ -526,10 +526,13 @@ class OdeSolver {
         pb.rtolOf[i] = 0.0;
         pb.atolOf[i] = freeStrainTolerance();
         perComponent = true;
-      } else if (method_ == OdeMethod::CvodeBdf && pb.active[i] >= OdeSystem::kFree) {
-        // cvode-bdf: the same strain where it is tighter than the plain tolerance (F ~ 1): a stiff material
-        // with a low flow stress (K0 = 7.2e5 MPa, yield 61 MPa; physics-fuzz case 027, uniaxial stress at
-        // rtol 3.1e-4) carried its free F22's error times K0 into syy, 12 MPa off its target 0.
+      } else if (pb.active[i] >= OdeSystem::kFree) {
+        // The implicit methods and cvode-adams: the same strain where it is tighter than the plain tolerance
+        // (F ~ 1).  A stiff material with a low flow stress (K0 = 7.2e5 MPa, yield 61 MPa; physics-fuzz case
+        // 027, uniaxial stress at rtol 3.1e-4) carried cvode-bdf's free F22 error times K0 into syy, 12 MPa
+        // off its target 0; case 030 (seed 359: uniaxial stress at sxx = -35 GPa, then a heated hold where
+        // syy and szz grow to a few MPa) had cvode-adams 418 rtol and arkode-dirk 676 rtol off in szz at
+        // rtol 1e-6 and 1e-8 (now 0.07 and 0.46 rtol).
         const double plain = rtol * std::abs(pb.y[static_cast<std::size_t>(pb.active[i])]) + pb.atolOf[i];
         const double strain = freeStrainTolerance();
         if (strain < plain) {
