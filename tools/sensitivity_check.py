@@ -15,7 +15,10 @@ scale, a derivative that is zero but for the runs' noise); the scene's figure is
 difference's own error is estimated by Richardson: |D1 - (4 D1 - D2)/3| with D2 the 2h difference, in the
 same measure. Prints a table (markdown with --markdown) and exits 1 if a smooth case exceeds --limit.
 
-  tools/sensitivity_check.py [--mgdriver build/mgdriver] [--scenes paths/a.path ...] [--markdown]
+  tools/sensitivity_check.py [--mgdriver build/mgdriver] [--scenes paths/a.path ...] [--markdown] [--fd-dir DIR]
+
+--fd-dir keeps the difference runs in DIR and reuses those already there (they do not depend on the
+sensitivities: comparing two builds of the sensitivity code, or re-running one scene, needs them once).
 """
 import argparse
 import csv
@@ -56,13 +59,16 @@ def sensitivity_run(mg, scene, param, out):
 
 def fd_runs(mg, scene, param, value, h, folder):
     vals = [value - 2 * h, value - h, value + h, value + 2 * h]
+    members = [os.path.join(folder, "member_%06d.csv" % i) for i in range(4)]
+    if all(os.path.exists(m) for m in members):  # --fd-dir: made by an earlier call
+        return [read_csv(m)[1] for m in members], ""
     spec = param + "=" + ",".join(repr(v) for v in vals)
     os.makedirs(folder, exist_ok=True)  # sweep -o writes into an existing folder only
     r = run([mg, "sweep", scene, "--param", spec, "--rtol", "1e-12", "--jobs", "2", "-o",
              os.path.join(folder, "summary.csv"), "--each", folder])
     if r.returncode != 0:
         return None, r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "sweep failed"
-    return [read_csv(os.path.join(folder, "member_%06d.csv" % i))[1] for i in range(4)], ""
+    return [read_csv(m)[1] for m in members], ""
 
 
 STRESSES = ["sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa", "sxy_MPa", "p_MPa", "seq_MPa"]
@@ -111,6 +117,7 @@ def main():
     ap.add_argument("--step", type=float, default=1e-4, help="relative finite-difference step")
     ap.add_argument("--limit", type=float, default=1e-5)
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--fd-dir", help="keep the difference runs here and reuse those already there")
     a = ap.parse_args()
     scenes = a.scenes or sorted(glob.glob("paths/*.path"))
     results = []
@@ -131,7 +138,7 @@ def main():
                     results.append((name, p, None, "", None, why))
                     continue
                 h = a.step * (abs(value) if value != 0 else 1.0)
-                folder = os.path.join(tmp, name + "." + p)
+                folder = os.path.join(a.fd_dir or tmp, "%s.%s.%g" % (name, p, a.step))
                 fd, why = fd_runs(a.mgdriver, scene, p, value, h, folder)
                 if fd is None:
                     results.append((name, p, None, "", None, why))

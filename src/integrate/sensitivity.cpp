@@ -190,6 +190,7 @@ SegmentSensitivity::SegmentSensitivity(const SensitivityParameters& params, cons
 }
 
 void SegmentSensitivity::enter(const OdeSystem& sys, const PointState& start, double t) {
+  nominal_ = &sys;
   s_.clear();
   const std::size_t n = static_cast<std::size_t>(sys.size());
   // The packed states of the start displaced along its tangents, in the mode the nominal system selected.
@@ -302,28 +303,45 @@ void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex
 
 StateTangents SegmentSensitivity::tangents(double t, const double* y, const PointState& nominal,
                                            const std::vector<std::vector<double>>& sFull) const {
-  // With the right-hand side's step (kRateStep, 10x kCentralStep): unpack's pressure p(J, U) from F rounds off
-  // at about eps K0 / h, and where a parameter moves F little (S1 under uniaxial stress) that was the largest
-  // error of the stresses' derivatives (pmma_uniaxial_stress_1e3, dsxx/dS1: 6.9e-5 of the differences at
-  // kCentralStep, 2.5e-5 at kRateStep, 7.1e-6 with jump() at kRateStep too; tools/sensitivity_check.py).
+  // d/dp_k unpack(y(p), t; p) = unpack_y s_k + unpack_p, the two parts differenced apart.  unpack_y column by
+  // column with the nominal system, each component y_i moved by kCentralStep max(|y_i|, its scale)
+  // (OdeSystem::scales): along s_k with the parameter's step instead, a component s_k moves little was moved
+  // in its round-off (gamma0 under uniaxial stress: dF22/dgamma0 = 1.6e-4, F moved by 3e-9, and unpack's
+  // p(J, U) rounded off at eps K0 / (h |s|), 1e-6 MPa per unit gamma0, 3.4e-5 of the stresses' derivatives;
+  // a review's JC copper in uniaxial stress, tests/verification/test_sensitivity.cpp), and one step scaled to
+  // s_k as a whole does the same where s_k's components differ by orders (dT/dTemperature = 1 against
+  // dF22/dTemperature = 3e-9).  The columns are shared by the parameters.  unpack_p: the moved systems (the
+  // parameter, and the plan built from the moved start) at y.
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
-  const std::vector<double> base = forward ? flattenState(nominal) : std::vector<double>{};
-  std::vector<double> ya(n), yb(n);
+  const std::vector<double> base = flattenState(nominal);
   for (std::size_t k = 0; k < count(); ++k) {
     // Central: the right-hand side's variants (kRateStep); forward (the fit's Jacobians): the Plus variant
-    // against the nominal state, as before the central step moved to kRateStep.
+    // against the nominal state.
     const auto plus = forward ? SensitivityParameters::Plus : SensitivityParameters::RatePlus;
     const double h = params_.step(k, plus);
-    for (std::size_t i = 0; i < n; ++i) {
-      ya[i] = y[i] + h * sFull[k][i];
-      yb[i] = y[i] - h * sFull[k][i];
-    }
-    const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
+    const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(y, t));
     d.push_back(forward ? difference(a, base, h)
-                        : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
+                        : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(y, t)),
                                      2.0 * h));
+  }
+  const std::vector<double> scales = nominal_->scales();
+  std::vector<double> ya(y, y + n), yb(y, y + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::none_of(sFull.begin(), sFull.end(), [&](const std::vector<double>& sk) { return sk[i] != 0.0; }))
+      continue;
+    const double hi = (forward ? SensitivityParameters::kForwardRateStep : SensitivityParameters::kCentralStep) *
+                      std::max(std::abs(y[i]), scales[i]);
+    ya[i] = y[i] + hi;
+    yb[i] = y[i] - hi;
+    const std::vector<double> column =
+        forward ? difference(flattenState(nominal_->unpack(ya.data(), t)), base, hi)
+                : difference(flattenState(nominal_->unpack(ya.data(), t)), flattenState(nominal_->unpack(yb.data(), t)),
+                             2.0 * hi);
+    ya[i] = yb[i] = y[i];
+    for (std::size_t k = 0; k < count(); ++k)
+      for (std::size_t j = 0; j < column.size(); ++j) d[k][j] += column[j] * sFull[k][i];
   }
   return d;
 }

@@ -135,8 +135,8 @@ class SegmentSensitivity {
   /// at a fixed time (no dtau/dp term).  Updates s.
   void jump(OdeSystem& sys, PlasticMode before, int eventIndex, double t, const std::vector<double>& yMinus,
             const std::vector<double>& yPlus, double duration);
-  /// The point state's tangents at (t, y) for the sensitivities sFull; nominal = sys.unpack(y, t) (read by
-  /// Forward differences).
+  /// The point state's tangents at (t, y) for the sensitivities sFull; nominal = sys.unpack(y, t), sys the
+  /// system enter() was given.
   StateTangents tangents(double t, const double* y, const PointState& nominal,
                          const std::vector<std::vector<double>>& sFull) const;
 
@@ -154,6 +154,7 @@ class SegmentSensitivity {
   std::vector<Moved> moved_;
   std::vector<std::vector<double>> s_;
   std::vector<int> active_;
+  const OdeSystem* nominal_ = nullptr;  ///< the segment's nominal system (enter)
   mutable std::vector<double> work_, workRate_, workMinus_;
 };
 
