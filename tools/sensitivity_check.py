@@ -9,7 +9,7 @@ yield, else G; the initial Temperature), the tool runs
 
 and compares every d(column)/dP with the central difference D1 = (f(p+h) - f(p-h))/2h row by row. The
 error of a column is max|S - D1| / max|D1| over the rows (the stress columns share one scale, the largest
-max|D1| among them; columns whose derivative is zero to 1e-9 of the column's own scale over |p| are
+max|D1| among them; columns whose derivative is zero to 1e-8 of the column's own scale over |p| are
 skipped, and so are those the differences do not resolve: Richardson's estimate above 1e-2 of the
 scale, a derivative that is zero but for the runs' noise); the scene's figure is the largest over the columns. The
 difference's own error is estimated by Richardson: |D1 - (4 D1 - D2)/3| with D2 the 2h difference, in the
@@ -98,7 +98,10 @@ def compare(sens_cols, fd, param, value, h):
             continue
         scale = stress_scale if col in STRESSES else max(abs(d1[i]) for i in finite)
         colscale = max(abs(fd[1][col][i]) for i in finite)
-        if scale <= 1e-9 * colscale / max(abs(value), 1e-300) or scale == 0.0:
+        # Zero but for the differences' noise floor: the runs' own error (rtol 1e-12 of the column's scale)
+        # over the 2h difference (h 1e-4 |p|) is 5e-9 of the column's scale over |p| (pmma_uniaxial_strain_1e3:
+        # dseq/dTemperature is 0, its differences 6e-10 MPa/K at the last row).
+        if scale <= 1e-8 * colscale / max(abs(value), 1e-300) or scale == 0.0:
             continue
         err = max(abs(s[i] - d1[i]) for i in finite) / scale
         r = max(abs(d1[i] - (4 * d1[i] - d2[i]) / 3) for i in finite) / scale

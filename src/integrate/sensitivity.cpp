@@ -35,6 +35,10 @@ std::vector<double> difference(const std::vector<double>& a, const std::vector<d
   return d;
 }
 
+/// The natural scale of each component of flattenState's layout, the floors of the column-by-column steps:
+/// OdeSystem::scales' (a 1 % strain's stress K0/100 and energy 1e-4 C0^2, Tref; 1 for strains, Be_bar and alpha).
+std::vector<double> flatScales(const MGEOSModel& m);
+
 }  // namespace
 
 std::vector<double> flattenState(const PointState& s) {
@@ -80,6 +84,23 @@ PointState displacedState(const PointState& s, const std::vector<double>& d, dou
   for (std::size_t i = 0; i < v.size(); ++i) v[i] += h * d[i];
   return unflattenState(v);
 }
+
+namespace {
+std::vector<double> flatScales(const MGEOSModel& m) {
+  const double stress = 1e-2 * m.eos().K0(), energy = 1e-4 * m.eos().C0 * m.eos().C0;
+  PointState sc;
+  sc.t = 1.0;
+  sc.F.setConstant(1.0);
+  sc.s.setConstant(stress);
+  sc.p = stress;
+  sc.U = sc.phi = sc.q = energy;
+  sc.T = sc.pendingHeatK = m.Tref();
+  sc.alpha = sc.alphaRate = 1.0;
+  sc.plasticStrain.setConstant(1.0);
+  sc.Be.setConstant(1.0);
+  return flattenState(sc);
+}
+}  // namespace
 
 // ------------------------------------------------------------------ parameters
 SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std::vector<std::string>& names,
@@ -193,18 +214,37 @@ void SegmentSensitivity::enter(const OdeSystem& sys, const PointState& start, do
   nominal_ = &sys;
   s_.clear();
   const std::size_t n = static_cast<std::size_t>(sys.size());
-  // The packed states of the start displaced along its tangents, in the mode the nominal system selected.
+  // s_k = d/dp_k [pack(start(p); p), in the mode the nominal system selected], in two parts as tangents(): the
+  // parameter's, the moved systems packing the nominal start, and the start's, pack's Jacobian column by
+  // column of the flat state (each component its own step; the mean of the two moved systems', O(h^2) off the
+  // nominal one's) times d_k.  Along d_k with the parameter's step (kCentralStep) the hand-over to a
+  // stress-controlled unload rounded off (F and Be_bar ~ 1 moved by 1e-10): dF11/dgamma0 4.1e-4 of its
+  // differences off from there on, alpha's 1.4e-6 (tests/verification/test_sensitivity.cpp).
+  const std::vector<double> x = flattenState(start);
+  const std::vector<double> scales = flatScales(params_.model(0, SensitivityParameters::Plus));
+  auto packed = [&](const Moved& m, const std::vector<double>& v) {
+    std::vector<double> y(n);
+    m.sys->restoreMode(PlasticMode::Elastic);  // the mode a system is constructed in (pack's representation)
+    m.sys->pack(unflattenState(v), t, y.data());
+    m.sys->enterMode(sys.mode(), y.data());
+    return y;
+  };
   for (std::size_t k = 0; k < count(); ++k) {
-    std::vector<double> ya(n), yb(n);
     const Moved& a = moved(k, SensitivityParameters::Plus);
     const Moved& b = moved(k, SensitivityParameters::Minus);
-    a.sys->restoreMode(PlasticMode::Elastic);  // the mode a system is constructed in (pack's representation)
-    b.sys->restoreMode(PlasticMode::Elastic);
-    a.sys->pack(displacedState(start, startTangents_[k], params_.step(k, SensitivityParameters::Plus)), t, ya.data());
-    b.sys->pack(displacedState(start, startTangents_[k], params_.step(k, SensitivityParameters::Minus)), t, yb.data());
-    a.sys->enterMode(sys.mode(), ya.data());
-    b.sys->enterMode(sys.mode(), yb.data());
-    s_.push_back(difference(ya, yb, 2.0 * params_.step(k, SensitivityParameters::Plus)));
+    std::vector<double> sk = difference(packed(a, x), packed(b, x), 2.0 * params_.step(k, SensitivityParameters::Plus));
+    std::vector<double> xa = x, xb = x;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double di = startTangents_[k][i];
+      if (di == 0.0) continue;
+      const double hi = SensitivityParameters::kCentralStep * std::max(std::abs(x[i]), scales[i]);
+      xa[i] = x[i] + hi;
+      xb[i] = x[i] - hi;
+      const std::vector<double> ya = packed(a, xa), yb = packed(a, xb), za = packed(b, xa), zb = packed(b, xb);
+      for (std::size_t j = 0; j < n; ++j) sk[j] += (ya[j] - yb[j] + za[j] - zb[j]) / (4.0 * hi) * di;
+      xa[i] = xb[i] = x[i];
+    }
+    s_.push_back(std::move(sk));
   }
   follow(sys.mode());
 }

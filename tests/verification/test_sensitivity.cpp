@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,9 +38,11 @@ mgd::RunResult runWith(const mgd::Scene& base, const std::string& param, double 
 /// |derivative| (the stress columns sxx..seq share the largest of theirs: a stress held at its target has a
 /// derivative that is zero but for noise; columns whose derivative is zero to 1e-9 of their own scale over
 /// |p| skipped).
-double worstErrorOf(const mgd::Scene& scene, const std::string& param, double fdRtol, std::string& worstColumn) {
+/// relStep: the differences' step over |p|; byColumn (if given): every column's error.
+double worstErrorOf(const mgd::Scene& scene, const std::string& param, double fdRtol, std::string& worstColumn,
+                    double relStep = 1e-4, std::map<std::string, double>* byColumn = nullptr) {
   const double p = param == "Temperature" ? scene.path.T0 : *mgd::materialPropertyValue(scene.material(), param);
-  const double h = 1e-4 * std::abs(p);
+  const double h = relStep * std::abs(p);
   const mgd::RunResult plus = runWith(scene, param, p + h, fdRtol), minus = runWith(scene, param, p - h, fdRtol);
   mgd::RunOptions opt;
   opt.sensitivities = {param};
@@ -76,6 +79,7 @@ double worstErrorOf(const mgd::Scene& scene, const std::string& param, double fd
       EXPECT_EQ(s.rows[i].sensitivities.size(), 1u);
       err = std::max(err, std::abs(s.rows[i].sensitivities[0][c] - fd[i]) / scale);
     }
+    if (byColumn) (*byColumn)[names[c]] = err;
     if (err > worst) {
       worst = err;
       worstColumn = names[c];
@@ -132,6 +136,32 @@ TEST(SensitivityVsFiniteDifferencesShock, EtaAndStressTargets) {
   for (const char* p : {"S1", "Ajc"}) {
     std::string column;
     EXPECT_LE(worstErrorOf(scene, p, 1e-12, column), 1e-5) << "d/d" << p << ": worst column " << column;
+  }
+}
+
+// A review's path (issue 13): HEMGEOS Johnson-Cook copper in uniaxial stress, then every stress ramped to zero.
+// Under stress control a parameter that moves the free F components little (gamma0: dF22/dgamma0 = 1.6e-4;
+// Temperature: 3e-9 per K) had the stresses' derivatives off by 3.4e-5 (gamma0) and 2.8e-5 (Temperature) and
+// the unload's hand-over dF11/dgamma0 by 4.1e-4: the rows' tangents and the segment's packed start were
+// differenced along s_k with the parameter's step, which moved F by 3e-9 and rounded off (SegmentSensitivity::
+// tangents, enter).  What is left is the right-hand side's round-off, the same directional difference: about
+// 1e-5 of these small stress derivatives (2e-5 here), and 1e-4 - 1e-3 of the kinematic columns' (F, J, eta,
+// alpha: 1e-7 per unit gamma0 in the unload, 1e-9 per K; README "Sensitivities", Accuracy).  The differences at
+// h = 1e-3 p (at 1e-4 their own noise is 1.8e-5 here).
+TEST(SensitivityVsFiniteDifferencesStressControl, UnloadMovesFLittle) {
+  const mgd::Scene scene =
+      mgd::loadScene(MGD_SOURCE_DIR "/tests/verification/sensitivity/jc_hemgeos_uniaxial_stress_unload.path");
+  for (const char* p : {"gamma0", "Temperature"}) {
+    std::string column;
+    std::map<std::string, double> byColumn;
+    worstErrorOf(scene, p, 1e-12, column, 1e-3, &byColumn);
+    ASSERT_FALSE(byColumn.empty());
+    for (const auto& [name, err] : byColumn) {
+      const bool kinematic = name[0] == 'F' || name == "J" || name == "eta" || name == "alpha";
+      const bool stress = name.size() > 4 && name.compare(name.size() - 4, 4, "_MPa") == 0;
+      const double limit = kinematic ? 2e-3 : stress ? 2e-5 : 1e-5;
+      EXPECT_LE(err, limit) << "d" << name << "/d" << p;
+    }
   }
 }
 
