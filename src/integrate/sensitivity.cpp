@@ -343,36 +343,42 @@ void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex
 
 StateTangents SegmentSensitivity::tangents(double t, const double* y, const PointState& nominal,
                                            const std::vector<std::vector<double>>& sFull) const {
-  // d/dp_k unpack(y(p), t; p) = unpack_y s_k + unpack_p, the two parts differenced apart.  unpack_y column by
-  // column with the nominal system, each component y_i moved by kCentralStep max(|y_i|, its scale)
-  // (OdeSystem::scales): along s_k with the parameter's step instead, a component s_k moves little was moved
-  // in its round-off (gamma0 under uniaxial stress: dF22/dgamma0 = 1.6e-4, F moved by 3e-9, and unpack's
-  // p(J, U) rounded off at eps K0 / (h |s|), 1e-6 MPa per unit gamma0, 3.4e-5 of the stresses' derivatives;
-  // a review's JC copper in uniaxial stress, tests/verification/test_sensitivity.cpp), and one step scaled to
-  // s_k as a whole does the same where s_k's components differ by orders (dT/dTemperature = 1 against
-  // dF22/dTemperature = 3e-9).  The columns are shared by the parameters.  unpack_p: the moved systems (the
-  // parameter, and the plan built from the moved start) at y.
+  // d/dp_k unpack(y(p), t; p) along (s_k, 1): the free F components' part (F ~ 1) column by column with the
+  // nominal system, each moved by kCentralStep max(|y_i|, 1), times s_k; the rest along s_k with the parameter's
+  // step (the moved systems).  Along s_k with the parameter's step a parameter that moves the free F
+  // components little moved them in their round-off (gamma0 under uniaxial stress: dF22/dgamma0 = 1.6e-4,
+  // F moved by 3e-9, and unpack's p(J, U) rounded off at eps K0 / (h |s|), 1e-6 MPa per unit gamma0: 3.4e-5 of
+  // the stresses' derivatives; a review's JC copper in uniaxial stress, tests/verification/test_sensitivity.cpp).
+  // One step scaled to s_k as a whole does the same where s_k's components differ by orders (dT/dTemperature
+  // = 1 against dF22/dTemperature = 3e-9 per K).  The columns are shared by the parameters.
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
   const std::vector<double> base = flattenState(nominal);
+  const std::size_t free0 = static_cast<std::size_t>(OdeSystem::kFree);
+  std::vector<double> ya(n), yb(n);
   for (std::size_t k = 0; k < count(); ++k) {
     // Central: the right-hand side's variants (kRateStep); forward (the fit's Jacobians): the Plus variant
     // against the nominal state.
     const auto plus = forward ? SensitivityParameters::Plus : SensitivityParameters::RatePlus;
     const double h = params_.step(k, plus);
-    const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(y, t));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double along = i < free0 ? h * sFull[k][i] : 0.0;
+      ya[i] = y[i] + along;
+      yb[i] = y[i] - along;
+    }
+    const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
     d.push_back(forward ? difference(a, base, h)
-                        : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(y, t)),
+                        : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
                                      2.0 * h));
   }
-  const std::vector<double> scales = nominal_->scales();
-  std::vector<double> ya(y, y + n), yb(y, y + n);
-  for (std::size_t i = 0; i < n; ++i) {
+  ya.assign(y, y + n);
+  yb.assign(y, y + n);
+  for (std::size_t i = free0; i < n; ++i) {
     if (std::none_of(sFull.begin(), sFull.end(), [&](const std::vector<double>& sk) { return sk[i] != 0.0; }))
       continue;
     const double hi = (forward ? SensitivityParameters::kForwardRateStep : SensitivityParameters::kCentralStep) *
-                      std::max(std::abs(y[i]), scales[i]);
+                      std::max(std::abs(y[i]), 1.0);
     ya[i] = y[i] + hi;
     yb[i] = y[i] - hi;
     const std::vector<double> column =

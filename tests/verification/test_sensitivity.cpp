@@ -141,10 +141,10 @@ TEST(SensitivityVsFiniteDifferencesShock, EtaAndStressTargets) {
 
 // A review's path (issue 13): HEMGEOS Johnson-Cook copper in uniaxial stress, then every stress ramped to zero.
 // Under stress control a parameter that moves the free F components little (gamma0: dF22/dgamma0 = 1.6e-4;
-// Temperature: 3e-9 per K) had the stresses' derivatives off by 3.4e-5 (gamma0) and 2.8e-5 (Temperature) and
-// the unload's hand-over dF11/dgamma0 by 4.1e-4: the rows' tangents and the segment's packed start were
-// differenced along s_k with the parameter's step, which moved F by 3e-9 and rounded off (SegmentSensitivity::
-// tangents, enter).  What is left is the right-hand side's round-off, the same directional difference: about
+// Temperature: 3e-9 per K) had the stresses' derivatives off by 3.5e-5 (gamma0) and 2.2e-5 (Temperature): the
+// rows' tangents and the segment's packed start were differenced along s_k with the parameter's step, which
+// moved F by 3e-9 and rounded off (SegmentSensitivity::tangents, enter; docs/sensitivity/table.md).  What is
+// left is the right-hand side's round-off, the same directional difference: about
 // 1e-5 of these small stress derivatives (2e-5 here), and 1e-4 - 1e-3 of the kinematic columns' (F, J, eta,
 // alpha: 1e-7 per unit gamma0 in the unload, 1e-9 per K; README "Sensitivities", Accuracy).  The differences at
 // h = 1e-3 p (at 1e-4 their own noise is 1.8e-5 here).
