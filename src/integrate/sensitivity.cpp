@@ -35,10 +35,6 @@ std::vector<double> difference(const std::vector<double>& a, const std::vector<d
   return d;
 }
 
-/// The natural scale of each component of flattenState's layout, the floors of the column-by-column steps:
-/// OdeSystem::scales' (a 1 % strain's stress K0/100 and energy 1e-4 C0^2, Tref; 1 for strains, Be_bar and alpha).
-std::vector<double> flatScales(const MGEOSModel& m);
-
 }  // namespace
 
 std::vector<double> flattenState(const PointState& s) {
@@ -86,6 +82,8 @@ PointState displacedState(const PointState& s, const std::vector<double>& d, dou
 }
 
 namespace {
+/// The natural scale of each component of flattenState's layout, the floors of the column-by-column steps:
+/// OdeSystem::scales' (a 1 % strain's stress K0/100 and energy 1e-4 C0^2, Tref; 1 for strains, Be_bar and alpha).
 std::vector<double> flatScales(const MGEOSModel& m) {
   const double stress = 1e-2 * m.eos().K0(), energy = 1e-4 * m.eos().C0 * m.eos().C0;
   PointState sc;
@@ -218,8 +216,8 @@ void SegmentSensitivity::enter(const OdeSystem& sys, const PointState& start, do
   // parameter's, the moved systems packing the nominal start, and the start's, pack's Jacobian column by
   // column of the flat state (each component its own step; the mean of the two moved systems', O(h^2) off the
   // nominal one's) times d_k.  Along d_k with the parameter's step (kCentralStep) the hand-over to a
-  // stress-controlled unload rounded off (F and Be_bar ~ 1 moved by 1e-10): dF11/dgamma0 4.1e-4 of its
-  // differences off from there on, alpha's 1.4e-6 (tests/verification/test_sensitivity.cpp).
+  // stress-controlled unload rounded off (F and Be_bar ~ 1 moved by 1e-10): alpha's and U's derivatives were
+  // 7.2e-7 and 1.8e-6 of their differences off from there on, now 1.6e-7 and 5.8e-7 (docs/sensitivity/table.md).
   const std::vector<double> x = flattenState(start);
   const std::vector<double> scales = flatScales(params_.model(0, SensitivityParameters::Plus));
   auto packed = [&](const Moved& m, const std::vector<double>& v) {
@@ -354,7 +352,7 @@ StateTangents SegmentSensitivity::tangents(double t, const double* y, const Poin
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
-  const std::vector<double> base = flattenState(nominal);
+  const std::vector<double> base = forward ? flattenState(nominal) : std::vector<double>{};
   const std::size_t free0 = static_cast<std::size_t>(OdeSystem::kFree);
   std::vector<double> ya(n), yb(n);
   for (std::size_t k = 0; k < count(); ++k) {
