@@ -9,13 +9,16 @@ yield, else G; the initial Temperature), the tool runs
 
 and compares every d(column)/dP with the central difference D1 = (f(p+h) - f(p-h))/2h row by row. The
 error of a column is max|S - D1| / max|D1| over the rows (the stress columns share one scale, the largest
-max|D1| among them; columns whose derivative is zero to 1e-9 of the column's own scale over |p| are
+max|D1| among them; columns whose derivative is zero to 1e-8 of the column's own scale over |p| are
 skipped, and so are those the differences do not resolve: Richardson's estimate above 1e-2 of the
 scale, a derivative that is zero but for the runs' noise); the scene's figure is the largest over the columns. The
 difference's own error is estimated by Richardson: |D1 - (4 D1 - D2)/3| with D2 the 2h difference, in the
 same measure. Prints a table (markdown with --markdown) and exits 1 if a smooth case exceeds --limit.
 
-  tools/sensitivity_check.py [--mgdriver build/mgdriver] [--scenes paths/a.path ...] [--markdown]
+  tools/sensitivity_check.py [--mgdriver build/mgdriver] [--scenes paths/a.path ...] [--markdown] [--fd-dir DIR]
+
+--fd-dir keeps the difference runs in DIR and reuses those already there (they do not depend on the
+sensitivities: comparing two builds of the sensitivity code, or re-running one scene, needs them once).
 """
 import argparse
 import csv
@@ -56,13 +59,16 @@ def sensitivity_run(mg, scene, param, out):
 
 def fd_runs(mg, scene, param, value, h, folder):
     vals = [value - 2 * h, value - h, value + h, value + 2 * h]
+    members = [os.path.join(folder, "member_%06d.csv" % i) for i in range(4)]
+    if all(os.path.exists(m) for m in members):  # --fd-dir: made by an earlier call
+        return [read_csv(m)[1] for m in members], ""
     spec = param + "=" + ",".join(repr(v) for v in vals)
     os.makedirs(folder, exist_ok=True)  # sweep -o writes into an existing folder only
     r = run([mg, "sweep", scene, "--param", spec, "--rtol", "1e-12", "--jobs", "2", "-o",
              os.path.join(folder, "summary.csv"), "--each", folder])
     if r.returncode != 0:
         return None, r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "sweep failed"
-    return [read_csv(os.path.join(folder, "member_%06d.csv" % i))[1] for i in range(4)], ""
+    return [read_csv(m)[1] for m in members], ""
 
 
 STRESSES = ["sxx_MPa", "syy_MPa", "szz_MPa", "syz_MPa", "sxz_MPa", "sxy_MPa", "p_MPa", "seq_MPa"]
@@ -92,7 +98,10 @@ def compare(sens_cols, fd, param, value, h):
             continue
         scale = stress_scale if col in STRESSES else max(abs(d1[i]) for i in finite)
         colscale = max(abs(fd[1][col][i]) for i in finite)
-        if scale <= 1e-9 * colscale / max(abs(value), 1e-300) or scale == 0.0:
+        # Zero but for the differences' noise floor: the runs' own error (rtol 1e-12 of the column's scale)
+        # over the 2h difference (h 1e-4 |p|) is 5e-9 of the column's scale over |p| (pmma_uniaxial_strain_1e3:
+        # dseq/dTemperature is 0, its differences 6e-10 MPa/K at the last row).
+        if scale <= 1e-8 * colscale / max(abs(value), 1e-300) or scale == 0.0:
             continue
         err = max(abs(s[i] - d1[i]) for i in finite) / scale
         r = max(abs(d1[i] - (4 * d1[i] - d2[i]) / 3) for i in finite) / scale
@@ -111,6 +120,7 @@ def main():
     ap.add_argument("--step", type=float, default=1e-4, help="relative finite-difference step")
     ap.add_argument("--limit", type=float, default=1e-5)
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--fd-dir", help="keep the difference runs here and reuse those already there")
     a = ap.parse_args()
     scenes = a.scenes or sorted(glob.glob("paths/*.path"))
     results = []
@@ -131,7 +141,7 @@ def main():
                     results.append((name, p, None, "", None, why))
                     continue
                 h = a.step * (abs(value) if value != 0 else 1.0)
-                folder = os.path.join(tmp, name + "." + p)
+                folder = os.path.join(a.fd_dir or tmp, "%s.%s.%g" % (name, p, a.step))
                 fd, why = fd_runs(a.mgdriver, scene, p, value, h, folder)
                 if fd is None:
                     results.append((name, p, None, "", None, why))

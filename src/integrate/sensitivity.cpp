@@ -81,6 +81,25 @@ PointState displacedState(const PointState& s, const std::vector<double>& d, dou
   return unflattenState(v);
 }
 
+namespace {
+/// The natural scale of each component of flattenState's layout, the floors of the column-by-column steps:
+/// OdeSystem::scales' (a 1 % strain's stress K0/100 and energy 1e-4 C0^2, Tref; 1 for strains, Be_bar and alpha).
+std::vector<double> flatScales(const MGEOSModel& m) {
+  const double stress = 1e-2 * m.eos().K0(), energy = 1e-4 * m.eos().C0 * m.eos().C0;
+  PointState sc;
+  sc.t = 1.0;
+  sc.F.setConstant(1.0);
+  sc.s.setConstant(stress);
+  sc.p = stress;
+  sc.U = sc.phi = sc.q = energy;
+  sc.T = sc.pendingHeatK = m.Tref();
+  sc.alpha = sc.alphaRate = 1.0;
+  sc.plasticStrain.setConstant(1.0);
+  sc.Be.setConstant(1.0);
+  return flattenState(sc);
+}
+}  // namespace
+
 // ------------------------------------------------------------------ parameters
 SensitivityParameters::SensitivityParameters(const MGEOSModel& model, const std::vector<std::string>& names,
                                              std::shared_ptr<const SensitivityHooks> hooks, Differences differences)
@@ -190,20 +209,40 @@ SegmentSensitivity::SegmentSensitivity(const SensitivityParameters& params, cons
 }
 
 void SegmentSensitivity::enter(const OdeSystem& sys, const PointState& start, double t) {
+  nominal_ = &sys;
   s_.clear();
   const std::size_t n = static_cast<std::size_t>(sys.size());
-  // The packed states of the start displaced along its tangents, in the mode the nominal system selected.
+  // s_k = d/dp_k [pack(start(p); p), in the mode the nominal system selected], in two parts as tangents(): the
+  // parameter's, the moved systems packing the nominal start, and the start's, pack's Jacobian column by
+  // column of the flat state (each component its own step; the mean of the two moved systems', O(h^2) off the
+  // nominal one's) times d_k.  Along d_k with the parameter's step (kCentralStep) the hand-over to a
+  // stress-controlled unload rounded off (F and Be_bar ~ 1 moved by 1e-10): alpha's and U's derivatives were
+  // 7.2e-7 and 1.8e-6 of their differences off from there on, now 1.6e-7 and 5.8e-7 (docs/sensitivity/table.md).
+  const std::vector<double> x = flattenState(start);
+  const std::vector<double> scales = flatScales(params_.model(0, SensitivityParameters::Plus));
+  auto packed = [&](const Moved& m, const std::vector<double>& v) {
+    std::vector<double> y(n);
+    m.sys->restoreMode(PlasticMode::Elastic);  // the mode a system is constructed in (pack's representation)
+    m.sys->pack(unflattenState(v), t, y.data());
+    m.sys->enterMode(sys.mode(), y.data());
+    return y;
+  };
   for (std::size_t k = 0; k < count(); ++k) {
-    std::vector<double> ya(n), yb(n);
     const Moved& a = moved(k, SensitivityParameters::Plus);
     const Moved& b = moved(k, SensitivityParameters::Minus);
-    a.sys->restoreMode(PlasticMode::Elastic);  // the mode a system is constructed in (pack's representation)
-    b.sys->restoreMode(PlasticMode::Elastic);
-    a.sys->pack(displacedState(start, startTangents_[k], params_.step(k, SensitivityParameters::Plus)), t, ya.data());
-    b.sys->pack(displacedState(start, startTangents_[k], params_.step(k, SensitivityParameters::Minus)), t, yb.data());
-    a.sys->enterMode(sys.mode(), ya.data());
-    b.sys->enterMode(sys.mode(), yb.data());
-    s_.push_back(difference(ya, yb, 2.0 * params_.step(k, SensitivityParameters::Plus)));
+    std::vector<double> sk = difference(packed(a, x), packed(b, x), 2.0 * params_.step(k, SensitivityParameters::Plus));
+    std::vector<double> xa = x, xb = x;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double di = startTangents_[k][i];
+      if (di == 0.0) continue;
+      const double hi = SensitivityParameters::kCentralStep * std::max(std::abs(x[i]), scales[i]);
+      xa[i] = x[i] + hi;
+      xb[i] = x[i] - hi;
+      const std::vector<double> ya = packed(a, xa), yb = packed(a, xb), za = packed(b, xa), zb = packed(b, xb);
+      for (std::size_t j = 0; j < n; ++j) sk[j] += (ya[j] - yb[j] + za[j] - zb[j]) / (4.0 * hi) * di;
+      xa[i] = xb[i] = x[i];
+    }
+    s_.push_back(std::move(sk));
   }
   follow(sys.mode());
 }
@@ -302,28 +341,51 @@ void SegmentSensitivity::jump(OdeSystem& sys, PlasticMode before, int eventIndex
 
 StateTangents SegmentSensitivity::tangents(double t, const double* y, const PointState& nominal,
                                            const std::vector<std::vector<double>>& sFull) const {
-  // With the right-hand side's step (kRateStep, 10x kCentralStep): unpack's pressure p(J, U) from F rounds off
-  // at about eps K0 / h, and where a parameter moves F little (S1 under uniaxial stress) that was the largest
-  // error of the stresses' derivatives (pmma_uniaxial_stress_1e3, dsxx/dS1: 6.9e-5 of the differences at
-  // kCentralStep, 2.5e-5 at kRateStep, 7.1e-6 with jump() at kRateStep too; tools/sensitivity_check.py).
+  // d/dp_k unpack(y(p), t; p) along (s_k, 1): the free F components' part (F ~ 1) column by column with the
+  // nominal system, each moved by kCentralStep max(|y_i|, 1), times s_k; the rest along s_k with the parameter's
+  // step (the moved systems).  Along s_k with the parameter's step a parameter that moves the free F
+  // components little moved them in their round-off (gamma0 under uniaxial stress: dF22/dgamma0 = 1.6e-4,
+  // F moved by 3e-9, and unpack's p(J, U) rounded off at eps K0 / (h |s|), 1e-6 MPa per unit gamma0: 3.4e-5 of
+  // the stresses' derivatives; a review's JC copper in uniaxial stress, tests/verification/test_sensitivity.cpp).
+  // One step scaled to s_k as a whole does the same where s_k's components differ by orders (dT/dTemperature
+  // = 1 against dF22/dTemperature = 3e-9 per K).  The columns are shared by the parameters.
   StateTangents d;
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
   const std::vector<double> base = forward ? flattenState(nominal) : std::vector<double>{};
+  const std::size_t free0 = static_cast<std::size_t>(OdeSystem::kFree);
   std::vector<double> ya(n), yb(n);
   for (std::size_t k = 0; k < count(); ++k) {
     // Central: the right-hand side's variants (kRateStep); forward (the fit's Jacobians): the Plus variant
-    // against the nominal state, as before the central step moved to kRateStep.
+    // against the nominal state.
     const auto plus = forward ? SensitivityParameters::Plus : SensitivityParameters::RatePlus;
     const double h = params_.step(k, plus);
     for (std::size_t i = 0; i < n; ++i) {
-      ya[i] = y[i] + h * sFull[k][i];
-      yb[i] = y[i] - h * sFull[k][i];
+      const double along = i < free0 ? h * sFull[k][i] : 0.0;
+      ya[i] = y[i] + along;
+      yb[i] = y[i] - along;
     }
     const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
     d.push_back(forward ? difference(a, base, h)
                         : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
                                      2.0 * h));
+  }
+  ya.assign(y, y + n);
+  yb.assign(y, y + n);
+  for (std::size_t i = free0; i < n; ++i) {
+    if (std::none_of(sFull.begin(), sFull.end(), [&](const std::vector<double>& sk) { return sk[i] != 0.0; }))
+      continue;
+    const double hi = (forward ? SensitivityParameters::kForwardRateStep : SensitivityParameters::kCentralStep) *
+                      std::max(std::abs(y[i]), 1.0);
+    ya[i] = y[i] + hi;
+    yb[i] = y[i] - hi;
+    const std::vector<double> column =
+        forward ? difference(flattenState(nominal_->unpack(ya.data(), t)), base, hi)
+                : difference(flattenState(nominal_->unpack(ya.data(), t)), flattenState(nominal_->unpack(yb.data(), t)),
+                             2.0 * hi);
+    ya[i] = yb[i] = y[i];
+    for (std::size_t k = 0; k < count(); ++k)
+      for (std::size_t j = 0; j < column.size(); ++j) d[k][j] += column[j] * sFull[k][i];
   }
   return d;
 }
