@@ -150,21 +150,7 @@ StateTangents SensitivityParameters::initialTangents() const {
 std::vector<std::vector<double>> SensitivityParameters::columnDerivatives(const OutputRow& row,
                                                                           const StateTangents& d) const {
   std::vector<std::vector<double>> out;
-  const bool forward = differences_ == Differences::Forward;
-  const std::vector<double> nominal = forward ? hooks_->columns(row) : std::vector<double>{};
-  for (std::size_t k = 0; k < size(); ++k) {
-    const double h = step(k, Plus);
-    OutputRow a = row, b = row;
-    a.state = displacedState(row.state, d[k], h);
-    std::vector<double> dc;
-    if (forward) dc = difference(hooks_->columns(a), nominal, h);
-    else {
-      b.state = displacedState(row.state, d[k], -h);
-      dc = difference(hooks_->columns(a), hooks_->columns(b), 2.0 * h);
-    }
-    dc.back() = 0.0;  // the segment number
-    out.push_back(std::move(dc));
-  }
+  for (std::size_t k = 0; k < size(); ++k) out.push_back(hooks_->columnDerivatives(row, unflattenState(d[k])));
   return out;
 }
 

@@ -352,6 +352,12 @@ class OdeSolver {
     CVodeGetSens(mem_, &tr, yS_);
     pb_.expandSens(ySData_.data(), pb_.sens->s());
   }
+  /// pb.sens->s() from the integrator's at t inside the last step (at its start after an invariant rejected
+  /// it; at the last step's end, readSens's values, after a failed step).
+  void readSensAt(double t) {
+    CVodeGetSensDky(mem_, t, 0, yS_);
+    pb_.expandSens(ySData_.data(), pb_.sens->s());
+  }
   /// The full sensitivities at t inside the last step.
   std::vector<std::vector<double>> sensAt(double t) {
     if (!dkyS_) dkyS_ = N_VCloneVectorArray(ns_, y_);
@@ -660,6 +666,16 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   std::vector<double> yGood(pb.y);
   PlasticMode modeGood = sys.mode();
   std::vector<std::vector<double>> sGood = sens ? sens->s() : std::vector<std::vector<double>>{};
+  // The sensitivities are read from the integrator (sens->s()) only where they are used (a row at a step's
+  // end, an event, a restart, the segment's end), not after every step: reading them costs a Nordsieck
+  // interpolation per parameter (CVodeGetSens), 3 % of a fit's instructions.  sGood holds tGood's when
+  // sGoodHeld; else a redo reads them from the integrator at tGood (the step it rejected starts there).
+  bool sensRead = true, sGoodHeld = true;
+  auto readSens = [&]() -> const std::vector<std::vector<double>>& {
+    if (!sensRead) solver.readSens();
+    sensRead = true;
+    return sens->s();
+  };
   int rejections = 0, sinceRejection = 0;
   const std::vector<double> breaks = sys.breakpoints();
   std::size_t nextBreak = 0;
@@ -690,7 +706,9 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       pb.y = yGood;
       sys.restoreMode(modeGood);
       if (sens) {
-        sens->s() = sGood;
+        if (sGoodHeld) sens->s() = sGood;
+        else solver.readSensAt(tGood);
+        sensRead = sGoodHeld = true;
         sens->follow(modeGood);
       }
       if (sys.selectMode(tGood, pb.y.data())) {
@@ -744,14 +762,14 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     inv.merge(stepRes);
     rejections = 0;
-    if (sens) solver.readSens();
+    sensRead = false;
     if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
     // The rows at requested times within the step (tGood, tr]: the step's end where it landed on one,
     // else the solver's interpolant (CVODE only; ARKODE lands on every row).
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
         if (std::abs(outT[next] - tr) <= merge) {
-          emitAt(tr, solver.y(), sens ? sens->s() : sGood);
+          emitAt(tr, solver.y(), sens ? readSens() : sGood);
         } else if (solver.interpolatesRows()) {
           const std::vector<double>& yRow = solver.at(outT[next]);
           emitAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood);
@@ -777,6 +795,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       const std::vector<double> yMinus = sens ? std::vector<double>(solver.y(), solver.y() + pb.y.size()) : std::vector<double>{};
       if (sys.selectMode(t, solver.y(), fired)) {
         if (sens) {
+          readSens();
           sens->jump(sys, before, firedIndex, t, yMinus, pb.y, D);
           solver.loadSens();
         }
@@ -788,22 +807,28 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     if (nextBreak < breaks.size() && std::abs(t - breaks[nextBreak]) <= merge) {
       solver.store();
-      if (sens) solver.loadSens();
+      if (sens) {
+        readSens();
+        solver.loadSens();
+      }
       solver.reinit(t);  // a kink of the prescribed data: restart rather than carry the history across
     }
-    if (every && t < tEnd - merge) emitAt(t, solver.y(), sens ? sens->s() : sGood);
+    if (every && t < tEnd - merge) emitAt(t, solver.y(), sens ? readSens() : sGood);
     if (t > tGood) hLast = t - tGood;
     if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
     yGood.assign(solver.y(), solver.y() + yGood.size());
     modeGood = sys.mode();
-    if (sens) sGood = sens->s();
+    if (sens) {
+      sGoodHeld = sensRead;  // else a redo reads tGood's from the integrator
+      if (sGoodHeld) sGood = sens->s();
+    }
     observe(t);
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
   out.end.t = tEnd;
-  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), out.end, sens->s());
+  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), out.end, readSens());
   return out;
 }
 

@@ -44,6 +44,23 @@ std::vector<double> csvValues(const OutputRow& row) {
           static_cast<double>(row.segment + 1)};
 }
 
+std::vector<double> csvDerivatives(const OutputRow& row, const PointState& d) {
+  const PointState& s = row.state;
+  const Mat3 dsig = d.s - d.p * Mat3::Identity();
+  const double J = s.J();
+  const double dJ = J * (s.F.inverse() * d.F).trace();  // Jacobi's formula
+  const double seq = vonMises(s.s);
+  const double dseq = seq > 0.0 ? 1.5 * ddot(s.s, d.s) / seq : 0.0;
+  constexpr double toMPa = 1e-6;
+  return {0.0,
+          d.F(0, 0), d.F(0, 1), d.F(0, 2), d.F(1, 0), d.F(1, 1), d.F(1, 2), d.F(2, 0), d.F(2, 1), d.F(2, 2),
+          dJ,
+          dsig(0, 0) * toMPa, dsig(1, 1) * toMPa, dsig(2, 2) * toMPa, dsig(1, 2) * toMPa, dsig(0, 2) * toMPa,
+          dsig(0, 1) * toMPa,
+          d.p * toMPa, dseq * toMPa, d.U, d.T, d.alpha, d.phi, -dJ, d.q,
+          0.0};
+}
+
 namespace {
 
 /// Which of csvColumns(shockColumns) are written: all, or those named in columns.

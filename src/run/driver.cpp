@@ -16,7 +16,7 @@ std::shared_ptr<const SensitivityHooks> sensitivityHooks() {
       [](const MaterialSpec& m, const std::string& key) { return materialPropertyValue(m, key); },
       [](MaterialSpec& m, const std::string& key, double v) { setMaterialProperty(m, key, v); },
       materialKeywords(),
-      [](const OutputRow& row) { return csvValues(row); }});
+      [](const OutputRow& row, const PointState& d) { return csvDerivatives(row, d); }});
   return hooks;
 }
 }  // namespace

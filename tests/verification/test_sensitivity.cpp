@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mgd/hugoniot.hpp"
+#include "mgd/integrate/sensitivity.hpp"
 #include "mgd/run/driver.hpp"
 #include "mgd/io/csv.hpp"
 #include "mgd/diagnostics.hpp"
@@ -179,6 +180,45 @@ TEST(SensitivityCsv, ColumnsNamedPerParameter) {
   const auto& first = rep.result.rows.front().sensitivities;
   EXPECT_NEAR(first[1][20], 1.0, 1e-9);
   EXPECT_EQ(first[0][11], 0.0);
+}
+
+// The columns' derivatives along a state tangent (closed form) against central differences of csvValues
+// along it, on a sheared, compressed, plastically loaded state with every column moving.
+TEST(SensitivityCsv, ColumnDerivativesAreTheDifferencesOfTheColumns) {
+  mgd::OutputRow row;
+  mgd::PointState& s = row.state;
+  s.t = 3e-5;
+  s.F << 0.93, 0.04, -0.01, 0.02, 0.97, 0.03, 0.0, -0.02, 1.01;
+  s.s << -120e6, 15e6, 4e6, 15e6, 70e6, -9e6, 4e6, -9e6, 50e6;
+  s.p = 2.1e9;
+  s.U = 4.2e4;
+  s.T = 340.0;
+  s.alpha = 0.031;
+  s.phi = 1.9e3;
+  s.q = 12.0;
+  row.segment = 2;
+  mgd::PointState d;
+  d.F << 0.3, -0.2, 0.1, 0.05, -0.4, 0.2, 0.15, 0.1, 0.25;
+  d.s << 3e8, -1e8, 2e7, -1e8, -2e8, 4e7, 2e7, 4e7, -1e8;
+  d.p = -5e8;
+  d.U = 7e3;
+  d.T = 11.0;
+  d.alpha = 0.002;
+  d.phi = 30.0;
+  d.q = -0.5;
+  const std::vector<double> exact = mgd::csvDerivatives(row, d);
+  const double h = 1e-6;
+  mgd::OutputRow a = row, b = row;
+  a.state = mgd::displacedState(s, mgd::flattenState(d), h);
+  b.state = mgd::displacedState(s, mgd::flattenState(d), -h);
+  const std::vector<double> va = mgd::csvValues(a), vb = mgd::csvValues(b), v = mgd::csvValues(row);
+  ASSERT_EQ(exact.size(), v.size());
+  for (std::size_t c = 0; c < v.size(); ++c) {
+    const double fd = (va[c] - vb[c]) / (2.0 * h);
+    EXPECT_NEAR(exact[c], fd, 1e-8 * std::abs(fd) + 1e-9 * std::abs(v[c]) / h) << mgd::csvColumns()[c];  // + rounding
+  }
+  EXPECT_EQ(exact.back(), 0.0);  // segment
+  EXPECT_NE(exact[18], 0.0);     // seq moves
 }
 
 }  // namespace

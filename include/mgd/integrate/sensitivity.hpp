@@ -42,7 +42,8 @@ struct SensitivityHooks {
   std::function<std::optional<double>(const MaterialSpec&, const std::string&)> value;  ///< none: no such property
   std::function<void(MaterialSpec&, const std::string&, double)> set;
   std::vector<std::string> keywords;                                  ///< for "did you mean"
-  std::function<std::vector<double>(const OutputRow&)> columns;       ///< csvValues order
+  /// d(output columns)/dp of a row (csvValues order) along its state's tangent d (csvDerivatives).
+  std::function<std::vector<double>(const OutputRow&, const PointState& d)> columnDerivatives;
 };
 
 /// The parameters of a sensitivity run and the models with each one moved.
@@ -56,8 +57,8 @@ class SensitivityParameters {
   static constexpr double kCentralStep = 1e-6;
   static constexpr double kRateStep = 1e-5;
   static constexpr double kShockStep = 1e-4;
-  /// How the right-hand side f_y s_k + f_p_k and the maps to the output (the point state's tangents, the
-  /// columns' derivatives) are differenced: Central (`run --sensitivity`, second order), or Forward from the
+  /// How the right-hand side f_y s_k + f_p_k and the map to the output (the point state's tangents; the
+  /// columns' derivatives from those are closed-form, csvDerivatives) are differenced: Central (`run --sensitivity`, second order), or Forward from the
   /// nominal values the integrator already has, [f(t, y + h s_k; p + h e_k) - f(t, y; p)] / h with CVODES's
   /// f(t, y): one moved evaluation per parameter instead of two, first order (the fit's Jacobians, README
   /// "Fitting").  Events' state maps, the packed start and shocks stay central.
@@ -86,7 +87,7 @@ class SensitivityParameters {
 
   /// d(initial state)/dp_k.
   StateTangents initialTangents() const;
-  /// d(csvValues(row))/dp_k from the row state's tangents (central differences of csvValues).
+  /// d(csvValues(row))/dp_k from the row state's tangents (SensitivityHooks::columnDerivatives).
   std::vector<std::vector<double>> columnDerivatives(const OutputRow& row, const StateTangents& d) const;
 
  private:

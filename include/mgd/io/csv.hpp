@@ -18,6 +18,12 @@ std::vector<std::string> csvColumns(bool shockColumns = false);
 /// Values of one row in the order of csvColumns() (without the shock columns).
 std::vector<double> csvValues(const OutputRow& row);
 
+/// The derivative of csvValues(row) along a tangent d of the row's state (d: d(state)/dp in PointState's
+/// layout), in closed form: the columns are the state's components, sigma = s - p I, J = det F
+/// (dJ = J tr(F^-1 dF)), eta = 1 - J and seq = sqrt(3/2 s:s) (dseq = 3/2 s:ds / seq; 0 where s = 0, where
+/// seq has no derivative); t and segment 0.
+std::vector<double> csvDerivatives(const OutputRow& row, const PointState& d);
+
 /// The name of the column of d(column)/d(param): "dsxx_MPa/dAjc".
 std::string sensitivityColumn(const std::string& column, const std::string& param);
 
