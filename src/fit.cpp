@@ -47,7 +47,9 @@ constexpr double kFitSensitivityRtol = 1e-6;
 /// tolerance that gives the residuals; the Jacobian at the best point, the standard errors', from a run at the
 /// fit's tolerance with the sensitivities error-controlled (kFitSensitivityRtol).  At 1e-4 the copper run's
 /// d(seq)/dp agree with the 1e-10 run's to 3e-5 of their largest, and take 160 steps instead of 662 (README
-/// "Fitting", Speed).
+/// "Fitting", Speed).  Their sensitivities are out of the error test (RunOptions::sensitivityErrorControl), their
+/// steps the state's: the JC fit of examples/fit/ 262 M instructions instead of 281 M (callgrind), the same
+/// optimum and standard errors to 1e-3 of their (2e-10 relative) size.
 constexpr double kSteeringRtol = 1e-4;
 /// A candidate less than this (|p - x| / |x|, x the last Jacobian's point) from the last Jacobian's point is near
 /// the optimum: its Jacobian comes from its run at the fit's tolerance, no steering run, so Levenberg-Marquardt's
@@ -504,7 +506,8 @@ class Evaluator {
       sc.path.output.times = t;
     }
     RunOptions opt = spec_.run;
-    if (rtol > opt.rtol) {
+    const bool steering = rtol > opt.rtol;
+    if (steering) {
       opt.rtol = rtol;
       opt.atol = -1.0;
     }
@@ -512,6 +515,7 @@ class Evaluator {
       opt.sensitivities = names_;
       opt.sensitivityRtol = kFitSensitivityRtol;
       opt.sensitivityForwardDifferences = spec_.economicalJacobians;
+      opt.sensitivityErrorControl = !steering;  // kSteeringRtol
     }
     const RunReport rep = runScene(sc, opt);
     if (!rep.result.ok) {

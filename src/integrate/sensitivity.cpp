@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "mgd/diagnostics.hpp"
 
@@ -29,10 +30,10 @@ Mat3 getMat(const std::vector<double>& v, std::size_t& i) {
 bool isSwitch(const std::string& key) { return iequals(key, "nairnCompat") || iequals(key, "UJOption"); }
 bool isTemperature(const std::string& key) { return iequals(key, "Temperature"); }
 
-std::vector<double> difference(const std::vector<double>& a, const std::vector<double>& b, double h) {
-  std::vector<double> d(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) d[i] = (a[i] - b[i]) / h;
-  return d;
+/// (a - b) / h, in a's storage (a temporary passed in is not copied).
+std::vector<double> difference(std::vector<double> a, const std::vector<double>& b, double h) {
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = (a[i] - b[i]) / h;
+  return a;
 }
 
 }  // namespace
@@ -150,6 +151,7 @@ StateTangents SensitivityParameters::initialTangents() const {
 std::vector<std::vector<double>> SensitivityParameters::columnDerivatives(const OutputRow& row,
                                                                           const StateTangents& d) const {
   std::vector<std::vector<double>> out;
+  out.reserve(size());
   for (std::size_t k = 0; k < size(); ++k) out.push_back(hooks_->columnDerivatives(row, unflattenState(d[k])));
   return out;
 }
@@ -293,23 +295,28 @@ StateTangents SegmentSensitivity::tangents(double t, const double* y, const Poin
   // error of the stresses' derivatives (pmma_uniaxial_stress_1e3, dsxx/dS1: 6.9e-5 of the differences at
   // kCentralStep, 2.5e-5 at kRateStep, 7.1e-6 with jump() at kRateStep too; tools/sensitivity_check.py).
   StateTangents d;
+  d.reserve(count());
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
   const std::vector<double> base = forward ? flattenState(nominal) : std::vector<double>{};
-  std::vector<double> ya(n), yb(n);
+  std::vector<double>& ya = work_;  // the right-hand side's buffers (no allocation per row)
+  std::vector<double>& yb = workMinus_;
+  ya.resize(n);
+  yb.resize(n);
   for (std::size_t k = 0; k < count(); ++k) {
     // Central: the right-hand side's variants (kRateStep); forward (the fit's Jacobians): the Plus variant
     // against the nominal state, as before the central step moved to kRateStep.
     const auto plus = forward ? SensitivityParameters::Plus : SensitivityParameters::RatePlus;
     const double h = params_.step(k, plus);
-    for (std::size_t i = 0; i < n; ++i) {
-      ya[i] = y[i] + h * sFull[k][i];
-      yb[i] = y[i] - h * sFull[k][i];
+    for (std::size_t i = 0; i < n; ++i) ya[i] = y[i] + h * sFull[k][i];
+    std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
+    if (forward) {
+      d.push_back(difference(std::move(a), base, h));
+      continue;
     }
-    const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
-    d.push_back(forward ? difference(a, base, h)
-                        : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
-                                     2.0 * h));
+    for (std::size_t i = 0; i < n; ++i) yb[i] = y[i] - h * sFull[k][i];
+    d.push_back(difference(std::move(a), flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
+                           2.0 * h));
   }
   return d;
 }

@@ -144,16 +144,11 @@ struct Problem {
       for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
     }
   }
-  std::vector<std::vector<double>> expandSens(const double* const* zs) const {
-    std::vector<std::vector<double>> full;
-    expandSens(zs, full);
-    return full;
-  }
   /// s_k' for the integrator's sensitivities zs[0 .. ns) at (t, z), into zsd (it runs at least once per step:
   /// its work vectors are kept from call to call).
   int sensRhs(double t, const double* z, const double* zd, int ns, N_Vector* zs, N_Vector* zsd) const {
     expand(z);
-    fFull_.assign(y.size(), 0.0);  // f(t, y) of the active components (the held ones' sensitivities are not integrated)
+    if (fFull_.size() != y.size()) fFull_.assign(y.size(), 0.0);  // the held components' stay 0 (not integrated)
     for (std::size_t i = 0; i < active.size(); ++i) fFull_[static_cast<std::size_t>(active[i])] = zd[i];
     zsIn_.clear();
     for (int k = 0; k < ns; ++k) zsIn_.push_back(N_VGetArrayPointer(zs[k]));
@@ -162,7 +157,7 @@ struct Problem {
     sIn_.clear();
     sOut_.clear();
     for (std::size_t k = 0; k < sFull_.size(); ++k) {
-      sdFull_[k].assign(y.size(), 0.0);
+      sdFull_[k].resize(y.size());  // SegmentSensitivity::rhs writes every component
       sIn_.push_back(sFull_[k].data());
       sOut_.push_back(sdFull_[k].data());
     }
@@ -318,9 +313,10 @@ class OdeSolver {
     return row_;
   }
 
-  /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
-  /// absolute tolerances the state's divided by pbar_k (the parameters' scales).
-  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar, double rtolFloor) {
+  /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test (unless
+  /// errorControl is false: the fit's steering runs), their absolute tolerances the state's divided by pbar_k
+  /// (the parameters' scales).
+  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar, double rtolFloor, bool errorControl) {
     pb_.sens = &sens;
     ns_ = static_cast<int>(sens.count());
     yS_ = N_VCloneVectorArray(ns_, y_);
@@ -338,7 +334,7 @@ class OdeSolver {
     }
     CVodeSensSVtolerances(mem_, rtolS, atolS.data());
     for (N_Vector v : atolS) N_VDestroy(v);
-    CVodeSetSensErrCon(mem_, SUNTRUE);
+    CVodeSetSensErrCon(mem_, errorControl ? SUNTRUE : SUNFALSE);
     pbar_ = std::move(pbar);
     CVodeSetSensParams(mem_, nullptr, pbar_.data(), nullptr);
   }
@@ -358,11 +354,16 @@ class OdeSolver {
     CVodeGetSensDky(mem_, t, 0, yS_);
     pb_.expandSens(ySData_.data(), pb_.sens->s());
   }
-  /// The full sensitivities at t inside the last step.
-  std::vector<std::vector<double>> sensAt(double t) {
-    if (!dkyS_) dkyS_ = N_VCloneVectorArray(ns_, y_);
+  /// The full sensitivities at t inside the last step, valid until the next call (one buffer: no allocation
+  /// per row).
+  const std::vector<std::vector<double>>& sensAt(double t) {
+    if (!dkyS_) {
+      dkyS_ = N_VCloneVectorArray(ns_, y_);
+      dkySData_ = pointers(dkyS_);
+    }
     CVodeGetSensDky(mem_, t, 0, dkyS_);
-    return pb_.expandSens(pointers(dkyS_).data());
+    pb_.expandSens(dkySData_.data(), sensRow_);
+    return sensRow_;
   }
 
   void setStopTime(double t) {
@@ -597,6 +598,8 @@ class OdeSolver {
   N_Vector* yS_ = nullptr;
   std::vector<const double*> ySData_;  ///< the arrays of yS_
   N_Vector* dkyS_ = nullptr;
+  std::vector<const double*> dkySData_;  ///< the arrays of dkyS_
+  std::vector<std::vector<double>> sensRow_;  ///< sensAt's
   std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
@@ -648,7 +651,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   if (sens) {
     sens->setActive(pb.active);
     solver.initSensitivities(*sens, sens->scales(),
-                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0));
+                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0),
+                             opt.sensitivityErrorControl);
   }
   // A row at (tt, yy), with the state's tangents for the sensitivities sFull (sens only).
   auto emitAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {

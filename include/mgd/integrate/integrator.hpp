@@ -63,6 +63,9 @@ struct RunOptions {
   /// Forward differences in the sensitivities' right-hand side and output maps instead of central ones
   /// (SensitivityParameters::Differences): the fit's Jacobians.
   bool sensitivityForwardDifferences = false;
+  /// The sensitivities in CVODES's error test (CVodeSetSensErrCon): false only for the fit's steering
+  /// Jacobians (kSteeringRtol, src/fit.cpp), whose steps are then the state's.
+  bool sensitivityErrorControl = true;
   /// What the sensitivities need from the layers above the core (material properties by keyword, a
   /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.
   std::shared_ptr<const SensitivityHooks> sensitivityHooks;
