@@ -14,6 +14,8 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "mgd/integrate/ode_system.hpp"
 #include "mgd/integrate/path_driver.hpp"
@@ -351,7 +353,8 @@ class OdeSolver {
   /// pb.sens->s() from the integrator's at t inside the last step (at its start after an invariant rejected
   /// it; at the last step's end, readSens's values, after a failed step).
   void readSensAt(double t) {
-    CVodeGetSensDky(mem_, t, 0, yS_);
+    if (CVodeGetSensDky(mem_, t, 0, yS_) != CV_SUCCESS)
+      throw std::logic_error("the sensitivities at t = " + std::to_string(t) + " are outside CVODES's last step");
     pb_.expandSens(ySData_.data(), pb_.sens->s());
   }
   /// The full sensitivities at t inside the last step, valid until the next call (one buffer: no allocation
