@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "mgd/diagnostics.hpp"
 
@@ -29,10 +30,10 @@ Mat3 getMat(const std::vector<double>& v, std::size_t& i) {
 bool isSwitch(const std::string& key) { return iequals(key, "nairnCompat") || iequals(key, "UJOption"); }
 bool isTemperature(const std::string& key) { return iequals(key, "Temperature"); }
 
-std::vector<double> difference(const std::vector<double>& a, const std::vector<double>& b, double h) {
-  std::vector<double> d(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) d[i] = (a[i] - b[i]) / h;
-  return d;
+/// (a - b) / h, in a's storage (a temporary passed in is not copied).
+std::vector<double> difference(std::vector<double> a, const std::vector<double>& b, double h) {
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = (a[i] - b[i]) / h;
+  return a;
 }
 
 }  // namespace
@@ -169,21 +170,8 @@ StateTangents SensitivityParameters::initialTangents() const {
 std::vector<std::vector<double>> SensitivityParameters::columnDerivatives(const OutputRow& row,
                                                                           const StateTangents& d) const {
   std::vector<std::vector<double>> out;
-  const bool forward = differences_ == Differences::Forward;
-  const std::vector<double> nominal = forward ? hooks_->columns(row) : std::vector<double>{};
-  for (std::size_t k = 0; k < size(); ++k) {
-    const double h = step(k, Plus);
-    OutputRow a = row, b = row;
-    a.state = displacedState(row.state, d[k], h);
-    std::vector<double> dc;
-    if (forward) dc = difference(hooks_->columns(a), nominal, h);
-    else {
-      b.state = displacedState(row.state, d[k], -h);
-      dc = difference(hooks_->columns(a), hooks_->columns(b), 2.0 * h);
-    }
-    dc.back() = 0.0;  // the segment number
-    out.push_back(std::move(dc));
-  }
+  out.reserve(size());
+  for (std::size_t k = 0; k < size(); ++k) out.push_back(hooks_->columnDerivatives(row, unflattenState(d[k])));
   return out;
 }
 
@@ -350,11 +338,15 @@ StateTangents SegmentSensitivity::tangents(double t, const double* y, const Poin
   // One step scaled to s_k as a whole does the same where s_k's components differ by orders (dT/dTemperature
   // = 1 against dF22/dTemperature = 3e-9 per K).  The columns are shared by the parameters.
   StateTangents d;
+  d.reserve(count());
   const std::size_t n = sFull.empty() ? 0 : sFull[0].size();
   const bool forward = params_.differences() == SensitivityParameters::Differences::Forward;
   const std::vector<double> base = forward ? flattenState(nominal) : std::vector<double>{};
   const std::size_t free0 = static_cast<std::size_t>(OdeSystem::kFree);
-  std::vector<double> ya(n), yb(n);
+  std::vector<double>& ya = work_;  // the right-hand side's buffers (no allocation per row)
+  std::vector<double>& yb = workMinus_;
+  ya.resize(n);
+  yb.resize(n);
   for (std::size_t k = 0; k < count(); ++k) {
     // Central: the right-hand side's variants (kRateStep); forward (the fit's Jacobians): the Plus variant
     // against the nominal state.
@@ -365,10 +357,13 @@ StateTangents SegmentSensitivity::tangents(double t, const double* y, const Poin
       ya[i] = y[i] + along;
       yb[i] = y[i] - along;
     }
-    const std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
-    d.push_back(forward ? difference(a, base, h)
-                        : difference(a, flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
-                                     2.0 * h));
+    std::vector<double> a = flattenState(moved(k, plus).sys->unpack(ya.data(), t));
+    if (forward) {
+      d.push_back(difference(std::move(a), base, h));
+      continue;
+    }
+    d.push_back(difference(std::move(a), flattenState(moved(k, SensitivityParameters::RateMinus).sys->unpack(yb.data(), t)),
+                           2.0 * h));
   }
   ya.assign(y, y + n);
   yb.assign(y, y + n);

@@ -14,6 +14,8 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "mgd/integrate/ode_system.hpp"
 #include "mgd/integrate/path_driver.hpp"
@@ -144,16 +146,11 @@ struct Problem {
       for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
     }
   }
-  std::vector<std::vector<double>> expandSens(const double* const* zs) const {
-    std::vector<std::vector<double>> full;
-    expandSens(zs, full);
-    return full;
-  }
   /// s_k' for the integrator's sensitivities zs[0 .. ns) at (t, z), into zsd (it runs at least once per step:
   /// its work vectors are kept from call to call).
   int sensRhs(double t, const double* z, const double* zd, int ns, N_Vector* zs, N_Vector* zsd) const {
     expand(z);
-    fFull_.assign(y.size(), 0.0);  // f(t, y) of the active components (the held ones' sensitivities are not integrated)
+    if (fFull_.size() != y.size()) fFull_.assign(y.size(), 0.0);  // the held components' stay 0 (not integrated)
     for (std::size_t i = 0; i < active.size(); ++i) fFull_[static_cast<std::size_t>(active[i])] = zd[i];
     zsIn_.clear();
     for (int k = 0; k < ns; ++k) zsIn_.push_back(N_VGetArrayPointer(zs[k]));
@@ -162,7 +159,7 @@ struct Problem {
     sIn_.clear();
     sOut_.clear();
     for (std::size_t k = 0; k < sFull_.size(); ++k) {
-      sdFull_[k].assign(y.size(), 0.0);
+      sdFull_[k].resize(y.size());  // SegmentSensitivity::rhs writes every component
       sIn_.push_back(sFull_[k].data());
       sOut_.push_back(sdFull_[k].data());
     }
@@ -318,9 +315,10 @@ class OdeSolver {
     return row_;
   }
 
-  /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test, their
-  /// absolute tolerances the state's divided by pbar_k (the parameters' scales).
-  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar, double rtolFloor) {
+  /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test (unless
+  /// errorControl is false: the fit's steering runs), their absolute tolerances the state's divided by pbar_k
+  /// (the parameters' scales).
+  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar, double rtolFloor, bool errorControl) {
     pb_.sens = &sens;
     ns_ = static_cast<int>(sens.count());
     yS_ = N_VCloneVectorArray(ns_, y_);
@@ -338,7 +336,7 @@ class OdeSolver {
     }
     CVodeSensSVtolerances(mem_, rtolS, atolS.data());
     for (N_Vector v : atolS) N_VDestroy(v);
-    CVodeSetSensErrCon(mem_, SUNTRUE);
+    CVodeSetSensErrCon(mem_, errorControl ? SUNTRUE : SUNFALSE);
     pbar_ = std::move(pbar);
     CVodeSetSensParams(mem_, nullptr, pbar_.data(), nullptr);
   }
@@ -352,11 +350,23 @@ class OdeSolver {
     CVodeGetSens(mem_, &tr, yS_);
     pb_.expandSens(ySData_.data(), pb_.sens->s());
   }
-  /// The full sensitivities at t inside the last step.
-  std::vector<std::vector<double>> sensAt(double t) {
-    if (!dkyS_) dkyS_ = N_VCloneVectorArray(ns_, y_);
+  /// pb.sens->s() from the integrator's at t inside the last step (at its start after an invariant rejected
+  /// it; at the last step's end, readSens's values, after a failed step).
+  void readSensAt(double t) {
+    if (CVodeGetSensDky(mem_, t, 0, yS_) != CV_SUCCESS)
+      throw std::logic_error("the sensitivities at t = " + std::to_string(t) + " are outside CVODES's last step");
+    pb_.expandSens(ySData_.data(), pb_.sens->s());
+  }
+  /// The full sensitivities at t inside the last step, valid until the next call (one buffer: no allocation
+  /// per row).
+  const std::vector<std::vector<double>>& sensAt(double t) {
+    if (!dkyS_) {
+      dkyS_ = N_VCloneVectorArray(ns_, y_);
+      dkySData_ = pointers(dkyS_);
+    }
     CVodeGetSensDky(mem_, t, 0, dkyS_);
-    return pb_.expandSens(pointers(dkyS_).data());
+    pb_.expandSens(dkySData_.data(), sensRow_);
+    return sensRow_;
   }
 
   void setStopTime(double t) {
@@ -594,6 +604,8 @@ class OdeSolver {
   N_Vector* yS_ = nullptr;
   std::vector<const double*> ySData_;  ///< the arrays of yS_
   N_Vector* dkyS_ = nullptr;
+  std::vector<const double*> dkySData_;  ///< the arrays of dkyS_
+  std::vector<std::vector<double>> sensRow_;  ///< sensAt's
   std::vector<double> pbar_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
@@ -645,7 +657,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   if (sens) {
     sens->setActive(pb.active);
     solver.initSensitivities(*sens, sens->scales(),
-                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0));
+                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0),
+                             opt.sensitivityErrorControl);
   }
   // A row at (tt, yy), with the state's tangents for the sensitivities sFull (sens only).
   auto emitAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
@@ -663,6 +676,16 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   std::vector<double> yGood(pb.y);
   PlasticMode modeGood = sys.mode();
   std::vector<std::vector<double>> sGood = sens ? sens->s() : std::vector<std::vector<double>>{};
+  // The sensitivities are read from the integrator (sens->s()) only where they are used (a row at a step's
+  // end, an event, a restart, the segment's end), not after every step: reading them costs a Nordsieck
+  // interpolation per parameter (CVodeGetSens), 3 % of a fit's instructions.  sGood holds tGood's when
+  // sGoodHeld; else a redo reads them from the integrator at tGood (the step it rejected starts there).
+  bool sensRead = true, sGoodHeld = true;
+  auto readSens = [&]() -> const std::vector<std::vector<double>>& {
+    if (!sensRead) solver.readSens();
+    sensRead = true;
+    return sens->s();
+  };
   int rejections = 0, sinceRejection = 0;
   const std::vector<double> breaks = sys.breakpoints();
   std::size_t nextBreak = 0;
@@ -693,7 +716,9 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       pb.y = yGood;
       sys.restoreMode(modeGood);
       if (sens) {
-        sens->s() = sGood;
+        if (sGoodHeld) sens->s() = sGood;
+        else solver.readSensAt(tGood);
+        sensRead = sGoodHeld = true;
         sens->follow(modeGood);
       }
       if (sys.selectMode(tGood, pb.y.data())) {
@@ -748,14 +773,14 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     inv.merge(stepRes);
     rejections = 0;
-    if (sens) solver.readSens();
+    sensRead = false;
     if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
     // The rows at requested times within the step (tGood, tr]: the step's end where it landed on one,
     // else the solver's interpolant (CVODE only; ARKODE lands on every row).
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
         if (std::abs(outT[next] - tr) <= merge) {
-          emitAt(tr, solver.y(), sens ? sens->s() : sGood);
+          emitAt(tr, solver.y(), sens ? readSens() : sGood);
         } else if (solver.interpolatesRows()) {
           const std::vector<double>& yRow = solver.at(outT[next]);
           emitAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood);
@@ -781,6 +806,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       const std::vector<double> yMinus = sens ? std::vector<double>(solver.y(), solver.y() + pb.y.size()) : std::vector<double>{};
       if (sys.selectMode(t, solver.y(), fired)) {
         if (sens) {
+          readSens();
           sens->jump(sys, before, firedIndex, t, yMinus, pb.y, D);
           solver.loadSens();
         }
@@ -792,22 +818,28 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     if (nextBreak < breaks.size() && std::abs(t - breaks[nextBreak]) <= merge) {
       solver.store();
-      if (sens) solver.loadSens();
+      if (sens) {
+        readSens();
+        solver.loadSens();
+      }
       solver.reinit(t);  // a kink of the prescribed data: restart rather than carry the history across
     }
-    if (every && t < tEnd - merge) emitAt(t, solver.y(), sens ? sens->s() : sGood);
+    if (every && t < tEnd - merge) emitAt(t, solver.y(), sens ? readSens() : sGood);
     if (t > tGood) hLast = t - tGood;
     if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
     yGood.assign(solver.y(), solver.y() + yGood.size());
     modeGood = sys.mode();
-    if (sens) sGood = sens->s();
+    if (sens) {
+      sGoodHeld = sensRead;  // else a redo reads tGood's from the integrator
+      if (sGoodHeld) sGood = sens->s();
+    }
     observe(t);
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
   out.end.t = tEnd;
-  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), out.end, sens->s());
+  if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), out.end, readSens());
   return out;
 }
 
