@@ -821,9 +821,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
 
   // ------------------------------------------------------------------ 4b. the temperature law
   // SPEC §3.3: T' = -gamma0 T J' + (Phi' + Q')/Cv.  With the integrating factor e^(gamma0 J), over an interval
-  // T1 e^(gamma0 (J1 - J0)) - T0 = integral of e^(gamma0 (J - J0)) dH / Cv, dH = dPhi + dq; the weight lies
-  // between its end values, so the trapezoid of them errs by at most half their difference times |dH| / Cv
-  // when H is monotone across the interval.  Each interval is checked from the file's own T0.
+  // T1 e^(gamma0 (J1 - J0)) - T0 = integral of w dH / Cv, w = e^(gamma0 (J - J0)), dH = dPhi + dq.  The check
+  // takes the trapezoid of w's end values, wbar = (1 + w1)/2; it errs by at most max |w - wbar| over the
+  // interval times the variation of H, |dPhi| + |dq| (Phi never decreases; q taken monotone inside an
+  // interval).  w's range is its end values' unless J turns inside the interval (turnExcursion).  Each
+  // interval is checked from the file's own T0.
   {
     const bool qKnownT = d.hasQ || adiabaticPath(path);
     if (!d.hasT || !d.hasJ || !d.hasPhi || !qKnownT) {
@@ -835,6 +837,27 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       auto q = [&](std::size_t i) { return d.hasQ ? d.q[i] : 0.0; };
       double Tscale = 0.0;
       for (double T : d.T) Tscale = std::isfinite(T) ? std::max(Tscale, std::abs(T)) : Tscale;
+      // J turning inside an interval (uniaxial stress as flow starts, a ramp's compression then a heated
+      // hold's expansion) takes w outside its end values.  The rows show a turn as Delta J changing sign at
+      // a row; it lies in one of the two intervals there.  Beyond the end value J moves at most |J'| at that
+      // row times the interval's length h, and |J'| there is taken as at most the other interval's mean rate
+      // (J' falling to 0 at the turn, or constant past a kink): x = |Delta J_nb| h / h_nb (a linear J' to
+      // the turn would give half that).  One turn per interval at most (rows close enough to show turns).
+      auto measured = [&](std::size_t j) {
+        return (gap[j] == Gap::Smooth || gap[j] == Gap::Boundary) && d.t[j + 1] - d.t[j] > tl.tol;
+      };
+      auto dJof = [&](std::size_t j) { return d.J[j + 1] - d.J[j]; };
+      auto turnExcursion = [&](std::size_t i) {
+        if (!measured(i)) return 0.0;
+        const double h = d.t[i + 1] - d.t[i];
+        double x = 0.0;
+        auto side = [&](std::size_t nb) {
+          if (measured(nb) && dJof(nb) * dJof(i) < 0.0) x = std::max(x, std::abs(dJof(nb)) * h / (d.t[nb + 1] - d.t[nb]));
+        };
+        if (i > 0) side(i - 1);
+        if (i + 2 < d.n) side(i + 1);
+        return x;
+      };
       Worst w;
       std::size_t skippedGaps = 0;
       for (std::size_t i = 0; i + 1 < d.n; ++i) {
@@ -842,19 +865,17 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           ++skippedGaps;
           continue;
         }
-        const double dJ = d.J[i + 1] - d.J[i], dH = (d.phi[i + 1] - d.phi[i]) + (q(i + 1) - q(i));
-        const double e = std::exp(eos.gamma0 * dJ);
-        const double r = d.T[i + 1] * e - d.T[i] - 0.5 * (1.0 + e) * dH / mat.Cv;
-        // J may turn inside the interval (uniaxial stress once flow starts): the weight's range is then
-        // bounded by the largest |Delta J| of the interval and its neighbours.
-        double dJmax = std::abs(dJ);
-        if (i > 0) dJmax = std::max(dJmax, std::abs(d.J[i] - d.J[i - 1]));
-        if (i + 2 < d.n) dJmax = std::max(dJmax, std::abs(d.J[i + 2] - d.J[i + 1]));
-        double tol = 0.5 * std::expm1(eos.gamma0 * dJmax) * std::abs(dH) / mat.Cv + (kTemperatureRel + promised) * Tscale;
+        const double dJ = d.J[i + 1] - d.J[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
+        const double w1 = std::exp(eos.gamma0 * dJ), wbar = 0.5 * (1.0 + w1);
+        const double r = d.T[i + 1] * w1 - d.T[i] - wbar * (dPhi + dq) / mat.Cv;
+        const double x = turnExcursion(i);
+        const double wHi = std::exp(eos.gamma0 * (std::max(0.0, dJ) + x)), wLo = std::exp(eos.gamma0 * (std::min(0.0, dJ) - x));
+        double tol = std::max(wHi - wbar, wbar - wLo) * (std::abs(dPhi) + std::abs(dq)) / mat.Cv +
+                     (kTemperatureRel + promised) * Tscale;
         // An explicit update (NairnMPM, `incremental`) lets a step's temperature change reach T a step later:
         // at most one row's change, and one row's heat (NairnMPM HEAD's PMMA archive, 50 steps a row: T is
         // 2 % of the first row's thermoelastic rise short, 0.0054 K).
-        if (lagged) tol += std::abs(dH) / mat.Cv + std::abs(d.T[i + 1] - d.T[i]);
+        if (lagged) tol += std::abs(dPhi + dq) / mat.Cv + std::abs(d.T[i + 1] - d.T[i]);
         if (std::isfinite(r)) w.add(std::abs(r), ts * tol, i + 1, d.t[i + 1]);
       }
       std::string note = "T1 e^(gamma0 dJ) - T0 - (1 + e^(gamma0 dJ)) (dPhi + dq) / (2 Cv) per interval (SPEC §3.3)";

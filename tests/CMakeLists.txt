@@ -84,6 +84,8 @@ endforeach()
 add_test(NAME materials.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_materials.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.everyday COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_everyday.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_verify_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+# Reviewers' files that verify once misjudged (tests/verify_cases/README.md), and corrupted copies that must fail.
+add_test(NAME verify.cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_cases.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes
 # from), every column of the reference, with the shipped tolerances (reference/tolerances.txt).
