@@ -21,6 +21,7 @@ namespace {
 
 constexpr double kMPa = 1e6;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();  ///< no such row or interval
 
 // Base tolerances (each times VerifyOptions::tolScale).  They sit above what a consistent,
 // error-controlled run produces (round-off, the integrators' tolerances) and far below a physical
@@ -31,6 +32,7 @@ constexpr double kRichardsonSafety = 2.0; ///< times |fine - coarse| (>= the fin
 constexpr double kShockRel = 1e-9;        ///< Rankine-Hugoniot relations (exact jumps)
 constexpr double kYieldRel = 1e-5;        ///< of sigma_y, plus the spread over the row-averaged rates
 constexpr double kSteadyRatio = 2.0;      ///< flowing rows: the neighbouring intervals' rates within this factor
+constexpr double kOnSurfaceRel = 0.1;     ///< a row this far below sigma_y is elastic (rate resolution, yield)
 constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt: sigma_y = 0)
 constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
 constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
@@ -88,10 +90,17 @@ struct Data {
   }
 };
 
-/// Tracks the row with the largest residual / tolerance.
+/// Tracks the row with the largest residual / tolerance, and the rows too coarse to check.
 struct Worst {
   double ratio = -1.0, res = 0.0, tol = 0.0, t = 0.0;
-  std::size_t row = 0, count = 0;
+  std::size_t row = 0, count = 0, coarse = 0, firstCoarse = 0;
+  std::string coarseWhy;
+  void tooCoarse(std::size_t r, const std::string& why) {
+    if (coarse++ == 0) {
+      firstCoarse = r;
+      coarseWhy = why;
+    }
+  }
   void add(double residual, double tolerance, std::size_t r, double time) {
     ++count;
     double q = residual == 0.0 ? 0.0 : (tolerance > 0.0 ? residual / tolerance : kInf);
@@ -112,6 +121,13 @@ CheckResult finish(const std::string& name, const std::string& unit, const Worst
   c.unit = unit;
   c.note = note;
   c.checked = w.count;
+  c.tooCoarse = w.coarse;
+  c.firstCoarseRow = w.firstCoarse + 1;
+  c.coarseWhy = w.coarseWhy;
+  if (w.count == 0 && w.coarse > 0) {
+    c.status = CheckStatus::TooCoarse;
+    return c;
+  }
   if (w.count == 0) {
     c.status = CheckStatus::Skipped;
     if (c.note.empty()) c.note = "no row to check";
@@ -144,7 +160,12 @@ enum class Gap {
 
 struct Timeline {
   std::vector<double> start, end;
+  std::vector<double> knots;  ///< a Table segment's interior points: kinks in the prescribed path
   double tol = 0.0;
+  /// A Table point strictly inside (t0, t1): the path's rate changes there.
+  bool knotInside(double t0, double t1) const {
+    return std::any_of(knots.begin(), knots.end(), [&](double k) { return k > t0 + tol && k < t1 - tol; });
+  }
   std::size_t segmentAt(double t) const {
     for (std::size_t k = 0; k < end.size(); ++k)
       if (t <= end[k] + tol) return k;
@@ -356,6 +377,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     double t0 = 0.0;
     for (const auto& s : path.segments) {
       tl.start.push_back(t0);
+      for (std::size_t k = 1; k + 1 < s.tableTime.size(); ++k) tl.knots.push_back(t0 + s.tableTime[k] - s.tableTime.front());
       t0 += s.duration;
       tl.end.push_back(t0);
     }
@@ -392,6 +414,25 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   std::vector<Gap> gap(d.n > 0 ? d.n - 1 : 0);
   for (std::size_t i = 0; i + 1 < d.n; ++i) gap[i] = classify(path, tl, d, i);
   auto carries = [&](std::size_t i) { return gap[i] != Gap::Reset; };  // state carries over interval i
+  // A segment boundary tb inside interval i (Gap::Boundary) and the rows that extrapolate each side's state
+  // to it: a second row in the same segment beside row i (left) or row i + 1 (right), kNone where none is.
+  struct BoundarySides {
+    double tb;
+    std::size_t left, right;
+  };
+  auto boundarySides = [&](std::size_t i) {
+    BoundarySides b{tl.end[d.seg[i]], kNone, kNone};
+    if (i >= 1 && d.seg[i - 1] == d.seg[i] && gap[i - 1] == Gap::Smooth && d.t[i] > d.t[i - 1]) b.left = i - 1;
+    if (i + 2 < d.n && d.seg[i + 2] == d.seg[i + 1] && gap[i + 1] == Gap::Smooth && d.t[i + 2] > d.t[i + 1]) b.right = i + 2;
+    return b;
+  };
+  // get(near) extrapolated linearly through get(far) to time tb (exact for F of a ramp); get(near) if far is kNone.
+  auto extrapolate = [&](double tb, std::size_t near, std::size_t far, auto get) {
+    const auto xn = get(near);
+    if (far == kNone) return xn;
+    const auto xf = get(far);
+    return decltype(xn)(xn + (xn - xf) * ((tb - d.t[near]) / (d.t[near] - d.t[far])));
+  };
 
   // Scales.
   double stressScale = 1e-3 * K0;  // Pa
@@ -515,6 +556,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     const std::size_t m = d.n - 1;
     std::vector<double> work(m, 0.0), est(m, 0.0), delta(m, 0.0);
     std::vector<bool> counted(m, false);
+    std::vector<std::size_t> coarseRows;  // intervals too coarse to check (their end rows)
     std::size_t shocks = 0, skippedGaps = 0, boundaries = 0;
     for (std::size_t i = 0; i < m; ++i) {
       const double dU = d.U[i + 1] - d.U[i], dq = q(i + 1) - q(i);
@@ -528,22 +570,15 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           // The segment boundary tb lies inside: F and tau there, extrapolated linearly from each side's
           // rows (exact for F of a ramp); the two estimates' difference is the error estimate.
           ++boundaries;
-          const double tb = tl.end[d.seg[i]];
-          constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-          auto extrapolate = [&](std::size_t near, std::size_t far, auto get) -> Mat3 {
-            const Mat3 xn = get(near);
-            if (far == kNone) return xn;
-            const Mat3 xf = get(far);
-            return Mat3(xn + (xn - xf) * ((tb - d.t[near]) / (d.t[near] - d.t[far])));
-          };
-          const bool leftOk = i >= 1 && d.seg[i - 1] == d.seg[i] && gap[i - 1] == Gap::Smooth && d.t[i] > d.t[i - 1];
-          const bool rightOk = i + 2 < d.n && d.seg[i + 2] == d.seg[i + 1] && gap[i + 1] == Gap::Smooth &&
-                               d.t[i + 2] > d.t[i + 1];
+          const BoundarySides b = boundarySides(i);
+          if (b.left == kNone && b.right == kNone) {  // no row pair on either side: F and J sigma at tb unknown
+            coarseRows.push_back(i + 1);
+            break;
+          }
           auto Fget = [&](std::size_t k) { return d.Fm(k); };
           auto tget = [&](std::size_t k) { return tau(k); };
-          const std::size_t lf = leftOk ? i - 1 : kNone, rf = rightOk ? i + 2 : kNone;
-          const Mat3 FL = extrapolate(i, lf, Fget), tL = extrapolate(i, lf, tget);
-          const Mat3 FR = extrapolate(i + 1, rf, Fget), tR = extrapolate(i + 1, rf, tget);
+          const Mat3 FL = extrapolate(b.tb, i, b.left, Fget), tL = extrapolate(b.tb, i, b.left, tget);
+          const Mat3 FR = extrapolate(b.tb, i + 1, b.right, Fget), tR = extrapolate(b.tb, i + 1, b.right, tget);
           const double WL = trapezoidWork(d.Fm(i), tau(i), FL, tL, rho0) + trapezoidWork(FL, tL, d.Fm(i + 1), tau(i + 1), rho0);
           const double WR = trapezoidWork(d.Fm(i), tau(i), FR, tR, rho0) + trapezoidWork(FR, tR, d.Fm(i + 1), tau(i + 1), rho0);
           work[i] = 0.5 * (WL + WR);
@@ -569,14 +604,20 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       }
     }
     // Trapezoid error: Richardson over pairs of smooth intervals without a kink (a segment boundary row)
-    // between them; |fine - coarse| is about 3x the fine rule's error for a smooth integrand.
+    // between them.  For a smooth integrand (f'' about constant) over halves h1, h2 the fine rule errs by
+    // (h1^3 + h2^3) f''/12 and |fine - coarse| is 3 h1 h2 (h1 + h2) f''/12: the fine error is
+    // (h1^2 - h1 h2 + h2^2) / (3 h1 h2) of the difference, 1/3 at equal halves.  The estimate takes the
+    // difference times kRichardsonSafety, times that ratio over its equal-halves value where the halves
+    // differ (a review's Output times lists: halves 0.39 and 2.6 us, the fine error 1.9x the difference).
     std::vector<std::size_t> run;
     auto flush = [&]() {
       const std::size_t L = run.size();
       auto pairDiff = [&](std::size_t a) {  // intervals run[a], run[a+1] = rows r .. r+2
         const std::size_t r = run[a];
         const double coarse = trapezoidWork(d.Fm(r), tau(r), d.Fm(r + 2), tau(r + 2), rho0);
-        return std::abs(work[r] + work[r + 1] - coarse);
+        const double h1 = d.t[r + 1] - d.t[r], h2 = d.t[r + 2] - d.t[r + 1];
+        const double unequal = h1 > 0.0 && h2 > 0.0 ? (h1 * h1 - h1 * h2 + h2 * h2) / (h1 * h2) : 1.0;
+        return std::abs(work[r] + work[r + 1] - coarse) * std::max(1.0, unequal);
       };
       for (std::size_t a = 0; a + 1 < L; a += 2) {
         const double e = kRichardsonSafety * pairDiff(a);
@@ -631,6 +672,9 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     for (std::size_t i = 0; i < m; ++i) wsum += std::abs(work[i]);
     escale = std::max({escale, wsum, 1e-12 * eos.C0 * eos.C0});
     Worst w;
+    for (const std::size_t row : coarseRows)
+      w.tooCoarse(row, "a segment boundary inside the interval with no second row on either side to extrapolate "
+                       "F and J sigma to it (left out of the sum)");
     double r = 0.0, e = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       if (!counted[i]) continue;
@@ -695,7 +739,6 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       grows[i] = da > dA;
     }
     // Neighbouring intervals with a duration, skipping repeated rows (zero-length intervals).
-    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
     auto zeroLength = [&](std::size_t j) { return gap[j] == Gap::Smooth && d.t[j + 1] - d.t[j] <= tl.tol; };
     auto before = [&](std::size_t row) {  // the interval ending at `row`, or kNone
       for (std::size_t j = row; j-- > 0;) {
@@ -710,6 +753,27 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         if (!zeroLength(j)) return kNone;
       }
       return kNone;
+    };
+    // A rate-dependent law needs the row's plastic rate, and an interval's mean rate gives it only if the
+    // flow runs through the interval at a smoothly varying rate: the interval is a shock's rise, or within one
+    // segment without a Table point inside, where either alpha does not grow or it also grows beyond the far
+    // row (flow did not start inside it).  A row with no such interval on either side is too
+    // coarse to check (a review's coarse schedules: rows whose neighbouring intervals hold a reversal or a
+    // yield onset put seq 30 to 100 MPa above sigma_y at their mean rates, rtol 1e-13 runs).
+    // The far row must also sit on the surface at that rate, within kOnSurfaceRel (further below it is
+    // elastic: flow stopped and restarted in between).  A row below sigma_y at rate 0 is below it at every
+    // rate (sigma_y grows with the rate) and is checked whatever its intervals.
+    const bool rateDependent = isRateDependent(law);
+    auto yieldAt = [&](std::size_t row, double r) {
+      return flowStress(law, FlowArgs{d.alpha[row], r, d.hasT ? d.T[row] : path.T0, d.p[row], d.J[row]});
+    };
+    auto resolvedRate = [&](std::size_t j, bool before_) {
+      if (j == kNone || !rateOk[j] || (gap[j] != Gap::Smooth && gap[j] != Gap::Shock)) return false;
+      if (tl.knotInside(d.t[j], d.t[j + 1])) return false;
+      if (!grows[j] || gap[j] == Gap::Shock) return true;  // a shock's rate: its rise (the jump's own rate)
+      const std::size_t far = before_ ? j : j + 1, beyond = before_ ? before(j) : after(j + 1);
+      const double seqFar = d.seq[far] * (kirchhoffYield ? d.J[far] : 1.0);
+      return beyond != kNone && grows[beyond] && seqFar >= (1.0 - kOnSurfaceRel) * yieldAt(far, rate[j]);
     };
     Worst bound, flow;
     std::size_t flowing = 0;
@@ -732,6 +796,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       };
       const std::size_t bi = before(i), fi = after(i);
       const std::size_t bbi = bi != kNone ? before(bi) : kNone, ffi = fi != kNone ? after(fi + 1) : kNone;
+      if (rateDependent && seq > sy(0.0) && !resolvedRate(bi, true) && !resolvedRate(fi, false)) {
+        bound.tooCoarse(i, "no interval beside the row gives its plastic rate (flow starts, stops or the path kinks inside "
+                           "them, or they span segments); a rate-dependent law needs it");
+        continue;
+      }
       // The row's rate lies about between the rates of the intervals on either side; where one side is
       // missing, the next interval out on the other side stands in for the spread (second difference).
       std::vector<double> rates;
@@ -847,6 +916,18 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         return (gap[j] == Gap::Smooth || gap[j] == Gap::Boundary) && d.t[j + 1] - d.t[j] > tl.tol;
       };
       auto dJof = [&](std::size_t j) { return d.J[j + 1] - d.J[j]; };
+      // A segment boundary inside the interval: J' jumps there and J may turn at it unseen by the rows; J at
+      // the boundary, extrapolated from each side's rows, joins J's range (none: too coarse to check).
+      auto boundaryExcursion = [&](std::size_t i) {
+        const BoundarySides b = boundarySides(i);
+        if (b.left == kNone && b.right == kNone) return kInf;
+        auto Jget = [&](std::size_t k) { return d.J[k]; };
+        const double lo = std::min(d.J[i], d.J[i + 1]), hi = std::max(d.J[i], d.J[i + 1]);
+        double x = 0.0;
+        for (const double Jb : {extrapolate(b.tb, i, b.left, Jget), extrapolate(b.tb, i + 1, b.right, Jget)})
+          x = std::max({x, lo - Jb, Jb - hi});
+        return x;
+      };
       auto turnExcursion = [&](std::size_t i) {
         if (!measured(i)) return 0.0;
         const double h = d.t[i + 1] - d.t[i];
@@ -868,7 +949,12 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         const double dJ = d.J[i + 1] - d.J[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
         const double w1 = std::exp(eos.gamma0 * dJ), wbar = 0.5 * (1.0 + w1);
         const double r = d.T[i + 1] * w1 - d.T[i] - wbar * (dPhi + dq) / mat.Cv;
-        const double x = turnExcursion(i);
+        const double x = gap[i] == Gap::Boundary ? std::max(turnExcursion(i), boundaryExcursion(i)) : turnExcursion(i);
+        if (!std::isfinite(x)) {
+          w.tooCoarse(i + 1, "a segment boundary inside the interval with no second row on either side to "
+                             "extrapolate J to it (J may turn there)");
+          continue;
+        }
         const double wHi = std::exp(eos.gamma0 * (std::max(0.0, dJ) + x)), wLo = std::exp(eos.gamma0 * (std::min(0.0, dJ) - x));
         double tol = std::max(wHi - wbar, wbar - wLo) * (std::abs(dPhi) + std::abs(dq)) / mat.Cv +
                      (kTemperatureRel + promised) * Tscale;
@@ -1017,7 +1103,7 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
 
 std::string verifyReport(const VerifyResult& r) {
   std::ostringstream o;
-  std::size_t failed = 0, skippedN = 0;
+  std::size_t failed = 0, skippedN = 0, coarseN = 0;
   char line[512];
   std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s %s\n", "check", "residual", "tolerance", "", "worst row");
   o << line;
@@ -1029,15 +1115,28 @@ std::string verifyReport(const VerifyResult& r) {
       o << line;
       continue;
     }
+    const std::string coarse = c.tooCoarse ? std::to_string(c.tooCoarse) + " row(s) or interval(s) too coarse to check, the first at row " +
+                                                 std::to_string(c.firstCoarseRow) + ": " + c.coarseWhy
+                                           : "";
+    if (c.tooCoarse) ++coarseN;
+    if (c.status == CheckStatus::TooCoarse) {
+      std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s (%s)\n", c.name.c_str(), "-", "-", "COARSE", coarse.c_str());
+      o << line;
+      if (!c.note.empty()) o << "                  " << c.note << "\n";
+      continue;
+    }
     if (c.status == CheckStatus::Fail) ++failed;
     std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s (worst at t=%.6g s, row %zu; %zu checked)\n", c.name.c_str(),
                   (fmt(c.residual, "%.3g") + unit).c_str(), (fmt(c.tolerance, "%.3g") + unit).c_str(),
                   c.status == CheckStatus::Pass ? "PASS" : "FAIL", c.worstTime, c.worstRow, c.checked);
     o << line;
     if (!c.note.empty()) o << "                  " << c.note << "\n";
+    if (c.tooCoarse) o << "                  not checked: " << coarse << "\n";
   }
   for (const auto& n : r.notes) o << "note: " << n << "\n";
-  o << "verify: " << r.file << ": " << r.checks.size() << " checks, " << failed << " failed, " << skippedN << " skipped\n";
+  o << "verify: " << r.file << ": " << r.checks.size() << " checks, " << failed << " failed, " << skippedN << " skipped";
+  if (coarseN) o << ", " << coarseN << " with rows too coarse to check (not a pass there)";
+  o << "\n";
   return o.str();
 }
 

@@ -41,7 +41,10 @@ struct VerifyOptions {
   std::optional<double> runRtol;
 };
 
-enum class CheckStatus { Pass, Fail, Skipped };
+/// TooCoarse: the rows are too coarse to check the invariant anywhere (each row or interval it would
+/// check lacks what the check needs between rows: a plastic rate, a segment boundary's state); neither a
+/// pass nor a failure.  A check that passes or fails on some rows says how many others were too coarse.
+enum class CheckStatus { Pass, Fail, Skipped, TooCoarse };
 
 struct CheckResult {
   std::string name;
@@ -52,6 +55,9 @@ struct CheckResult {
   double worstTime = 0.0;
   std::size_t worstRow = 0;  ///< 1-based data row (the file's line is worstRow + 1)
   std::size_t checked = 0;   ///< rows (or intervals) checked
+  std::size_t tooCoarse = 0; ///< rows (or intervals) the rows were too coarse to check
+  std::size_t firstCoarseRow = 0;  ///< 1-based, the first of them
+  std::string coarseWhy;     ///< what the rows lack there
   std::string note;          ///< why skipped, or what was assumed
 };
 
@@ -59,7 +65,7 @@ struct VerifyResult {
   std::string file;
   std::vector<CheckResult> checks;
   std::vector<std::string> notes;  ///< assumptions (derived columns, aliases, provenance)
-  bool pass() const;               ///< no check failed (skipped checks do not fail)
+  bool pass() const;               ///< no check failed (skipped and too-coarse checks do not fail)
   const CheckResult* find(const std::string& name) const;
 };
 
