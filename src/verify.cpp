@@ -915,29 +915,40 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       auto measured = [&](std::size_t j) {
         return (gap[j] == Gap::Smooth || gap[j] == Gap::Boundary) && d.t[j + 1] - d.t[j] > tl.tol;
       };
-      auto dJof = [&](std::size_t j) { return d.J[j + 1] - d.J[j]; };
-      // A segment boundary inside the interval: J' jumps there and J may turn at it unseen by the rows; J at
-      // the boundary, extrapolated from each side's rows, joins J's range (none: too coarse to check).
-      auto boundaryExcursion = [&](std::size_t i) {
+      // A segment boundary inside the interval: v' jumps there and v may turn at it unseen by the rows; v at
+      // the boundary, extrapolated from each side's rows, joins v's range (none: too coarse to check).
+      auto boundaryExcursion = [&](const std::vector<double>& v, std::size_t i) {
         const BoundarySides b = boundarySides(i);
         if (b.left == kNone && b.right == kNone) return kInf;
-        auto Jget = [&](std::size_t k) { return d.J[k]; };
-        const double lo = std::min(d.J[i], d.J[i + 1]), hi = std::max(d.J[i], d.J[i + 1]);
+        auto get = [&](std::size_t k) { return v[k]; };
+        const double lo = std::min(v[i], v[i + 1]), hi = std::max(v[i], v[i + 1]);
         double x = 0.0;
-        for (const double Jb : {extrapolate(b.tb, i, b.left, Jget), extrapolate(b.tb, i + 1, b.right, Jget)})
-          x = std::max({x, lo - Jb, Jb - hi});
+        for (const double vb : {extrapolate(b.tb, i, b.left, get), extrapolate(b.tb, i + 1, b.right, get)})
+          x = std::max({x, lo - vb, vb - hi});
         return x;
       };
-      auto turnExcursion = [&](std::size_t i) {
+      auto turnExcursion = [&](const std::vector<double>& v, std::size_t i) {
         if (!measured(i)) return 0.0;
-        const double h = d.t[i + 1] - d.t[i];
+        const double h = d.t[i + 1] - d.t[i], dv = v[i + 1] - v[i];
         double x = 0.0;
         auto side = [&](std::size_t nb) {
-          if (measured(nb) && dJof(nb) * dJof(i) < 0.0) x = std::max(x, std::abs(dJof(nb)) * h / (d.t[nb + 1] - d.t[nb]));
+          const double dnb = v[nb + 1] - v[nb];
+          if (measured(nb) && dnb * dv < 0.0) x = std::max(x, std::abs(dnb) * h / (d.t[nb + 1] - d.t[nb]));
         };
         if (i > 0) side(i - 1);
         if (i + 2 < d.n) side(i + 1);
+        if (gap[i] == Gap::Boundary) x = std::max(x, boundaryExcursion(v, i));
         return x;
+      };
+      // The path prescribes T over interval i, linear in t: one segment whose thermal mode sets T (a Table's
+      // T column without a point inside).
+      auto prescribedT = [&](std::size_t i) {
+        if (gap[i] != Gap::Smooth) return false;
+        const Segment& sg = path.segments[d.seg[i + 1]];
+        if (sg.kind == SegmentKind::Table)
+          return !sg.tableTemperature.empty() && !tl.knotInside(d.t[i], d.t[i + 1]);
+        const ThermalMode mode = sg.thermal.value_or(path.thermal).mode;
+        return mode == ThermalMode::Isothermal || mode == ThermalMode::PrescribedTemperature;
       };
       Worst w;
       std::size_t skippedGaps = 0;
@@ -946,25 +957,49 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           ++skippedGaps;
           continue;
         }
-        const double dJ = d.J[i + 1] - d.J[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
-        const double w1 = std::exp(eos.gamma0 * dJ), wbar = 0.5 * (1.0 + w1);
-        const double r = d.T[i + 1] * w1 - d.T[i] - wbar * (dPhi + dq) / mat.Cv;
-        const double x = gap[i] == Gap::Boundary ? std::max(turnExcursion(i), boundaryExcursion(i)) : turnExcursion(i);
+        const double dJ = d.J[i + 1] - d.J[i], dT = d.T[i + 1] - d.T[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
+        const double x = turnExcursion(d.J, i);
         if (!std::isfinite(x)) {
           w.tooCoarse(i + 1, "a segment boundary inside the interval with no second row on either side to "
                              "extrapolate J to it (J may turn there)");
           continue;
         }
+        // (a) the integrating factor: the trapezoid of w's end values.
+        const double w1 = std::exp(eos.gamma0 * dJ), wbar = 0.5 * (1.0 + w1);
+        const double ra = d.T[i + 1] * w1 - d.T[i] - wbar * (dPhi + dq) / mat.Cv;
         const double wHi = std::exp(eos.gamma0 * (std::max(0.0, dJ) + x)), wLo = std::exp(eos.gamma0 * (std::min(0.0, dJ) - x));
-        double tol = std::max(wHi - wbar, wbar - wLo) * (std::abs(dPhi) + std::abs(dq)) / mat.Cv +
-                     (kTemperatureRel + promised) * Tscale;
+        double tolA = std::max(wHi - wbar, wbar - wLo) * (std::abs(dPhi) + std::abs(dq)) / mat.Cv;
+        // (b) the law itself, dT = -gamma0 T dJ + dH/Cv, with the trapezoid of T: the integral of (T - Tbar) dJ is
+        // at most max |T - Tbar| over the interval times J's variation (|dJ| plus its turn, twice).  Where the
+        // path prescribes T (isothermal, `thermal temperature`, a Table's T between its points) T is linear in
+        // t and lies between its end values; elsewhere T's range follows from (a): T = N / w with
+        // N = T0 + integral of w dH / Cv between T0 + wHi min(0, dq) / Cv and T0 + wHi (dPhi + max(0, dq)) / Cv.
+        // Exact where T is constant (isothermal: there q carries the heat and (a)'s bound is loose).
+        const double Tbar = 0.5 * (d.T[i] + d.T[i + 1]);
+        double Tlo = std::min(d.T[i], d.T[i + 1]), Thi = std::max(d.T[i], d.T[i + 1]);
+        if (!prescribedT(i)) {
+          Tlo = std::min(Tlo, (d.T[i] + wHi * std::min(0.0, dq) / mat.Cv) / wHi);
+          Thi = std::max(Thi, (d.T[i] + wHi * (std::abs(dPhi) + std::max(0.0, dq)) / mat.Cv) / wLo);
+        }
+        const double rb = dT + eos.gamma0 * Tbar * dJ - (dPhi + dq) / mat.Cv;
+        double tolB = eos.gamma0 * std::max(Thi - Tbar, Tbar - Tlo) * (std::abs(dJ) + 2.0 * x);
+        const double floorT = (kTemperatureRel + promised) * Tscale;
+        tolA += floorT;
+        tolB += floorT;
         // An explicit update (NairnMPM, `incremental`) lets a step's temperature change reach T a step later:
         // at most one row's change, and one row's heat (NairnMPM HEAD's PMMA archive, 50 steps a row: T is
         // 2 % of the first row's thermoelastic rise short, 0.0054 K).
-        if (lagged) tol += std::abs(dPhi + dq) / mat.Cv + std::abs(d.T[i + 1] - d.T[i]);
-        if (std::isfinite(r)) w.add(std::abs(r), ts * tol, i + 1, d.t[i + 1]);
+        if (lagged) {
+          tolA += std::abs(dPhi + dq) / mat.Cv + std::abs(dT);
+          tolB += std::abs(dPhi + dq) / mat.Cv + std::abs(dT);
+        }
+        if (!std::isfinite(ra) || !std::isfinite(rb)) continue;
+        // Both forms hold for a right file: the row's residual is the one further past its bound.
+        if (std::abs(ra) * tolB >= std::abs(rb) * tolA) w.add(std::abs(ra), ts * tolA, i + 1, d.t[i + 1]);
+        else w.add(std::abs(rb), ts * tolB, i + 1, d.t[i + 1]);
       }
-      std::string note = "T1 e^(gamma0 dJ) - T0 - (1 + e^(gamma0 dJ)) (dPhi + dq) / (2 Cv) per interval (SPEC §3.3)";
+      std::string note = "T1 e^(gamma0 dJ) - T0 - (1 + e^(gamma0 dJ)) (dPhi + dq) / (2 Cv) and dT + gamma0 (T0 + T1) dJ / 2 - "
+                         "(dPhi + dq) / Cv per interval (SPEC §3.3), the worse of the two";
       if (skippedGaps) note += "; " + std::to_string(skippedGaps) + " interval(s) skipped (a shock, Reset or an unresolved jump)";
       res.checks.push_back(finish("temperature", "K", w, note + promiseNote));
     }
