@@ -1021,6 +1021,18 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       // A run at rtol r is within 100 r of each column's scale (issue 11 item 1), its targets included.
       const double tolMPa = std::max(kTargetRel, promised) * stressScale / kMPa;
       if (promised > kTargetRel) note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale";
+      // The targets are in the path's frame; under a superposed rotation R(t) the rows are in the lab's
+      // (sigma_lab = R sigma R^T, F_lab = R F): turned back here (a review's Velgrad with spin under
+      // `Rotation 5e4 axis z`, rtol 1e-13, was 63 MPa off its targets in the lab frame).
+      auto sigmaPath = [&](std::size_t i) {
+        if (!path.rotation) return d.sigma(i);
+        const Mat3 R = path.rotation->R(d.t[i]);
+        return Mat3(R.transpose() * d.sigma(i) * R);
+      };
+      auto Fpath = [&](std::size_t i) {
+        if (!path.rotation) return d.Fm(i);
+        return Mat3(path.rotation->R(d.t[i]).transpose() * d.Fm(i));
+      };
       for (std::size_t k = 0; k < path.segments.size(); ++k) {
         const Segment& seg = path.segments[k];
         std::vector<std::size_t> rows;
@@ -1045,7 +1057,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         std::optional<std::size_t> anchor;
         for (std::size_t i = 0; i < d.n; ++i)
           if (std::abs(d.t[i] - tl.start[k]) <= tl.tol && (d.seg[i] + 1 == k || d.seg[i] == k)) anchor = i;
-        Mat3 sigma0 = anchor ? d.sigma(*anchor) : d.sigma(rows.front());
+        Mat3 sigma0 = anchor ? sigmaPath(*anchor) : sigmaPath(rows.front());
         const double dur = seg.duration;
         if (!anchor && dur > 0.0) {
           // No row at the start: infer the start value from the first row (the others are checked).
@@ -1054,19 +1066,19 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
             for (std::size_t j = 0; j < 6; ++j) {
               if (!seg.stressTarget[j]) continue;
               const int f = kStressComponentF[j];
-              const double v = (d.s[j][rows.front()] - wgt * *seg.stressTarget[j]) / (1.0 - wgt);
+              const double v = (voigt(sigmaPath(rows.front()), j) - wgt * *seg.stressTarget[j]) / (1.0 - wgt);
               sigma0(f / 3, f % 3) = sigma0(f % 3, f / 3) = v;
             }
           note = "|sigma - target|, MPa (segment " + std::to_string(k + 1) +
                  ": no row at its start, the ramp's start value inferred from its first row)";
         }
-        const SegmentPlan plan(path, k, d.hasF ? d.Fm(rows.front()) : Mat3(Mat3::Identity()), sigma0,
+        const SegmentPlan plan(path, k, d.hasF ? Fpath(rows.front()) : Mat3(Mat3::Identity()), sigma0,
                                d.hasT ? d.T[rows.front()] : path.T0, tl.start[k]);
         const auto& ctrl = plan.controlledStress();
         for (std::size_t i : rows)
           for (std::size_t j = 0; j < ctrl.size(); ++j) {
             const double target = plan.stressTarget(j, d.t[i]);
-            const double got = d.s[static_cast<std::size_t>(ctrl[j])][i];
+            const double got = voigt(sigmaPath(i), static_cast<std::size_t>(ctrl[j]));
             if (std::isnan(got)) continue;
             // incremental meets the targets with its step's end state, p(J, U); its rows' normal stresses
             // carry the lagged p, off by up to one row's change of U.
@@ -1076,6 +1088,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
             w.add(std::abs(got - target) / kMPa, ts * (tolMPa + lag), i, d.t[i]);
           }
       }
+      if (path.rotation) note += "; the rows turned to the path's frame, R(t)^T sigma R(t)";
       res.checks.push_back(finish("stress-targets", "MPa", w, note));
     }
   }
