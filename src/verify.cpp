@@ -21,6 +21,7 @@ namespace {
 
 constexpr double kMPa = 1e6;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();  ///< no such row or interval
 
 // Base tolerances (each times VerifyOptions::tolScale).  They sit above what a consistent,
 // error-controlled run produces (round-off, the integrators' tolerances) and far below a physical
@@ -31,6 +32,7 @@ constexpr double kRichardsonSafety = 2.0; ///< times |fine - coarse| (>= the fin
 constexpr double kShockRel = 1e-9;        ///< Rankine-Hugoniot relations (exact jumps)
 constexpr double kYieldRel = 1e-5;        ///< of sigma_y, plus the spread over the row-averaged rates
 constexpr double kSteadyRatio = 2.0;      ///< flowing rows: the neighbouring intervals' rates within this factor
+constexpr double kOnSurfaceRel = 0.1;     ///< a row this far below sigma_y is elastic (rate resolution, yield)
 constexpr double kYieldFloorRel = 1e-9;   ///< of the file's stress scale (melt: sigma_y = 0)
 constexpr double kMonotoneRel = 1e-12;    ///< of the column's largest value (round-off)
 constexpr double kTargetRel = 1e-6;       ///< of the file's stress scale
@@ -88,10 +90,17 @@ struct Data {
   }
 };
 
-/// Tracks the row with the largest residual / tolerance.
+/// Tracks the row with the largest residual / tolerance, and the rows too coarse to check.
 struct Worst {
   double ratio = -1.0, res = 0.0, tol = 0.0, t = 0.0;
-  std::size_t row = 0, count = 0;
+  std::size_t row = 0, count = 0, coarse = 0, firstCoarse = 0;
+  std::string coarseWhy;
+  void tooCoarse(std::size_t r, const std::string& why) {
+    if (coarse++ == 0) {
+      firstCoarse = r;
+      coarseWhy = why;
+    }
+  }
   void add(double residual, double tolerance, std::size_t r, double time) {
     ++count;
     double q = residual == 0.0 ? 0.0 : (tolerance > 0.0 ? residual / tolerance : kInf);
@@ -112,6 +121,13 @@ CheckResult finish(const std::string& name, const std::string& unit, const Worst
   c.unit = unit;
   c.note = note;
   c.checked = w.count;
+  c.tooCoarse = w.coarse;
+  c.firstCoarseRow = w.firstCoarse + 1;
+  c.coarseWhy = w.coarseWhy;
+  if (w.count == 0 && w.coarse > 0) {
+    c.status = CheckStatus::TooCoarse;
+    return c;
+  }
   if (w.count == 0) {
     c.status = CheckStatus::Skipped;
     if (c.note.empty()) c.note = "no row to check";
@@ -144,7 +160,12 @@ enum class Gap {
 
 struct Timeline {
   std::vector<double> start, end;
+  std::vector<double> knots;  ///< a Table segment's interior points: kinks in the prescribed path
   double tol = 0.0;
+  /// A Table point strictly inside (t0, t1): the path's rate changes there.
+  bool knotInside(double t0, double t1) const {
+    return std::any_of(knots.begin(), knots.end(), [&](double k) { return k > t0 + tol && k < t1 - tol; });
+  }
   std::size_t segmentAt(double t) const {
     for (std::size_t k = 0; k < end.size(); ++k)
       if (t <= end[k] + tol) return k;
@@ -356,6 +377,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     double t0 = 0.0;
     for (const auto& s : path.segments) {
       tl.start.push_back(t0);
+      for (std::size_t k = 1; k + 1 < s.tableTime.size(); ++k) tl.knots.push_back(t0 + s.tableTime[k] - s.tableTime.front());
       t0 += s.duration;
       tl.end.push_back(t0);
     }
@@ -392,6 +414,25 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   std::vector<Gap> gap(d.n > 0 ? d.n - 1 : 0);
   for (std::size_t i = 0; i + 1 < d.n; ++i) gap[i] = classify(path, tl, d, i);
   auto carries = [&](std::size_t i) { return gap[i] != Gap::Reset; };  // state carries over interval i
+  // A segment boundary tb inside interval i (Gap::Boundary) and the rows that extrapolate each side's state
+  // to it: a second row in the same segment beside row i (left) or row i + 1 (right), kNone where none is.
+  struct BoundarySides {
+    double tb;
+    std::size_t left, right;
+  };
+  auto boundarySides = [&](std::size_t i) {
+    BoundarySides b{tl.end[d.seg[i]], kNone, kNone};
+    if (i >= 1 && d.seg[i - 1] == d.seg[i] && gap[i - 1] == Gap::Smooth && d.t[i] > d.t[i - 1]) b.left = i - 1;
+    if (i + 2 < d.n && d.seg[i + 2] == d.seg[i + 1] && gap[i + 1] == Gap::Smooth && d.t[i + 2] > d.t[i + 1]) b.right = i + 2;
+    return b;
+  };
+  // get(near) extrapolated linearly through get(far) to time tb (exact for F of a ramp); get(near) if far is kNone.
+  auto extrapolate = [&](double tb, std::size_t near, std::size_t far, auto get) {
+    const auto xn = get(near);
+    if (far == kNone) return xn;
+    const auto xf = get(far);
+    return decltype(xn)(xn + (xn - xf) * ((tb - d.t[near]) / (d.t[near] - d.t[far])));
+  };
 
   // Scales.
   double stressScale = 1e-3 * K0;  // Pa
@@ -515,6 +556,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     const std::size_t m = d.n - 1;
     std::vector<double> work(m, 0.0), est(m, 0.0), delta(m, 0.0);
     std::vector<bool> counted(m, false);
+    std::vector<std::size_t> coarseRows;  // intervals too coarse to check (their end rows)
     std::size_t shocks = 0, skippedGaps = 0, boundaries = 0;
     for (std::size_t i = 0; i < m; ++i) {
       const double dU = d.U[i + 1] - d.U[i], dq = q(i + 1) - q(i);
@@ -528,22 +570,15 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           // The segment boundary tb lies inside: F and tau there, extrapolated linearly from each side's
           // rows (exact for F of a ramp); the two estimates' difference is the error estimate.
           ++boundaries;
-          const double tb = tl.end[d.seg[i]];
-          constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-          auto extrapolate = [&](std::size_t near, std::size_t far, auto get) -> Mat3 {
-            const Mat3 xn = get(near);
-            if (far == kNone) return xn;
-            const Mat3 xf = get(far);
-            return Mat3(xn + (xn - xf) * ((tb - d.t[near]) / (d.t[near] - d.t[far])));
-          };
-          const bool leftOk = i >= 1 && d.seg[i - 1] == d.seg[i] && gap[i - 1] == Gap::Smooth && d.t[i] > d.t[i - 1];
-          const bool rightOk = i + 2 < d.n && d.seg[i + 2] == d.seg[i + 1] && gap[i + 1] == Gap::Smooth &&
-                               d.t[i + 2] > d.t[i + 1];
+          const BoundarySides b = boundarySides(i);
+          if (b.left == kNone && b.right == kNone) {  // no row pair on either side: F and J sigma at tb unknown
+            coarseRows.push_back(i + 1);
+            break;
+          }
           auto Fget = [&](std::size_t k) { return d.Fm(k); };
           auto tget = [&](std::size_t k) { return tau(k); };
-          const std::size_t lf = leftOk ? i - 1 : kNone, rf = rightOk ? i + 2 : kNone;
-          const Mat3 FL = extrapolate(i, lf, Fget), tL = extrapolate(i, lf, tget);
-          const Mat3 FR = extrapolate(i + 1, rf, Fget), tR = extrapolate(i + 1, rf, tget);
+          const Mat3 FL = extrapolate(b.tb, i, b.left, Fget), tL = extrapolate(b.tb, i, b.left, tget);
+          const Mat3 FR = extrapolate(b.tb, i + 1, b.right, Fget), tR = extrapolate(b.tb, i + 1, b.right, tget);
           const double WL = trapezoidWork(d.Fm(i), tau(i), FL, tL, rho0) + trapezoidWork(FL, tL, d.Fm(i + 1), tau(i + 1), rho0);
           const double WR = trapezoidWork(d.Fm(i), tau(i), FR, tR, rho0) + trapezoidWork(FR, tR, d.Fm(i + 1), tau(i + 1), rho0);
           work[i] = 0.5 * (WL + WR);
@@ -569,14 +604,20 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       }
     }
     // Trapezoid error: Richardson over pairs of smooth intervals without a kink (a segment boundary row)
-    // between them; |fine - coarse| is about 3x the fine rule's error for a smooth integrand.
+    // between them.  For a smooth integrand (f'' about constant) over halves h1, h2 the fine rule errs by
+    // (h1^3 + h2^3) f''/12 and |fine - coarse| is 3 h1 h2 (h1 + h2) f''/12: the fine error is
+    // (h1^2 - h1 h2 + h2^2) / (3 h1 h2) of the difference, 1/3 at equal halves.  The estimate takes the
+    // difference times kRichardsonSafety, times that ratio over its equal-halves value where the halves
+    // differ (a review's Output times lists: halves 0.39 and 2.6 us, the fine error 1.9x the difference).
     std::vector<std::size_t> run;
     auto flush = [&]() {
       const std::size_t L = run.size();
       auto pairDiff = [&](std::size_t a) {  // intervals run[a], run[a+1] = rows r .. r+2
         const std::size_t r = run[a];
         const double coarse = trapezoidWork(d.Fm(r), tau(r), d.Fm(r + 2), tau(r + 2), rho0);
-        return std::abs(work[r] + work[r + 1] - coarse);
+        const double h1 = d.t[r + 1] - d.t[r], h2 = d.t[r + 2] - d.t[r + 1];
+        const double unequal = h1 > 0.0 && h2 > 0.0 ? (h1 * h1 - h1 * h2 + h2 * h2) / (h1 * h2) : 1.0;
+        return std::abs(work[r] + work[r + 1] - coarse) * std::max(1.0, unequal);
       };
       for (std::size_t a = 0; a + 1 < L; a += 2) {
         const double e = kRichardsonSafety * pairDiff(a);
@@ -631,6 +672,9 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     for (std::size_t i = 0; i < m; ++i) wsum += std::abs(work[i]);
     escale = std::max({escale, wsum, 1e-12 * eos.C0 * eos.C0});
     Worst w;
+    for (const std::size_t row : coarseRows)
+      w.tooCoarse(row, "a segment boundary inside the interval with no second row on either side to extrapolate "
+                       "F and J sigma to it (left out of the sum)");
     double r = 0.0, e = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       if (!counted[i]) continue;
@@ -695,7 +739,6 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       grows[i] = da > dA;
     }
     // Neighbouring intervals with a duration, skipping repeated rows (zero-length intervals).
-    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
     auto zeroLength = [&](std::size_t j) { return gap[j] == Gap::Smooth && d.t[j + 1] - d.t[j] <= tl.tol; };
     auto before = [&](std::size_t row) {  // the interval ending at `row`, or kNone
       for (std::size_t j = row; j-- > 0;) {
@@ -710,6 +753,27 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         if (!zeroLength(j)) return kNone;
       }
       return kNone;
+    };
+    // A rate-dependent law needs the row's plastic rate, and an interval's mean rate gives it only if the
+    // flow runs through the interval at a smoothly varying rate: the interval is a shock's rise, or within one
+    // segment without a Table point inside, where either alpha does not grow or it also grows beyond the far
+    // row (flow did not start inside it).  A row with no such interval on either side is too
+    // coarse to check (a review's coarse schedules: rows whose neighbouring intervals hold a reversal or a
+    // yield onset put seq 30 to 100 MPa above sigma_y at their mean rates, rtol 1e-13 runs).
+    // The far row must also sit on the surface at that rate, within kOnSurfaceRel (further below it is
+    // elastic: flow stopped and restarted in between).  A row below sigma_y at rate 0 is below it at every
+    // rate (sigma_y grows with the rate) and is checked whatever its intervals.
+    const bool rateDependent = isRateDependent(law);
+    auto yieldAt = [&](std::size_t row, double r) {
+      return flowStress(law, FlowArgs{d.alpha[row], r, d.hasT ? d.T[row] : path.T0, d.p[row], d.J[row]});
+    };
+    auto resolvedRate = [&](std::size_t j, bool before_) {
+      if (j == kNone || !rateOk[j] || (gap[j] != Gap::Smooth && gap[j] != Gap::Shock)) return false;
+      if (tl.knotInside(d.t[j], d.t[j + 1])) return false;
+      if (!grows[j] || gap[j] == Gap::Shock) return true;  // a shock's rate: its rise (the jump's own rate)
+      const std::size_t far = before_ ? j : j + 1, beyond = before_ ? before(j) : after(j + 1);
+      const double seqFar = d.seq[far] * (kirchhoffYield ? d.J[far] : 1.0);
+      return beyond != kNone && grows[beyond] && seqFar >= (1.0 - kOnSurfaceRel) * yieldAt(far, rate[j]);
     };
     Worst bound, flow;
     std::size_t flowing = 0;
@@ -732,6 +796,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       };
       const std::size_t bi = before(i), fi = after(i);
       const std::size_t bbi = bi != kNone ? before(bi) : kNone, ffi = fi != kNone ? after(fi + 1) : kNone;
+      if (rateDependent && seq > sy(0.0) && !resolvedRate(bi, true) && !resolvedRate(fi, false)) {
+        bound.tooCoarse(i, "no interval beside the row gives its plastic rate (flow starts, stops or the path kinks inside "
+                           "them, or they span segments); a rate-dependent law needs it");
+        continue;
+      }
       // The row's rate lies about between the rates of the intervals on either side; where one side is
       // missing, the next interval out on the other side stands in for the spread (second difference).
       std::vector<double> rates;
@@ -821,9 +890,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
 
   // ------------------------------------------------------------------ 4b. the temperature law
   // SPEC §3.3: T' = -gamma0 T J' + (Phi' + Q')/Cv.  With the integrating factor e^(gamma0 J), over an interval
-  // T1 e^(gamma0 (J1 - J0)) - T0 = integral of e^(gamma0 (J - J0)) dH / Cv, dH = dPhi + dq; the weight lies
-  // between its end values, so the trapezoid of them errs by at most half their difference times |dH| / Cv
-  // when H is monotone across the interval.  Each interval is checked from the file's own T0.
+  // T1 e^(gamma0 (J1 - J0)) - T0 = integral of w dH / Cv, w = e^(gamma0 (J - J0)), dH = dPhi + dq.  The check
+  // takes the trapezoid of w's end values, wbar = (1 + w1)/2; it errs by at most max |w - wbar| over the
+  // interval times the variation of H, |dPhi| + |dq| (Phi never decreases; q taken monotone inside an
+  // interval).  w's range is its end values' unless J turns inside the interval (turnExcursion).  Each
+  // interval is checked from the file's own T0.
   {
     const bool qKnownT = d.hasQ || adiabaticPath(path);
     if (!d.hasT || !d.hasJ || !d.hasPhi || !qKnownT) {
@@ -835,6 +906,50 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       auto q = [&](std::size_t i) { return d.hasQ ? d.q[i] : 0.0; };
       double Tscale = 0.0;
       for (double T : d.T) Tscale = std::isfinite(T) ? std::max(Tscale, std::abs(T)) : Tscale;
+      // J turning inside an interval (uniaxial stress as flow starts, a ramp's compression then a heated
+      // hold's expansion) takes w outside its end values.  The rows show a turn as Delta J changing sign at
+      // a row; it lies in one of the two intervals there.  Beyond the end value J moves at most |J'| at that
+      // row times the interval's length h, and |J'| there is taken as at most the other interval's mean rate
+      // (J' falling to 0 at the turn, or constant past a kink): x = |Delta J_nb| h / h_nb (a linear J' to
+      // the turn would give half that).  One turn per interval at most (rows close enough to show turns).
+      auto measured = [&](std::size_t j) {
+        return (gap[j] == Gap::Smooth || gap[j] == Gap::Boundary) && d.t[j + 1] - d.t[j] > tl.tol;
+      };
+      // A segment boundary inside the interval: v' jumps there and v may turn at it unseen by the rows; v at
+      // the boundary, extrapolated from each side's rows, joins v's range (none: too coarse to check).
+      auto boundaryExcursion = [&](const std::vector<double>& v, std::size_t i) {
+        const BoundarySides b = boundarySides(i);
+        if (b.left == kNone && b.right == kNone) return kInf;
+        auto get = [&](std::size_t k) { return v[k]; };
+        const double lo = std::min(v[i], v[i + 1]), hi = std::max(v[i], v[i + 1]);
+        double x = 0.0;
+        for (const double vb : {extrapolate(b.tb, i, b.left, get), extrapolate(b.tb, i + 1, b.right, get)})
+          x = std::max({x, lo - vb, vb - hi});
+        return x;
+      };
+      auto turnExcursion = [&](const std::vector<double>& v, std::size_t i) {
+        if (!measured(i)) return 0.0;
+        const double h = d.t[i + 1] - d.t[i], dv = v[i + 1] - v[i];
+        double x = 0.0;
+        auto side = [&](std::size_t nb) {
+          const double dnb = v[nb + 1] - v[nb];
+          if (measured(nb) && dnb * dv < 0.0) x = std::max(x, std::abs(dnb) * h / (d.t[nb + 1] - d.t[nb]));
+        };
+        if (i > 0) side(i - 1);
+        if (i + 2 < d.n) side(i + 1);
+        if (gap[i] == Gap::Boundary) x = std::max(x, boundaryExcursion(v, i));
+        return x;
+      };
+      // The path prescribes T over interval i, linear in t: one segment whose thermal mode sets T (a Table's
+      // T column without a point inside).
+      auto prescribedT = [&](std::size_t i) {
+        if (gap[i] != Gap::Smooth) return false;
+        const Segment& sg = path.segments[d.seg[i + 1]];
+        if (sg.kind == SegmentKind::Table)
+          return !sg.tableTemperature.empty() && !tl.knotInside(d.t[i], d.t[i + 1]);
+        const ThermalMode mode = sg.thermal.value_or(path.thermal).mode;
+        return mode == ThermalMode::Isothermal || mode == ThermalMode::PrescribedTemperature;
+      };
       Worst w;
       std::size_t skippedGaps = 0;
       for (std::size_t i = 0; i + 1 < d.n; ++i) {
@@ -842,22 +957,49 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           ++skippedGaps;
           continue;
         }
-        const double dJ = d.J[i + 1] - d.J[i], dH = (d.phi[i + 1] - d.phi[i]) + (q(i + 1) - q(i));
-        const double e = std::exp(eos.gamma0 * dJ);
-        const double r = d.T[i + 1] * e - d.T[i] - 0.5 * (1.0 + e) * dH / mat.Cv;
-        // J may turn inside the interval (uniaxial stress once flow starts): the weight's range is then
-        // bounded by the largest |Delta J| of the interval and its neighbours.
-        double dJmax = std::abs(dJ);
-        if (i > 0) dJmax = std::max(dJmax, std::abs(d.J[i] - d.J[i - 1]));
-        if (i + 2 < d.n) dJmax = std::max(dJmax, std::abs(d.J[i + 2] - d.J[i + 1]));
-        double tol = 0.5 * std::expm1(eos.gamma0 * dJmax) * std::abs(dH) / mat.Cv + (kTemperatureRel + promised) * Tscale;
+        const double dJ = d.J[i + 1] - d.J[i], dT = d.T[i + 1] - d.T[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
+        const double x = turnExcursion(d.J, i);
+        if (!std::isfinite(x)) {
+          w.tooCoarse(i + 1, "a segment boundary inside the interval with no second row on either side to "
+                             "extrapolate J to it (J may turn there)");
+          continue;
+        }
+        // (a) the integrating factor: the trapezoid of w's end values.
+        const double w1 = std::exp(eos.gamma0 * dJ), wbar = 0.5 * (1.0 + w1);
+        const double ra = d.T[i + 1] * w1 - d.T[i] - wbar * (dPhi + dq) / mat.Cv;
+        const double wHi = std::exp(eos.gamma0 * (std::max(0.0, dJ) + x)), wLo = std::exp(eos.gamma0 * (std::min(0.0, dJ) - x));
+        double tolA = std::max(wHi - wbar, wbar - wLo) * (std::abs(dPhi) + std::abs(dq)) / mat.Cv;
+        // (b) the law itself, dT = -gamma0 T dJ + dH/Cv, with the trapezoid of T: the integral of (T - Tbar) dJ is
+        // at most max |T - Tbar| over the interval times J's variation (|dJ| plus its turn, twice).  Where the
+        // path prescribes T (isothermal, `thermal temperature`, a Table's T between its points) T is linear in
+        // t and lies between its end values; elsewhere T's range follows from (a): T = N / w with
+        // N = T0 + integral of w dH / Cv between T0 + wHi min(0, dq) / Cv and T0 + wHi (dPhi + max(0, dq)) / Cv.
+        // Exact where T is constant (isothermal: there q carries the heat and (a)'s bound is loose).
+        const double Tbar = 0.5 * (d.T[i] + d.T[i + 1]);
+        double Tlo = std::min(d.T[i], d.T[i + 1]), Thi = std::max(d.T[i], d.T[i + 1]);
+        if (!prescribedT(i)) {
+          Tlo = std::min(Tlo, (d.T[i] + wHi * std::min(0.0, dq) / mat.Cv) / wHi);
+          Thi = std::max(Thi, (d.T[i] + wHi * (std::abs(dPhi) + std::max(0.0, dq)) / mat.Cv) / wLo);
+        }
+        const double rb = dT + eos.gamma0 * Tbar * dJ - (dPhi + dq) / mat.Cv;
+        double tolB = eos.gamma0 * std::max(Thi - Tbar, Tbar - Tlo) * (std::abs(dJ) + 2.0 * x);
+        const double floorT = (kTemperatureRel + promised) * Tscale;
+        tolA += floorT;
+        tolB += floorT;
         // An explicit update (NairnMPM, `incremental`) lets a step's temperature change reach T a step later:
         // at most one row's change, and one row's heat (NairnMPM HEAD's PMMA archive, 50 steps a row: T is
         // 2 % of the first row's thermoelastic rise short, 0.0054 K).
-        if (lagged) tol += std::abs(dH) / mat.Cv + std::abs(d.T[i + 1] - d.T[i]);
-        if (std::isfinite(r)) w.add(std::abs(r), ts * tol, i + 1, d.t[i + 1]);
+        if (lagged) {
+          tolA += std::abs(dPhi + dq) / mat.Cv + std::abs(dT);
+          tolB += std::abs(dPhi + dq) / mat.Cv + std::abs(dT);
+        }
+        if (!std::isfinite(ra) || !std::isfinite(rb)) continue;
+        // Both forms hold for a right file: the row's residual is the one further past its bound.
+        if (std::abs(ra) * tolB >= std::abs(rb) * tolA) w.add(std::abs(ra), ts * tolA, i + 1, d.t[i + 1]);
+        else w.add(std::abs(rb), ts * tolB, i + 1, d.t[i + 1]);
       }
-      std::string note = "T1 e^(gamma0 dJ) - T0 - (1 + e^(gamma0 dJ)) (dPhi + dq) / (2 Cv) per interval (SPEC §3.3)";
+      std::string note = "T1 e^(gamma0 dJ) - T0 - (1 + e^(gamma0 dJ)) (dPhi + dq) / (2 Cv) and dT + gamma0 (T0 + T1) dJ / 2 - "
+                         "(dPhi + dq) / Cv per interval (SPEC §3.3), the worse of the two";
       if (skippedGaps) note += "; " + std::to_string(skippedGaps) + " interval(s) skipped (a shock, Reset or an unresolved jump)";
       res.checks.push_back(finish("temperature", "K", w, note + promiseNote));
     }
@@ -879,6 +1021,18 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       // A run at rtol r is within 100 r of each column's scale (issue 11 item 1), its targets included.
       const double tolMPa = std::max(kTargetRel, promised) * stressScale / kMPa;
       if (promised > kTargetRel) note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale";
+      // The targets are in the path's frame; under a superposed rotation R(t) the rows are in the lab's
+      // (sigma_lab = R sigma R^T, F_lab = R F): turned back here (a review's Velgrad with spin under
+      // `Rotation 5e4 axis z`, rtol 1e-13, was 63 MPa off its targets in the lab frame).
+      auto sigmaPath = [&](std::size_t i) {
+        if (!path.rotation) return d.sigma(i);
+        const Mat3 R = path.rotation->R(d.t[i]);
+        return Mat3(R.transpose() * d.sigma(i) * R);
+      };
+      auto Fpath = [&](std::size_t i) {
+        if (!path.rotation) return d.Fm(i);
+        return Mat3(path.rotation->R(d.t[i]).transpose() * d.Fm(i));
+      };
       for (std::size_t k = 0; k < path.segments.size(); ++k) {
         const Segment& seg = path.segments[k];
         std::vector<std::size_t> rows;
@@ -903,7 +1057,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         std::optional<std::size_t> anchor;
         for (std::size_t i = 0; i < d.n; ++i)
           if (std::abs(d.t[i] - tl.start[k]) <= tl.tol && (d.seg[i] + 1 == k || d.seg[i] == k)) anchor = i;
-        Mat3 sigma0 = anchor ? d.sigma(*anchor) : d.sigma(rows.front());
+        Mat3 sigma0 = anchor ? sigmaPath(*anchor) : sigmaPath(rows.front());
         const double dur = seg.duration;
         if (!anchor && dur > 0.0) {
           // No row at the start: infer the start value from the first row (the others are checked).
@@ -912,19 +1066,19 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
             for (std::size_t j = 0; j < 6; ++j) {
               if (!seg.stressTarget[j]) continue;
               const int f = kStressComponentF[j];
-              const double v = (d.s[j][rows.front()] - wgt * *seg.stressTarget[j]) / (1.0 - wgt);
+              const double v = (voigt(sigmaPath(rows.front()), j) - wgt * *seg.stressTarget[j]) / (1.0 - wgt);
               sigma0(f / 3, f % 3) = sigma0(f % 3, f / 3) = v;
             }
           note = "|sigma - target|, MPa (segment " + std::to_string(k + 1) +
                  ": no row at its start, the ramp's start value inferred from its first row)";
         }
-        const SegmentPlan plan(path, k, d.hasF ? d.Fm(rows.front()) : Mat3(Mat3::Identity()), sigma0,
+        const SegmentPlan plan(path, k, d.hasF ? Fpath(rows.front()) : Mat3(Mat3::Identity()), sigma0,
                                d.hasT ? d.T[rows.front()] : path.T0, tl.start[k]);
         const auto& ctrl = plan.controlledStress();
         for (std::size_t i : rows)
           for (std::size_t j = 0; j < ctrl.size(); ++j) {
             const double target = plan.stressTarget(j, d.t[i]);
-            const double got = d.s[static_cast<std::size_t>(ctrl[j])][i];
+            const double got = voigt(sigmaPath(i), static_cast<std::size_t>(ctrl[j]));
             if (std::isnan(got)) continue;
             // incremental meets the targets with its step's end state, p(J, U); its rows' normal stresses
             // carry the lagged p, off by up to one row's change of U.
@@ -934,6 +1088,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
             w.add(std::abs(got - target) / kMPa, ts * (tolMPa + lag), i, d.t[i]);
           }
       }
+      if (path.rotation) note += "; the rows turned to the path's frame, R(t)^T sigma R(t)";
       res.checks.push_back(finish("stress-targets", "MPa", w, note));
     }
   }
@@ -996,7 +1151,7 @@ VerifyResult verifyFile(const Scene& scene, const std::string& csvFile, const Ve
 
 std::string verifyReport(const VerifyResult& r) {
   std::ostringstream o;
-  std::size_t failed = 0, skippedN = 0;
+  std::size_t failed = 0, skippedN = 0, coarseN = 0;
   char line[512];
   std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s %s\n", "check", "residual", "tolerance", "", "worst row");
   o << line;
@@ -1008,15 +1163,28 @@ std::string verifyReport(const VerifyResult& r) {
       o << line;
       continue;
     }
+    const std::string coarse = c.tooCoarse ? std::to_string(c.tooCoarse) + " row(s) or interval(s) too coarse to check, the first at row " +
+                                                 std::to_string(c.firstCoarseRow) + ": " + c.coarseWhy
+                                           : "";
+    if (c.tooCoarse) ++coarseN;
+    if (c.status == CheckStatus::TooCoarse) {
+      std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s (%s)\n", c.name.c_str(), "-", "-", "COARSE", coarse.c_str());
+      o << line;
+      if (!c.note.empty()) o << "                  " << c.note << "\n";
+      continue;
+    }
     if (c.status == CheckStatus::Fail) ++failed;
     std::snprintf(line, sizeof line, "%-17s %-14s %-14s %-5s (worst at t=%.6g s, row %zu; %zu checked)\n", c.name.c_str(),
                   (fmt(c.residual, "%.3g") + unit).c_str(), (fmt(c.tolerance, "%.3g") + unit).c_str(),
                   c.status == CheckStatus::Pass ? "PASS" : "FAIL", c.worstTime, c.worstRow, c.checked);
     o << line;
     if (!c.note.empty()) o << "                  " << c.note << "\n";
+    if (c.tooCoarse) o << "                  not checked: " << coarse << "\n";
   }
   for (const auto& n : r.notes) o << "note: " << n << "\n";
-  o << "verify: " << r.file << ": " << r.checks.size() << " checks, " << failed << " failed, " << skippedN << " skipped\n";
+  o << "verify: " << r.file << ": " << r.checks.size() << " checks, " << failed << " failed, " << skippedN << " skipped";
+  if (coarseN) o << ", " << coarseN << " with rows too coarse to check (not a pass there)";
+  o << "\n";
   return o.str();
 }
 
