@@ -84,6 +84,10 @@ endforeach()
 add_test(NAME materials.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_materials.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.everyday COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_everyday.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_verify_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+# Review 3 (D1): strains of 1e-5, where U's absolute tolerance was a thousand times U's own size and verify's
+# energy check failed at the default rtol.
+add_test(NAME verify.tolerance.copper_tiny_strain_elastic_1e-5 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_scene.sh
+         $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR} copper_tiny_strain_elastic_1e-5 tests/tolerance)
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes
 # from), every column of the reference, with the shipped tolerances (reference/tolerances.txt).

@@ -17,6 +17,10 @@ constexpr double kInvariantFactor = 100.0;
 constexpr double kStrainScale = 1e-2;
 /// Squared strain of the energy scale of the absolute tolerances (scales()).
 constexpr double kEnergyScaleStrain2 = kStrainScale * kStrainScale;
+/// segmentEnergyBound(): the prescribed F and T are sampled at this many intervals of the segment (and at a
+/// Table's rows), and the bound is not below the energy C0^2 eps^2 of a strain eps = kEnergyBoundStrain.
+constexpr int kEnergyBoundSamples = 32;
+constexpr double kEnergyBoundStrain = 1e-8;
 /// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
 /// absolute tolerance of the free F components: checked to this fraction of the stress scale.
 constexpr double kStressTargetFloor = 1e-7;
@@ -879,15 +883,66 @@ std::vector<double> OdeSystem::scales() const {
   std::vector<double> sc(static_cast<std::size_t>(size()), 1.0);
   // The absolute floors are those of a 1 % strain: K0/100 for the deviator, the elastic energy
   // K0 (1e-2)^2 / rho0 = 1e-4 C0^2 for U, phi and q (a floor of C0^2 held small-strain paths, whose
-  // energies are hundreds of J/kg, to 1e-6 of their U: issue 8, G).
+  // energies are hundreds of J/kg, to 1e-6 of their U: issue 8, G).  U and q not above what the segment
+  // can change them by (segmentEnergyBound): U starts at 0 and its error is judged against its own largest
+  // value, which on a path of strains ~1e-5 is 1e-3 J/kg, a millionth of 1e-4 C0^2 (review 3, D1: cvode-bdf
+  // at the default rtol 1e-10 was 1.2e-6 off in U, 1.2e4 rtol, and verify's energy check failed).  Every
+  // segment straining more than ~0.6 % keeps 1e-4 C0^2.
   const double energy = kEnergyScaleStrain2 * e.C0 * e.C0;
+  const double supplied = std::min(energy, segmentEnergyBound());
   const double stateScale = std::visit([&](const auto& kind) { return kind.stateScale(e.K0()); }, elastic_);
   for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = stateScale;
-  sc[kU] = energy;
+  sc[kU] = supplied;
   sc[kT] = model_.Tref();
   sc[kPhi] = energy;
-  sc[kQ] = energy;
+  sc[kQ] = supplied;
   return sc;
+}
+
+double OdeSystem::segmentEnergyBound() const {
+  const Segment& seg = plan_.segment();
+  // Under stress control the free F components' strain is not known beforehand.  A shock's rise is the
+  // jump's construction, integrated tighter than the path and iterated on (no row of it is output): the
+  // elastic precursor's search integrates rises of strains ~1e-3 (copper_shock_release), where a tighter U
+  // took 4-14 % more cvode-bdf steps for the same rows.
+  if (mixedControl() || seg.kind == SegmentKind::Shock || seg.shockRise) return std::numeric_limits<double>::infinity();
+  const MieGruneisen& e = model_.eos();
+  const double t0 = plan_.tStart(), t1 = plan_.tEnd();
+  std::vector<double> ts = breakpoints();
+  for (int k = 0; k <= kEnergyBoundSamples; ++k) ts.push_back(t0 + (t1 - t0) * k / kEnergyBoundSamples);
+  std::sort(ts.begin(), ts.end());
+  const bool prescribedT = plan_.effectiveThermalMode() == ThermalMode::PrescribedTemperature;
+  const auto temperature = [&](double t) { return prescribedT ? plan_.temperatureAt(t) : plan_.temperatureAt(t0); };
+  // delta = int |F'| dt (Frobenius; the chords of the samples, exact on Ramps and Tables), the strain
+  // path: |D| ~ |F'| for F ~ I, where this bound is the one in force.
+  double delta = 0.0, Tpath = 0.0, Tmax = temperature(t0);
+  for (std::size_t k = 1; k < ts.size(); ++k) {
+    delta += (plan_.Fprescribed(ts[k]) - plan_.Fprescribed(ts[k - 1])).norm();
+    Tpath += std::abs(temperature(ts[k]) - temperature(ts[k - 1]));
+    Tmax = std::max(Tmax, temperature(ts[k]));
+  }
+  // The mechanical work |int (J/rho0) sigma:D dt| <= max|sigma| delta / rho0, with |sigma| <= |sigma_0| + 3K |eps|
+  // (isotropic elasticity: |lambda tr(eps) I + 2G eps| <= (3 lambda + 2G) |eps| = 3K |eps|, SPEC §3.1's K0 at
+  // small strain), |sigma_0| <= 3 max|sigma_0,ij| (Frobenius of a 3x3 matrix).
+  const double sigma0 = 3.0 * plan_.startStressScale();
+  const double work = (sigma0 + 3.0 * e.K0() * delta) * delta / e.rho0;
+  double heat = 0.0;
+  const double Cv = model_.spec().Cv;
+  switch (plan_.effectiveThermalMode()) {
+    case ThermalMode::Adiabatic: break;  // q = 0: U' = (J/rho0) sigma:D
+    case ThermalMode::PrescribedHeating: heat = std::abs(plan_.heatRate()) * seg.duration; break;
+    case ThermalMode::Isothermal:
+    case ThermalMode::PrescribedTemperature: {
+      // q holds T to its prescription (SPEC §3.3: Cv T' = -Cv gamma0 T J' + phi' + q'): Cv times T's path, the
+      // thermoelastic heat Cv gamma0 T |J'| with |J'| = J |tr D| <= sqrt(3) |D|, and the dissipation, at most the
+      // work plus the deviator's stored elastic energy s:s / (4 G rho0) that a relaxing deviator gives up.
+      const double G = model_.spec().G;
+      const double stored = G > 0.0 ? sigma0 * sigma0 / (4.0 * G * e.rho0) : 0.0;
+      heat = Cv * (Tpath + e.gamma0 * Tmax * std::sqrt(3.0) * delta) + work + stored;
+      break;
+    }
+  }
+  return std::max(work + heat, kEnergyBoundStrain * kEnergyBoundStrain * e.C0 * e.C0);
 }
 
 double OdeSystem::controlledStrainTolerance(double t, const double* y, double rtol, double atol) const {

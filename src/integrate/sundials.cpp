@@ -837,6 +837,7 @@ class SundialsAdvancer final : public SegmentAdvancer {
       Segment ramp;
       ramp.kind = SegmentKind::Ramp;
       ramp.keyword = "Shock";
+      ramp.shockRise = true;
       ramp.duration = tb - ta;
       ramp.Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
       ramp.thermal = ThermalSpec{};

@@ -136,6 +136,28 @@ TEST(ToleranceProportionality, ShearUnderAFastRigidRotationAtTheDefaultRtolIsWit
   check("cvode-bdf", 1e-12);
 }
 
+TEST(ToleranceProportionality, ATinyElasticStrainHoldsUToRtolOfItsOwnColumn) {
+  // Review 3 (D1): copper strained by 2e-5, elastic; U peaks at 3.5e-3 J/kg.  Its absolute tolerance was
+  // atol x 1e-4 C0^2 = 1547 atol J/kg, the energy of a 1 % strain, a million times U's own: cvode-bdf was
+  // 4.9e3 rtol off in U at the default rtol and 177 rtol at 1e-6, cvode-adams 271 rtol at 1e-12.  The
+  // reference is cvode-adams at rtol 1e-13, atol 1e-18: that floor, at most 1.5e-15 J/kg, is below 1e-12 of
+  // U whatever the energy scale (it agrees with cvode-bdf at rtol 1e-13, atol 1e-16 to 9e-13 of U).
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_tiny_strain_elastic.path";
+  const mgd::RunResult ref = runFile(file, "cvode-adams", 1e-13, 1e-18);
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  double Umax = 0.0;
+  for (const auto& row : ref.rows) Umax = std::max(Umax, std::abs(row.state.U));
+  ASSERT_GT(Umax, 1e-3);  // benchError judges U's column (its zero scale is 1e-3 J/kg)
+  for (const std::string& integ : mgd::integratorNames()) {
+    if (integ == "incremental") continue;
+    for (double rtol : {1e-6, mgd::kDefaultRtol, 1e-12}) {
+      const mgd::RunResult r = runFile(file, integ, rtol);
+      ASSERT_TRUE(r.ok) << integ << " rtol " << rtol << ": " << r.failure;
+      EXPECT_LE(benchError(r, ref), 100.0 * rtol) << integ << " rtol " << rtol;
+    }
+  }
+}
+
 TEST(ToleranceProportionality, JohnsonCookCopperKeepsFlowingAtRtol1e3) {
   // Issue 8 mechanism A: at rtol 1e-3 the earlier core ended at seq = 8422 MPa with alpha 0.0118
   // (plastic flow stopped at the static surface); the flow stress there is about 240 MPa.

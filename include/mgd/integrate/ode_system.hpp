@@ -140,6 +140,10 @@ class OdeSystem {
 
   /// Natural scale of each component, for absolute tolerances (atol_i = atol * scale_i).
   std::vector<double> scales() const;
+  /// A bound on how much the segment can change U (and q), J/kg, from its prescribed data and start stress:
+  /// the mechanical work plus the heat its thermal mode supplies (infinite under stress control and in a
+  /// shock's rise, where the prescribed data do not bound it).
+  double segmentEnergyBound() const;
 
   /// Under stress control: an absolute error tolerance of the free F components that holds the controlled
   /// stresses to their own tolerance, the strain that moves them by rtol of their size (max |sigma_c| at y

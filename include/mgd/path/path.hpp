@@ -66,6 +66,8 @@ struct Segment {
   double rate = 0.0;                            ///< 1/s
   int untilComponent = -1;                      ///< Velgrad until: row-major F component, or -1
   double untilValue = 0.0;
+  /// A shock's rise, the uniaxial-strain ramp the integrator builds for the jump (not in a path file).
+  bool shockRise = false;
 };
 
 struct OutputControl {
