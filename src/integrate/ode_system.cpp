@@ -904,7 +904,7 @@ double OdeSystem::segmentEnergyBound() const {
   // Under stress control the free F components' strain is not known beforehand.  A shock's rise is the
   // jump's construction, integrated tighter than the path and iterated on (no row of it is output): the
   // elastic precursor's search integrates rises of strains ~1e-3 (copper_shock_release), where a tighter U
-  // took 4-14 % more cvode-bdf steps for the same rows.
+  // took 8-16 % more cvode-bdf steps (up to 4 % for the others) for byte-identical rows.
   if (mixedControl() || seg.kind == SegmentKind::Shock || seg.shockRise) return std::numeric_limits<double>::infinity();
   const MieGruneisen& e = model_.eos();
   const double t0 = plan_.tStart(), t1 = plan_.tEnd();
