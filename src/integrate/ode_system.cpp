@@ -118,6 +118,7 @@ OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const Rig
   for (PlasticMode m : {PlasticMode::Elastic, PlasticMode::RateIndependent, PlasticMode::Viscoplastic,
                         PlasticMode::RateCapped, PlasticMode::Melted})
     events_[static_cast<int>(m)] = buildEvents(m);
+  energyBound_ = segmentEnergyBound();
 }
 
 double OdeSystem::alphaOf(const double* y) const {
@@ -889,7 +890,7 @@ std::vector<double> OdeSystem::scales() const {
   // at the default rtol 1e-10 was 1.2e-6 off in U, 1.2e4 rtol, and verify's energy check failed).  Every
   // segment straining more than ~0.6 % keeps 1e-4 C0^2.
   const double energy = kEnergyScaleStrain2 * e.C0 * e.C0;
-  const double supplied = std::min(energy, segmentEnergyBound());
+  const double supplied = std::min(energy, energyBound_);
   const double stateScale = std::visit([&](const auto& kind) { return kind.stateScale(e.K0()); }, elastic_);
   for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = stateScale;
   sc[kU] = supplied;

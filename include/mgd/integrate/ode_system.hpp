@@ -140,10 +140,6 @@ class OdeSystem {
 
   /// Natural scale of each component, for absolute tolerances (atol_i = atol * scale_i).
   std::vector<double> scales() const;
-  /// A bound on how much the segment can change U (and q), J/kg, from its prescribed data and start stress:
-  /// the mechanical work plus the heat its thermal mode supplies (infinite under stress control and in a
-  /// shock's rise, where the prescribed data do not bound it).
-  double segmentEnergyBound() const;
 
   /// Under stress control: an absolute error tolerance of the free F components that holds the controlled
   /// stresses to their own tolerance, the strain that moves them by rtol of their size (max |sigma_c| at y
@@ -182,6 +178,10 @@ class OdeSystem {
   /// solves for (Elastic: the elastic predictor).
   Kinematics modeKinematics(PlasticMode m, double t, const double* y) const;
   std::vector<ModeEvent> buildEvents(PlasticMode m) const;
+  /// A bound on how much the segment can change U (and q), J/kg, from its prescribed data and start stress:
+  /// the mechanical work plus the heat its thermal mode supplies (infinite under stress control and in a
+  /// shock's rise, where the prescribed data do not bound it).  Computed once, at construction (energyBound_).
+  double segmentEnergyBound() const;
   /// All rates for a given plastic rate alphaDot (xiDot when xi is carried); flowRate is the rate
   /// at which sigma_y is evaluated (0 in RateIndependent, inf in RateCapped, alphaDot otherwise).
   void flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot, double flowRate,
@@ -210,6 +210,7 @@ class OdeSystem {
   const MGEOSModel& model_;
   const Elasticity& elastic_;  ///< the model's elasticity kind
   const SegmentPlan& plan_;
+  double energyBound_ = 0.0;  ///< segmentEnergyBound(), for scales()
   const RigidRotation& rot_;     ///< from the path frame of the state to the lab frame (pack, unpack)
   PathConstraints constraints_;  ///< the stress targets (in the path frame, the state's) and the Rayleigh line
   PlasticMode mode_ = PlasticMode::Elastic;
