@@ -86,6 +86,10 @@ add_test(NAME cli.everyday COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_eve
 add_test(NAME cli.verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_verify_cli.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
 # Reviewers' files that verify once misjudged (tests/verify_cases/README.md), and corrupted copies that must fail.
 add_test(NAME verify.cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_cases.sh $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR})
+# Review 3 (D1): strains of 1e-5, where U's absolute tolerance was a thousand times U's own size and verify's
+# energy check failed at the default rtol.
+add_test(NAME verify.tolerance.copper_tiny_strain_elastic_1e-5 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_scene.sh
+         $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR} copper_tiny_strain_elastic_1e-5 tests/tolerance)
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes
 # from), every column of the reference, with the shipped tolerances (reference/tolerances.txt).
