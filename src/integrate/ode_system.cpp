@@ -453,6 +453,13 @@ void OdeSystem::setTolerance(double rtol, double atol) {
   // Yield onset is located at seq = sigma_y (1 + surfaceTol): far below the requested accuracy, far
   // above round-off (a state left on the surface and carried by a rigid spin must not re-fire).
   surfaceTol_ = std::clamp(1e-3 * rtol, 1e-10, 1e-8);
+  // Melt and solidification share the threshold meltT_; each fires a band's width past it, so the state an
+  // event leaves exactly on one guard's root (the root is located to an ulp of t, where T no longer moves
+  // by an ulp) is strictly inside the other's.  Without the band the opposite guard starts at exactly 0,
+  // which CVODE reports as a root at t + 1 ulp: solidify | melt at one instant, and the point then stays
+  // melted to the end of the segment, 224 K below Tm (review4 D1, cvode-bdf at rtol <= 1e-11).  The band
+  // is far below the requested accuracy and about 1e3 ulps of T at its narrowest.
+  meltBand_ = std::clamp(1e-3 * rtol, 1e-13, 1e-8);
   // The invariants hold to this relative amount after every accepted step.
   invariantTol_ = std::max(kInvariantFactor * rtol, 1e-8);
   phiNoise_ = 10.0 * atol * scales()[kPhi];
@@ -540,8 +547,8 @@ double OdeSystem::guard(EventKind e, double t, const double* y, const Kinematics
       double xiRate = 0.0;
       return consistencyRate(PlasticMode::RateCapped, t, y, k, xiRate) - rateRange(law, flowArgs(y, k, 0.0)).high;
     }
-    case EventKind::Melt: return y[kT] - meltT_;
-    case EventKind::Solidify: return meltT_ - y[kT];
+    case EventKind::Melt: return y[kT] - meltT_ * (1.0 + meltBand_);
+    case EventKind::Solidify: return meltT_ * (1.0 - meltBand_) - y[kT];
     case EventKind::FlowRunaway: {
       double xiDot = 0.0, flowRate = 0.0;
       const double adot = mode_ == PlasticMode::RateIndependent ? riRate() : plasticRate(mode_, t, y, k, xiDot, flowRate);

@@ -217,6 +217,7 @@ class OdeSystem {
   bool plastic_ = false;      ///< the material can yield (a law and G > 0)
   bool melts_ = false;        ///< the law has a melt threshold (JC) and G > 0
   double surfaceTol_ = 1e-8;  ///< yield onset fires at seq = sigma_y (1 + surfaceTol_)
+  double meltBand_ = 1e-8;    ///< melt fires at T = meltT_ (1 + meltBand_), solidification at meltT_ (1 - meltBand_)
   double invariantTol_ = 1e-6;
   double phiNoise_ = 0.0;     ///< J/kg: phi's absolute tolerance, 10x (the integrator's noise on it)
   double alphaNoise_ = 0.0;   ///< the alpha state's (alpha or xi) error per step: kAlphaNoiseFactor x its atol
