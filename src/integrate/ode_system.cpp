@@ -53,6 +53,13 @@ constexpr double kRunawayStrain = 100.0;
 constexpr double kAlphaNoiseFactor = 1000.0;
 /// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).
 constexpr double kDissipationSlack = 0.1;
+/// checkStep's bound of a step's plastic increment by the strain it supplies: room on the bound, and the
+/// alpha state's error per step as a multiple of its absolute tolerance.
+constexpr double kReachSlack = 10.0;
+constexpr double kReachNoiseFactor = 1.0;
+
+/// The equivalent strain (rate) of a deviatoric strain (rate) e: sqrt(2/3 e:e), work-conjugate to vonMises.
+double equivalentStrain(const Mat3& e) { return std::sqrt(2.0 / 3.0 * ddot(e, e)); }
 
 Mat3 fromVoigt(const double* v) {
   Mat3 m;
@@ -181,6 +188,10 @@ double OdeSystem::shearModulus(const double* y, const Kinematics& k) const {
   return model_.spec().G * shearRatio(model_.hardening(), flowArgs(y, k, 0.0));
 }
 
+OdeSystem::PlasticReach OdeSystem::plasticReach(const double* y, const Kinematics& k, double seq) const {
+  return {equivalentStrain(dev(k.D)), seq / (3.0 * std::max(shearModulus(y, k), 1e-300))};
+}
+
 Mat3 OdeSystem::elasticState(const double* y) const {
   return std::visit([&](const auto& kind) { return kind.elasticState(fromVoigt(y + kS)); }, elastic_);
 }
@@ -251,7 +262,7 @@ double OdeSystem::consistencyRate(PlasticMode mode, double t, const double* y, c
   // case 005: edot 4e8 /s, the slope to 6e-8 only, seq noisy by 1e-6 of sigma_y and the step chattering
   // between the surface invariant's rejections and yield onset).
   const Mat3 Dd = dev(k.D);
-  const double probe = std::max(std::sqrt(2.0 / 3.0 * ddot(Dd, Dd)), 1.0);
+  const double probe = std::max(equivalentStrain(Dd), 1.0);
   const double g1 = xi ? gapRate(w * probe, probe) : gapRate(probe, 0.0);
   const double slope = (g1 - g0) / probe;  // < 0: flow relaxes the stress faster than it hardens
   if (!(slope < 0.0)) return 0.0;
@@ -298,7 +309,7 @@ double OdeSystem::plasticRate(PlasticMode mode, double t, const double* y, const
     }
     case PlasticMode::Melted: {
       const Mat3 Dd = dev(k.D);
-      adot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+      adot = equivalentStrain(Dd);
       break;
     }
   }
@@ -464,6 +475,7 @@ void OdeSystem::setTolerance(double rtol, double atol) {
   invariantTol_ = std::max(kInvariantFactor * rtol, 1e-8);
   phiNoise_ = 10.0 * atol * scales()[kPhi];
   alphaNoise_ = kAlphaNoiseFactor * atol * scales()[kA];
+  reachNoise_ = kReachNoiseFactor * atol * scales()[kA];
 }
 
 std::vector<ModeEvent> OdeSystem::buildEvents(PlasticMode m) const {
@@ -570,7 +582,7 @@ double OdeSystem::guardTolerance(EventKind e, const double* y, const Kinematics&
     case EventKind::SlowerThanCap: {
       // A rate: against the deviatoric strain rate of the path and the law's own range.
       const Mat3 Dd = dev(k.D);
-      const double edot = std::sqrt(2.0 / 3.0 * ddot(Dd, Dd));
+      const double edot = equivalentStrain(Dd);
       const RateRange r = rateDependent_ ? rateRange(law, flowArgs(y, k, 0.0)) : RateRange{};
       double scale = edot;
       if (std::isfinite(r.low)) scale = std::max(scale, r.low);
@@ -791,12 +803,14 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
       const bool cached = stepEnd_.valid && stepEnd_.t == t0 && stepEnd_.mode == mode_ &&
                           static_cast<int>(stepEnd_.y.size()) == n && std::equal(y0, y0 + n, stepEnd_.y.begin());
       double rate0 = stepEnd_.rate, c0 = stepEnd_.c;
+      PlasticReach reach0 = stepEnd_.reach;
       if (!cached) {
         const Eigen::VectorXd v0 = freeRates(mode_, t0, y0, ok);
         const Kinematics k0 = kinematics(t0, y0, ok ? v0 : Eigen::VectorXd::Zero(v0.size()));
         double x0 = 0.0, f0 = 0.0;
         rate0 = plasticRate(mode_, t0, y0, k0, x0, f0);
         c0 = dissipationPerAlpha(y0, k0, f0);
+        reach0 = plasticReach(y0, k0, vonMises(deviatorOf(y0, k0)));
       }
       // Plus the integrator's error on the alpha state, in alpha: near alpha = 0 with xi = alpha^n (n < 1), a xi
       // error e is an alpha of (xi0 + e)^(1/n) - alpha0 whatever the step (physics-fuzz case 011: xi 1.8e-12
@@ -805,6 +819,25 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
       const double allowed = 10.0 * std::max({rate0, rate1, 0.0}) * (t1 - t0) + eps * std::max(a1, 1e-9) + alphaNoise;
       const double jump = a1 - a0;
       report("plastic increment within the step's rates", jump > 0.0 ? jump / allowed : 0.0, 1.0, res.plasticJump);
+      // The plastic strain comes out of the deviatoric strain: Dp = Dd - s'/(2G) (hypoelastic, SPEC §3.5;
+      // the neo-Hookean Be_bar' likewise), so alpha' = eps_eq(Dp) <= eps_eq(Dd) + seq(s')/(3G) and over the
+      // step Delta alpha <= int eps_eq(Dd) dt + the elastic strain the deviator gives back, at most
+      // seq0/(3G0) + seq1/(3G1) for a deviator that turns by less than a radian (both with room
+      // kReachSlack).  A rate-based bound does not see an alpha that runs far ahead of the stress relaxation
+      // its rates imply: a viscoplastic law next to melt, sigma_y ~ 0.3 MPa, flows at rates that allow any
+      // increment while the deviator it relaxes holds an alpha of 4e-6 (review4 D1b: at rtol = atol = 1e-3
+      // alpha 0.089 -> 0.278 in 1e-14 s after solidification, phi unchanged, seq 15 % high to the end).
+      // Its noise is the alpha state's own local tolerance, rtol |y| + atol, kReachNoiseFactor x (not
+      // alphaNoise_: that one covers xi's error near alpha = 0, where the elastic reach, the yield
+      // strain, is far larger than any increment; nor eps alpha: the drift is made of such steps).
+      const PlasticReach reach1 = plasticReach(y1, k1, seq);
+      const double stateNoise = reachNoise_ + kReachNoiseFactor * rtol * std::abs(y1[kA]);
+      const double reachNoise = usesXi() ? std::pow(std::max(y0[kA], 0.0) + stateNoise, 1.0 / xiN_) - a0 : stateNoise;
+      const double reachable = kReachSlack * (std::max(reach0.strainRate, reach1.strainRate) * (t1 - t0) +
+                                              reach0.elasticStrain + reach1.elasticStrain) +
+                               reachNoise;
+      report("plastic increment within the strain the step supplies", jump > 0.0 ? jump / reachable : 0.0, 1.0,
+             res.plasticJump);
       // phi' = c alphaDot with c = dissipationPerAlpha > 0, so the step's increments satisfy
       // dphi = c(tau) dalpha for some tau in the step: dphi / dalpha lies between c at the ends (up to
       // kDissipationSlack for a c that is not monotone over the step). alpha (carried as xi = alpha^n
@@ -817,6 +850,7 @@ std::optional<InvariantViolation> OdeSystem::checkStep(double t0, const double* 
       stepEnd_.y.assign(y1, y1 + n);  // reuses the buffer: no allocation per step
       stepEnd_.rate = rate1;
       stepEnd_.c = c1;
+      stepEnd_.reach = reach1;
       const double dphi = y1[kPhi] - y0[kPhi];
       const double noise = rtol * std::abs(y1[kPhi]) + phiNoise_;
       if (jump > 0.0 && c0 > 0.0 && c1 > 0.0) {

@@ -189,6 +189,12 @@ class OdeSystem {
   Mat3 deviatorOf(const double* y, const Kinematics& k) const;
   Mat3 elasticState(const double* y) const;  ///< the kind's X: s or Be_bar
   double shearModulus(const double* y, const Kinematics& k) const;
+  /// What a plastic increment can draw on at one state (checkStep): the path's deviatoric strain rate
+  /// eps_eq(Dd) and the elastic strain the deviator holds, seq/(3G).
+  struct PlasticReach {
+    double strainRate = 0.0, elasticStrain = 0.0;
+  };
+  PlasticReach plasticReach(const double* y, const Kinematics& k, double seq) const;
   FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
   /// phi' / alphaDot at (y, k): (J/rho0) sigma_y(0; flowRate, T, p), or beta seq J/rho0 (SPEC §3.3).
   double dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const;
@@ -221,6 +227,7 @@ class OdeSystem {
   double invariantTol_ = 1e-6;
   double phiNoise_ = 0.0;     ///< J/kg: phi's absolute tolerance, 10x (the integrator's noise on it)
   double alphaNoise_ = 0.0;   ///< the alpha state's (alpha or xi) error per step: kAlphaNoiseFactor x its atol
+  double reachNoise_ = 0.0;   ///< the alpha state's error per step in checkStep's reach bound: kReachNoiseFactor x its atol
   std::vector<ModeEvent> events_[5];
   /// checkStep's end-of-step plastic rate and dissipation per unit alpha, the next step's start values.
   struct StepEnd {
@@ -229,6 +236,7 @@ class OdeSystem {
     PlasticMode mode = PlasticMode::Elastic;
     std::vector<double> y;
     double rate = 0.0, c = 0.0;
+    PlasticReach reach;
   };
   mutable StepEnd stepEnd_;
   /// The kinematics of the state evaluated last by kinematicsAt: CVODE evaluates the guards (roots) at the
