@@ -136,6 +136,108 @@ TEST(ToleranceProportionality, ShearUnderAFastRigidRotationAtTheDefaultRtolIsWit
   check("cvode-bdf", 1e-12);
 }
 
+TEST(ToleranceProportionality, MeltThenSolidifyYieldsAgainAtEveryTolerance) {
+  // Review 4 (D1): JC copper melts in compression and solidifies in tension (tests/tolerance/
+  // copper_jc_melt_solidify_1e6.path).  Melt and solidification shared one threshold, so the state the
+  // solidification event left had the melt guard at exactly 0, which CVODE reported as a root one ulp
+  // later: the point stayed melted 224 K below Tm (seq = 0, U 1.7e-2 off) at cvode-bdf rtol <= 1e-11,
+  // cvode-adams 1e-12 and any integrator with a tiny atol.  Two independent references: arkode-erk at
+  // rtol 1e-12 (an explicit method the defect did not reach) for the whole history, and the
+  // incremental integrator (a return map, no events) at 4e5 steps for the final state, within the
+  // 1.3e-5 the review measured between the two (1e-4 allowed here).
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_jc_melt_solidify_1e6.path";
+  const mgd::RunResult ref = runFile(file, "arkode-erk", 1e-12);
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  const mgd::Scene scene = mgd::loadScene(file);
+  mgd::RunOptions inc;
+  inc.integrator = "incremental";
+  inc.integratorGiven = true;
+  inc.steps = 400000;
+  const mgd::RunResult incr = mgd::runScene(scene, inc).result;
+  ASSERT_TRUE(incr.ok) << incr.failure;
+  const mgd::PointState& e = incr.rows.back().state;
+  struct Setting {
+    const char* integrator;
+    double rtol, atol;  // atol < 0: the default
+  };
+  for (const Setting& c : {Setting{"cvode-bdf", 1e-11, -1.0}, Setting{"cvode-bdf", 1e-13, -1.0},
+                           Setting{"cvode-adams", 1e-12, -1.0}, Setting{"arkode-erk", 1e-4, 1e-20},
+                           Setting{"cvode-bdf", 1e-6, 1e-20}}) {
+    const std::string what = std::string(c.integrator) + " rtol " + std::to_string(c.rtol) + " atol " + std::to_string(c.atol);
+    const mgd::RunResult r = runFile(file, c.integrator, c.rtol, c.atol);
+    ASSERT_TRUE(r.ok) << what << ": " << r.failure;
+    // After the solidification the point yields again and is never melted again.
+    bool solidified = false, meltAfter = false, reYield = false;
+    for (const mgd::RunEvent& ev : r.events.events) {
+      if (ev.name == "solidify") solidified = true;
+      else if (solidified && ev.name == "melt") meltAfter = true;
+      else if (solidified && ev.name == "re-yield") reYield = true;
+    }
+    EXPECT_TRUE(solidified && reYield && !meltAfter) << what;
+    EXPECT_LE(benchError(r, ref), std::max(100.0 * c.rtol, 1e-10)) << what;
+    const mgd::PointState& a = r.rows.back().state;
+    EXPECT_NEAR(mgd::vonMises(a.s) / mgd::vonMises(e.s), 1.0, 1e-4) << what;
+    EXPECT_NEAR(a.U / e.U, 1.0, 1e-4) << what;
+    EXPECT_NEAR(a.T / e.T, 1.0, 1e-4) << what;
+    EXPECT_NEAR(a.alpha / e.alpha, 1.0, 1e-4) << what;
+  }
+}
+
+TEST(ToleranceProportionality, AnAlphaRunningAheadOfTheStressNextToMeltIsCaught) {
+  // Review 4 (D1b): at rtol = atol = 1e-3 (stresses controlled to atol K0/100 = 1.4 MPa, while sigma_y is
+  // ~0.3 MPa next to melt) the viscoplastic rates let alpha grow from 0.089 to 0.278 within 1e-14 s after
+  // solidification, with phi unchanged and seq 15 % high to the end, exit 0.  Each step's plastic increment
+  // is now bounded by the strain the step supplies (checkStep): the run is within 100 rtol of the tight
+  // reference or fails naming an invariant.  The path is the review's random variant v24 (HEMGEOS copper,
+  // alpha 0.085 -> 2.017 there), written here.
+  const std::string text = R"(Material "cu","Cu","HEMGEOSMaterial"
+  C0 3933
+  S1 1.5
+  gamma0 1.99
+  rho 8.96
+  G 48000
+  Cv 385
+  hardening "JohnsonCook"
+  Ajc 90
+  Bjc 292
+  njc .31
+  Cjc 0.025
+  ep0jc 1
+  Tmjc 1356
+  mjc 1.09
+Done
+Path "cu"
+  Temperature 1113.8
+  Output rows 201
+  Ramp rate 3.23e+06 F11 0.8966
+  Ramp rate 3.23e+06 F11 1.0615
+Done
+)";
+  for (const std::string& src : {std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_jc_melt_solidify_1e6.path",
+                                 std::string()}) {
+    const mgd::Scene scene = src.empty() ? mgd::parseScene(text, "review4_v24.path") : mgd::loadScene(src);
+    mgd::RunOptions tight;
+    tight.integrator = "arkode-erk";
+    tight.integratorGiven = true;
+    tight.rtol = 1e-12;
+    const mgd::RunResult ref = mgd::runScene(scene, tight).result;
+    ASSERT_TRUE(ref.ok) << ref.failure;
+    for (const char* integ : {"cvode-bdf", "cvode-adams"}) {
+      mgd::RunOptions opt;
+      opt.integrator = integ;
+      opt.integratorGiven = true;
+      opt.rtol = 1e-3;
+      opt.atol = 1e-3;
+      const mgd::RunResult r = mgd::runScene(scene, opt).result;
+      if (!r.ok) {
+        EXPECT_NE(r.failure.find("invariant '"), std::string::npos) << integ << ": " << r.failure;
+        continue;
+      }
+      EXPECT_LE(benchError(r, ref), 100.0 * opt.rtol) << integ << " " << (src.empty() ? "v24" : src);
+    }
+  }
+}
+
 TEST(ToleranceProportionality, JohnsonCookCopperKeepsFlowingAtRtol1e3) {
   // Issue 8 mechanism A: at rtol 1e-3 the earlier core ended at seq = 8422 MPa with alpha 0.0118
   // (plastic flow stopped at the static surface); the flow stress there is about 240 MPa.
