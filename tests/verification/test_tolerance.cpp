@@ -188,52 +188,19 @@ TEST(ToleranceProportionality, AnAlphaRunningAheadOfTheStressNextToMeltIsCaught)
   // ~0.3 MPa next to melt) the viscoplastic rates let alpha grow from 0.089 to 0.278 within 1e-14 s after
   // solidification, with phi unchanged and seq 15 % high to the end, exit 0.  Each step's plastic increment
   // is now bounded by the strain the step supplies (checkStep): the run is within 100 rtol of the tight
-  // reference or fails naming an invariant.  The path is the review's random variant v24 (HEMGEOS copper,
-  // alpha 0.085 -> 2.017 there), written here.
-  const std::string text = R"(Material "cu","Cu","HEMGEOSMaterial"
-  C0 3933
-  S1 1.5
-  gamma0 1.99
-  rho 8.96
-  G 48000
-  Cv 385
-  hardening "JohnsonCook"
-  Ajc 90
-  Bjc 292
-  njc .31
-  Cjc 0.025
-  ep0jc 1
-  Tmjc 1356
-  mjc 1.09
-Done
-Path "cu"
-  Temperature 1113.8
-  Output rows 201
-  Ramp rate 3.23e+06 F11 0.8966
-  Ramp rate 3.23e+06 F11 1.0615
-Done
-)";
-  for (const std::string& src : {std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_jc_melt_solidify_1e6.path",
-                                 std::string()}) {
-    const mgd::Scene scene = src.empty() ? mgd::parseScene(text, "review4_v24.path") : mgd::loadScene(src);
-    mgd::RunOptions tight;
-    tight.integrator = "arkode-erk";
-    tight.integratorGiven = true;
-    tight.rtol = 1e-12;
-    const mgd::RunResult ref = mgd::runScene(scene, tight).result;
+  // reference or fails naming an invariant.  On the path above and on review 4's HEMGEOS variant v24
+  // (alpha 0.085 -> 2.017 there).
+  for (const char* name : {"copper_jc_melt_solidify_1e6", "copper_hemgeos_jc_melt_solidify_3e6"}) {
+    const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/" + name + ".path";
+    const mgd::RunResult ref = runFile(file, "arkode-erk", 1e-12);
     ASSERT_TRUE(ref.ok) << ref.failure;
     for (const char* integ : {"cvode-bdf", "cvode-adams"}) {
-      mgd::RunOptions opt;
-      opt.integrator = integ;
-      opt.integratorGiven = true;
-      opt.rtol = 1e-3;
-      opt.atol = 1e-3;
-      const mgd::RunResult r = mgd::runScene(scene, opt).result;
+      const mgd::RunResult r = runFile(file, integ, 1e-3, 1e-3);
       if (!r.ok) {
-        EXPECT_NE(r.failure.find("invariant '"), std::string::npos) << integ << ": " << r.failure;
+        EXPECT_NE(r.failure.find("invariant '"), std::string::npos) << name << " " << integ << ": " << r.failure;
         continue;
       }
-      EXPECT_LE(benchError(r, ref), 100.0 * opt.rtol) << integ << " " << (src.empty() ? "v24" : src);
+      EXPECT_LE(benchError(r, ref), 100.0 * 1e-3) << name << " " << integ;
     }
   }
 }
