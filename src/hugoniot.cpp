@@ -255,7 +255,8 @@ std::string renderHugoniotCsv(const std::vector<HugoniotPoint>& pts, const Hugon
     num(out, s.U);
     num(out, s.T);
     num(out, s.alpha);
-    out += p.melt < 0 ? std::string(",") : "," + std::to_string(p.melt);
+    out += ',';
+    if (p.melt >= 0) out += std::to_string(p.melt);  // (not "," + to_string: GCC 12's -Wrestrict false positive)
     if (opt.release) {
       num(out, p.releaseEta);
       num(out, p.releaseT);
