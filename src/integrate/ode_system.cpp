@@ -17,10 +17,16 @@ constexpr double kInvariantFactor = 100.0;
 constexpr double kStrainScale = 1e-2;
 /// Squared strain of the energy scale of the absolute tolerances (scales()).
 constexpr double kEnergyScaleStrain2 = kStrainScale * kStrainScale;
-/// segmentEnergyBound(): the prescribed F and T are sampled at this many intervals of the segment (and at a
-/// Table's rows), and the bound is not below the energy C0^2 eps^2 of a strain eps = kEnergyBoundStrain.
-constexpr int kEnergyBoundSamples = 32;
-constexpr double kEnergyBoundStrain = 1e-8;
+/// segmentBounds(): the prescribed F and T are sampled at this many intervals of the segment (and at a
+/// Table's rows), and the bounds are not below those of a strain eps = kBoundFloorStrain (C0^2 eps^2 for
+/// the energies, eps for alpha).
+constexpr int kBoundSamples = 32;
+constexpr double kBoundFloorStrain = 1e-8;
+/// phi's absolute scale on a segment straining less than 1 %, as a fraction of its bound (scales()): on
+/// copper_tiny_plastic_adiabatic with 1e-2 cvode-adams was 82 and 117 rtol off in phi at rtol 1e-10 and
+/// 1e-12, with 1e-3 at most 62 rtol for every integrator at rtol 1e-4 ... 1e-12 (and arkode-erk's 92 at
+/// 1e-8, the same at any scale: its state at the unloading event, interpolated across the step).
+constexpr double kDissipationShare = 1e-3;
 /// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
 /// absolute tolerance of the free F components: checked to this fraction of the stress scale.
 constexpr double kStressTargetFloor = 1e-7;
@@ -120,7 +126,7 @@ OdeSystem::OdeSystem(const MGEOSModel& model, const SegmentPlan& plan, const Rig
   for (PlasticMode m : {PlasticMode::Elastic, PlasticMode::RateIndependent, PlasticMode::Viscoplastic,
                         PlasticMode::RateCapped, PlasticMode::Melted})
     events_[static_cast<int>(m)] = buildEvents(m);
-  energyBound_ = segmentEnergyBound();
+  bounds_ = segmentBounds();
 }
 
 double OdeSystem::alphaOf(const double* y) const {
@@ -473,9 +479,11 @@ void OdeSystem::setTolerance(double rtol, double atol) {
   meltBand_ = std::clamp(1e-3 * rtol, 1e-13, 1e-8);
   // The invariants hold to this relative amount after every accepted step.
   invariantTol_ = std::max(kInvariantFactor * rtol, 1e-8);
-  phiNoise_ = 10.0 * atol * scales()[kPhi];
-  alphaNoise_ = kAlphaNoiseFactor * atol * scales()[kA];
-  reachNoise_ = kReachNoiseFactor * atol * scales()[kA];
+  // The noise of phi and of the alpha state at the 1 % strain's absolute scales (scales()), whatever
+  // the segment's bounds: the thresholds validated before those bounds tightened phi's and alpha's tolerance.
+  phiNoise_ = 10.0 * atol * energyScale();
+  alphaNoise_ = kAlphaNoiseFactor * atol;
+  reachNoise_ = kReachNoiseFactor * atol;
 }
 
 std::vector<ModeEvent> OdeSystem::buildEvents(PlasticMode m) const {
@@ -936,41 +944,63 @@ std::vector<double> OdeSystem::scales() const {
   std::vector<double> sc(static_cast<std::size_t>(size()), 1.0);
   // The absolute floors are those of a 1 % strain: K0/100 for the deviator, the elastic energy
   // K0 (1e-2)^2 / rho0 = 1e-4 C0^2 for U, phi and q (a floor of C0^2 held small-strain paths, whose
-  // energies are hundreds of J/kg, to 1e-6 of their U: issue 8, G).  U and q not above what the segment
-  // can change them by (segmentEnergyBound): U starts at 0 and its error is judged against its own largest
-  // value, which on a path of strains ~1e-5 is 1e-3 J/kg, a millionth of 1e-4 C0^2 (review 3, D1: cvode-bdf
-  // at the default rtol 1e-10 was 1.2e-6 off in U, 1.2e4 rtol, and verify's energy check failed).  Every
-  // segment straining more than ~0.6 % keeps 1e-4 C0^2.
-  const double energy = kEnergyScaleStrain2 * e.C0 * e.C0;
-  const double supplied = std::min(energy, energyBound_);
+  // energies are hundreds of J/kg, to 1e-6 of their U: issue 8, G), 1 for alpha.  Each column's error is
+  // judged against its own largest value, so U, q and phi are not above what the segment can change them by
+  // (segmentBounds): U starts at 0 and on a path of strains ~1e-5 reaches 1e-3 J/kg, a millionth of
+  // 1e-4 C0^2 (review 3, D1: cvode-bdf at the default rtol 1e-10 was 1.2e-6 off in U, 1.2e4 rtol, and
+  // verify's energy check failed).  Every segment straining more than ~0.6 % keeps 1e-4 C0^2.
+  const double energy = energyScale();
   const double stateScale = std::visit([&](const auto& kind) { return kind.stateScale(e.K0()); }, elastic_);
   for (int i = 0; i < 6; ++i) sc[static_cast<std::size_t>(kS + i)] = stateScale;
-  sc[kU] = supplied;
+  sc[kU] = std::min(energy, bounds_.energy);
   sc[kT] = model_.Tref();
-  sc[kPhi] = energy;
-  sc[kQ] = supplied;
+  sc[kPhi] = std::min(energy, bounds_.dissipation);
+  sc[kQ] = sc[kU];
+  // alpha likewise on a segment straining less than 1 % (its bound below kStrainScale): copper yielding
+  // in a 0.1 % compression reaches alpha = 3e-6, and with atol x 1 it and phi were 100 - 2300 rtol off
+  // for every integrator at rtol 1e-4 ... 1e-12 (tests/tolerance/copper_tiny_plastic_*.path).  The same
+  // scale serves xi = alpha^n where it is carried (xi <= bound^n: tighter than xi needs).  There phi's
+  // scale is kDissipationShare of its bound: phi = int (J/rho0) sigma_y alpha' dt is a quadrature that no
+  // rate reads, so nothing damps its error (its global error is the sum of its local errors, over
+  // hundreds of steps), and a barely yielding segment dissipates 1e-3 of its bound (the plastic strain is
+  // that fraction of the strain path).  Above a 1 % strain path alpha and phi keep their scales: the
+  // tolerances of the paths that yield fully are as they were.
+  if (bounds_.plasticStrain < kStrainScale) {
+    sc[kA] = bounds_.plasticStrain;
+    sc[kPhi] *= kDissipationShare;
+  }
   return sc;
 }
 
-double OdeSystem::segmentEnergyBound() const {
+double OdeSystem::energyScale() const {
+  const MieGruneisen& e = model_.eos();
+  return kEnergyScaleStrain2 * e.C0 * e.C0;
+}
+
+OdeSystem::SegmentBounds OdeSystem::segmentBounds() const {
   const Segment& seg = plan_.segment();
   // Under stress control the free F components' strain is not known beforehand.  A shock's rise is the
   // jump's construction, integrated tighter than the path and iterated on (no row of it is output): the
   // elastic precursor's search integrates rises of strains ~1e-3 (copper_shock_release), where a tighter U
   // took 8-16 % more cvode-bdf steps (up to 4 % for the others) for byte-identical rows.
-  if (mixedControl() || seg.kind == SegmentKind::Shock || seg.shockRise) return std::numeric_limits<double>::infinity();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (mixedControl() || seg.kind == SegmentKind::Shock || seg.shockRise) return {inf, inf, inf};
   const MieGruneisen& e = model_.eos();
   const double t0 = plan_.tStart(), t1 = plan_.tEnd();
   std::vector<double> ts = breakpoints();
-  for (int k = 0; k <= kEnergyBoundSamples; ++k) ts.push_back(t0 + (t1 - t0) * k / kEnergyBoundSamples);
+  for (int k = 0; k <= kBoundSamples; ++k) ts.push_back(t0 + (t1 - t0) * k / kBoundSamples);
   std::sort(ts.begin(), ts.end());
   const bool prescribedT = plan_.effectiveThermalMode() == ThermalMode::PrescribedTemperature;
   const auto temperature = [&](double t) { return prescribedT ? plan_.temperatureAt(t) : plan_.temperatureAt(t0); };
   // delta = int |F'| dt (Frobenius; the chords of the samples, exact on Ramps and Tables), the strain
-  // path: |D| ~ |F'| for F ~ I, where this bound is the one in force.
-  double delta = 0.0, Tpath = 0.0, Tmax = temperature(t0);
+  // path: |D| ~ |F'| for F ~ I, where the energy bound is the one in force.  strainPath = int |D| dt with
+  // D = sym(F' F^-1) (each chord's at its midpoint's F), for alpha, whose bound may be in force at any F.
+  double delta = 0.0, strainPath = 0.0, Tpath = 0.0, Tmax = temperature(t0);
   for (std::size_t k = 1; k < ts.size(); ++k) {
-    delta += (plan_.Fprescribed(ts[k]) - plan_.Fprescribed(ts[k - 1])).norm();
+    const Mat3 dF = plan_.Fprescribed(ts[k]) - plan_.Fprescribed(ts[k - 1]);
+    const Mat3 L = dF * plan_.Fprescribed(0.5 * (ts[k] + ts[k - 1])).inverse();
+    delta += dF.norm();
+    strainPath += (0.5 * (L + L.transpose())).norm();
     Tpath += std::abs(temperature(ts[k]) - temperature(ts[k - 1]));
     Tmax = std::max(Tmax, temperature(ts[k]));
   }
@@ -979,23 +1009,28 @@ double OdeSystem::segmentEnergyBound() const {
   // small strain), |sigma_0| <= 3 max|sigma_0,ij| (Frobenius of a 3x3 matrix).
   const double sigma0 = 3.0 * plan_.startStressScale();
   const double work = (sigma0 + 3.0 * e.K0() * delta) * delta / e.rho0;
+  // The dissipation is at most the work plus the deviator's stored elastic energy s:s / (4 G rho0) that a
+  // relaxing deviator gives up (|s| <= |sigma_0|).
+  const double G = model_.spec().G;
+  const double stored = G > 0.0 ? sigma0 * sigma0 / (4.0 * G * e.rho0) : 0.0;
   double heat = 0.0;
   const double Cv = model_.spec().Cv;
   switch (plan_.effectiveThermalMode()) {
     case ThermalMode::Adiabatic: break;  // q = 0: U' = (J/rho0) sigma:D
     case ThermalMode::PrescribedHeating: heat = std::abs(plan_.heatRate()) * seg.duration; break;
     case ThermalMode::Isothermal:
-    case ThermalMode::PrescribedTemperature: {
+    case ThermalMode::PrescribedTemperature:
       // q holds T to its prescription (SPEC §3.3: Cv T' = -Cv gamma0 T J' + phi' + q'): Cv times T's path, the
-      // thermoelastic heat Cv gamma0 T |J'| with |J'| = J |tr D| <= sqrt(3) |D|, and the dissipation, at most the
-      // work plus the deviator's stored elastic energy s:s / (4 G rho0) that a relaxing deviator gives up.
-      const double G = model_.spec().G;
-      const double stored = G > 0.0 ? sigma0 * sigma0 / (4.0 * G * e.rho0) : 0.0;
+      // thermoelastic heat Cv gamma0 T |J'| with |J'| = J |tr D| <= sqrt(3) |D|, and the dissipation.
       heat = Cv * (Tpath + e.gamma0 * Tmax * std::sqrt(3.0) * delta) + work + stored;
       break;
-    }
   }
-  return std::max(work + heat, kEnergyBoundStrain * kEnergyBoundStrain * e.C0 * e.C0);
+  // The plastic strain: |D^p| <= |D| + |s'| / 2G in the flow (s' = 2G (D' - D^p) along s), and alpha' =
+  // sqrt(2/3) |D^p| <= |D^p|; over the segment at most the strain path plus the start deviator's elastic
+  // strain |s_0| / 2G, all of which a relaxing deviator can turn plastic.
+  const double plastic = G > 0.0 ? strainPath + sigma0 / (2.0 * G) : 0.0;
+  const double energyFloor = kBoundFloorStrain * kBoundFloorStrain * e.C0 * e.C0;
+  return {std::max(work + heat, energyFloor), std::max(work + stored, energyFloor), std::max(plastic, kBoundFloorStrain)};
 }
 
 double OdeSystem::controlledStrainTolerance(double t, const double* y, double rtol, double atol) const {

@@ -182,10 +182,17 @@ class OdeSystem {
   /// solves for (Elastic: the elastic predictor).
   Kinematics modeKinematics(PlasticMode m, double t, const double* y) const;
   std::vector<ModeEvent> buildEvents(PlasticMode m) const;
-  /// A bound on how much the segment can change U (and q), J/kg, from its prescribed data and start stress:
-  /// the mechanical work plus the heat its thermal mode supplies (infinite under stress control and in a
-  /// shock's rise, where the prescribed data do not bound it).  Computed once, at construction (energyBound_).
-  double segmentEnergyBound() const;
+  /// Bounds, from the segment's prescribed data and start stress, on how much it can change the states
+  /// whose absolute tolerances follow them (scales()); all infinite under stress control and in a shock's
+  /// rise, where the prescribed data do not bound them.  Computed once, at construction (bounds_).
+  struct SegmentBounds {
+    double energy;         ///< U (and q), J/kg: the mechanical work plus the heat its thermal mode supplies
+    double dissipation;    ///< phi, J/kg: the work plus the deviator's stored elastic energy
+    double plasticStrain;  ///< alpha: the strain path plus the start deviator's elastic strain
+  };
+  SegmentBounds segmentBounds() const;
+  /// The energy of a 1 % strain, 1e-4 C0^2, J/kg: the absolute scale of U, phi and q (scales()).
+  double energyScale() const;
   /// All rates for a given plastic rate alphaDot (xiDot when xi is carried); flowRate is the rate
   /// at which sigma_y is evaluated (0 in RateIndependent, inf in RateCapped, alphaDot otherwise).
   void flowRates(double t, const double* y, const Kinematics& k, double adot, double xiDot, double flowRate,
@@ -220,7 +227,7 @@ class OdeSystem {
   const MGEOSModel& model_;
   const Elasticity& elastic_;  ///< the model's elasticity kind
   const SegmentPlan& plan_;
-  double energyBound_ = 0.0;  ///< segmentEnergyBound(), for scales()
+  SegmentBounds bounds_{};  ///< segmentBounds(), for scales()
   const RigidRotation& rot_;     ///< from the path frame of the state to the lab frame (pack, unpack)
   PathConstraints constraints_;  ///< the stress targets (in the path frame, the state's) and the Rayleigh line
   PlasticMode mode_ = PlasticMode::Elastic;
