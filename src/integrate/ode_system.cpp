@@ -22,7 +22,11 @@ constexpr double kEnergyScaleStrain2 = kStrainScale * kStrainScale;
 /// the energies, eps for alpha).
 constexpr int kBoundSamples = 32;
 constexpr double kBoundFloorStrain = 1e-8;
-/// phi's absolute scale on a segment straining less than 1 %, as a fraction of its bound (scales()): on
+/// alpha's and phi's absolute scales follow their segment's bounds (scales()) where the bound on alpha is
+/// below this strain.  At 1 % the first ramp of copper_cyclic_tension_compression (to F11 = 1.01, alpha's
+/// bound 0.995 %) had arkode-dirk 463 rtol off in sxx at rtol 1e-12 (3.4 rtol with the old scales).
+constexpr double kTinyStrain = 2e-3;
+/// phi's absolute scale on a segment straining less than kTinyStrain, as a fraction of its bound: on
 /// copper_tiny_plastic_adiabatic with 1e-2 cvode-adams was 82 and 117 rtol off in phi at rtol 1e-10 and
 /// 1e-12, with 1e-3 at most 62 rtol for every integrator at rtol 1e-4 ... 1e-12 (and arkode-erk's 92 at
 /// 1e-8, the same at any scale: its state at the unloading event, interpolated across the step).
@@ -956,16 +960,16 @@ std::vector<double> OdeSystem::scales() const {
   sc[kT] = model_.Tref();
   sc[kPhi] = std::min(energy, bounds_.dissipation);
   sc[kQ] = sc[kU];
-  // alpha likewise on a segment straining less than 1 % (its bound below kStrainScale): copper yielding
+  // alpha likewise on a segment straining less than kTinyStrain (its bound below it): copper yielding
   // in a 0.1 % compression reaches alpha = 3e-6, and with atol x 1 it and phi were 100 - 2300 rtol off
   // for every integrator at rtol 1e-4 ... 1e-12 (tests/tolerance/copper_tiny_plastic_*.path).  The same
   // scale serves xi = alpha^n where it is carried (xi <= bound^n: tighter than xi needs).  There phi's
   // scale is kDissipationShare of its bound: phi = int (J/rho0) sigma_y alpha' dt is a quadrature that no
   // rate reads, so nothing damps its error (its global error is the sum of its local errors, over
   // hundreds of steps), and a barely yielding segment dissipates 1e-3 of its bound (the plastic strain is
-  // that fraction of the strain path).  Above a 1 % strain path alpha and phi keep their scales: the
+  // that fraction of the strain path).  Above kTinyStrain alpha and phi keep their scales: the
   // tolerances of the paths that yield fully are as they were.
-  if (bounds_.plasticStrain < kStrainScale) {
+  if (bounds_.plasticStrain < kTinyStrain) {
     sc[kA] = bounds_.plasticStrain;
     sc[kPhi] *= kDissipationShare;
   }
@@ -1025,10 +1029,10 @@ OdeSystem::SegmentBounds OdeSystem::segmentBounds() const {
       heat = Cv * (Tpath + e.gamma0 * Tmax * std::sqrt(3.0) * delta) + work + stored;
       break;
   }
-  // The plastic strain: |D^p| <= |D| + |s'| / 2G in the flow (s' = 2G (D' - D^p) along s), and alpha' =
-  // sqrt(2/3) |D^p| <= |D^p|; over the segment at most the strain path plus the start deviator's elastic
-  // strain |s_0| / 2G, all of which a relaxing deviator can turn plastic.
-  const double plastic = G > 0.0 ? strainPath + sigma0 / (2.0 * G) : 0.0;
+  // The plastic strain: s' = 2G (D' - D^p) with D^p along s (SPEC §3.2), so alpha' = sqrt(2/3) |D^p| <= |D'|
+  // + |s|'/2G; over the segment at most the strain path plus the start deviator's elastic strain |s_0| / 2G,
+  // all of which a relaxing deviator can turn plastic.
+  const double plastic = G > 0.0 ? strainPath + plan_.startDeviatorNorm() / (2.0 * G) : 0.0;
   const double energyFloor = kBoundFloorStrain * kBoundFloorStrain * e.C0 * e.C0;
   return {std::max(work + heat, energyFloor), std::max(work + stored, energyFloor), std::max(plastic, kBoundFloorStrain)};
 }

@@ -158,6 +158,43 @@ TEST(ToleranceProportionality, ATinyElasticStrainHoldsUToRtolOfItsOwnColumn) {
   }
 }
 
+TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOwnColumns) {
+  // Helper tinyu (issue 11 item 1): JC copper compressed by 1e-3, just past yield, then held; alpha reaches
+  // 3e-6 and phi 0.03 J/kg.  Their absolute tolerances were atol x 1 and atol x 1e-4 C0^2 (1547 J/kg): every
+  // integrator was 118 - 6660 rtol off in alpha or phi at some rtol in 1e-4 ... 1e-12.  The reference is
+  // cvode-bdf at rtol 1e-13, atol 1e-18, checked here against cvode-adams at the same tolerance.
+  for (const char* name : {"copper_tiny_plastic_adiabatic.path", "copper_tiny_plastic_isothermal.path"}) {
+    const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/" + name;
+    const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-18);
+    const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-18);
+    ASSERT_TRUE(ref.ok && ref2.ok) << name;
+    // phi's column, as benchError's: max |phi - phi_ref| / max |phi_ref|.
+    auto phiError = [&](const mgd::RunResult& x) {
+      if (x.rows.size() != ref.rows.size()) return double(INFINITY);
+      double scale = 0.0, err = 0.0;
+      for (const auto& r : ref.rows) scale = std::max(scale, std::abs(r.state.phi));
+      for (std::size_t i = 0; i < x.rows.size(); ++i) err = std::max(err, std::abs(x.rows[i].state.phi - ref.rows[i].state.phi));
+      return err / scale;
+    };
+    double alphaMax = 0.0;
+    for (const auto& r : ref.rows) alphaMax = std::max(alphaMax, r.state.alpha);
+    ASSERT_GT(alphaMax, 1e-6) << name;  // above benchError's zero scale of alpha (1e-9)
+    ASSERT_LT(std::max(benchError(ref2, ref), phiError(ref2)), 1e-10) << name;
+    for (const std::string& integ : mgd::integratorNames()) {
+      if (integ == "incremental") continue;
+      for (double rtol : {1e-4, 1e-8, mgd::kDefaultRtol, 1e-12}) {
+        const mgd::RunResult r = runFile(file, integ, rtol);
+        ASSERT_TRUE(r.ok) << name << " " << integ << " rtol " << rtol << ": " << r.failure;
+        EXPECT_LE(benchError(r, ref), 100.0 * rtol) << name << " " << integ << " rtol " << rtol;
+        // phi within 1e3 rtol: the ARKODE methods' phi takes a step of up to 264 rtol at the unloading event
+        // (arkode-dirk at 1e-10, isothermal; arkode-erk 92 at 1e-8), the same at any absolute scale of phi,
+        // while alpha there is within 1 rtol.
+        EXPECT_LE(phiError(r), 1e3 * rtol) << name << " " << integ << " phi, rtol " << rtol;
+      }
+    }
+  }
+}
+
 TEST(ToleranceProportionality, MeltThenSolidifyYieldsAgainAtEveryTolerance) {
   // Review 4 (D1): JC copper melts in compression and solidifies in tension (tests/tolerance/
   // copper_jc_melt_solidify_1e6.path).  Melt and solidification shared one threshold, so the state the

@@ -128,6 +128,13 @@ class SegmentPlan {
     for (double v : sigma0_) m = std::max(m, std::abs(v));
     return m;
   }
+  /// Frobenius norm |s0| of the Cauchy stress deviator at the segment's start, Pa.
+  double startDeviatorNorm() const {
+    const double mean = (sigma0_[0] + sigma0_[1] + sigma0_[2]) / 3.0;
+    double ss = 0.0;
+    for (std::size_t j = 0; j < 6; ++j) ss += j < 3 ? (sigma0_[j] - mean) * (sigma0_[j] - mean) : 2.0 * sigma0_[j] * sigma0_[j];
+    return std::sqrt(ss);
+  }
   /// Thermal control over [ta, tb].
   ThermalStep thermalStep(double ta, double tb, double Ta) const;
   ThermalMode thermalMode() const { return thermal_.mode; }
