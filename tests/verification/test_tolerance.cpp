@@ -161,7 +161,7 @@ TEST(ToleranceProportionality, ATinyElasticStrainHoldsUToRtolOfItsOwnColumn) {
 TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOwnColumns) {
   // Helper tinyu (issue 11 item 1): JC copper compressed by 1e-3, just past yield, then held; alpha reaches
   // 3e-6 and phi 0.03 J/kg.  Their absolute tolerances were atol x 1 and atol x 1e-4 C0^2 (1547 J/kg): every
-  // integrator was 118 - 6660 rtol off in alpha or phi at some rtol in 1e-4 ... 1e-12.  The reference is
+  // integrator was 913 - 6660 rtol off in alpha or phi at its worst rtol in 1e-4 ... 1e-12.  The reference is
   // cvode-bdf at rtol 1e-13, atol 1e-18, checked here against cvode-adams at the same tolerance.
   for (const char* name : {"copper_tiny_plastic_adiabatic.path", "copper_tiny_plastic_isothermal.path"}) {
     const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/" + name;
@@ -187,8 +187,8 @@ TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOw
         ASSERT_TRUE(r.ok) << name << " " << integ << " rtol " << rtol << ": " << r.failure;
         EXPECT_LE(benchError(r, ref), 100.0 * rtol) << name << " " << integ << " rtol " << rtol;
         // phi within 1e3 rtol: the ARKODE methods' phi takes a step of up to 264 rtol at the unloading event
-        // (arkode-dirk at 1e-10, isothermal; arkode-erk 92 at 1e-8), the same at any absolute scale of phi,
-        // while alpha there is within 1 rtol.
+        // (arkode-dirk at 1e-10, isothermal; arkode-erk 92 at 1e-8, the same at every absolute scale of phi
+        // tried), while alpha there is within 1 rtol.
         EXPECT_LE(phiError(r), 1e3 * rtol) << name << " " << integ << " phi, rtol " << rtol;
       }
     }
