@@ -1029,9 +1029,10 @@ OdeSystem::SegmentBounds OdeSystem::segmentBounds() const {
       heat = Cv * (Tpath + e.gamma0 * Tmax * std::sqrt(3.0) * delta) + work + stored;
       break;
   }
-  // The plastic strain: s' = 2G (D' - D^p) with D^p along s (SPEC §3.2), so alpha' = sqrt(2/3) |D^p| <= |D'|
-  // + |s|'/2G; over the segment at most the strain path plus the start deviator's elastic strain |s_0| / 2G,
-  // all of which a relaxing deviator can turn plastic.
+  // The plastic strain: s' = 2G (D' - D^p) with D^p = lambda s/|s|, lambda >= 0 (SPEC §3.2, G constant), so
+  // |s|' = 2G (D':s/|s| - lambda) and alpha' = sqrt(2/3) lambda <= |D| - |s|'/2G: over the segment at most the
+  // strain path plus the start deviator's elastic strain |s_0| / 2G, all of which relaxation can turn plastic
+  // (a scale, not a guarantee where G varies or for the neo-Hookean kind).
   const double plastic = G > 0.0 ? strainPath + plan_.startDeviatorNorm() / (2.0 * G) : 0.0;
   const double energyFloor = kBoundFloorStrain * kBoundFloorStrain * e.C0 * e.C0;
   return {std::max(work + heat, energyFloor), std::max(work + stored, energyFloor), std::max(plastic, kBoundFloorStrain)};
