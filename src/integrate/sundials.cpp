@@ -920,10 +920,13 @@ RunResult SundialsIntegrator::run(const MGEOSModel& model, const PathSpec& path,
     return res;
   }
   {
-    char note[200];
+    // OdeSystem::scales: the floors of a 1 % strain, tightened per segment by the bounds on what the path can
+    // change (README, Integrators, the `--atol` paragraph).
+    char note[400];
     std::snprintf(note, sizeof note,
-                  "%s: rtol %g, atol %g (absolute tolerances scaled by K0 for stresses, C0^2 for energies, Tref for T, "
-                  "1 for strains)",
+                  "%s: rtol %g, atol %g (absolute tolerances atol x a scale per component: K0/100 for stresses, "
+                  "1e-4 C0^2 for energies or a segment's bound on their change if smaller, Tref for T, 1 for strains "
+                  "and alpha, alpha and phi from their segment's bounds below 0.2 %% strain)",
                   std::string(name()).c_str(), opt.rtol, opt.effectiveAtol());
     res.notes.push_back(note);
   }

@@ -61,7 +61,7 @@ mgd::RunResult runScene(const mgd::Scene& scene, const std::string& integrator, 
 mgd::RunResult run(const std::string& text, const std::string& integrator, double rtol, double atol) {
   return runScene(mgd::parseScene(text, "sundials.path"), integrator, rtol, atol);
 }
-// The tight setting most checks use: atol = rtol/10 (atol is scaled by K0, C0^2, Tref, 1 inside).
+// The tight setting most checks use: atol = rtol/10 (scaled per component inside: OdeSystem::scales).
 constexpr double kTight = 1e-10;
 mgd::RunResult runTight(const std::string& text, const std::string& integrator) {
   return run(text, integrator, kTight, kTight / 10);
