@@ -618,12 +618,29 @@ class OdeSolver {
   double hmax_ = 0.0;
 };
 
-/// Integrate one segment's system from `start` to the plan's end; calls emit(state) at each time in
-/// `outT` within (tStart, tEnd) (every internal step if `every`), and at the end returns the state.
+/// Integrate one segment's system (its plan and rotation on the segment's clock, SegmentClock) from `start`
+/// to the plan's end; calls emit(state) at each time in `outAbs` (the path's clock) within the segment
+/// (every internal step if `every`), and at the end returns the state.
 /// The solver takes one internal step at a time, landing on each output time (a stop time); after
 /// each accepted step the model's
 /// invariants are checked (OdeSystem::checkStep) and a step that violates one is redone from the last
 /// good state with a smaller maximum step, the mode re-selected there.
+
+/// A segment's own clock.  The integrators run each segment on a clock that reads 0 at its start (the plan
+/// and the rotation shifted to it: SegmentPlan::startingAt, RigidRotation::from): on the path's clock a
+/// short segment late in a path had steps near the spacing of the doubles there (a segment of 1e-8 s at
+/// t = 1 s: steps of 1e-11 s carry a rounding of 2e-5 of themselves in t + h), and every integrator's error
+/// grew with the segment's start time over its duration and with a tighter rtol (review 5, D1: a JC copper
+/// ramp at 1e6 /s after a 1 s hold at rest 426 rtol off at the default rtol with cvode-bdf, 3.3e5 at 1e-12).
+/// The segment's clock runs from 0 to its own duration exactly (endAbs - origin on the path's clock rounds:
+/// a 1e-7 s ramp from t = 1 s ended 2e-9 of itself early or late, all four integrators 926 rtol off at rtol
+/// 1e-12 on review 5's path).  The rows, events and messages are on the path's clock: origin + the segment's
+/// time, a scheduled row at its scheduled time exactly, the segment's end at endAbs.
+struct SegmentClock {
+  double origin = 0.0;    ///< the segment's start on the path's clock, s
+  double duration = 0.0;  ///< its duration (the segment's own), s
+  double endAbs = 0.0;    ///< its end on the path's clock, s
+};
 
 /// Consecutive rejections of one step before the run fails, and the factor each cuts hmax by.
 constexpr int kMaxRejections = 25;
@@ -632,18 +649,34 @@ constexpr double kRejectionCut = 0.25;
 constexpr int kStepsToRelax = 20;
 
 template <class Emit>
-SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& start, double tStart, double tEnd,
-                                const std::vector<double>& outT, bool every, double D, const RunOptions& opt,
+SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& startAbs, const SegmentClock& clock,
+                                const std::vector<double>& outAbs, bool every, double D, const RunOptions& opt,
                                 IntegratorStats& stats, InvariantResiduals& inv, EventLog* log, std::size_t seg,
                                 SegmentSensitivity* sens, Emit&& emit) {
   SegmentOutcome out;
+  // The segment's clock (SegmentClock): sys's plan and rotation read 0 at the segment's start.
+  const double tStart = 0.0, tEnd = clock.duration;
+  PointState start = startAbs;
+  start.t = tStart;
+  // Rows within kTimeMerge of the path's duration of the segment's ends are the path driver's (its start and
+  // end rows); the segment's own times merge at kTimeMerge of the shorter of the path and the segment, and the
+  // rejected-step floor is relative to it (on the path's duration a 1e-7 s ramp late in a 1 s path ended
+  // 1e-12 s short of its end, arkode-erk 3.4e6 rtol off at rtol 1e-12; the event jumps' time step likewise).
+  const double mergeAbs = kTimeMerge * D;
+  const double Dseg = std::min(D, tEnd - tStart);
+  std::vector<double> outT, outTAbs;  // the scheduled rows inside the segment, on its clock and on the path's
+  for (double ta : outAbs)
+    if (ta > clock.origin + mergeAbs && ta < clock.endAbs - mergeAbs) {
+      outT.push_back(ta - clock.origin);
+      outTAbs.push_back(ta);
+    }
   std::vector<double> y(static_cast<std::size_t>(sys.size()));
   sys.pack(start, tStart, y.data());
   sys.setTolerance(opt.rtol, opt.effectiveAtol());
   if (sys.selectMode(tStart, y.data())) ++stats.events;
   auto observe = [&](double t) {
     if (!log) return;
-    log->observe(t, seg, isFlowing(sys.mode()), sys.mode() == PlasticMode::Melted);
+    log->observe(clock.origin + t, seg, isFlowing(sys.mode()), sys.mode() == PlasticMode::Melted);
   };
   observe(tStart);
   if (sens) sens->enter(sys, start, tStart);
@@ -660,14 +693,18 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
                              opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0),
                              opt.sensitivityErrorControl);
   }
-  // A row at (tt, yy), with the state's tangents for the sensitivities sFull (sens only).
-  auto emitAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
-    const PointState st = sys.unpack(yy, tt);
-    emit(st, sens ? std::optional<StateTangents>(sens->tangents(tt, yy, st, sFull)) : std::nullopt);
+  // A row at (tt, yy) (tAbs on the path's clock), with the state's tangents for the sensitivities sFull
+  // (sens only).
+  auto emitAt = [&](double tt, double tAbs, const double* yy, const std::vector<std::vector<double>>& sFull) {
+    PointState st = sys.unpack(yy, tt);
+    std::optional<StateTangents> d;
+    if (sens) d = sens->tangents(tt, yy, st, sFull);
+    st.t = tAbs;
+    emit(st, d);
   };
   solver.setStopTime(tEnd);
   std::size_t next = 0;
-  const double merge = kTimeMerge * D;
+  const double merge = kTimeMerge * Dseg;
   while (next < outT.size() && outT[next] <= tStart + merge) ++next;
   double t = tStart;
   long events = 0;
@@ -694,7 +731,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     solver.collect(&stats);
     out.ok = false;
     std::ostringstream o;
-    o << "t = " << t << " s: " << why << "; state: " << plasticModeName(sys.mode()) << ", T = " << solver.y()[OdeSystem::kT]
+    o << "t = " << clock.origin + t << " s: " << why << "; state: " << plasticModeName(sys.mode()) << ", T = " << solver.y()[OdeSystem::kT]
       << " K, alpha = " << sys.unpack(solver.y(), t).alpha << ", J = " << sys.unpack(solver.y(), t).J();
     out.message = o.str();
     return out;
@@ -723,7 +760,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       }
       if (sys.selectMode(tGood, pb.y.data())) {
         ++stats.events;
-        if (sens) sens->jump(sys, modeGood, -1, tGood, yGood, pb.y, D);
+        if (sens) sens->jump(sys, modeGood, -1, tGood, yGood, pb.y, Dseg);
       }
       yGood = pb.y;  // in the representation of the mode selected now
       modeGood = sys.mode();
@@ -738,7 +775,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     if (OdeSolver::isFailure(flag)) {
       // A solver failure (an unrecoverable right-hand side, no Newton convergence, repeated error-test
       // failures) is retried like an invariant violation: from the last good state with smaller steps.
-      if (++rejections <= kMaxRejections && hLast > 0.0 && kRejectionCut * hLast > 1e-14 * D) {
+      if (++rejections <= kMaxRejections && hLast > 0.0 && kRejectionCut * hLast > 1e-14 * Dseg) {
         ++inv.rejected;
         hLast *= kRejectionCut;
         redo(hLast);
@@ -758,7 +795,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     const auto bad = sys.checkStep(tGood, yGood.data(), tr, solver.y(), stepRes);
     if (bad) {
       ++inv.rejected;
-      if (++rejections > kMaxRejections || tr - tGood < 1e-14 * D) {
+      if (++rejections > kMaxRejections || tr - tGood < 1e-14 * Dseg) {
         t = tr;
         if (const auto why = sys.softeningInstability(tGood, yGood.data())) return fail(*why);
         std::ostringstream o;
@@ -780,10 +817,10 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     if (!every) {
       while (next < outT.size() && outT[next] < tEnd - merge && outT[next] <= tr + merge) {
         if (std::abs(outT[next] - tr) <= merge) {
-          emitAt(tr, solver.y(), sens ? readSens() : sGood);
+          emitAt(tr, outTAbs[next], solver.y(), sens ? readSens() : sGood);
         } else if (solver.interpolatesRows()) {
           const std::vector<double>& yRow = solver.at(outT[next]);
-          emitAt(outT[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood);
+          emitAt(outT[next], outTAbs[next], yRow.data(), sens ? solver.sensAt(outT[next]) : sGood);
         }
         ++next;
       }
@@ -807,7 +844,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       if (sys.selectMode(t, solver.y(), fired)) {
         if (sens) {
           readSens();
-          sens->jump(sys, before, firedIndex, t, yMinus, pb.y, D);
+          sens->jump(sys, before, firedIndex, t, yMinus, pb.y, Dseg);
           solver.loadSens();
         }
         solver.store();
@@ -824,7 +861,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       }
       solver.reinit(t);  // a kink of the prescribed data: restart rather than carry the history across
     }
-    if (every && t < tEnd - merge) emitAt(t, solver.y(), sens ? readSens() : sGood);
+    if (every && t < tEnd - merge) emitAt(t, clock.origin + t, solver.y(), sens ? readSens() : sGood);
     if (t > tGood) hLast = t - tGood;
     if (isFlowing(modeGood)) ++stats.plasticSteps;  // the step was taken in a flowing mode
     tGood = t;
@@ -838,8 +875,8 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   }
   solver.collect(&stats);
   out.end = sys.unpack(solver.y(), tEnd);
-  out.end.t = tEnd;
   if (sens) out.endTangents = sens->tangents(tEnd, solver.y(), out.end, readSens());
+  out.end.t = clock.endAbs;
   return out;
 }
 
@@ -849,16 +886,22 @@ class SundialsAdvancer final : public SegmentAdvancer {
   explicit SundialsAdvancer(OdeMethod method) : method_(method) {}
 
   SegmentOutcome advance(const SegmentContext& c, const PointState& start, const Emit& emit) override {
-    OdeSystem sys(c.model, c.plan, c.rotation);
+    // On the segment's clock (SegmentClock).
+    const SegmentPlan plan = c.plan.startingAt(0.0);
+    const RigidRotation rotation = c.rotation.from(c.tStart);
+    OdeSystem sys(c.model, plan, rotation);
     std::optional<SegmentSensitivity> sens;
-    if (c.sens)
-      sens.emplace(c.sens->params, c.path, c.index, c.rotation, start, c.tStart, c.sens->state, c.opt.rtol,
+    if (c.sens) {
+      PointState startLocal = start;
+      startLocal.t = 0.0;
+      sens.emplace(c.sens->params, c.path, c.index, rotation, startLocal, 0.0, c.sens->state, c.opt.rtol,
                    c.opt.effectiveAtol());
+    }
     auto emitRow = [&](const PointState& s, const std::optional<StateTangents>& d) {
       emit(s);
       if (d) c.sens->attach(c.result.rows.back(), *d);
     };
-    return integrateSegment(method_, sys, start, c.tStart, c.tEnd, c.out.times(), c.out.every(), c.path.duration(), c.opt,
+    return integrateSegment(method_, sys, start, SegmentClock{c.tStart, c.plan.segment().duration, c.tEnd}, c.out.times(), c.out.every(), c.path.duration(), c.opt,
                             c.result.stats, c.result.invariants, &c.result.events, c.index, sens ? &*sens : nullptr,
                             emitRow);
   }
@@ -877,8 +920,8 @@ class SundialsAdvancer final : public SegmentAdvancer {
       ramp.duration = tb - ta;
       ramp.Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
       ramp.thermal = ThermalSpec{};
-      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, ta);
-      OdeSystem sys(c.model, risePlan, c.rotation);
+      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, 0.0);  // on the rise's clock
+      OdeSystem sys(c.model, risePlan, c.rotation.from(ta));
       if (line) sys.setRayleigh(*line);
       // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
       // so the iteration converges well below the requested accuracy.
@@ -886,7 +929,7 @@ class SundialsAdvancer final : public SegmentAdvancer {
       riseOpt.rtol = std::max(c.opt.rtol * kRiseTolFactor, 1e-13);
       riseOpt.atol = std::max(c.opt.effectiveAtol() * kRiseTolFactor, 1e-16);
       // (the rise is the jump's construction, not a history: its mode changes are no events)
-      const SegmentOutcome o = integrateSegment(method_, sys, ahead, ta, tb, {}, false, c.path.duration(), riseOpt,
+      const SegmentOutcome o = integrateSegment(method_, sys, ahead, SegmentClock{ta, ramp.duration, tb}, {}, false, c.path.duration(), riseOpt,
                                                 c.result.stats, c.result.invariants, nullptr, c.index, nullptr,
                                                 [](const PointState&, const std::optional<StateTangents>&) {});
       if (!o.ok) why = o.message;

@@ -19,7 +19,7 @@ double interp(const std::vector<double>& ts, double t, Get get) {
 }  // namespace
 
 Mat3 RigidRotation::R(double t) const {
-  const double a = rate * t, c = std::cos(a), s = std::sin(a);
+  const double a = phase + rate * t, c = std::cos(a), s = std::sin(a);
   const int i = (axis + 1) % 3, j = (axis + 2) % 3;
   Mat3 Rm = Mat3::Identity();
   Rm(i, i) = c;

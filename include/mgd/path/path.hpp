@@ -80,9 +80,17 @@ struct OutputControl {
 
 /// Superposed rigid rotation R(t) = rotation by rate*t about a coordinate axis: F_lab = R F.
 struct RigidRotation {
-  double rate = 0.0;  ///< rad/s
-  int axis = 2;       ///< 0 x, 1 y, 2 z
+  double rate = 0.0;   ///< rad/s
+  int axis = 2;        ///< 0 x, 1 y, 2 z
+  double phase = 0.0;  ///< the angle at t = 0, rad (a clock started at another time: from())
   Mat3 R(double t) const;
+  /// The same rotation on a clock that reads 0 at t0: from(t0).R(tau) = R(t0 + tau), with tau exact where
+  /// t0 + tau would round (the integrators' segment clocks, sundials.cpp SegmentClock).
+  RigidRotation from(double t0) const {
+    RigidRotation r = *this;
+    r.phase = phase + rate * t0;
+    return r;
+  }
 };
 
 struct PathSpec {
@@ -111,6 +119,12 @@ class SegmentPlan {
               double Tstart, double tStart);
 
   const Segment& segment() const { return *seg_; }
+  /// The same plan on a clock that starts the segment at t0 (the integrators' segment clocks: 0).
+  SegmentPlan startingAt(double t0) const {
+    SegmentPlan p = *this;
+    p.t0_ = t0;
+    return p;
+  }
   double tStart() const { return t0_; }
   double tEnd() const { return t0_ + seg_->duration; }
   /// F in the path's own (unrotated) frame at time t: prescribed components exact, free ones as at start.
