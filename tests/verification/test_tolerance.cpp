@@ -158,6 +158,42 @@ TEST(ToleranceProportionality, ATinyElasticStrainHoldsUToRtolOfItsOwnColumn) {
   }
 }
 
+TEST(ToleranceProportionality, AShortSegmentLateInAPathIsAsAccurateAsAtTheStart) {
+  // Review 5 (D1): the fast part of this path starts after 1 s at rest.  The rest changes nothing, so the
+  // final row must be that of the same path without it (written here by dropping its `Hold 1` line), run
+  // at rtol 1e-13, atol 1e-18 by cvode-bdf.  On the path's clock the integrators were 426 - 2.7e4 rtol off at
+  // the default rtol and up to 2.9e8 at 1e-12; on the segments' own clocks within 16 rtol.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_jc_fast_after_1s_rest.path";
+  std::ifstream in(file);
+  std::ostringstream noRest;
+  for (std::string line; std::getline(in, line);)
+    if (line != "  Hold 1") noRest << line << "\n";
+  const std::string twin = ::testing::TempDir() + "copper_jc_fast_no_rest.path";
+  std::ofstream(twin) << noRest.str();
+  const mgd::RunResult ref = runFile(twin, "cvode-bdf", 1e-13, 1e-18);
+  ASSERT_TRUE(ref.ok) << ref.failure;
+  ASSERT_LT(ref.rows.back().state.t, 2e-3);  // the twin has no rest
+  using Get = double (*)(const mgd::PointState&);
+  const Get cols[] = {[](const mgd::PointState& s) { return s.sigma()(0, 0); }, [](const mgd::PointState& s) { return s.p; },
+                      [](const mgd::PointState& s) { return s.U; }, [](const mgd::PointState& s) { return s.T; },
+                      [](const mgd::PointState& s) { return s.alpha; }};
+  for (const std::string& integ : mgd::integratorNames()) {
+    if (integ == "incremental") continue;
+    for (double rtol : {mgd::kDefaultRtol, 1e-12}) {
+      const mgd::RunResult r = runFile(file, integ, rtol);
+      ASSERT_TRUE(r.ok) << integ << " rtol " << rtol << ": " << r.failure;
+      ASSERT_NEAR(r.rows.back().state.t, 1.0 + ref.rows.back().state.t, 1e-15);
+      double err = 0.0;
+      for (const Get& x : cols) {
+        double scale = 0.0;
+        for (const auto& row : ref.rows) scale = std::max(scale, std::abs(x(row.state)));
+        err = std::max(err, std::abs(x(r.rows.back().state) - x(ref.rows.back().state)) / scale);
+      }
+      EXPECT_LE(err, 100.0 * rtol) << integ << " rtol " << rtol;
+    }
+  }
+}
+
 TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOwnColumns) {
   // Helper tinyu (issue 11 item 1): JC copper compressed by 1e-3, just past yield, then held; alpha reaches
   // 3e-6 and phi 0.03 J/kg.  Their absolute tolerances were atol x 1 and atol x 1e-4 C0^2 (1547 J/kg): every
