@@ -166,6 +166,13 @@ struct Timeline {
   bool knotInside(double t0, double t1) const {
     return std::any_of(knots.begin(), knots.end(), [&](double k) { return k > t0 + tol && k < t1 - tol; });
   }
+  /// The path's rate changes somewhere in [t0, t1], ends excluded: a segment boundary or a Table point.
+  bool kinkInside(double t0, double t1) const {
+    const auto inside = [&](double k) { return k > t0 + tol && k < t1 - tol; };
+    return knotInside(t0, t1) || std::any_of(end.begin(), end.end() - 1, inside);
+  }
+  /// The path's rate changes at t: a segment boundary (not the path's end) or a Table point.
+  bool kinkAt(double t) const { return kinkInside(t - 2.0 * tol, t + 2.0 * tol); }
   std::size_t segmentAt(double t) const {
     for (std::size_t k = 0; k < end.size(); ++k)
       if (t <= end[k] + tol) return k;
@@ -796,10 +803,39 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       };
       const std::size_t bi = before(i), fi = after(i);
       const std::size_t bbi = bi != kNone ? before(bi) : kNone, ffi = fi != kNone ? after(fi + 1) : kNone;
-      if (rateDependent && seq > sy(0.0) && !resolvedRate(bi, true) && !resolvedRate(fi, false)) {
-        bound.tooCoarse(i, "no interval beside the row gives its plastic rate (flow starts, stops or the path kinks inside "
-                           "them, or they span segments); a rate-dependent law needs it");
-        continue;
+      // sigma_y at the row's rate from one side: sigma_y at the two mean rates on that side (the row's state),
+      // extrapolated linearly in time from the intervals' midpoints to the row.  Where the path's rate jumps
+      // at the row (a segment boundary, a Table point) or flow runs on one side only, the plastic rate's slope
+      // may jump there and the row's rate lies outside the means beside it (the tiny plastic ramps' end: the
+      // rate peaks at the boundary, 2.57 /s against means of 2.06 and 2.23, seq 0.34 MPa above sigma_y at
+      // them; extrapolated from the ramp's side, 2.59 /s).  Both intervals in one stretch of the path, flow
+      // through both (the nearer giving the row's rate), else none (NaN).
+      auto oneSided = [&](std::size_t near, std::size_t far, bool before_) {
+        if (near == kNone || far == kNone || !resolvedRate(near, before_) || gap[far] != Gap::Smooth || !grows[far])
+          return std::nan("");
+        const double t0 = before_ ? d.t[far] : d.t[near], t1 = before_ ? d.t[near + 1] : d.t[far + 1];
+        if (tl.kinkInside(t0, t1)) return std::nan("");
+        const double hn = d.t[near + 1] - d.t[near], hf = d.t[far + 1] - d.t[far];
+        const double sn = sy(rate[near]), sf = sy(rate[far]);
+        return sn + (sn - sf) * hn / (hn + hf);
+      };
+      const double syLeft = rateDependent ? oneSided(bi, bbi, true) : std::nan("");
+      const double syRight = rateDependent ? oneSided(fi, ffi, false) : std::nan("");
+      const bool resolvedL = resolvedRate(bi, true), resolvedR = resolvedRate(fi, false);
+      if (rateDependent && seq > sy(0.0)) {
+        if (!resolvedL && !resolvedR) {
+          bound.tooCoarse(i, "no interval beside the row gives its plastic rate (flow starts, stops or the path kinks inside "
+                             "them, or they span segments); a rate-dependent law needs it");
+          continue;
+        }
+        // The means bracket the row's rate only where the rate varies smoothly through the row (a shock's
+        // row has its jump's own rate).
+        const bool shockBeside = (resolvedL && gap[bi] == Gap::Shock) || (resolvedR && gap[fi] == Gap::Shock);
+        if ((tl.kinkAt(d.t[i]) || !resolvedL || !resolvedR) && std::isnan(syLeft) && std::isnan(syRight) && !shockBeside) {
+          bound.tooCoarse(i, "the row's plastic rate is known from one side only (the path kinks at the row, or flow runs "
+                             "on one side), and no two intervals on a side within one segment extrapolate it to the row");
+          continue;
+        }
       }
       // The row's rate lies about between the rates of the intervals on either side; where one side is
       // missing, the next interval out on the other side stands in for the spread (second difference).
@@ -815,7 +851,14 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         lo = std::min(lo, sy(r));
         hi = std::max(hi, sy(r));
       }
-      double spread = rates.size() >= 2 ? hi - lo : 0.0;
+      // ... and the one-sided extrapolations join the bound and the spread.
+      for (const double s : {syLeft, syRight})
+        if (!std::isnan(s)) {
+          syMax = std::max(syMax, s);
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+        }
+      double spread = hi > lo ? hi - lo : 0.0;
       if (lagged && bi != kNone) {
         // The explicit update's flow stress used T and p of the start of its step: one row's change bounds it.
         FlowArgs prev = fa;
@@ -838,9 +881,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       }
       bound.add(std::max(0.0, seq - syMax) / kMPa, ts * (kYieldRel * syMax + spread + floor) / kMPa, i, d.t[i]);
       // On the surface: alpha grows in the two intervals on each side at rates within a factor of
-      // kSteadyRatio (flow neither starts nor stops near the row).
+      // kSteadyRatio, within one stretch of the path (flow neither starts nor stops near the row, and the
+      // path's rate does not jump there).
       if (bi == kNone || fi == kNone || bbi == kNone || ffi == kNone) continue;
       if (!(grows[bbi] && grows[bi] && grows[fi] && grows[ffi])) continue;
+      if (tl.kinkInside(d.t[bbi], d.t[ffi + 1])) continue;  // the path's rate jumps near the row: so may the plastic rate
       const double rmin = std::min({rate[bbi], rate[bi], rate[fi], rate[ffi]});
       const double rmax = std::max({rate[bbi], rate[bi], rate[fi], rate[ffi]});
       if (rmax > kSteadyRatio * rmin) continue;
@@ -927,13 +972,32 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           x = std::max({x, lo - vb, vb - hi});
         return x;
       };
+      // Flow starting or stopping inside interval j (phi starts or stops growing) changes J's rate there, and
+      // where J then turns at j's end row `row`, no kink of the path, the turn is taken to lie in j, caused by
+      // that event, at a rate the neighbour's mean does not bound (review4's q13 at 7 rows: J falls elastically
+      // to 0.99705 at yield onset, 12.8 us into a 25 us first interval, and recovers 1.75e-3 by its end against
+      // the 3.4e-4 that the next interval's rate allows).  Such an interval is too coarse to check; its
+      // neighbour holds no turn there.
+      double phiMax = 0.0;
+      for (double f : d.phi) phiMax = std::isfinite(f) ? std::max(phiMax, std::abs(f)) : phiMax;
+      auto heats = [&](std::size_t j) { return d.phi[j + 1] - d.phi[j] > kMonotoneRel * phiMax; };
+      auto eventTurn = [&](std::size_t j, std::size_t row) {
+        if (!measured(j) || !heats(j) || tl.kinkAt(d.t[row])) return false;
+        const bool starts = j == 0 || !carries(j - 1) || !heats(j - 1);
+        const bool stops = j + 2 < d.n && carries(j + 1) && !heats(j + 1);
+        const std::size_t nb = row == j ? j - 1 : j + 1;  // the interval on the row's other side
+        const bool exists = row == j ? j > 0 : j + 2 < d.n;
+        return (starts || stops) && exists && measured(nb) && (d.J[nb + 1] - d.J[nb]) * (d.J[j + 1] - d.J[j]) < 0.0;
+      };
+      auto turnAtFlowEvent = [&](std::size_t i) { return eventTurn(i, i) || eventTurn(i, i + 1); };
       auto turnExcursion = [&](const std::vector<double>& v, std::size_t i) {
         if (!measured(i)) return 0.0;
         const double h = d.t[i + 1] - d.t[i], dv = v[i + 1] - v[i];
         double x = 0.0;
         auto side = [&](std::size_t nb) {
           const double dnb = v[nb + 1] - v[nb];
-          if (measured(nb) && dnb * dv < 0.0) x = std::max(x, std::abs(dnb) * h / (d.t[nb + 1] - d.t[nb]));
+          const bool turnInNb = eventTurn(nb, nb == i - 1 ? i : i + 1);
+          if (measured(nb) && dnb * dv < 0.0 && !turnInNb) x = std::max(x, std::abs(dnb) * h / (d.t[nb + 1] - d.t[nb]));
         };
         if (i > 0) side(i - 1);
         if (i + 2 < d.n) side(i + 1);
@@ -958,6 +1022,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           continue;
         }
         const double dJ = d.J[i + 1] - d.J[i], dT = d.T[i + 1] - d.T[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
+        if (turnAtFlowEvent(i)) {
+          w.tooCoarse(i + 1, "flow starts or stops inside the interval and J turns at its end (not a kink of the path): J's "
+                             "excursion inside is not bounded by the neighbouring interval's rate");
+          continue;
+        }
         const double x = turnExcursion(d.J, i);
         if (!std::isfinite(x)) {
           w.tooCoarse(i + 1, "a segment boundary inside the interval with no second row on either side to "
