@@ -828,10 +828,11 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
                              "them, or they span segments); a rate-dependent law needs it");
           continue;
         }
-        // The means bracket the row's rate only where the rate varies smoothly through the row (a shock's
-        // row has its jump's own rate).
-        const bool shockBeside = (resolvedL && gap[bi] == Gap::Shock) || (resolvedR && gap[fi] == Gap::Shock);
-        if ((tl.kinkAt(d.t[i]) || !resolvedL || !resolvedR) && std::isnan(syLeft) && std::isnan(syRight) && !shockBeside) {
+        // The means bracket the row's rate only where the rate varies smoothly through the row.  Next to a
+        // shock the rate lies between the jump's own (its rise) and the interval's beside the row.
+        auto isShock = [&](std::size_t j) { return j != kNone && gap[j] == Gap::Shock; };
+        const bool shockNear = isShock(bi) || isShock(fi) || isShock(bbi) || isShock(ffi);
+        if ((tl.kinkAt(d.t[i]) || !resolvedL || !resolvedR) && std::isnan(syLeft) && std::isnan(syRight) && !shockNear) {
           bound.tooCoarse(i, "the row's plastic rate is known from one side only (the path kinks at the row, or flow runs "
                              "on one side), and no two intervals on a side within one segment extrapolate it to the row");
           continue;
@@ -972,22 +973,23 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           x = std::max({x, lo - vb, vb - hi});
         return x;
       };
-      // Flow starting or stopping inside interval j (phi starts or stops growing) changes J's rate there, and
-      // where J then turns at j's end row `row`, no kink of the path, the turn is taken to lie in j, caused by
-      // that event, at a rate the neighbour's mean does not bound (review4's q13 at 7 rows: J falls elastically
-      // to 0.99705 at yield onset, 12.8 us into a 25 us first interval, and recovers 1.75e-3 by its end against
-      // the 3.4e-4 that the next interval's rate allows).  Such an interval is too coarse to check; its
-      // neighbour holds no turn there.
+      // Flow starting inside interval j (phi starts growing: yield onset) changes J's rate there from the
+      // elastic to the plastic one, and where J then turns at one of j's end rows, `row`, with no kink of the
+      // path there, inside j or inside the interval on row's other side (there the path turns J:
+      // boundaryExcursion), the turn is taken to lie in j, caused by the onset, at a rate the neighbour's mean
+      // does not bound (review4's q13 at 7 rows: J falls elastically to 0.99705 at yield onset, 12.8 us into a
+      // 25 us first interval, and recovers 1.75e-3 by its end against the 3.4e-4 that the next interval's rate
+      // allows).  Such an interval is too coarse to check; its neighbour holds no turn there.
       double phiMax = 0.0;
       for (double f : d.phi) phiMax = std::isfinite(f) ? std::max(phiMax, std::abs(f)) : phiMax;
       auto heats = [&](std::size_t j) { return d.phi[j + 1] - d.phi[j] > kMonotoneRel * phiMax; };
       auto eventTurn = [&](std::size_t j, std::size_t row) {
-        if (!measured(j) || !heats(j) || tl.kinkAt(d.t[row])) return false;
-        const bool starts = j == 0 || !carries(j - 1) || !heats(j - 1);
-        const bool stops = j + 2 < d.n && carries(j + 1) && !heats(j + 1);
-        const std::size_t nb = row == j ? j - 1 : j + 1;  // the interval on the row's other side
+        const bool starts = heats(j) && (j == 0 || !carries(j - 1) || !heats(j - 1));
         const bool exists = row == j ? j > 0 : j + 2 < d.n;
-        return (starts || stops) && exists && measured(nb) && (d.J[nb + 1] - d.J[nb]) * (d.J[j + 1] - d.J[j]) < 0.0;
+        if (!measured(j) || !starts || !exists || tl.kinkInside(d.t[j], d.t[j + 1]) || tl.kinkAt(d.t[row])) return false;
+        const std::size_t nb = row == j ? j - 1 : j + 1;  // the interval on the row's other side
+        return measured(nb) && !tl.kinkInside(d.t[nb], d.t[nb + 1]) &&
+               (d.J[nb + 1] - d.J[nb]) * (d.J[j + 1] - d.J[j]) < 0.0;
       };
       auto turnAtFlowEvent = [&](std::size_t i) { return eventTurn(i, i) || eventTurn(i, i + 1); };
       auto turnExcursion = [&](const std::vector<double>& v, std::size_t i) {
@@ -1023,7 +1025,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         }
         const double dJ = d.J[i + 1] - d.J[i], dT = d.T[i + 1] - d.T[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
         if (turnAtFlowEvent(i)) {
-          w.tooCoarse(i + 1, "flow starts or stops inside the interval and J turns at its end (not a kink of the path): J's "
+          w.tooCoarse(i + 1, "flow starts inside the interval and J turns at its end (no kink of the path near): J's "
                              "excursion inside is not bounded by the neighbouring interval's rate");
           continue;
         }

@@ -90,6 +90,11 @@ add_test(NAME verify.cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_c
 # energy check failed at the default rtol.
 add_test(NAME verify.tolerance.copper_tiny_strain_elastic_1e-5 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_scene.sh
          $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR} copper_tiny_strain_elastic_1e-5 tests/tolerance)
+# Issue 11 item 3 (a): the tiny plastic ramps, whose plastic rate peaks at the ramp's end (a segment boundary row).
+foreach(scene copper_tiny_plastic_adiabatic copper_tiny_plastic_isothermal)
+  add_test(NAME verify.tolerance.${scene} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/verify_scene.sh
+           $<TARGET_FILE:mgdriver> ${PROJECT_SOURCE_DIR} ${scene} tests/tolerance)
+endforeach()
 
 # Regression: every shipped scene against its reference (reference/README.md says where each comes
 # from), every column of the reference, with the shipped tolerances (reference/tolerances.txt).
