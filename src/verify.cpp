@@ -983,7 +983,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       double phiMax = 0.0;
       for (double f : d.phi) phiMax = std::isfinite(f) ? std::max(phiMax, std::abs(f)) : phiMax;
       auto heats = [&](std::size_t j) { return d.phi[j + 1] - d.phi[j] > kMonotoneRel * phiMax; };
-      auto eventTurn = [&](std::size_t j, std::size_t row) {
+      auto onsetTurn = [&](std::size_t j, std::size_t row) {
         const bool starts = heats(j) && (j == 0 || !carries(j - 1) || !heats(j - 1));
         const bool exists = row == j ? j > 0 : j + 2 < d.n;
         if (!measured(j) || !starts || !exists || tl.kinkInside(d.t[j], d.t[j + 1]) || tl.kinkAt(d.t[row])) return false;
@@ -991,14 +991,14 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         return measured(nb) && !tl.kinkInside(d.t[nb], d.t[nb + 1]) &&
                (d.J[nb + 1] - d.J[nb]) * (d.J[j + 1] - d.J[j]) < 0.0;
       };
-      auto turnAtFlowEvent = [&](std::size_t i) { return eventTurn(i, i) || eventTurn(i, i + 1); };
+      auto turnAtOnset = [&](std::size_t i) { return onsetTurn(i, i) || onsetTurn(i, i + 1); };
       auto turnExcursion = [&](const std::vector<double>& v, std::size_t i) {
         if (!measured(i)) return 0.0;
         const double h = d.t[i + 1] - d.t[i], dv = v[i + 1] - v[i];
         double x = 0.0;
         auto side = [&](std::size_t nb) {
           const double dnb = v[nb + 1] - v[nb];
-          const bool turnInNb = eventTurn(nb, nb == i - 1 ? i : i + 1);
+          const bool turnInNb = onsetTurn(nb, nb == i - 1 ? i : i + 1);
           if (measured(nb) && dnb * dv < 0.0 && !turnInNb) x = std::max(x, std::abs(dnb) * h / (d.t[nb + 1] - d.t[nb]));
         };
         if (i > 0) side(i - 1);
@@ -1024,7 +1024,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           continue;
         }
         const double dJ = d.J[i + 1] - d.J[i], dT = d.T[i + 1] - d.T[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
-        if (turnAtFlowEvent(i)) {
+        if (turnAtOnset(i)) {
           w.tooCoarse(i + 1, "flow starts inside the interval and J turns at its end (no kink of the path near): J's "
                              "excursion inside is not bounded by the neighbouring interval's rate");
           continue;
