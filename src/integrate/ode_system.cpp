@@ -180,14 +180,30 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   return s;
 }
 
-double OdeSystem::dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const {
-  return model_.dissipationPerAlpha(J, T, p, seq, flowRate);
+double OdeSystem::dissipationPerAlpha(double J, double T, double p, double seq, double flowRate, const double* y) const {
+  const double c = model_.dissipationPerAlpha(J, T, p, seq, flowRate);
+  // Viscoplastic flow (flowRate = alpha', finite and > 0; the other modes pass 0 or inf) below the law's
+  // static range runs only past the StaticSurface root, inside the step that locates it: rateForStress
+  // continues smoothly there (Johnson-Cook: ep0 exp((seq/sigma_y(alpha; 0) - 1)/C) < ep0), but sigma_y(0;
+  // alpha') stops at its static value, a kink in phi' = c alpha' at the root that alpha' does not have.
+  // The integrators restart from their interpolant at the root (ARKODE's Hermite one, CVODE's
+  // Nordsieck polynomial), which a kink inside the step throws off: on copper_tiny_plastic_adiabatic
+  // (tests/tolerance/) arkode-erk's phi was 92 rtol off at rtol 1e-8 after the hold's unloading, alpha
+  // 2e-4 rtol.  Below the static range c is continued by the overstress ratio seq/sigma_y(alpha; 0),
+  // 1 at the root: for Johnson-Cook exactly its rate factor 1 + C ln(alpha'/ep0) continued below ep0.
+  if (!(flowRate > 0.0) || std::isinf(flowRate) || model_.spec().taylorQuinney) return c;
+  const HardeningLaw& law = model_.hardening();
+  const FlowArgs statics{alphaOf(y), 0.0, T, p, J};
+  if (!(flowRate < rateRange(law, statics).low)) return c;
+  const double sigmaStatic = flowStress(law, statics);
+  return sigmaStatic > 0.0 ? c * seq / sigmaStatic : c;
 }
 
 double OdeSystem::dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const {
-  const bool tq = model_.spec().taylorQuinney.has_value();
-  return dissipationPerAlpha(k.J, y[kT], model_.eos().pressure(k.J, y[kU]), tq ? vonMises(deviatorOf(y, k)) : 0.0,
-                             flowRate);
+  // seq for the Taylor-Quinney rule and for the continuation of viscoplastic flow (flowRate finite, > 0).
+  const bool needsSeq = model_.spec().taylorQuinney.has_value() || (flowRate > 0.0 && !std::isinf(flowRate));
+  return dissipationPerAlpha(k.J, y[kT], model_.eos().pressure(k.J, y[kU]), needsSeq ? vonMises(deviatorOf(y, k)) : 0.0,
+                             flowRate, y);
 }
 
 FlowArgs OdeSystem::flowArgs(const double* y, const Kinematics& k, double rate) const {
@@ -366,7 +382,7 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   r.adot = usesXi() ? xiDot : adot;
 
   // SPEC §3.3: phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot, or beta seq alphaDot (TaylorQuinney).
-  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(k.J, T, p, seq, flowRate) * adot : 0.0;
+  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(k.J, T, p, seq, flowRate, y) * adot : 0.0;
   const double work = (k.J / rho0) * (ddot(s, k.D) - p * k.D.trace());
   const double Tthermoelastic = -gamma0 * T * k.Jdot;
   // The heat balance per unit time (thermal.hpp heatBalance, shared with incremental); the Rayleigh line of

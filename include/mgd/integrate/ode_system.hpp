@@ -213,8 +213,9 @@ class OdeSystem {
   FlowArgs flowArgs(const double* y, const Kinematics& k, double rate) const;
   /// phi' / alphaDot at (y, k): (J/rho0) sigma_y(0; flowRate, T, p), or beta seq J/rho0 (SPEC §3.3).
   double dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const;
-  /// The same from values the caller already has (the right-hand side: no second EOS or deviator).
-  double dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const;
+  /// The same from values the caller already has (the right-hand side: no second EOS or deviator); y for
+  /// alpha where viscoplastic flow runs below the law's static range (continued there, see the definition).
+  double dissipationPerAlpha(double J, double T, double p, double seq, double flowRate, const double* y) const;
   double alphaOf(const double* y) const;
   /// Rates of the free (stress-controlled) F components that make the controlled stresses follow
   /// their targets (PathConstraints, solveConstraints), for the given mode.
