@@ -154,6 +154,12 @@ void drivePath(const MGEOSModel& model, const PathSpec& path, const RunOptions& 
     }
     state = o.end;
     state.t = tSegEnd;
+    // A prescribed temperature ends at its prescription.  The integrators carry T (~300 K) as a state, its
+    // round-off ulps of T per step, and the next segment's prescription starts from the state's T: the heat
+    // that holds T to it, q = Cv (T_end - T_start) + ..., and U inherit that round-off times Cv (on
+    // tests/tolerance/copper_tiny_strain_ptemp.path, U 2.3 J/kg, arkode-dirk's T was 2.1e-12 K off after the
+    // ramp at rtol 1e-12, and its U 355 rtol off after the hold).
+    if (plan.effectiveThermalMode() == ThermalMode::PrescribedTemperature) state.T = plan.temperatureAt(tSegEnd);
     if (sens) {
       if (o.endTangents.size() != sens->params.size()) {  // runScene admits only the CVODE integrators
         res.ok = false;
