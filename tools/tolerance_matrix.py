@@ -4,8 +4,8 @@
 For each scene (path file) x integrator x rtol: run `mgdriver run` with the default atol, and compare
 the rows with a reference of the same scene made by cvode-bdf at rtol 1e-13, atol 1e-16 (checked against
 cvode-adams at the same tolerance: the reference's own uncertainty is printed).  Error = the bench's
-measure: max over rows and the columns sxx, syy, p, U, T, alpha of |x - x_ref| / max|x_ref| (a column
-whose reference stays below its zero scale is left out).  A cell passes if the run exits 0 with error
+measure: max over rows and the columns sxx, syy, p, U, T, alpha, and phi of |x - x_ref| / max|x_ref| (a
+column whose reference stays below its zero scale is left out).  A cell passes if the run exits 0 with error
 <= C * rtol, or (rtol >= 1e-3 only) exits 1 saying the tolerance is too loose.
 
 usage: tolerance_matrix.py MGDRIVER PATHFILE... [--integrators a,b] [--rtols 1e-3,...] [--C 100]
@@ -16,8 +16,8 @@ import argparse, csv, math, os, subprocess, sys, tempfile
 from concurrent.futures import ThreadPoolExecutor
 
 TIMEOUT = 300  # seconds per run (--timeout)
-COLS = ["sxx_MPa", "syy_MPa", "p_MPa", "U_J_kg", "T_K", "alpha"]
-ZERO = {"sxx_MPa": 1e-3, "syy_MPa": 1e-3, "p_MPa": 1e-3, "U_J_kg": 1e-3, "T_K": 1e-6, "alpha": 1e-9}
+COLS = ["sxx_MPa", "syy_MPa", "p_MPa", "U_J_kg", "T_K", "alpha", "phi_J_kg"]
+ZERO = {"sxx_MPa": 1e-3, "syy_MPa": 1e-3, "p_MPa": 1e-3, "U_J_kg": 1e-3, "T_K": 1e-6, "alpha": 1e-9, "phi_J_kg": 1e-6}
 
 
 def read(path):

@@ -186,11 +186,38 @@ TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOw
         const mgd::RunResult r = runFile(file, integ, rtol);
         ASSERT_TRUE(r.ok) << name << " " << integ << " rtol " << rtol << ": " << r.failure;
         EXPECT_LE(benchError(r, ref), 100.0 * rtol) << name << " " << integ << " rtol " << rtol;
-        // phi within 1e3 rtol: the ARKODE methods' phi takes a step of up to 264 rtol at the unloading event
-        // (arkode-dirk at 1e-10, isothermal; arkode-erk 92 at 1e-8, the same at every absolute scale of phi
-        // tried), while alpha there is within 1 rtol.
-        EXPECT_LE(phiError(r), 1e3 * rtol) << name << " " << integ << " phi, rtol " << rtol;
+        // phi within 100 rtol too.  It was up to 264 rtol off (arkode-dirk at 1e-10, isothermal; arkode-erk 92
+        // at 1e-8, adiabatic), alpha within 1 rtol: the hold's viscoplastic flow leaves the static surface
+        // with phi' = c alpha' kinked there (c = sigma_y(0; alpha') stopped at its static value below ep0), and
+        // the integrators restart from their interpolant at that root.  c is continued below the static
+        // range now (OdeSystem::dissipationPerAlpha).
+        EXPECT_LE(phiError(r), 100.0 * rtol) << name << " " << integ << " phi, rtol " << rtol;
       }
+    }
+  }
+}
+
+TEST(ToleranceProportionality, APrescribedTemperatureHoldStartsFromThePrescriptionNotTheStatesRoundOff) {
+  // Helper tinyu (issue 11 item 1): copper strained by 1e-5 while its temperature is prescribed 298 ->
+  // 298.001 K, then held while it goes back to 298 K; U reaches 2.3 J/kg, nearly all of it the heat q that
+  // holds T.  The hold's prescription started from the state's T, which carries the integrator's round-off
+  // of ~300 K (2.1e-12 K for arkode-dirk at rtol 1e-12), and q = Cv (T_end - T_start) took it times Cv:
+  // arkode-dirk was 355 rtol off in U at 1e-12 (cvode-bdf 38, cvode-adams 29, arkode-erk 48).  The
+  // reference is cvode-bdf at rtol 1e-13, atol 1e-20, checked against cvode-adams at the same tolerance.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_tiny_strain_ptemp.path";
+  const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-20);
+  const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-20);
+  ASSERT_TRUE(ref.ok && ref2.ok);
+  EXPECT_LT(benchError(ref2, ref), 1e-12);  // they disagreed by 1.9e-11 before
+  double Umax = 0.0;
+  for (const auto& row : ref.rows) Umax = std::max(Umax, std::abs(row.state.U));
+  ASSERT_GT(Umax, 1.0);  // the heat's part: Cv x 1e-3 K and the thermoelastic heat
+  for (const std::string& integ : mgd::integratorNames()) {
+    if (integ == "incremental") continue;
+    for (double rtol : {mgd::kDefaultRtol, 1e-12}) {
+      const mgd::RunResult r = runFile(file, integ, rtol);
+      ASSERT_TRUE(r.ok) << integ << " rtol " << rtol << ": " << r.failure;
+      EXPECT_LE(benchError(r, ref), 100.0 * rtol) << integ << " rtol " << rtol;
     }
   }
 }
