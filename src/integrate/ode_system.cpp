@@ -29,7 +29,8 @@ constexpr double kTinyStrain = 2e-3;
 /// phi's absolute scale on a segment straining less than kTinyStrain, as a fraction of its bound: on
 /// copper_tiny_plastic_adiabatic with 1e-2 cvode-adams was 82 and 117 rtol off in phi at rtol 1e-10 and
 /// 1e-12, with 1e-3 at most 62 rtol for every integrator at rtol 1e-4 ... 1e-12 (and arkode-erk's 92 at
-/// 1e-8, the same at any scale: its state at the unloading event, interpolated across the step).
+/// 1e-8, the same at any scale: the kink of phi' at the hold's static-surface root, which the integrators'
+/// interpolant there missed; at most 36 rtol since dissipationPerAlpha continues it).
 constexpr double kDissipationShare = 1e-3;
 /// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
 /// absolute tolerance of the free F components: checked to this fraction of the stress scale.
