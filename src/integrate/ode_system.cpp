@@ -66,8 +66,11 @@ constexpr double kRunawayStrain = 100.0;
 /// arkode-dirk's first steps carry a xi error of 18 atol at rtol 1e-10 and 250 atol at 1e-12, in every
 /// step down to 1e-20 s, where the rates allow an alpha of 1e-16.
 constexpr double kAlphaNoiseFactor = 1000.0;
-/// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).
-constexpr double kDissipationSlack = 0.1;
+/// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).  At 0.1
+/// cvode-adams at rtol 1e-5 crossed the viscoplastic reloading of copper_jc_melt_solidify_1e6 (tests/
+/// tolerance/) in steps of 1.8e-9 s whose phi increment exceeded max(c0, c1) x dalpha by 3 % and 9 %, alpha
+/// right: phi ended 202 rtol off; at 0.02 86 rtol (the bench scenes' steps and rows unchanged).
+constexpr double kDissipationSlack = 0.02;
 /// checkStep's bound of a step's plastic increment by the strain it supplies: room on the bound, and the
 /// alpha state's error per step as a multiple of its absolute tolerance.
 constexpr double kReachSlack = 10.0;

@@ -51,6 +51,15 @@ double benchError(const mgd::RunResult& x, const mgd::RunResult& ref) {
   return err;
 }
 
+/// phi's column, as benchError's: max |phi - phi_ref| / max |phi_ref|.
+double phiColumnError(const mgd::RunResult& x, const mgd::RunResult& ref) {
+  if (x.rows.size() != ref.rows.size()) return INFINITY;
+  double scale = 0.0, err = 0.0;
+  for (const auto& r : ref.rows) scale = std::max(scale, std::abs(r.state.phi));
+  for (std::size_t i = 0; i < x.rows.size(); ++i) err = std::max(err, std::abs(x.rows[i].state.phi - ref.rows[i].state.phi));
+  return err / scale;
+}
+
 struct Case {
   const char* file;  // relative to the source tree
 };
@@ -168,14 +177,7 @@ TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOw
     const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-18);
     const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-18);
     ASSERT_TRUE(ref.ok && ref2.ok) << name;
-    // phi's column, as benchError's: max |phi - phi_ref| / max |phi_ref|.
-    auto phiError = [&](const mgd::RunResult& x) {
-      if (x.rows.size() != ref.rows.size()) return double(INFINITY);
-      double scale = 0.0, err = 0.0;
-      for (const auto& r : ref.rows) scale = std::max(scale, std::abs(r.state.phi));
-      for (std::size_t i = 0; i < x.rows.size(); ++i) err = std::max(err, std::abs(x.rows[i].state.phi - ref.rows[i].state.phi));
-      return err / scale;
-    };
+    auto phiError = [&](const mgd::RunResult& x) { return phiColumnError(x, ref); };
     double alphaMax = 0.0;
     for (const auto& r : ref.rows) alphaMax = std::max(alphaMax, r.state.alpha);
     ASSERT_GT(alphaMax, 1e-6) << name;  // above benchError's zero scale of alpha (1e-9)
@@ -267,6 +269,23 @@ TEST(ToleranceProportionality, MeltThenSolidifyYieldsAgainAtEveryTolerance) {
     EXPECT_NEAR(a.T / e.T, 1.0, 1e-4) << what;
     EXPECT_NEAR(a.alpha / e.alpha, 1.0, 1e-4) << what;
   }
+}
+
+TEST(ToleranceProportionality, AdamsKeepsTheDissipationOfAViscoplasticReloadingAfterSolidification) {
+  // The tolerance matrix with phi judged (branch tinyphi): after copper_jc_melt_solidify_1e6's
+  // solidification cvode-adams at rtol 1e-5 crossed the viscoplastic reloading in steps whose phi increment
+  // exceeded max(c0, c1) x dalpha by up to 9 %, within checkStep's 10 % room for a non-monotone c: phi
+  // ended 202 rtol off, alpha within 1.03.  With 2 % room: 86 rtol.  Reference: cvode-bdf at rtol 1e-13,
+  // atol 1e-16 (the matrix's), checked against cvode-adams there.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_jc_melt_solidify_1e6.path";
+  const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-16);
+  const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-16);
+  ASSERT_TRUE(ref.ok && ref2.ok);
+  ASSERT_LT(phiColumnError(ref2, ref), 1e-9);
+  const mgd::RunResult r = runFile(file, "cvode-adams", 1e-5);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_LE(phiColumnError(r, ref), 100.0 * 1e-5);
+  EXPECT_LE(benchError(r, ref), 100.0 * 1e-5);
 }
 
 TEST(ToleranceProportionality, AnAlphaRunningAheadOfTheStressNextToMeltIsCaught) {
