@@ -29,7 +29,8 @@ constexpr double kTinyStrain = 2e-3;
 /// phi's absolute scale on a segment straining less than kTinyStrain, as a fraction of its bound: on
 /// copper_tiny_plastic_adiabatic with 1e-2 cvode-adams was 82 and 117 rtol off in phi at rtol 1e-10 and
 /// 1e-12, with 1e-3 at most 62 rtol for every integrator at rtol 1e-4 ... 1e-12 (and arkode-erk's 92 at
-/// 1e-8, the same at any scale: its state at the unloading event, interpolated across the step).
+/// 1e-8, the same at any scale: the kink of phi' at the hold's static-surface root, which the integrators'
+/// interpolant there missed; at most 36 rtol since dissipationPerAlpha continues it).
 constexpr double kDissipationShare = 1e-3;
 /// The stress targets are held by a relaxed control (kControlRelaxation) whose residual sits at the
 /// absolute tolerance of the free F components: checked to this fraction of the stress scale.
@@ -65,8 +66,11 @@ constexpr double kRunawayStrain = 100.0;
 /// arkode-dirk's first steps carry a xi error of 18 atol at rtol 1e-10 and 250 atol at 1e-12, in every
 /// step down to 1e-20 s, where the rates allow an alpha of 1e-16.
 constexpr double kAlphaNoiseFactor = 1000.0;
-/// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).
-constexpr double kDissipationSlack = 0.1;
+/// Relative room for a dissipation per unit alpha that is not monotone over one step (checkStep).  At 0.1
+/// cvode-adams at rtol 1e-5 crossed the viscoplastic reloading of copper_jc_melt_solidify_1e6 (tests/
+/// tolerance/) in steps of 1.8e-9 s whose phi increment exceeded max(c0, c1) x dalpha by 3 % and 9 %, alpha
+/// right: phi ended 202 rtol off; at 0.02 86 rtol (the bench scenes' steps and rows unchanged).
+constexpr double kDissipationSlack = 0.02;
 /// checkStep's bound of a step's plastic increment by the strain it supplies: room on the bound, and the
 /// alpha state's error per step as a multiple of its absolute tolerance.
 constexpr double kReachSlack = 10.0;
@@ -180,14 +184,30 @@ PointState OdeSystem::unpack(const double* y, double t) const {
   return s;
 }
 
-double OdeSystem::dissipationPerAlpha(double J, double T, double p, double seq, double flowRate) const {
-  return model_.dissipationPerAlpha(J, T, p, seq, flowRate);
+double OdeSystem::dissipationPerAlpha(double J, double T, double p, double seq, double flowRate, const double* y) const {
+  const double c = model_.dissipationPerAlpha(J, T, p, seq, flowRate);
+  // Viscoplastic flow (flowRate = alpha', finite and > 0; the other modes pass 0 or inf) below the law's
+  // static range runs only past the StaticSurface root, inside the step that locates it: rateForStress
+  // continues smoothly there (Johnson-Cook: ep0 exp((seq/sigma_y(alpha; 0) - 1)/C) < ep0), but sigma_y(0;
+  // alpha') stops at its static value, a kink in phi' = c alpha' at the root that alpha' does not have.
+  // The integrators restart from their interpolant at the root (ARKODE's Hermite one, CVODE's
+  // Nordsieck polynomial), which a kink inside the step throws off: on copper_tiny_plastic_adiabatic
+  // (tests/tolerance/) arkode-erk's phi was 92 rtol off at rtol 1e-8 after the hold's unloading, alpha
+  // 2e-4 rtol.  Below the static range c is continued by the overstress ratio seq/sigma_y(alpha; 0),
+  // 1 at the root: for Johnson-Cook exactly its rate factor 1 + C ln(alpha'/ep0) continued below ep0.
+  if (!(flowRate > 0.0) || std::isinf(flowRate) || model_.spec().taylorQuinney) return c;
+  const HardeningLaw& law = model_.hardening();
+  const FlowArgs statics{alphaOf(y), 0.0, T, p, J};
+  if (!(flowRate < rateRange(law, statics).low)) return c;
+  const double sigmaStatic = flowStress(law, statics);
+  return sigmaStatic > 0.0 ? c * seq / sigmaStatic : c;
 }
 
 double OdeSystem::dissipationPerAlpha(const double* y, const Kinematics& k, double flowRate) const {
-  const bool tq = model_.spec().taylorQuinney.has_value();
-  return dissipationPerAlpha(k.J, y[kT], model_.eos().pressure(k.J, y[kU]), tq ? vonMises(deviatorOf(y, k)) : 0.0,
-                             flowRate);
+  // seq for the Taylor-Quinney rule and for the continuation of viscoplastic flow (flowRate finite, > 0).
+  const bool needsSeq = model_.spec().taylorQuinney.has_value() || (flowRate > 0.0 && !std::isinf(flowRate));
+  return dissipationPerAlpha(k.J, y[kT], model_.eos().pressure(k.J, y[kU]), needsSeq ? vonMises(deviatorOf(y, k)) : 0.0,
+                             flowRate, y);
 }
 
 FlowArgs OdeSystem::flowArgs(const double* y, const Kinematics& k, double rate) const {
@@ -366,7 +386,7 @@ void OdeSystem::flowRates(const Kind& elastic, double t, const double* y, const 
   r.adot = usesXi() ? xiDot : adot;
 
   // SPEC §3.3: phi' = (J/rho0) sigma_y(0; alphaDot, T, p) alphaDot, or beta seq alphaDot (TaylorQuinney).
-  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(k.J, T, p, seq, flowRate) * adot : 0.0;
+  const double phidot = adot > 0.0 && !melted ? dissipationPerAlpha(k.J, T, p, seq, flowRate, y) * adot : 0.0;
   const double work = (k.J / rho0) * (ddot(s, k.D) - p * k.D.trace());
   const double Tthermoelastic = -gamma0 * T * k.Jdot;
   // The heat balance per unit time (thermal.hpp heatBalance, shared with incremental); the Rayleigh line of

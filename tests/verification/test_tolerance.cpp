@@ -51,6 +51,15 @@ double benchError(const mgd::RunResult& x, const mgd::RunResult& ref) {
   return err;
 }
 
+/// phi's column, as benchError's: max |phi - phi_ref| / max |phi_ref|.
+double phiColumnError(const mgd::RunResult& x, const mgd::RunResult& ref) {
+  if (x.rows.size() != ref.rows.size()) return INFINITY;
+  double scale = 0.0, err = 0.0;
+  for (const auto& r : ref.rows) scale = std::max(scale, std::abs(r.state.phi));
+  for (std::size_t i = 0; i < x.rows.size(); ++i) err = std::max(err, std::abs(x.rows[i].state.phi - ref.rows[i].state.phi));
+  return err / scale;
+}
+
 struct Case {
   const char* file;  // relative to the source tree
 };
@@ -204,14 +213,7 @@ TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOw
     const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-18);
     const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-18);
     ASSERT_TRUE(ref.ok && ref2.ok) << name;
-    // phi's column, as benchError's: max |phi - phi_ref| / max |phi_ref|.
-    auto phiError = [&](const mgd::RunResult& x) {
-      if (x.rows.size() != ref.rows.size()) return double(INFINITY);
-      double scale = 0.0, err = 0.0;
-      for (const auto& r : ref.rows) scale = std::max(scale, std::abs(r.state.phi));
-      for (std::size_t i = 0; i < x.rows.size(); ++i) err = std::max(err, std::abs(x.rows[i].state.phi - ref.rows[i].state.phi));
-      return err / scale;
-    };
+    auto phiError = [&](const mgd::RunResult& x) { return phiColumnError(x, ref); };
     double alphaMax = 0.0;
     for (const auto& r : ref.rows) alphaMax = std::max(alphaMax, r.state.alpha);
     ASSERT_GT(alphaMax, 1e-6) << name;  // above benchError's zero scale of alpha (1e-9)
@@ -222,11 +224,38 @@ TEST(ToleranceProportionality, ATinyPlasticStrainHoldsAlphaAndPhiToRtolOfTheirOw
         const mgd::RunResult r = runFile(file, integ, rtol);
         ASSERT_TRUE(r.ok) << name << " " << integ << " rtol " << rtol << ": " << r.failure;
         EXPECT_LE(benchError(r, ref), 100.0 * rtol) << name << " " << integ << " rtol " << rtol;
-        // phi within 1e3 rtol: the ARKODE methods' phi takes a step of up to 264 rtol at the unloading event
-        // (arkode-dirk at 1e-10, isothermal; arkode-erk 92 at 1e-8, the same at every absolute scale of phi
-        // tried), while alpha there is within 1 rtol.
-        EXPECT_LE(phiError(r), 1e3 * rtol) << name << " " << integ << " phi, rtol " << rtol;
+        // phi within 100 rtol too.  It was up to 264 rtol off (arkode-dirk at 1e-10, isothermal; arkode-erk 92
+        // at 1e-8, adiabatic), alpha within 1 rtol: the hold's viscoplastic flow leaves the static surface
+        // with phi' = c alpha' kinked there (c = sigma_y(0; alpha') stopped at its static value below ep0), and
+        // the integrators restart from their interpolant at that root.  c is continued below the static
+        // range now (OdeSystem::dissipationPerAlpha).
+        EXPECT_LE(phiError(r), 100.0 * rtol) << name << " " << integ << " phi, rtol " << rtol;
       }
+    }
+  }
+}
+
+TEST(ToleranceProportionality, APrescribedTemperatureHoldStartsFromThePrescriptionNotTheStatesRoundOff) {
+  // Helper tinyu (issue 11 item 1): copper strained by 1e-5 while its temperature is prescribed 298 ->
+  // 298.001 K, then held while it goes back to 298 K; U reaches 2.3 J/kg, nearly all of it the heat q that
+  // holds T.  The hold's prescription started from the state's T, which carries the integrator's round-off
+  // of ~300 K (2.1e-12 K for arkode-dirk at rtol 1e-12), and q = Cv (T_end - T_start) took it times Cv:
+  // arkode-dirk was 355 rtol off in U at 1e-12 (cvode-bdf 38, cvode-adams 29, arkode-erk 48).  The
+  // reference is cvode-bdf at rtol 1e-13, atol 1e-20, checked against cvode-adams at the same tolerance.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_tiny_strain_ptemp.path";
+  const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-20);
+  const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-20);
+  ASSERT_TRUE(ref.ok && ref2.ok);
+  EXPECT_LT(benchError(ref2, ref), 1e-12);  // they disagreed by 1.9e-11 before
+  double Umax = 0.0;
+  for (const auto& row : ref.rows) Umax = std::max(Umax, std::abs(row.state.U));
+  ASSERT_GT(Umax, 1.0);  // the heat's part: Cv x 1e-3 K and the thermoelastic heat
+  for (const std::string& integ : mgd::integratorNames()) {
+    if (integ == "incremental") continue;
+    for (double rtol : {mgd::kDefaultRtol, 1e-12}) {
+      const mgd::RunResult r = runFile(file, integ, rtol);
+      ASSERT_TRUE(r.ok) << integ << " rtol " << rtol << ": " << r.failure;
+      EXPECT_LE(benchError(r, ref), 100.0 * rtol) << integ << " rtol " << rtol;
     }
   }
 }
@@ -276,6 +305,23 @@ TEST(ToleranceProportionality, MeltThenSolidifyYieldsAgainAtEveryTolerance) {
     EXPECT_NEAR(a.T / e.T, 1.0, 1e-4) << what;
     EXPECT_NEAR(a.alpha / e.alpha, 1.0, 1e-4) << what;
   }
+}
+
+TEST(ToleranceProportionality, AdamsKeepsTheDissipationOfAViscoplasticReloadingAfterSolidification) {
+  // The tolerance matrix with phi judged (branch tinyphi): after copper_jc_melt_solidify_1e6's
+  // solidification cvode-adams at rtol 1e-5 crossed the viscoplastic reloading in steps whose phi increment
+  // exceeded max(c0, c1) x dalpha by up to 9 %, within checkStep's 10 % room for a non-monotone c: phi
+  // ended 202 rtol off, alpha within 1.03.  With 2 % room: 86 rtol.  Reference: cvode-bdf at rtol 1e-13,
+  // atol 1e-16 (the matrix's), checked against cvode-adams there.
+  const std::string file = std::string(MGD_SOURCE_DIR) + "/tests/tolerance/copper_jc_melt_solidify_1e6.path";
+  const mgd::RunResult ref = runFile(file, "cvode-bdf", 1e-13, 1e-16);
+  const mgd::RunResult ref2 = runFile(file, "cvode-adams", 1e-13, 1e-16);
+  ASSERT_TRUE(ref.ok && ref2.ok);
+  ASSERT_LT(phiColumnError(ref2, ref), 1e-9);
+  const mgd::RunResult r = runFile(file, "cvode-adams", 1e-5);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_LE(phiColumnError(r, ref), 100.0 * 1e-5);
+  EXPECT_LE(benchError(r, ref), 100.0 * 1e-5);
 }
 
 TEST(ToleranceProportionality, AnAlphaRunningAheadOfTheStressNextToMeltIsCaught) {
