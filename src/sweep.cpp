@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -42,14 +43,13 @@ std::string fmt17(double v) {
   return b;
 }
 
-/// The shortest decimal that reads back as v (1.4, not 1.3999999999999999): parameter values.
+/// The shortest decimal that reads back as v (1.4, not 1.3999999999999999; 1500, not 1.5e+03: review 5):
+/// parameter values.  std::to_chars without a precision gives the shortest round trip, in fixed or
+/// scientific notation whichever is shorter.
 std::string fmtShort(double v) {
   char b[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(b, sizeof b, "%.*g", digits, v == 0.0 ? 0.0 : v);
-    if (std::strtod(b, nullptr) == v) break;
-  }
-  return b;
+  const auto res = std::to_chars(b, b + sizeof b, v == 0.0 ? 0.0 : v);
+  return std::string(b, res.ptr);
 }
 
 /// v rounded to 15 significant digits: START + i (STOP - START)/(COUNT - 1) lands on the decimal a

@@ -100,7 +100,9 @@ struct JumpFrame {
     const MieGruneisen& e = model.eos();
     const Mat3 sB = R1.transpose() * end.s * R1;
     const double U1 = jumpEnergy(e, J0, sigL0, s0.U, J1, sB(0, 0));
-    end.T += (U1 - end.U) / model.spec().Cv;  // the (tiny) energy correction enters as heat
+    // The Hugoniot's energy beyond the rise's work: the shock's irreversible heating (17-23 % of the jump's
+    // energy on copper_shock_release, README "The CSV", q_J_kg), booked as heat so that U = work + q.
+    end.T += (U1 - end.U) / model.spec().Cv;
     end.q += U1 - end.U;
     end.U = U1;
     end.p = e.pressure(J1, U1);

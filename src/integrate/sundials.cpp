@@ -626,6 +626,10 @@ class OdeSolver {
 /// invariants are checked (OdeSystem::checkStep) and a step that violates one is redone from the last
 /// good state with a smaller maximum step, the mode re-selected there.
 
+/// The option a too-loose run should tighten: --atol where it is the looser of the two (the default atol is
+/// 1e-3 rtol; review 5: `--rtol 1e-10 --atol 1e-3` was told to tighten --rtol).
+std::string looserTolerance(const RunOptions& opt) { return opt.effectiveAtol() > opt.rtol ? "--atol" : "--rtol"; }
+
 /// A segment's own clock.  The integrators run each segment on a clock that reads 0 at its start (the plan
 /// and the rotation shifted to it: SegmentPlan::startingAt, RigidRotation::from): on the path's clock a
 /// short segment late in a path had steps near the spacing of the doubles there (a segment of 1e-8 s at
@@ -783,7 +787,9 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
       }
       t = tr;
       return fail("the integrator failed (" + solver.flagName(flag) + ")" +
-                  (opt.rtol >= kLooseRtol ? ": the tolerance is too loose for this path; tighten --rtol" : ""));
+                  (std::max(opt.rtol, opt.effectiveAtol()) >= kLooseRtol
+                       ? ": the tolerance is too loose for this path; tighten " + looserTolerance(opt)
+                       : std::string()));
     }
     if (solver.stepsSoFar() > kMaxSolverSteps) {
       t = tr;
@@ -801,7 +807,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
         std::ostringstream o;
         o << "invariant '" << bad->name << "' violated by " << bad->amount << " (limit " << bad->limit
           << ") and not repaired by smaller steps: the tolerance is too loose for this path (rtol " << opt.rtol
-          << "); tighten --rtol";
+          << ", atol " << opt.effectiveAtol() << "); tighten " << looserTolerance(opt);
         return fail(o.str());
       }
       hLast = kRejectionCut * (tr - tGood);
