@@ -95,8 +95,8 @@ void printStats(const mgd::RunReport& rep) {
                rep.result.integrator.c_str(), st.steps, st.rhsEvals, st.jacEvals, st.errTestFails, st.convFails,
                st.events, st.plasticSteps);
   if (st.sensRhsEvals)
-    std::fprintf(stderr, "sensitivities: rhs evals %ld (2 model evaluations per parameter each), corrector iterations %ld, "
-                 "error-test failures %ld\n", st.sensRhsEvals, st.sensCorrectorIters, st.sensErrTestFails);
+    std::fprintf(stderr, "sensitivities: rhs evals %ld (2 model evaluations per parameter each; integrated with the "
+                 "state as one system: its steps, failures and Jacobians above)\n", st.sensRhsEvals);
   const auto& iv = rep.result.invariants;
   std::fprintf(stderr,
                "invariants (largest residuals): seq over sigma_y %.3g, off the surface while flowing %.3g, alpha "

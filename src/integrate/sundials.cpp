@@ -5,12 +5,14 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -37,6 +39,12 @@ constexpr double kTightestRtol = 1e-14;          ///< an internal tolerance is n
 /// at 1e-12: 32807 steps at 1e-8, 32486 at 5e-8 (S1, Ajc: 33604, 32719); pmma_uniaxial_stress_1e3 with S1
 /// 832 and 477 (257 without), its dsxx/dS1 the same either way (tools/sensitivity_check.py).
 constexpr double kMixedControlSensitivityRtolFactor = 5.0;
+/// Without the sensitivities in the error test (RunOptions::sensitivityErrorControl false: the fit's steering
+/// Jacobians) their blocks enter the augmented system's norm (blockMaxNorm) with weights this much smaller: the
+/// Newton iteration still converges them, to this many times their tolerance, and the error test and the step
+/// sizes are the state's but where a sensitivity's error exceeds that.  CVODES's SensErrCon false left them out
+/// of the error test and converged its staggered corrector at their own weights.
+constexpr double kSteeringSensWeight = 0.1;
 constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
@@ -105,6 +113,25 @@ constexpr double kBlockRoundoff = 1e-13;
 constexpr double kBlockFloorShare = 0.1;
 
 // ------------------------------------------------------------------ the integrated problem
+/// Forward sensitivities integrated with the state as one system (issue 13): CVODE's vector is
+///   [z, s_1, ..., s_Ns],   z' = f(t, z),   s_k' = f_y s_k + f_p_k,
+/// 1 + Ns blocks of the n active components, so each of CVODE's vector operations (the Nordsieck updates, the
+/// corrector, the error norms) runs once over the long vector, not once per parameter as in CVODES's
+/// sensitivity module (its staggered corrector cost about 0.7 runs per parameter in per-vector call overhead
+/// on a 12-component state, and one more f per step at the corrected state).  The Newton matrix is
+/// blockdiag(I - gamma f_y, ...) (augmentedJacobian, BlockDiagonalSolver), the norm the largest block's
+/// (blockMaxNorm), the weights per block (augmentedWeights).
+struct Augmented {
+  int n = 0;                  ///< the state block's length (the active components)
+  double rtolS = 0.0;         ///< the sensitivity blocks' relative tolerance
+  std::vector<double> atolS;  ///< their absolute tolerances, block after block (n Ns)
+  /// The sensitivity blocks' weights' factor: 1 with the sensitivities in the error test, kSteeringSensWeight
+  /// without (the fit's steering runs).
+  double weight = 1.0;
+  void* mem = nullptr;                 ///< CVODE's memory (the Jacobian reads h and the error weights)
+  std::vector<double> zMoved, fMoved;  ///< the Jacobian's work vectors
+};
+
 /// The system restricted to its active components: the integrator's vector z holds those, the
 /// others keep the values they had when the segment started (PhysicsPlan skips).
 struct Problem {
@@ -134,27 +161,28 @@ struct Problem {
     return r;
   }
 
-  // Forward sensitivities (CVODES only; null: none).
+  // Forward sensitivities (CVODE only; null: none), integrated with the state as one system (Augmented).
   SegmentSensitivity* sens = nullptr;
-  /// The full sensitivities into `full` from the integrator's (active) ones in zs, the held components
-  /// from sens.  `full` keeps its storage from call to call (no allocation once sized).
-  void expandSens(const double* const* zs, std::vector<std::vector<double>>& full) const {
+  const Augmented* aug = nullptr;
+  /// The full sensitivities into `full` from the integrator's (active) ones, block after block of n() in zs,
+  /// the held components from sens.  `full` keeps its storage from call to call (no allocation once sized).
+  void expandSens(const double* zs, std::vector<std::vector<double>>& full) const {
     const auto& held = sens->s();
     full.resize(held.size());
     for (std::size_t k = 0; k < held.size(); ++k) {
       if (&full != &held) full[k].assign(held[k].begin(), held[k].end());
-      for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zs[k][i];
+      const double* zk = zs + k * active.size();
+      for (std::size_t i = 0; i < active.size(); ++i) full[k][static_cast<std::size_t>(active[i])] = zk[i];
     }
   }
-  /// s_k' for the integrator's sensitivities zs[0 .. ns) at (t, z), into zsd (it runs at least once per step:
-  /// its work vectors are kept from call to call).
-  int sensRhs(double t, const double* z, const double* zd, int ns, N_Vector* zs, N_Vector* zsd) const {
+  /// s_k' = f_y s_k + f_p_k (SegmentSensitivity::rhs) for the integrator's sensitivities zs (block after block
+  /// of n()) at (t, z), zd = f(t, z), into zsd (it runs with every right-hand side: its work vectors are kept
+  /// from call to call).
+  int sensRhs(double t, const double* z, const double* zd, const double* zs, double* zsd) const {
     expand(z);
     if (fFull_.size() != y.size()) fFull_.assign(y.size(), 0.0);  // the held components' stay 0 (not integrated)
     for (std::size_t i = 0; i < active.size(); ++i) fFull_[static_cast<std::size_t>(active[i])] = zd[i];
-    zsIn_.clear();
-    for (int k = 0; k < ns; ++k) zsIn_.push_back(N_VGetArrayPointer(zs[k]));
-    expandSens(zsIn_.data(), sFull_);
+    expandSens(zs, sFull_);
     sdFull_.resize(sFull_.size());
     sIn_.clear();
     sOut_.clear();
@@ -164,49 +192,154 @@ struct Problem {
       sOut_.push_back(sdFull_[k].data());
     }
     const int r = sens->rhs(t, y.data(), fFull_.data(), sIn_, sOut_);
-    for (std::size_t k = 0; k < sdFull_.size(); ++k) compress(sdFull_[k], N_VGetArrayPointer(zsd[static_cast<int>(k)]));
+    for (std::size_t k = 0; k < sdFull_.size(); ++k) compress(sdFull_[k], zsd + k * active.size());
     return r;
   }
 
  private:
   mutable std::vector<std::vector<double>> sFull_, sdFull_;
   mutable std::vector<double> fFull_;
-  mutable std::vector<const double*> zsIn_, sIn_;
+  mutable std::vector<const double*> sIn_;
   mutable std::vector<double*> sOut_;
 };
 
 int rhsFull(realtype t, N_Vector y, N_Vector yd, void* ud) {
   return static_cast<Problem*>(ud)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
-/// CVODES passes ydot = f(t, y) (the staggered corrector evaluates it at the corrected state): Forward
-/// differences difference against it.
-int sensRhsFn(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector* yS, N_Vector* ySd, void* ud, N_Vector, N_Vector) {
-  return static_cast<Problem*>(ud)->sensRhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), ns, yS, ySd);
-}
-/// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |y_i| + atol_i); where the
-/// state block follows its running magnitudes (peakOf), its components' are those of kBlockFloorMin's comment.
-int errorWeights(N_Vector y, N_Vector w, void* ud) {
-  auto* pb = static_cast<Problem*>(ud);
+/// The augmented system's right-hand side: the state's f on block 0, then the sensitivities' (their
+/// central differences of the model, SegmentSensitivity::rhs) at the same state on blocks 1 .. Ns.
+int rhsAugmented(realtype t, N_Vector y, N_Vector yd, void* ud) {
+  const auto* pb = static_cast<Problem*>(ud);
   const double* z = N_VGetArrayPointer(y);
-  double* ew = N_VGetArrayPointer(w);
+  double* zd = N_VGetArrayPointer(yd);
+  if (const int r = pb->rhs(t, z, zd)) return r;
+  return pb->sensRhs(t, z, zd, z + pb->n(), zd + pb->n());
+}
+/// CVODE's error weights with a relative tolerance per component: 1 / (rtol_i |z_i| + atol_i); where the
+/// state block follows its running magnitudes (peakOf), its components' are those of kBlockFloorMin's comment.
+/// The state's n components of z into ew; -1 for a weight that is not positive (as CVODE's own tolerances).
+int stateWeights(Problem& pb, const double* z, double* ew) {
   double largest = 0.0;
-  for (std::size_t i = 0; i < pb->peakOf.size(); ++i) {
-    if (!pb->inBlock[i]) continue;
-    pb->peakOf[i] = std::max(pb->peakOf[i], std::abs(z[i]));
-    largest = std::max(largest, pb->peakOf[i]);
+  for (std::size_t i = 0; i < pb.peakOf.size(); ++i) {
+    if (!pb.inBlock[i]) continue;
+    pb.peakOf[i] = std::max(pb.peakOf[i], std::abs(z[i]));
+    largest = std::max(largest, pb.peakOf[i]);
   }
-  for (std::size_t i = 0; i < pb->rtolOf.size(); ++i) {
-    double tol = pb->rtolOf[i] * std::abs(z[i]) + pb->atolOf[i];
-    if (!pb->peakOf.empty() && pb->inBlock[i]) {
-      const double own = pb->rtolOf[i] * pb->peakOf[i];
-      const double shrunk = std::max(pb->atolOf[i] / pb->blockScale * largest, kBlockFloorShare * own);
-      tol = own + std::max({std::min(pb->atolOf[i], shrunk), kBlockFloorMin * pb->atolOf[i], kBlockRoundoff * largest});
+  for (std::size_t i = 0; i < pb.rtolOf.size(); ++i) {
+    double tol = pb.rtolOf[i] * std::abs(z[i]) + pb.atolOf[i];
+    if (!pb.peakOf.empty() && pb.inBlock[i]) {
+      const double own = pb.rtolOf[i] * pb.peakOf[i];
+      const double shrunk = std::max(pb.atolOf[i] / pb.blockScale * largest, kBlockFloorShare * own);
+      tol = own + std::max({std::min(pb.atolOf[i], shrunk), kBlockFloorMin * pb.atolOf[i], kBlockRoundoff * largest});
     }
-    if (!(tol > 0.0)) return -1;  // as CVODE's own tolerances: a zero weight's denominator is an error
+    if (!(tol > 0.0)) return -1;
     ew[i] = 1.0 / tol;
   }
   return 0;
 }
+int errorWeights(N_Vector y, N_Vector w, void* ud) {
+  return stateWeights(*static_cast<Problem*>(ud), N_VGetArrayPointer(y), N_VGetArrayPointer(w));
+}
+/// The augmented system's weights: the state block's (stateWeights), then each sensitivity block's
+/// 1 / (rtolS |s_k,i| + atolS_k,i) times Augmented::weight (CVODES's own sensitivity weights at weight 1).
+int augmentedWeights(N_Vector y, N_Vector w, void* ud) {
+  auto* pb = static_cast<Problem*>(ud);
+  const Augmented& a = *pb->aug;
+  const double* z = N_VGetArrayPointer(y);
+  double* ew = N_VGetArrayPointer(w);
+  if (stateWeights(*pb, z, ew) != 0) return -1;
+  const std::size_t n = static_cast<std::size_t>(a.n);
+  for (std::size_t j = 0; j < a.atolS.size(); ++j) {
+    const double tol = a.rtolS * std::abs(z[n + j]) + a.atolS[j];
+    if (!(tol > 0.0)) return -1;
+    ew[n + j] = a.weight / tol;
+  }
+  return 0;
+}
+/// The weighted RMS norm of the augmented system's vectors (its ops' nvwrmsnorm: the error test, the Newton
+/// iteration's convergence test, the order and step selection): the largest of its blocks' own weighted RMS
+/// norms, as CVODES's error test of the state with its sensitivities (max over the state's norm and each
+/// sensitivity's).  The layout is the one of the CVODE call running on this thread (AugmentedScope).
+thread_local const Augmented* tlAugmented = nullptr;
+realtype blockMaxNorm(N_Vector x, N_Vector w) {
+  const double* xd = N_VGetArrayPointer(x);
+  const double* wd = N_VGetArrayPointer(w);
+  const sunindextype length = N_VGetLength(x);
+  const sunindextype n = tlAugmented ? tlAugmented->n : length;
+  double largest = 0.0;
+  for (sunindextype b0 = 0; b0 < length; b0 += n) {
+    double sum = 0.0;
+    for (sunindextype i = b0; i < b0 + n; ++i) sum += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+    largest = std::max(largest, sum);
+  }
+  return std::sqrt(largest / static_cast<double>(n));
+}
+struct AugmentedScope {
+  const Augmented* outer;
+  explicit AugmentedScope(const Augmented* a) : outer(tlAugmented) { tlAugmented = a; }
+  ~AugmentedScope() { tlAugmented = outer; }
+  AugmentedScope(const AugmentedScope&) = delete;
+  AugmentedScope& operator=(const AugmentedScope&) = delete;
+};
+/// The Newton matrix's J of the augmented system: its state block's f_y only (the sensitivity blocks' diagonal
+/// blocks are the same f_y; their coupling d(f_y s)/dy is dropped, a modified Newton iteration, the system being
+/// lower block-triangular with the s equations linear in s), into the n x n matrix the block-diagonal solver
+/// (BlockDiagonalSolver) factors.  By forward differences of the state's f column by column, as CVODE's own dense
+/// difference-quotient Jacobian (cvLsDenseDQJac: increment max(sqrt(eps) |z_j|, 1000 |h| eps n ||f|| / w_j)).
+int augmentedJacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* ud, N_Vector tmp1, N_Vector, N_Vector) {
+  const auto* pb = static_cast<Problem*>(ud);
+  Augmented& a = *const_cast<Augmented*>(pb->aug);
+  const std::size_t n = static_cast<std::size_t>(a.n);
+  CVodeGetErrWeights(a.mem, tmp1);
+  double h = 0.0;
+  CVodeGetCurrentStep(a.mem, &h);
+  const double* w = N_VGetArrayPointer(tmp1);
+  const double* f = N_VGetArrayPointer(fy);
+  a.zMoved.assign(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + n);
+  a.fMoved.resize(n);
+  double fnorm = 0.0;
+  for (std::size_t i = 0; i < n; ++i) fnorm += (f[i] * w[i]) * (f[i] * w[i]);
+  fnorm = std::sqrt(fnorm / static_cast<double>(n));
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double minInc = fnorm != 0.0 ? 1000.0 * std::abs(h) * eps * static_cast<double>(n) * fnorm : 1.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double zj = a.zMoved[j];
+    const double inc = std::max(std::sqrt(eps) * std::abs(zj), minInc / w[j]);
+    a.zMoved[j] = zj + inc;
+    if (const int r = pb->rhs(t, a.zMoved.data(), a.fMoved.data())) return r;
+    a.zMoved[j] = zj;
+    double* column = SUNDenseMatrix_Column(J, static_cast<sunindextype>(j));
+    for (std::size_t i = 0; i < n; ++i) column[i] = (a.fMoved[i] - f[i]) / inc;
+  }
+  return 0;
+}
+
+/// The linear solver of the augmented system's Newton matrix blockdiag(I - gamma J, ..., I - gamma J): J's
+/// n x n block factored once, each block back-solved with it (SUNDIALS's dense LU with partial pivoting, as
+/// SUNLinSol_Dense for the state alone).
+struct BlockDiagonalSolver {
+  sunindextype n = 0;
+  std::vector<sunindextype> pivots;
+  sunindextype lastFlag = 0;  ///< GETRF's: 0, or the column of a zero pivot
+  static BlockDiagonalSolver& of(SUNLinearSolver S) { return *static_cast<BlockDiagonalSolver*>(S->content); }
+  static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+  static int setup(SUNLinearSolver S, SUNMatrix A) {
+    BlockDiagonalSolver& me = of(S);
+    me.lastFlag = SUNDlsMat_denseGETRF(SUNDenseMatrix_Cols(A), me.n, me.n, me.pivots.data());
+    return me.lastFlag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;  // singular: CVODE retries with a smaller step
+  }
+  static int solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype) {
+    BlockDiagonalSolver& me = of(S);
+    double* xd = N_VGetArrayPointer(x);
+    if (x != b) N_VScale(1.0, b, x);
+    for (sunindextype b0 = 0; b0 < N_VGetLength(x); b0 += me.n)
+      SUNDlsMat_denseGETRS(SUNDenseMatrix_Cols(A), me.n, me.pivots.data(), xd + b0);
+    return SUNLS_SUCCESS;
+  }
+  static sunindextype lastFlagOf(SUNLinearSolver S) { return of(S).lastFlag; }
+};
 int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
   auto* pb = static_cast<Problem*>(ud);
   pb->expand(N_VGetArrayPointer(y));
@@ -217,36 +350,80 @@ int rootFn(realtype t, N_Vector y, realtype* g, void* ud) {
 void quietCvode(int, const char*, const char*, char*, void*) {}
 void quietArkode(int, const char*, const char*, char*, void*) {}
 
+/// A segment's forward sensitivities and their error test (OdeSolver's constructor).
+struct SensitivitySetup {
+  SegmentSensitivity* sens;
+  std::vector<double> pbar;  ///< the parameters' scales (their absolute tolerances' divisors)
+  double rtolFloor;          ///< their relative tolerance is at least this
+  bool errorControl;         ///< in the error test (false: the fit's steering runs)
+};
+
 /// One SUNDIALS solver instance for one segment (the system's size is fixed within it).
 class OdeSolver {
  public:
-  OdeSolver(OdeMethod method, Problem& pb, double t0, double rtol, double atol)
+  /// With sens (CVODE only) the forward sensitivities are integrated with the state (Augmented): their error
+  /// test at relative tolerance max(rtol, sens->rtolFloor) (the difference quotient of their right-hand side
+  /// carries rounding noise, amplified by the stiff surface relaxation: a tighter test would chase it), their
+  /// absolute tolerances the state's divided by the parameter's scale; out of the error test (kSteeringSensWeight)
+  /// when not sens->errorControl.
+  OdeSolver(OdeMethod method, Problem& pb, double t0, double rtol, double atol, const SensitivitySetup* sens = nullptr)
       : method_(method), sys_(pb.sys), pb_(pb), n_(pb.n()), rtol_(rtol) {
+    if (sens && !isCvode()) throw std::logic_error("forward sensitivities need a CVODE integrator");
     SUNContext_Create(nullptr, &ctx_);
-    y_ = N_VNew_Serial(n_, ctx_);
+    const int blocks = sens ? 1 + static_cast<int>(sens->sens->count()) : 1;
+    y_ = N_VNew_Serial(n_ * blocks, ctx_);
     // Fused vector kernels (one pass over the vector for a linear combination of many): CVODE's
     // Nordsieck updates and its interpolant (CVodeGetDky, every row) combine q + 1 vectors, by default
     // one N_VLinearSum call each.  The solver's vectors are cloned from y_ and inherit the setting.
     N_VEnableFusedOps_Serial(y_, SUNTRUE);
+    if (sens) y_->ops->nvwrmsnorm = blockMaxNorm;  // inherited by the clones too
     abstol_ = N_VNew_Serial(n_, ctx_);
     pb.compress(pb.y, N_VGetArrayPointer(y_));
     const auto sc = pb.sys.scales();
     for (int i = 0; i < n_; ++i)
       N_VGetArrayPointer(abstol_)[i] = atol * sc[static_cast<std::size_t>(pb.active[static_cast<std::size_t>(i)])];
+    if (sens) {
+      pb.sens = sens->sens;
+      aug_.n = n_;
+      aug_.weight = sens->errorControl ? 1.0 : kSteeringSensWeight;
+      aug_.rtolS = std::max(rtol, sens->rtolFloor);
+      for (std::size_t k = 0; k < sens->sens->count(); ++k)
+        for (int i = 0; i < n_; ++i)
+          aug_.atolS.push_back(N_VGetArrayPointer(abstol_)[i] * aug_.rtolS / (rtol * sens->pbar[k]));
+      pb.aug = &aug_;
+      loadSens();
+    }
     const bool implicit = method != OdeMethod::ArkodeErk;
     if (implicit) {
       A_ = SUNDenseMatrix(n_, n_, ctx_);
-      LS_ = SUNLinSol_Dense(y_, A_, ctx_);
+      if (sens) {
+        blockSolver_.n = n_;
+        blockSolver_.pivots.assign(static_cast<std::size_t>(n_), 0);
+        LS_ = SUNLinSolNewEmpty(ctx_);
+        LS_->content = &blockSolver_;
+        LS_->ops->gettype = BlockDiagonalSolver::type;
+        LS_->ops->getid = BlockDiagonalSolver::id;
+        LS_->ops->initialize = BlockDiagonalSolver::initialize;
+        LS_->ops->setup = BlockDiagonalSolver::setup;
+        LS_->ops->solve = BlockDiagonalSolver::solve;
+        LS_->ops->lastflag = BlockDiagonalSolver::lastFlagOf;
+      } else {
+        LS_ = SUNLinSol_Dense(y_, A_, ctx_);
+      }
     }
     switch (method) {
       case OdeMethod::CvodeBdf:
       case OdeMethod::CvodeAdams:
         mem_ = CVodeCreate(method == OdeMethod::CvodeBdf ? CV_BDF : CV_ADAMS, ctx_);
         CVodeSetErrHandlerFn(mem_, quietCvode, nullptr);
-        CVodeInit(mem_, rhsFull, t0, y_);
-        CVodeSVtolerances(mem_, rtol, abstol_);
+        CVodeInit(mem_, sens ? rhsAugmented : rhsFull, t0, y_);
+        if (!sens) CVodeSVtolerances(mem_, rtol, abstol_);  // else setComponentTolerances: augmentedWeights
         CVodeSetUserData(mem_, &pb_);
         CVodeSetLinearSolver(mem_, LS_, A_);
+        if (sens) {
+          aug_.mem = mem_;
+          CVodeSetJacFn(mem_, augmentedJacobian);
+        }
         CVodeSetMaxNumSteps(mem_, kMaxSolverSteps);
         if (method == OdeMethod::CvodeAdams) CVodeSetMaxOrd(mem_, 12);
         if (method == OdeMethod::CvodeBdf && rtol >= kLowOrderRtol) CVodeSetMaxOrd(mem_, kLooseMaxOrder);
@@ -280,11 +457,10 @@ class OdeSolver {
       else if (method_ == OdeMethod::ArkodeErk) ERKStepFree(&mem_);
       else ARKStepFree(&mem_);
     }
+    if (LS_ && LS_->content == &blockSolver_) LS_->content = nullptr;  // a member, not SUNDIALS's to free
     if (LS_) SUNLinSolFree(LS_);
     if (A_) SUNMatDestroy(A_);
     if (dky_) N_VDestroy(dky_);
-    if (yS_) N_VDestroyVectorArray(yS_, ns_);
-    if (dkyS_) N_VDestroyVectorArray(dkyS_, ns_);
     N_VDestroy(abstol_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
@@ -307,65 +483,32 @@ class OdeSolver {
   /// The full state at t inside the last step (interpolatesRows() only), valid until the next call; y() is
   /// left as it was.
   const std::vector<double>& at(double t) {
-    if (!dky_) dky_ = N_VClone(y_);  // with y_'s fused kernels
-    CVodeGetDky(mem_, t, 0, dky_);
+    interpolate(t);
     row_ = pb_.y;  // the held components (into the same buffer: no allocation per row)
     const double* z = N_VGetArrayPointer(dky_);
     for (std::size_t i = 0; i < pb_.active.size(); ++i) row_[static_cast<std::size_t>(pb_.active[i])] = z[i];
     return row_;
   }
 
-  /// Forward sensitivities with the state (CVODES, staggered corrector), in the error test (unless
-  /// errorControl is false: the fit's steering runs), their absolute tolerances the state's divided by pbar_k
-  /// (the parameters' scales).
-  void initSensitivities(SegmentSensitivity& sens, std::vector<double> pbar, double rtolFloor, bool errorControl) {
-    pb_.sens = &sens;
-    ns_ = static_cast<int>(sens.count());
-    yS_ = N_VCloneVectorArray(ns_, y_);
-    ySData_ = pointers(yS_);
-    loadSens();
-    CVodeSensInit(mem_, ns_, CV_STAGGERED, sensRhsFn, yS_);
-    // The error test of s_k: the state's tolerances, at most rtolFloor tight (the difference quotient of
-    // the right-hand side carries rounding noise, amplified by the stiff surface relaxation: a tighter test
-    // would chase it), the absolute ones divided by the parameter's scale.
-    const double rtolS = std::max(rtol_, rtolFloor);
-    std::vector<N_Vector> atolS;
-    for (int k = 0; k < ns_; ++k) {
-      atolS.push_back(N_VClone(abstol_));
-      N_VScale(rtolS / (rtol_ * pbar[static_cast<std::size_t>(k)]), abstol_, atolS.back());
-    }
-    CVodeSensSVtolerances(mem_, rtolS, atolS.data());
-    for (N_Vector v : atolS) N_VDestroy(v);
-    CVodeSetSensErrCon(mem_, errorControl ? SUNTRUE : SUNFALSE);
-    pbar_ = std::move(pbar);
-    CVodeSetSensParams(mem_, nullptr, pbar_.data(), nullptr);
-  }
   /// The sensitivities the integrator restarts from (pb.sens->s()), before a reinit.
   void loadSens() {
-    for (int k = 0; k < ns_; ++k) pb_.compress(pb_.sens->s()[static_cast<std::size_t>(k)], N_VGetArrayPointer(yS_[k]));
+    for (std::size_t k = 0; k < pb_.sens->count(); ++k)
+      pb_.compress(pb_.sens->s()[k], N_VGetArrayPointer(y_) + static_cast<std::size_t>(n_) * (k + 1));
   }
   /// pb.sens->s() from the integrator's after the last step.
-  void readSens() {
-    double tr = 0.0;
-    CVodeGetSens(mem_, &tr, yS_);
-    pb_.expandSens(ySData_.data(), pb_.sens->s());
-  }
+  void readSens() { pb_.expandSens(N_VGetArrayPointer(y_) + n_, pb_.sens->s()); }
   /// pb.sens->s() from the integrator's at t inside the last step (at its start after an invariant rejected
   /// it; at the last step's end, readSens's values, after a failed step).
   void readSensAt(double t) {
-    if (CVodeGetSensDky(mem_, t, 0, yS_) != CV_SUCCESS)
-      throw std::logic_error("the sensitivities at t = " + std::to_string(t) + " are outside CVODES's last step");
-    pb_.expandSens(ySData_.data(), pb_.sens->s());
+    if (!interpolate(t))
+      throw std::logic_error("the sensitivities at t = " + std::to_string(t) + " are outside CVODE's last step");
+    pb_.expandSens(N_VGetArrayPointer(dky_) + n_, pb_.sens->s());
   }
-  /// The full sensitivities at t inside the last step, valid until the next call (one buffer: no allocation
-  /// per row).
+  /// The full sensitivities at t inside the last step (with at(t): the same interpolation), valid until the
+  /// next call (one buffer: no allocation per row).
   const std::vector<std::vector<double>>& sensAt(double t) {
-    if (!dkyS_) {
-      dkyS_ = N_VCloneVectorArray(ns_, y_);
-      dkySData_ = pointers(dkyS_);
-    }
-    CVodeGetSensDky(mem_, t, 0, dkyS_);
-    pb_.expandSens(dkySData_.data(), sensRow_);
+    interpolate(t);
+    pb_.expandSens(N_VGetArrayPointer(dky_) + n_, sensRow_);
     return sensRow_;
   }
 
@@ -387,12 +530,12 @@ class OdeSolver {
   /// Restart at (t, y()) after an event changed the mode (and maybe y).
   void reinit(double t) {
     collect();
+    dkyAt_.reset();
     // The running magnitudes start again from the restart state (errorWeights): a mode change may map the
     // state (entering Melted sets s = 0), and the magnitudes before it say nothing about the state after.
     std::fill(pb_.peakOf.begin(), pb_.peakOf.end(), 0.0);
     if (isCvode()) {
-      CVodeReInit(mem_, t, y_);
-      if (yS_) CVodeSensReInit(mem_, CV_STAGGERED, yS_);  // loadSens() gave the state's sensitivities
+      CVodeReInit(mem_, t, y_);  // with the sensitivities loadSens() gave (Augmented)
     } else if (method_ == OdeMethod::ArkodeErk) ERKStepReInit(mem_, rhsFull, t, y_);
     else ARKStepReInit(mem_, nullptr, rhsFull, t, y_);
     // SUNDIALS 6.4: ERKStepReInit/ARKStepReInit clear the stop time (CVodeReInit keeps it): set it again,
@@ -405,6 +548,11 @@ class OdeSolver {
 
   /// Advance toward tout (or one internal step); returns the SUNDIALS flag, t reached in t.
   int evolve(double tout, double& t, bool oneStep) {
+    dkyAt_.reset();
+    if (isCvode() && pb_.aug) {
+      const AugmentedScope scope(pb_.aug);
+      return CVode(mem_, tout, y_, &t, oneStep ? CV_ONE_STEP : CV_NORMAL);
+    }
     if (isCvode()) return CVode(mem_, tout, y_, &t, oneStep ? CV_ONE_STEP : CV_NORMAL);
     if (method_ == OdeMethod::ArkodeErk) return ERKStepEvolve(mem_, tout, y_, &t, oneStep ? ARK_ONE_STEP : ARK_NORMAL);
     return ARKStepEvolve(mem_, tout, y_, &t, oneStep ? ARK_ONE_STEP : ARK_NORMAL);
@@ -445,13 +593,8 @@ class OdeSolver {
 
   /// Add this solver's counters (since creation or the last reinit) to stats.
   void collect(IntegratorStats* into = nullptr) {
-    long nst = 0, nfe = 0, nfi = 0, nje = 0, netf = 0, ncf = 0, nfSe = 0, nniS = 0, netfS = 0;
+    long nst = 0, nfe = 0, nfi = 0, nje = 0, netf = 0, ncf = 0;
     if (isCvode()) {
-      if (yS_) {
-        CVodeGetSensNumRhsEvals(mem_, &nfSe);
-        CVodeGetSensNumNonlinSolvIters(mem_, &nniS);
-        CVodeGetSensNumErrTestFails(mem_, &netfS);
-      }
       CVodeGetNumSteps(mem_, &nst);
       CVodeGetNumRhsEvals(mem_, &nfe);
       CVodeGetNumJacEvals(mem_, &nje);
@@ -473,9 +616,7 @@ class OdeSolver {
     pending_.jacEvals += nje;
     pending_.errTestFails += netf;
     pending_.convFails += ncf;
-    pending_.sensRhsEvals += nfSe;
-    pending_.sensCorrectorIters += nniS;
-    pending_.sensErrTestFails += netfS;
+    if (pb_.aug) pending_.sensRhsEvals += nfe;  // each of the augmented system's evaluates the sensitivities'
     if (into) {
       into->steps += pending_.steps;
       into->rhsEvals += pending_.rhsEvals;
@@ -483,8 +624,6 @@ class OdeSolver {
       into->errTestFails += pending_.errTestFails;
       into->convFails += pending_.convFails;
       into->sensRhsEvals += pending_.sensRhsEvals;
-      into->sensCorrectorIters += pending_.sensCorrectorIters;
-      into->sensErrTestFails += pending_.sensErrTestFails;
       pending_ = {};
     }
   }
@@ -552,6 +691,10 @@ class OdeSolver {
         }
       }
     }
+    if (pb.aug) {
+      CVodeWFtolerances(mem_, augmentedWeights);  // the plain weights too (stateWeights without peakOf)
+      return;
+    }
     if (!perComponent) return;
     if (isCvode()) CVodeWFtolerances(mem_, errorWeights);
     else if (method_ == OdeMethod::ArkodeErk) ERKStepWFtolerances(mem_, errorWeights);
@@ -589,10 +732,14 @@ class OdeSolver {
     }
   }
 
-  std::vector<const double*> pointers(N_Vector* v) const {
-    std::vector<const double*> p;
-    for (int k = 0; k < ns_; ++k) p.push_back(N_VGetArrayPointer(v[k]));
-    return p;
+  /// dky_ = the integrator's vector (with the sensitivities) at t inside the last step, once per t and step;
+  /// false when t is outside it.
+  bool interpolate(double t) {
+    if (dkyAt_ && *dkyAt_ == t) return true;
+    if (!dky_) dky_ = N_VClone(y_);  // with y_'s fused kernels
+    if (CVodeGetDky(mem_, t, 0, dky_) != CV_SUCCESS) return false;
+    dkyAt_ = t;
+    return true;
   }
 
   OdeMethod method_;
@@ -600,13 +747,10 @@ class OdeSolver {
   Problem& pb_;
   int n_;
   double rtol_;
-  int ns_ = 0;
-  N_Vector* yS_ = nullptr;
-  std::vector<const double*> ySData_;  ///< the arrays of yS_
-  N_Vector* dkyS_ = nullptr;
-  std::vector<const double*> dkySData_;  ///< the arrays of dkyS_
+  Augmented aug_;                    ///< with sensitivities (pb_.aug)
+  BlockDiagonalSolver blockSolver_;  ///< with sensitivities: the Newton matrix's solver (LS_'s content)
   std::vector<std::vector<double>> sensRow_;  ///< sensAt's
-  std::vector<double> pbar_;
+  std::optional<double> dkyAt_;      ///< the time of dky_'s interpolation in the last step (interpolate)
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, abstol_ = nullptr, dky_ = nullptr;
   std::vector<double> row_;  ///< at()'s full state
@@ -653,13 +797,15 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   // Hugoniot's releases): such segments are integrated 1/kMixedControlRtolFactor tighter (10x held them
   // while CVODE stopped at every row; 30x since it steps freely: case 009, 134 -> 28 rtol at 1e-6).
   const double tighten = sys.mixedControl() ? kMixedControlRtolFactor : 1.0;
-  OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten);
+  std::optional<SensitivitySetup> sensSetup;
   if (sens) {
     sens->setActive(pb.active);
-    solver.initSensitivities(*sens, sens->scales(),
-                             opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0),
-                             opt.sensitivityErrorControl);
+    sensSetup = SensitivitySetup{
+        sens, sens->scales(), opt.sensitivityRtol * (sys.mixedControl() ? kMixedControlSensitivityRtolFactor : 1.0),
+        opt.sensitivityErrorControl};
   }
+  OdeSolver solver(method, pb, tStart, std::max(opt.rtol * tighten, kTightestRtol), opt.effectiveAtol() * tighten,
+                   sensSetup ? &*sensSetup : nullptr);
   // A row at (tt, yy), with the state's tangents for the sensitivities sFull (sens only).
   auto emitAt = [&](double tt, const double* yy, const std::vector<std::vector<double>>& sFull) {
     const PointState st = sys.unpack(yy, tt);

@@ -82,11 +82,10 @@ struct IntegratorStats {
   long convFails = 0;
   long events = 0;
   long plasticSteps = 0;   ///< steps that needed the return map
-  /// Forward sensitivities (CVODES; 0 without): calls of their right-hand side (each 2 model evaluations
-  /// per parameter, SegmentSensitivity::rhs), their corrector's iterations and error-test failures.
+  /// Forward sensitivities (0 without): calls of their right-hand side (each 2 model evaluations per
+  /// parameter, SegmentSensitivity::rhs).  They are integrated with the state as one system, so the steps,
+  /// Newton iterations (convergence failures) and error-test failures above are theirs too.
   long sensRhsEvals = 0;
-  long sensCorrectorIters = 0;
-  long sensErrTestFails = 0;
 };
 
 /// Largest residual of each model invariant over the accepted steps of a run (issue 8 item 2):
