@@ -823,9 +823,9 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
   PlasticMode modeGood = sys.mode();
   std::vector<std::vector<double>> sGood = sens ? sens->s() : std::vector<std::vector<double>>{};
   // The sensitivities are read from the integrator (sens->s()) only where they are used (a row at a step's
-  // end, an event, a restart, the segment's end), not after every step: reading them costs a Nordsieck
-  // interpolation per parameter (CVodeGetSens), 3 % of a fit's instructions.  sGood holds tGood's when
-  // sGoodHeld; else a redo reads them from the integrator at tGood (the step it rejected starts there).
+  // end, an event, a restart, the segment's end), not after every step: reading them expands each parameter's
+  // block of the augmented vector into the full state's layout.  sGood holds tGood's when sGoodHeld; else a
+  // redo reads them from the integrator's interpolant at tGood (the step it rejected starts there).
   bool sensRead = true, sGoodHeld = true;
   auto readSens = [&]() -> const std::vector<std::vector<double>>& {
     if (!sensRead) solver.readSens();

@@ -56,15 +56,15 @@ struct RunOptions {
   /// that last jump is algebraic (isAlgebraicJump: no deviator) they come from the implicit function theorem
   /// at the solution, and the shock row's other derivatives are not computed (its `sensitivities` empty).
   bool shockSpeedSensitivitiesOnly = false;
-  /// The sensitivities' relative tolerance in CVODES's error test is max(rtol, this): their right-hand side
+  /// The sensitivities' relative tolerance in the error test is max(rtol, this): their right-hand side
   /// is a difference quotient whose rounding noise a tighter test would chase (README "Sensitivities").  The
   /// fit loosens it for its Jacobians (kFitSensitivityRtol, src/fit.cpp).
   double sensitivityRtol = kSensitivityRtol;
   /// Forward differences in the sensitivities' right-hand side and output maps instead of central ones
   /// (SensitivityParameters::Differences): the fit's Jacobians.
   bool sensitivityForwardDifferences = false;
-  /// The sensitivities in CVODES's error test (CVodeSetSensErrCon): false only for the fit's steering
-  /// Jacobians (kSteeringRtol, src/fit.cpp), whose steps are then the state's.
+  /// The sensitivities in the error test (with the state's, src/integrate/sundials.cpp: kSteeringSensWeight):
+  /// false only for the fit's steering Jacobians (kSteeringRtol, src/fit.cpp), whose steps are then the state's.
   bool sensitivityErrorControl = true;
   /// What the sensitivities need from the layers above the core (material properties by keyword, a
   /// row's columns); runScene sets it.  Null with sensitivities asked for: a logic error.

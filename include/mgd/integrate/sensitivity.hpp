@@ -59,8 +59,8 @@ class SensitivityParameters {
   static constexpr double kShockStep = 1e-4;
   /// How the right-hand side f_y s_k + f_p_k and the map to the output (the point state's tangents; the
   /// columns' derivatives from those are closed-form, csvDerivatives) are differenced: Central (`run --sensitivity`, second order), or Forward from the
-  /// nominal values the integrator already has, [f(t, y + h s_k; p + h e_k) - f(t, y; p)] / h with CVODES's
-  /// f(t, y): one moved evaluation per parameter instead of two, first order (the fit's Jacobians, README
+  /// nominal values the integrator already has, [f(t, y + h s_k; p + h e_k) - f(t, y; p)] / h with the
+  /// integrator's f(t, y): one moved evaluation per parameter instead of two, first order (the fit's Jacobians, README
   /// "Fitting").  Events' state maps, the packed start and shocks stay central.
   enum class Differences { Central, Forward };
   /// Forward differences' relative step of the right-hand side: their truncation error is O(h), their
