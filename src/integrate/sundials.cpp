@@ -18,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "mgd/integrate/ode_system.hpp"
 #include "mgd/integrate/path_driver.hpp"
@@ -315,8 +316,10 @@ int augmentedJacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* ud
 }
 
 /// The linear solver of the augmented system's Newton matrix blockdiag(I - gamma J, ..., I - gamma J): J's
-/// n x n block factored once, each block back-solved with it (SUNDIALS's dense LU with partial pivoting, as
-/// SUNLinSol_Dense for the state alone).
+/// n x n block LU-factored once (SUNDIALS's dense GETRF, partial pivoting, as SUNLinSol_Dense for the state
+/// alone), each block back-solved with the factors here: P b, then L (unit lower) and U by substitution.
+/// SUNDIALS's own back-solve (GETRS) is unoptimised code in the installed build (with one parameter 3.1 M of
+/// copper 1e3 /s's 32.5 M instructions, callgrind; Eigen's dynamic-size solve the same).
 struct BlockDiagonalSolver {
   sunindextype n = 0;
   std::vector<sunindextype> pivots;
@@ -331,11 +334,22 @@ struct BlockDiagonalSolver {
     return me.lastFlag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;  // singular: CVODE retries with a smaller step
   }
   static int solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype) {
-    BlockDiagonalSolver& me = of(S);
-    double* xd = N_VGetArrayPointer(x);
+    const BlockDiagonalSolver& me = of(S);
+    const sunindextype n = me.n;
+    const double* const* lu = SUNDenseMatrix_Cols(A);  // column j: lu[j][0 .. n)
     if (x != b) N_VScale(1.0, b, x);
-    for (sunindextype b0 = 0; b0 < N_VGetLength(x); b0 += me.n)
-      SUNDlsMat_denseGETRS(SUNDenseMatrix_Cols(A), me.n, me.pivots.data(), xd + b0);
+    double* xd = N_VGetArrayPointer(x);
+    for (sunindextype b0 = 0; b0 < N_VGetLength(x); b0 += n) {
+      double* v = xd + b0;
+      for (sunindextype k = 0; k < n; ++k)  // the row interchanges of the factorisation, in its order
+        if (me.pivots[k] != k) std::swap(v[k], v[me.pivots[k]]);
+      for (sunindextype k = 0; k + 1 < n; ++k)  // L y = P b, L unit lower triangular
+        for (sunindextype i = k + 1; i < n; ++i) v[i] -= lu[k][i] * v[k];
+      for (sunindextype k = n - 1; k >= 0; --k) {  // U x = y
+        v[k] /= lu[k][k];
+        for (sunindextype i = 0; i < k; ++i) v[i] -= lu[k][i] * v[k];
+      }
+    }
     return SUNLS_SUCCESS;
   }
   static sunindextype lastFlagOf(SUNLinearSolver S) { return of(S).lastFlag; }
