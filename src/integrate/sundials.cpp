@@ -118,10 +118,11 @@ constexpr double kBlockFloorShare = 0.1;
 ///   [z, s_1, ..., s_Ns],   z' = f(t, z),   s_k' = f_y s_k + f_p_k,
 /// 1 + Ns blocks of the n active components, so each of CVODE's vector operations (the Nordsieck updates, the
 /// corrector, the error norms) runs once over the long vector, not once per parameter as in CVODES's
-/// sensitivity module (its staggered corrector cost about 0.7 runs per parameter in per-vector call overhead
-/// on a 12-component state, and one more f per step at the corrected state).  The Newton matrix is
-/// blockdiag(I - gamma f_y, ...) (augmentedJacobian, BlockDiagonalSolver), the norm the largest block's
-/// (blockMaxNorm), the weights per block (augmentedWeights).
+/// sensitivity module (its staggered corrector: a predictor, Newton iteration, linear solve and error norms per
+/// parameter on the 12-component state, about 0.7 runs per parameter besides the right-hand side, and one more
+/// f per step at the corrected state).  Copper 1e3 /s with Ajc, S1, Temperature: 3.10 runs instead of 3.94
+/// (README "Sensitivities", Cost).  The Newton matrix is blockdiag(I - gamma f_y, ...) (augmentedJacobian,
+/// BlockDiagonalSolver), the norm the largest block's (blockMaxNorm), the weights per block (augmentedWeights).
 struct Augmented {
   int n = 0;                  ///< the state block's length (the active components)
   double rtolS = 0.0;         ///< the sensitivity blocks' relative tolerance
