@@ -165,7 +165,7 @@ struct Problem {
 
   // Forward sensitivities (CVODE only; null: none), integrated with the state as one system (Augmented).
   SegmentSensitivity* sens = nullptr;
-  const Augmented* aug = nullptr;
+  Augmented* aug = nullptr;
   /// The full sensitivities into `full` from the integrator's (active) ones, block after block of n() in zs,
   /// the held components from sens.  `full` keeps its storage from call to call (no allocation once sized).
   void expandSens(const double* zs, std::vector<std::vector<double>>& full) const {
@@ -290,7 +290,7 @@ struct AugmentedScope {
 /// difference-quotient Jacobian (cvLsDenseDQJac: increment max(sqrt(eps) |z_j|, 1000 |h| eps n ||f|| / w_j)).
 int augmentedJacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* ud, N_Vector tmp1, N_Vector, N_Vector) {
   const auto* pb = static_cast<Problem*>(ud);
-  Augmented& a = *const_cast<Augmented*>(pb->aug);
+  Augmented& a = *pb->aug;
   const std::size_t n = static_cast<std::size_t>(a.n);
   CVodeGetErrWeights(a.mem, tmp1);
   double h = 0.0;
@@ -379,8 +379,8 @@ class OdeSolver {
   /// With sens (CVODE only) the forward sensitivities are integrated with the state (Augmented): their error
   /// test at relative tolerance max(rtol, sens->rtolFloor) (the difference quotient of their right-hand side
   /// carries rounding noise, amplified by the stiff surface relaxation: a tighter test would chase it), their
-  /// absolute tolerances the state's divided by the parameter's scale; out of the error test (kSteeringSensWeight)
-  /// when not sens->errorControl.
+  /// absolute tolerances the state's divided by the parameter's scale; at a tenth of their weights
+  /// (kSteeringSensWeight) when not sens->errorControl.
   OdeSolver(OdeMethod method, Problem& pb, double t0, double rtol, double atol, const SensitivitySetup* sens = nullptr)
       : method_(method), sys_(pb.sys), pb_(pb), n_(pb.n()), rtol_(rtol) {
     if (sens && !isCvode()) throw std::logic_error("forward sensitivities need a CVODE integrator");
