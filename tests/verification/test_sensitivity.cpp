@@ -146,7 +146,9 @@ TEST(SensitivityVsFiniteDifferencesShock, EtaAndStressTargets) {
 // rows' tangents and the segment's packed start were differenced along s_k with the parameter's step, which
 // moved F by 3e-9 and rounded off (SegmentSensitivity::tangents, enter; docs/sensitivity/table.md).  What is
 // left is the right-hand side's round-off, the same directional difference: about
-// 1e-5 of these small stress derivatives (2e-5 here), and 1e-4 - 1e-3 of the kinematic columns' (F, J, eta,
+// 1e-5 of these small stress derivatives (2e-5 here; its realisation moves with the step sequence: dsyy/dgamma0
+// 2.0e-5 with the segments on the path's clock, 2.3e-5 on their own clocks with the augmented sensitivity
+// system; the review's defect was 9e-4, then 3.5e-5), and 1e-4 - 1e-3 of the kinematic columns' (F, J, eta,
 // alpha: 1e-7 per unit gamma0 in the unload, 1e-9 per K; README "Sensitivities", Accuracy).  The differences at
 // h = 1e-3 p (at 1e-4 their own noise is 1.8e-5 here).
 TEST(SensitivityVsFiniteDifferencesStressControl, UnloadMovesFLittle) {
@@ -160,7 +162,7 @@ TEST(SensitivityVsFiniteDifferencesStressControl, UnloadMovesFLittle) {
     for (const auto& [name, err] : byColumn) {
       const bool kinematic = name[0] == 'F' || name == "J" || name == "eta" || name == "alpha";
       const bool stress = name.size() > 4 && name.compare(name.size() - 4, 4, "_MPa") == 0;
-      const double limit = kinematic ? 2e-3 : stress ? 2e-5 : 1e-5;
+      const double limit = kinematic ? 2e-3 : stress ? 3e-5 : 1e-5;
       EXPECT_LE(err, limit) << "d" << name << "/d" << p;
     }
   }
