@@ -441,6 +441,21 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     return decltype(xn)(xn + (xn - xf) * ((tb - d.t[near]) / (d.t[near] - d.t[far])));
   };
 
+  // Under a superposed rotation R(t) the rows are in the lab's frame (sigma_lab = R sigma R^T, F_lab = R F);
+  // the path's frame turns them back.  The stress targets are in it, and the energy's trapezoid is taken
+  // there: tau:D is the same in both frames (D_lab = R D R^T, R' R^T is skew), but sym(dF F_mid^-1) of the lab
+  // rows errs by the square of the turn over an interval (a review's `Rotation 1e5 axis y` at 201 rows, 0.53
+  // rad per row: 7 % of each interval's work).
+  auto sigmaPath = [&](std::size_t i) {
+    if (!path.rotation) return d.sigma(i);
+    const Mat3 R = path.rotation->R(d.t[i]);
+    return Mat3(R.transpose() * d.sigma(i) * R);
+  };
+  auto Fpath = [&](std::size_t i) {
+    if (!path.rotation) return d.Fm(i);
+    return Mat3(path.rotation->R(d.t[i]).transpose() * d.Fm(i));
+  };
+
   // Scales.
   double stressScale = 1e-3 * K0;  // Pa
   if (d.hasS)
@@ -559,7 +574,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
   } else {
     if (!d.hasQ) res.notes.push_back("no q_J_kg column: q = 0 (adiabatic path)");
     auto q = [&](std::size_t i) { return d.hasQ ? d.q[i] : 0.0; };
-    auto tau = [&](std::size_t i) { return Mat3(d.J[i] * d.sigma(i)); };
+    auto tau = [&](std::size_t i) { return Mat3(d.J[i] * sigmaPath(i)); };  // J sigma in the path frame
     const std::size_t m = d.n - 1;
     std::vector<double> work(m, 0.0), est(m, 0.0), delta(m, 0.0);
     std::vector<bool> counted(m, false);
@@ -569,7 +584,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       const double dU = d.U[i + 1] - d.U[i], dq = q(i + 1) - q(i);
       switch (gap[i]) {
         case Gap::Smooth:
-          work[i] = trapezoidWork(d.Fm(i), tau(i), d.Fm(i + 1), tau(i + 1), rho0);
+          work[i] = trapezoidWork(Fpath(i), tau(i), Fpath(i + 1), tau(i + 1), rho0);
           delta[i] = dU - work[i] - dq;
           counted[i] = true;
           break;
@@ -578,16 +593,25 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           // rows (exact for F of a ramp); the two estimates' difference is the error estimate.
           ++boundaries;
           const BoundarySides b = boundarySides(i);
-          if (b.left == kNone && b.right == kNone) {  // no row pair on either side: F and J sigma at tb unknown
+          // A side with no row pair: its piece's trapezoid has no error estimate (no curvature known in its
+          // segment), unless its segment does no work (a Hold without stress targets: F fixed, D = 0).  Review 5:
+          // JC copper at 1e6 /s for 0.1 us, then a 1 ms hold, at 151 rows: the whole compression lies in the first
+          // interval, its trapezoid 3.9e3 J/kg off against an estimate of 771.  Too coarse to check.
+          const auto doesWork = [&](std::size_t k) {
+            const Segment& sg = path.segments[k];
+            return sg.kind != SegmentKind::Hold || std::any_of(sg.stressTarget.begin(), sg.stressTarget.end(),
+                                                               [](const auto& v) { return v.has_value(); });
+          };
+          if ((b.left == kNone && doesWork(d.seg[i])) || (b.right == kNone && doesWork(d.seg[i + 1]))) {
             coarseRows.push_back(i + 1);
             break;
           }
-          auto Fget = [&](std::size_t k) { return d.Fm(k); };
+          auto Fget = [&](std::size_t k) { return Fpath(k); };
           auto tget = [&](std::size_t k) { return tau(k); };
           const Mat3 FL = extrapolate(b.tb, i, b.left, Fget), tL = extrapolate(b.tb, i, b.left, tget);
           const Mat3 FR = extrapolate(b.tb, i + 1, b.right, Fget), tR = extrapolate(b.tb, i + 1, b.right, tget);
-          const double WL = trapezoidWork(d.Fm(i), tau(i), FL, tL, rho0) + trapezoidWork(FL, tL, d.Fm(i + 1), tau(i + 1), rho0);
-          const double WR = trapezoidWork(d.Fm(i), tau(i), FR, tR, rho0) + trapezoidWork(FR, tR, d.Fm(i + 1), tau(i + 1), rho0);
+          const double WL = trapezoidWork(Fpath(i), tau(i), FL, tL, rho0) + trapezoidWork(FL, tL, Fpath(i + 1), tau(i + 1), rho0);
+          const double WR = trapezoidWork(Fpath(i), tau(i), FR, tR, rho0) + trapezoidWork(FR, tR, Fpath(i + 1), tau(i + 1), rho0);
           work[i] = 0.5 * (WL + WR);
           est[i] = std::abs(WL - WR);
           delta[i] = dU - work[i] - dq;
@@ -621,7 +645,7 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       const std::size_t L = run.size();
       auto pairDiff = [&](std::size_t a) {  // intervals run[a], run[a+1] = rows r .. r+2
         const std::size_t r = run[a];
-        const double coarse = trapezoidWork(d.Fm(r), tau(r), d.Fm(r + 2), tau(r + 2), rho0);
+        const double coarse = trapezoidWork(Fpath(r), tau(r), Fpath(r + 2), tau(r + 2), rho0);
         const double h1 = d.t[r + 1] - d.t[r], h2 = d.t[r + 2] - d.t[r + 1];
         const double unequal = h1 > 0.0 && h2 > 0.0 ? (h1 * h1 - h1 * h2 + h2 * h2) / (h1 * h2) : 1.0;
         return std::abs(work[r] + work[r + 1] - coarse) * std::max(1.0, unequal);
@@ -658,8 +682,8 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       const double dA = d.alphaRoundoff();
       auto grows = [&](std::size_t i) { return d.alpha[i + 1] - d.alpha[i] > dA; };
       auto kinkBound = [&](std::size_t i) {
-        const Mat3 Fmid = 0.5 * (d.Fm(i) + d.Fm(i + 1));
-        const Mat3 dE = sym((d.Fm(i + 1) - d.Fm(i)) * Fmid.inverse());
+        const Mat3 Fmid = 0.5 * (Fpath(i) + Fpath(i + 1));
+        const Mat3 dE = sym((Fpath(i + 1) - Fpath(i)) * Fmid.inverse());
         const double b = std::abs(ddot(dev(Mat3(tau(i + 1) - tau(i))), dE)) / (2.0 * rho0);
         return std::isfinite(b) ? b : 0.0;
       };
@@ -680,8 +704,8 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
     escale = std::max({escale, wsum, 1e-12 * eos.C0 * eos.C0});
     Worst w;
     for (const std::size_t row : coarseRows)
-      w.tooCoarse(row, "a segment boundary inside the interval with no second row on either side to extrapolate "
-                       "F and J sigma to it (left out of the sum)");
+      w.tooCoarse(row, "a segment boundary inside the interval, and a side that does work has no second row in its "
+                       "segment to extrapolate F and J sigma to it and to estimate its trapezoid (left out of the sum)");
     double r = 0.0, e = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       if (!counted[i]) continue;
@@ -832,6 +856,16 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         // shock the rate lies between the jump's own (its rise) and the interval's beside the row.
         auto isShock = [&](std::size_t j) { return j != kNone && gap[j] == Gap::Shock; };
         const bool shockNear = isShock(bi) || isShock(fi) || isShock(bbi) || isShock(ffi);
+        // A side whose interval holds a kink of the path (not at the row) leaves the row in that kink's
+        // transient, which the other side's rows do not show (review 5: SL tungsten 35 ns into a tension ramp
+        // after a release whose reverse flow lies inside the interval before, seq 49 MPa above sigma_y
+        // extrapolated from the ramp's side, at rtol 1e-12).
+        const bool kinkL = i > 0 && tl.kinkInside(d.t[i - 1], d.t[i]), kinkR = i + 1 < d.n && tl.kinkInside(d.t[i], d.t[i + 1]);
+        if ((!resolvedL && kinkL) || (!resolvedR && kinkR)) {
+          bound.tooCoarse(i, "the path kinks inside the interval on one side of the row (not at it): its plastic rate "
+                             "may be in that kink's transient, which the other side does not show");
+          continue;
+        }
         if ((tl.kinkAt(d.t[i]) || !resolvedL || !resolvedR) && std::isnan(syLeft) && std::isnan(syRight) && !shockNear) {
           bound.tooCoarse(i, "the row's plastic rate is known from one side only (the path kinks at the row, or flow runs "
                              "on one side), and no two intervals on a side within one segment extrapolate it to the row");
@@ -1016,11 +1050,32 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         const ThermalMode mode = sg.thermal.value_or(path.thermal).mode;
         return mode == ThermalMode::Isothermal || mode == ThermalMode::PrescribedTemperature;
       };
+      // Where the path's thermal law changes inside an interval the heat q may turn there unseen by the rows
+      // (review 5: a heating hold then an isothermal compression, q up 505 J/kg to the boundary and down 172
+      // after it, |dq| 333; a Table's T rising to a point and falling after it), so "q monotone inside an
+      // interval" fails and neither bound holds: such an interval is too coarse to check.  That is a segment
+      // boundary inside it with q moving on both sides (an adiabatic side keeps q constant: q is monotone
+      // over the interval if it is over the other side), or a Table point inside a Table with heat (its T column, or
+      // a thermal mode: the point changes T' or J', and q' with them).
+      auto heatMoves = [&](std::size_t k) {
+        const Segment& sg = path.segments[k];
+        if (sg.kind == SegmentKind::Table && !sg.tableTemperature.empty()) return true;
+        return sg.thermal.value_or(path.thermal).mode != ThermalMode::Adiabatic;
+      };
+      auto heatLawChangesInside = [&](std::size_t i) {
+        if (gap[i] == Gap::Boundary) return heatMoves(d.seg[i]) && heatMoves(d.seg[i + 1]);
+        return gap[i] == Gap::Smooth && tl.knotInside(d.t[i], d.t[i + 1]) && heatMoves(d.seg[i + 1]);
+      };
       Worst w;
       std::size_t skippedGaps = 0;
       for (std::size_t i = 0; i + 1 < d.n; ++i) {
         if (gap[i] == Gap::Shock || gap[i] == Gap::Reset || gap[i] == Gap::Unresolved) {
           ++skippedGaps;
+          continue;
+        }
+        if (heatLawChangesInside(i)) {
+          w.tooCoarse(i + 1, "the path's thermal law changes inside the interval (a segment boundary with heat on both "
+                             "sides, or a Table point with heat): q and T may turn there, unseen by the rows");
           continue;
         }
         const double dJ = d.J[i + 1] - d.J[i], dT = d.T[i + 1] - d.T[i], dPhi = d.phi[i + 1] - d.phi[i], dq = q(i + 1) - q(i);
@@ -1091,19 +1146,10 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
       std::string note = "|sigma - target| of each stress-controlled component, MPa";
       // A run at rtol r is within 100 r of each column's scale (issue 11 item 1), its targets included.
       const double tolMPa = std::max(kTargetRel, promised) * stressScale / kMPa;
-      if (promised > kTargetRel) note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale";
-      // The targets are in the path's frame; under a superposed rotation R(t) the rows are in the lab's
-      // (sigma_lab = R sigma R^T, F_lab = R F): turned back here (a review's Velgrad with spin under
-      // `Rotation 5e4 axis z`, rtol 1e-13, was 63 MPa off its targets in the lab frame).
-      auto sigmaPath = [&](std::size_t i) {
-        if (!path.rotation) return d.sigma(i);
-        const Mat3 R = path.rotation->R(d.t[i]);
-        return Mat3(R.transpose() * d.sigma(i) * R);
-      };
-      auto Fpath = [&](std::size_t i) {
-        if (!path.rotation) return d.Fm(i);
-        return Mat3(path.rotation->R(d.t[i]).transpose() * d.Fm(i));
-      };
+      if (promised > kTargetRel)
+        note += "; the run's rtol " + fmt(*opt.runRtol) + " allows 100 rtol of the stress scale (of a shock's target)";
+      // The targets are in the path's frame, the rows in the lab's (sigmaPath, Fpath: a review's Velgrad with
+      // spin under `Rotation 5e4 axis z`, rtol 1e-13, was 63 MPa off its targets in the lab frame).
       for (std::size_t k = 0; k < path.segments.size(); ++k) {
         const Segment& seg = path.segments[k];
         std::vector<std::size_t> rows;
@@ -1119,7 +1165,10 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
           else got = d.hasShock ? d.up[i] : std::nan("");
           if (std::isnan(got)) continue;
           const double scale = seg.shockBy == ShockTarget::LongitudinalStress ? kMPa : 1.0;
-          w.add(std::abs(got - seg.shockValue) / scale, ts * kShockTargetRel * std::abs(seg.shockValue) / scale, i, d.t[i]);
+          // The rise is integrated: a run at rtol r reaches the target within 100 r of it, as the ramps'
+          // targets (a review's cvode-adams run at rtol 1e-4 was 1.6e-7 of a 40 GPa target off).
+          const double rel = std::max(kShockTargetRel, promised);
+          w.add(std::abs(got - seg.shockValue) / scale, ts * rel * std::abs(seg.shockValue) / scale, i, d.t[i]);
           continue;
         }
         if (std::none_of(seg.stressTarget.begin(), seg.stressTarget.end(), [](const auto& v) { return v.has_value(); }))
