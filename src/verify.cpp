@@ -856,14 +856,13 @@ VerifyResult verifyTable(const Scene& scene, const CsvTable& table, const std::s
         // shock the rate lies between the jump's own (its rise) and the interval's beside the row.
         auto isShock = [&](std::size_t j) { return j != kNone && gap[j] == Gap::Shock; };
         const bool shockNear = isShock(bi) || isShock(fi) || isShock(bbi) || isShock(ffi);
-        // A side whose interval holds a kink of the path (not at the row) leaves the row in that kink's
-        // transient, which the other side's rows do not show (review 5: SL tungsten 35 ns into a tension ramp
-        // after a release whose reverse flow lies inside the interval before, seq 49 MPa above sigma_y
-        // extrapolated from the ramp's side, at rtol 1e-12).
-        const bool kinkL = i > 0 && tl.kinkInside(d.t[i - 1], d.t[i]), kinkR = i + 1 < d.n && tl.kinkInside(d.t[i], d.t[i + 1]);
-        if ((!resolvedL && kinkL) || (!resolvedR && kinkR)) {
-          bound.tooCoarse(i, "the path kinks inside the interval on one side of the row (not at it): its plastic rate "
-                             "may be in that kink's transient, which the other side does not show");
+        // A kink of the path inside the interval before the row (not at it) leaves the row in that kink's
+        // transient, which the rows after it do not show (review 5: SL tungsten 35 ns into a tension ramp after
+        // a release whose reverse flow lies inside the interval before, seq 49 MPa above sigma_y extrapolated
+        // from the ramp's side, at rtol 1e-12).  A kink ahead does not reach the row; nor does a Reset.
+        if (!resolvedL && i > 0 && carries(i - 1) && tl.kinkInside(d.t[i - 1], d.t[i])) {
+          bound.tooCoarse(i, "the path kinks inside the interval before the row (not at it): its plastic rate may be in "
+                             "that kink's transient, which the rows after it do not show");
           continue;
         }
         if ((tl.kinkAt(d.t[i]) || !resolvedL || !resolvedR) && std::isnan(syLeft) && std::isnan(syRight) && !shockNear) {
