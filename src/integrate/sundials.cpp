@@ -46,7 +46,7 @@ constexpr double kMixedControlSensitivityRtolFactor = 5.0;
 /// sizes are the state's but where a sensitivity's error exceeds that.  CVODES's SensErrCon false left them out
 /// of the error test and converged its staggered corrector at their own weights.
 constexpr double kSteeringSensWeight = 0.1;
-constexpr double kArkNonlinConvCoef = 1e-2;  ///< ARKODE implicit stages: see setArkodeOptions
+constexpr double kArkNonlinConvCoef = 1e-3;  ///< ARKODE implicit stages: see setArkodeOptions
 constexpr int kArkMaxNonlinIters = 6;        ///< ARKODE implicit stages: see setArkodeOptions        ///< at and above it a solver failure is blamed on the tolerance
 /// Shock rises are integrated this much tighter than the path (the jump iterates on their end state).
 /// 1e-1 is as accurate as 1e-2 on copper_hugoniot (cvode-bdf error 6.8e-9 vs 8.8e-9 at rtol 1e-10) and
@@ -723,7 +723,11 @@ class OdeSolver {
       ARKStepSetLinearSolutionScaling(mem_, SUNFALSE);
       // The Newton iteration stops at this fraction of the error-test norm (ARKODE's default 0.1): with
       // the linear-solution scaling off, 0.1 left Newton errors of ~1e3 rtol in the smooth isentrope and
-      // the power-law hardening cases of the physics fuzz (tests/physics_fuzz/cases/002, 011).
+      // the power-law hardening cases of the physics fuzz (tests/physics_fuzz/cases/002, 011); 1e-2 left
+      // them in copper_hugoniot's 2000 m/s rise once it ran on its own clock (a melted rise's last step
+      // accepted after one Newton iteration on ARKODE's rate estimate from earlier steps: T 8e-3 K off, 132
+      // rtol at rtol 1e-8, 20 at 1e-7; the embedded estimate is made of the same stages and does not see
+      // it).  At 1e-3 within 0.11 rtol at rtol 1e-6 ... 1e-9, for 0-11 % more right-hand sides.
       ARKStepSetNonlinConvCoef(mem_, kArkNonlinConvCoef);
       // That tighter test needs more than ARKODE's default 3 Newton iterations: with 3, arkode-dirk had a
       // convergence failure (and a Jacobian update) on 90 % of its steps in the shock rises of
