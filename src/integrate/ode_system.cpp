@@ -749,6 +749,38 @@ std::optional<std::string> OdeSystem::softeningInstability(double t, const doubl
   return o.str();
 }
 
+std::optional<std::string> OdeSystem::thermalSingularity(double t, const double* y, double h, double rtol) const {
+  const HardeningLaw& law = model_.hardening();
+  const std::optional<double> Ts = infiniteThermalSlopeAt(law);
+  if (!plastic_ || !isFlowing(mode_) || !model_.temperatureActive() || !Ts) return std::nullopt;
+  // T within a rounding of Ts, and moving: T' h below half a rounding of T (its increments round to 0).
+  const double T = y[kT];
+  const double inf = std::numeric_limits<double>::infinity();
+  const double ulp = std::nextafter(*Ts, inf) - *Ts;
+  if (!(std::abs(T - *Ts) <= ulp)) return std::nullopt;
+  const Kinematics& k = kinematicsAt(t, y);
+  Rates r;
+  rates(mode_, t, y, k, r);
+  if (!(r.Tdot != 0.0 && std::abs(r.Tdot) * h < 0.5 * ulp)) return std::nullopt;
+  // The flow stress's change between Ts and the next representable temperature on the side T moves to.
+  const double Tnext = std::nextafter(*Ts, r.Tdot > 0.0 ? inf : -inf);
+  const FlowArgs at = flowArgs(y, k, 0.0);
+  FlowArgs past = at;
+  FlowArgs atTs = at;
+  atTs.T = *Ts;
+  past.T = Tnext;
+  const double sy = flowStress(law, atTs);
+  const double jump = sy > 0.0 ? std::abs(flowStress(law, past) - sy) / sy : 0.0;
+  if (!(jump > rtol)) return std::nullopt;
+  std::ostringstream o;
+  o << "the flow stress has an infinite slope in T at T = " << *Ts
+    << " K (Johnson-Cook with mjc < 1: Theta = 1 - T*^m at T* = 0), where it changes by " << jump
+    << " of itself between T and the next representable temperature, " << jump / rtol
+    << " times rtol: the integrator's error test passes no step that moves T by one rounding (T held at " << T
+    << " K in steps of " << h << " s); loosen --rtol or use another integrator";
+  return o.str();
+}
+
 const OdeSystem::Kinematics& OdeSystem::kinematicsAt(double t, const double* y) const {
   StateKinematics& c = lastKinematics_;
   const int n = size();

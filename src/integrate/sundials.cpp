@@ -647,6 +647,10 @@ constexpr int kMaxRejections = 25;
 constexpr double kRejectionCut = 0.25;
 /// Accepted steps after a rejection before the step limit is lifted again.
 constexpr int kStepsToRelax = 20;
+/// Consecutive accepted steps that leave T unchanged to its last bit before the state is checked for a singular
+/// point of the flow stress in T (OdeSystem::thermalSingularity; physics fuzz --seed 400 --case 111: cvode-bdf
+/// at rtol 1e-12 took 2e6 steps of 1e-23 s at T = Tref, 70 s, before the step limit failed it).
+constexpr long kHeldTemperatureSteps = 1000;
 
 template <class Emit>
 SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointState& startAbs, const SegmentClock& clock,
@@ -724,6 +728,7 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     return sens->s();
   };
   int rejections = 0, sinceRejection = 0;
+  long heldSteps = 0;  ///< consecutive accepted steps that left T unchanged to its last bit
   const std::vector<double> breaks = sys.breakpoints();
   std::size_t nextBreak = 0;
   double hLast = 1e-6 * (tEnd - tStart);  ///< the last accepted step (what a retry after a failure cuts)
@@ -810,6 +815,17 @@ SegmentOutcome integrateSegment(OdeMethod method, OdeSystem& sys, const PointSta
     }
     inv.merge(stepRes);
     rejections = 0;
+    // A temperature held to its last bit, each step too short to move it by a rounding: at a singular point of
+    // the flow stress no longer step passes the error test (OdeSystem::thermalSingularity).
+    if (tr > tGood && solver.y()[OdeSystem::kT] == yGood[OdeSystem::kT]) {
+      if (++heldSteps % kHeldTemperatureSteps == 0)
+        if (const auto why = sys.thermalSingularity(tr, solver.y(), tr - tGood, opt.rtol * tighten)) {
+          t = tr;
+          return fail(*why);
+        }
+    } else {
+      heldSteps = 0;
+    }
     sensRead = false;
     if (++sinceRejection == kStepsToRelax) solver.setMaxStep(0.0);
     // The rows at requested times within the step (tGood, tr]: the step's end where it landed on one,

@@ -480,3 +480,43 @@ INSTANTIATE_TEST_SUITE_P(, SundialsEvents, ::testing::ValuesIn(kIntegrators), pa
 INSTANTIATE_TEST_SUITE_P(, SundialsShock, ::testing::ValuesIn(kIntegrators), paramName);
 
 }  // namespace
+
+// ------------------------------------------------------------------ a singular point of the flow stress in T
+/// Physics fuzz --seed 400 --case 111, reduced (tests/physics_fuzz/open/031): Johnson-Cook with mjc < 1 has
+/// Theta = 1 - T*^m with an infinite slope at T* = 0+ (T = Tref, the path's initial T).  Adiabatic tension and
+/// back: T returns to Tref in rate-independent flow 6.7e-13 s before the end, where sigma_y falls by
+/// (ulp(Tref)/(Tm - Tref))^m = 2.3e-10 of itself at the first double above Tref.
+std::string heldTemperatureScene(const std::string& mjc) {
+  return "Material \"m\",\"fuzz\",\"MGEOSMaterial\"\n rho 4.09364\n C0 2770.42\n S1 1.9136\n gamma0 2.00719\n"
+         " G 6213.25\n Cv 393.043\n TaylorQuinney 0.0118161\n hardening \"JohnsonCook\"\n Ajc 6.30589\n Bjc 17.9074\n"
+         " njc 0.870377\n Cjc 0\n ep0jc 1\n Tmjc 3092.2\n mjc " + mjc + "\nDone\n"
+         "Path \"m\"\n Temperature 409.44\n Output rows 23\n Ramp 9.10092e-09 F11 1.0115\n Ramp 9.10092e-09 F11 1\nDone\n";
+}
+mgd::RunReport runHeld(const std::string& mjc, const std::string& integrator, double rtol) {
+  mgd::RunOptions opt;
+  opt.integrator = integrator;
+  opt.rtol = rtol;
+  return mgd::runScene(mgd::parseScene(heldTemperatureScene(mjc), "held.path"), opt);
+}
+
+TEST(SundialsThermalSingularity, TemperatureHeldAtJohnsonCookTrefFailsAtOnceSayingWhy) {
+  // cvode-bdf at rtol 1e-12: every step that moves T by one rounding fails the error test, the shorter ones
+  // leave T unchanged.  Before the check: 2,000,000 steps of 1e-23 s (a minute), then the step limit.
+  const mgd::RunReport bdf = runHeld("0.577559", "cvode-bdf", 1e-12);
+  EXPECT_FALSE(bdf.result.ok);
+  EXPECT_NE(bdf.result.failure.find("infinite slope in T at T = 409.44"), std::string::npos) << bdf.result.failure;
+  EXPECT_LT(bdf.result.stats.steps, 20000);
+  // At rtol 1e-11 cvode-bdf steps over it; its end state agrees with arkode-erk's at 1e-12, a different method
+  // (measured: seq 7.4e-11, alpha 2.3e-10 relative).
+  const mgd::RunReport loose = runHeld("0.577559", "cvode-bdf", 1e-11);
+  const mgd::RunReport erk = runHeld("0.577559", "arkode-erk", 1e-12);
+  ASSERT_TRUE(loose.result.ok) << loose.result.failure;
+  ASSERT_TRUE(erk.result.ok) << erk.result.failure;
+  const mgd::PointState& a = loose.result.rows.back().state;
+  const mgd::PointState& b = erk.result.rows.back().state;
+  EXPECT_NEAR(mgd::vonMises(a.s), mgd::vonMises(b.s), 1e-8 * mgd::vonMises(b.s));
+  EXPECT_NEAR(a.alpha, b.alpha, 1e-8 * b.alpha);
+  // mjc > 1: Theta is smooth at Tref (slope 0), nothing is held and the reference setting runs.
+  const mgd::RunReport smooth = runHeld("1.09", "cvode-bdf", 1e-12);
+  EXPECT_TRUE(smooth.result.ok) << smooth.result.failure;
+}

@@ -95,6 +95,15 @@ inline std::optional<double> meltOnset(const HardeningLaw& law, double Theta) {
   }, law);
 }
 
+/// The temperature at which the law's flow stress has an infinite slope in T, an optional capability
+/// (Johnson-Cook with m < 1 at T = Tref); none for the other laws.
+inline std::optional<double> infiniteThermalSlopeAt(const HardeningLaw& law) {
+  return std::visit([](const auto& l) -> std::optional<double> {
+    if constexpr (requires { l.infiniteThermalSlopeAt(); }) return l.infiniteThermalSlopeAt();
+    else return std::nullopt;
+  }, law);
+}
+
 /// Shear-modulus ratio G(p, T, J)/G0 (SCGL and SL, notes §3.5; 1 for the other laws).  It scales the
 /// elastic shear modulus; the laws that have it also carry it in their flow stress.
 inline double shearRatio(const HardeningLaw& law, const FlowArgs& a) {

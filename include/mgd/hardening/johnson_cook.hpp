@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,9 @@ struct JohnsonCookHardening {
   /// Melt, a capability (hardening.hpp meltOnset): the temperature at which the thermal factor Theta has
   /// fallen to `Theta` (Tm at Theta = 0, where sigma_y = 0).
   double temperatureAtThermalFactor(double Theta) const { return Tref + (Tm - Tref) * std::pow(1.0 - Theta, 1.0 / m); }
+  /// A capability (hardening.hpp infiniteThermalSlopeAt): with m < 1, d Theta/dT = -m T*^(m-1)/(Tm - Tref)
+  /// is infinite at T* = 0+, where T = Tref; Theta = 1 below.
+  std::optional<double> infiniteThermalSlopeAt() const { return m < 1.0 ? std::optional<double>(Tref) : std::nullopt; }
   bool rateDependent() const { return C != 0.0; }
   bool temperatureDependent() const { return true; }
   std::string validate() const;

@@ -128,6 +128,11 @@ class OdeSystem {
   /// unloads (d sigma_y/d alpha <= -3G, so the consistency condition gives no plastic rate >= 0: a snap-back
   /// no tolerance resolves).  The message for the failure, or nothing.
   std::optional<std::string> softeningInstability(double t, const double* y) const;
+  /// Where the flowing state at (t, y) sits at a temperature where the flow stress has an infinite slope in T
+  /// (infiniteThermalSlopeAt) while T moves, and the flow stress changes by more than rtol of itself between
+  /// T and the next representable temperature: no step of an error test at rtol moves T by one rounding
+  /// (cvode-bdf holds T there to its last bit).  The message for the failure after steps of h, or nothing.
+  std::optional<std::string> thermalSingularity(double t, const double* y, double h, double rtol) const;
 
   /// The model's invariants after an accepted step from (t0, y0) to (t1, y1) in the current mode;
   /// adds the residuals to `res` and returns the first one beyond its limit, if any.
