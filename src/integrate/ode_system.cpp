@@ -762,15 +762,13 @@ std::optional<std::string> OdeSystem::thermalSingularity(double t, const double*
   Rates r;
   rates(mode_, t, y, k, r);
   if (!(r.Tdot != 0.0 && std::abs(r.Tdot) * h < 0.5 * ulp)) return std::nullopt;
-  // The flow stress's change between Ts and the next representable temperature on the side T moves to.
-  const double Tnext = std::nextafter(*Ts, r.Tdot > 0.0 ? inf : -inf);
-  const FlowArgs at = flowArgs(y, k, 0.0);
-  FlowArgs past = at;
-  FlowArgs atTs = at;
+  // The flow stress's change between Ts and the next representable temperature above it (the slope is
+  // infinite on that side, 0 on the other), whichever way T moves.
+  FlowArgs atTs = flowArgs(y, k, 0.0), aboveTs = atTs;
   atTs.T = *Ts;
-  past.T = Tnext;
+  aboveTs.T = *Ts + ulp;
   const double sy = flowStress(law, atTs);
-  const double jump = sy > 0.0 ? std::abs(flowStress(law, past) - sy) / sy : 0.0;
+  const double jump = sy > 0.0 ? std::abs(flowStress(law, aboveTs) - sy) / sy : 0.0;
   if (!(jump > rtol)) return std::nullopt;
   std::ostringstream o;
   o << "the flow stress has an infinite slope in T at T = " << *Ts
