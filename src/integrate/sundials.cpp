@@ -1107,8 +1107,10 @@ class SundialsAdvancer final : public SegmentAdvancer {
       ramp.duration = tb - ta;
       ramp.Ftarget[0] = Fb0(0, 0) * J1 / Fb0.determinant();
       ramp.thermal = ThermalSpec{};
-      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, 0.0);  // on the rise's clock
-      OdeSystem sys(c.model, risePlan, c.rotation.from(ta));
+      // On the rise's clock; the system keeps references to its plan and rotation: both outlive it.
+      const SegmentPlan risePlan(ramp, c.path.thermal, Fb0, sigB0, ahead.T, 0.0);
+      const RigidRotation riseRotation = c.rotation.from(ta);
+      OdeSystem sys(c.model, risePlan, riseRotation);
       if (line) sys.setRayleigh(*line);
       // The shock solver iterates on the rise's end state: integrate it kRiseTolFactor tighter than the path
       // so the iteration converges well below the requested accuracy.
